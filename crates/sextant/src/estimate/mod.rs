@@ -7,6 +7,8 @@
 //!   update; [`ekf`] adds the extended filter's nonlinear propagate/update (eq. 2.52–2.54) to
 //!   the same type.
 //! - [`ukf`]: the unscented Kalman filter with van der Merwe's scaled sigma points (§2.9.2).
+//! - [`rts`]: the error-state Rauch–Tung–Striebel smoother over stored filter nodes (memory or
+//!   temporary-file stores).
 //! - [`pid`]: a PID controller with anti-windup and filtered derivative on measurement
 //!   (eq. 2.55–2.57).
 //!
@@ -22,6 +24,7 @@ pub mod kalman;
 pub mod least_squares;
 pub mod observers;
 pub mod pid;
+pub mod rts;
 pub mod ukf;
 
 pub use error::EstimateError;
@@ -31,6 +34,7 @@ pub use least_squares::{
     LsSolution, NlsSolution, Weighting,
 };
 pub use pid::{AntiWindup, Pid, PidConfig};
+pub use rts::{RtsError, RtsNode, RtsStore, SmoothedNode};
 pub use ukf::{MerweSigmaPoints, UnscentedKalmanFilter};
 
 /// The extended Kalman filter is the [`KalmanFilter`] type driven through its nonlinear methods
