@@ -112,9 +112,9 @@ fn smooth_step<const N: usize>(
     })
 }
 
-/// Checks every field is finite and both covariances symmetric; returns (P⁻, P⁺) rebuilt from
-/// their upper triangles.
-fn check_node<const N: usize>(
+/// Checks every field of node `index` is finite and both covariances symmetric; returns
+/// (P⁻, P⁺) rebuilt from their upper triangles.
+pub(super) fn check_node<const N: usize>(
     index: usize,
     node: &RtsNode<N>,
 ) -> Result<(SMatrix<f64, N, N>, SMatrix<f64, N, N>), RtsError> {

@@ -6,6 +6,7 @@ use std::io::{ErrorKind, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use super::backward::check_node;
 use super::record::record_bytes;
 use super::{RtsError, RtsNode, RtsStore};
 
@@ -131,6 +132,7 @@ impl<const N: usize> TempFileStore<N> {
 
 impl<const N: usize> RtsStore<N> for TempFileStore<N> {
     fn push(&mut self, node: &RtsNode<N>) -> Result<(), RtsError> {
+        check_node(self.len(), node)?;
         if self.buf.len() + record_bytes(N) > self.buf.capacity() {
             self.write_pending()?;
         }

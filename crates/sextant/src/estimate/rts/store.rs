@@ -4,12 +4,14 @@
 use alloc::vec::Vec;
 
 #[cfg(feature = "alloc")]
-use super::record::record_len;
+use super::{backward::check_node, record::record_len};
 use super::{RtsError, RtsNode};
 
 /// A store of [`RtsNode`]s: appended in forward order, read back in reverse.
 pub trait RtsStore<const N: usize> {
-    /// Appends node `len()` (the next in forward order).
+    /// Appends node `len()` (the next in forward order). The stores of this module first check
+    /// it as the backward pass will (finite fields, symmetric covariances), so a bad node is
+    /// an error here, in the forward pass, naming its index and time.
     fn push(&mut self, node: &RtsNode<N>) -> Result<(), RtsError>;
 
     /// Number of nodes stored.
@@ -53,6 +55,7 @@ impl<const N: usize> MemoryStore<N> {
 #[cfg(feature = "alloc")]
 impl<const N: usize> RtsStore<N> for MemoryStore<N> {
     fn push(&mut self, node: &RtsNode<N>) -> Result<(), RtsError> {
+        check_node(self.len(), node)?;
         self.values.extend(node.packed());
         Ok(())
     }
