@@ -13,6 +13,9 @@ use super::{RtsError, RtsNode, RtsStore};
 /// Target size of one read or write block, bytes.
 const BLOCK_BYTES: usize = 1 << 20;
 
+/// How many taken file names to skip before giving up.
+const MAX_NAME_TRIES: usize = 1000;
+
 /// Distinguishes the files of one process; the process id distinguishes processes.
 static FILE_COUNTER: AtomicUsize = AtomicUsize::new(0);
 
@@ -45,15 +48,16 @@ impl<const N: usize> TempFileStore<N> {
     pub fn in_dir(dir: impl AsRef<Path>) -> Result<Self, RtsError> {
         let dir = dir.as_ref();
         let records_per_block = (BLOCK_BYTES / record_bytes(N)).max(1);
+        let mut tries = 0;
         loop {
             let n = FILE_COUNTER.fetch_add(1, Ordering::Relaxed);
             let path = dir.join(format!("sextant-rts-{}-{n}.bin", std::process::id()));
-            match OpenOptions::new()
+            let opened = OpenOptions::new()
                 .read(true)
                 .write(true)
                 .create_new(true)
-                .open(&path)
-            {
+                .open(&path);
+            match opened {
                 Ok(file) => {
                     return Ok(Self {
                         file: Some(file),
@@ -64,7 +68,9 @@ impl<const N: usize> TempFileStore<N> {
                     })
                 }
                 // A leftover of an earlier process with the same id: try the next name.
-                Err(e) if e.kind() == ErrorKind::AlreadyExists => continue,
+                Err(e) if e.kind() == ErrorKind::AlreadyExists && tries < MAX_NAME_TRIES => {
+                    tries += 1;
+                }
                 Err(source) => {
                     return Err(RtsError::Io {
                         action: "create",
