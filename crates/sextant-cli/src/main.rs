@@ -21,7 +21,8 @@ struct Cli {
 
 #[derive(Subcommand, Debug)]
 enum Command {
-    /// Run the bundled demonstration (the primer's worked examples) and print results.
+    /// Run the bundled demonstration: the primer's worked examples and a simulated car drive
+    /// through a tunnel navigated by GNSS alone, the GNSS/INS filter and the RTS smoother.
     Demo(cmd::demo::Args),
     /// Convert an attitude between Euler angles, DCM, quaternion and principal axis/angle.
     Attitude(cmd::attitude::Args),
@@ -43,6 +44,8 @@ enum Command {
     Spp(cmd::spp::Args),
     /// Attitude and heading (AHRS) from gyroscope, accelerometer and magnetometer CSV data.
     Ahrs(cmd::ahrs::Args),
+    /// GNSS/INS: position, velocity and attitude from IMU and GNSS data (filter, RTS smoother).
+    Ins(cmd::ins::Args),
     /// Convert raw device logs, sensor/navigation CSV, NMEA, VectorNav, GPX, KML, GeoJSON.
     Convert(cmd::convert::Args),
     /// Read devices in real time, decode, filter and re-emit (NMEA, VectorNav, CSV); record/replay.
@@ -63,6 +66,7 @@ fn main() -> std::process::ExitCode {
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::Spp(args) => cmd::spp::run(args),
         Command::Ahrs(args) => cmd::ahrs::run(args),
+        Command::Ins(args) => cmd::ins::run(args),
         Command::Convert(args) => cmd::convert::run(args),
         Command::Live(args) => cmd::live::run(args),
     };

@@ -11,6 +11,7 @@ pub mod demo;
 pub mod geo;
 pub mod geo_world;
 pub mod inspect;
+pub mod ins;
 pub mod live;
 pub mod noise;
 pub mod plot;

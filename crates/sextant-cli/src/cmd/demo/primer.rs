@@ -1,19 +1,12 @@
-//! `sextant demo`: the primer's worked examples (Appendix A.1–A.3), computed by the library and
-//! printed beside the values the primer prints.
-//!
-//! Until the navigation filters land this is the bundled "main job": it needs no arguments, no
-//! data files and no network, and it fails (non-zero exit) if any computed value disagrees with
-//! the primer beyond the primer's printed precision.
+//! The first part of `sextant demo`: the primer's worked examples (Appendix A.1–A.3),
+//! computed by the library and printed beside the values the primer prints. It fails if any
+//! computed value disagrees with the primer beyond the primer's printed precision.
 
 use anyhow::{bail, Context};
 use nalgebra::{Matrix3, OMatrix, OVector, U2, U7};
 use sextant::attitude::{quat_from_dcm, quat_squares_scalar_last, to_scalar_last, Euler321};
 use sextant::estimate::linear_ls;
 use sextant::sensors::noise::{AngleRandomWalk, GyroNoiseDensity};
-
-/// Arguments of `sextant demo` (none yet: the demo is self-contained).
-#[derive(clap::Args, Debug)]
-pub struct Args {}
 
 /// One computed value next to the primer's printed one.
 struct Check {
@@ -37,8 +30,8 @@ struct Example {
     note: Option<String>,
 }
 
-/// Runs `sextant demo`.
-pub fn run(_args: &Args) -> anyhow::Result<()> {
+/// Computes and prints the Appendix A examples.
+pub fn run() -> anyhow::Result<()> {
     let examples = [
         attitude_example().context("Appendix A.1")?,
         noise_example().context("Appendix A.2")?,

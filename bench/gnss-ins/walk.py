@@ -1,0 +1,101 @@
+#!/usr/bin/env python3
+"""Real-data GNSS/INS bridging: `sextant ins` on the rtklibexplorer walk with GNSS dropped.
+
+The walk (../shared/data/real/rtklibexplorer-walk_0827/sextant-csv/: a consumer MEMS IMU at
+~150 Hz and an RTK receiver at 4 Hz, 134 s) is run with GNSS removed in WINDOW-second windows
+(default 15 s, one every PERIOD seconds after a LEAD-in), once as a forward filter and once with
+the RTS smoother. The bridged solution is compared with the RTK *fixed* epochs (fix_quality 1,
+≈ 1 cm) inside the windows, which the filter never saw. Prints per-window and overall
+horizontal errors (RMS, max) of filter and smoother.
+
+The IMU is mounted rotated (roll, pitch, yaw) = (180°, 0°, −90°) from the body frame (data
+README); the antenna is at the IMU.
+
+Usage: python3 bench/gnss-ins/walk.py [--data DIR] [--sextant PATH] [--window 15] [--period 30]
+                                      [--lead 20] [--json OUT.json]
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import score  # noqa: E402
+
+CONFIG = """# rtklibexplorer walk: IMU axes rotated from the body frame, antenna at the IMU.
+imu_mounting_rpy_deg = [180.0, 0.0, -90.0]
+lever_arm_m = [0.0, 0.0, 0.0]
+"""
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    root = os.path.normpath(os.path.join(here, "..", ".."))
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default=os.path.join(root, "..", "shared", "data", "real", "rtklibexplorer-walk_0827", "sextant-csv"))
+    ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
+    ap.add_argument("--window", type=float, default=15.0)
+    ap.add_argument("--period", type=float, default=30.0)
+    ap.add_argument("--lead", type=float, default=20.0)
+    ap.add_argument("--json")
+    args = ap.parse_args()
+    if not os.path.exists(args.sextant):
+        subprocess.check_call(["cargo", "build", "--release", "-q", "-p", "sextant-cli"], cwd=root)
+    imu, gnss = os.path.join(args.data, "imu.csv"), os.path.join(args.data, "gnss.csv")
+    g = score.read_table(gnss)
+    t_imu = score.read_table(imu)["t_s"]
+    t0, t1 = t_imu[0], t_imu[-1]
+    windows = []
+    a = t0 + args.lead
+    while a + args.window < t1 - 2.0:
+        windows.append((a, a + args.window))
+        a += args.period
+    ref_mask = g["fix_quality"] == 1
+    ref = {k: g[k][ref_mask] for k in ("t_s", "lat_deg", "lon_deg", "alt_m")}
+    results = {"windows": [(a - t0, b - t0) for a, b in windows]}
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg = os.path.join(tmp, "walk.toml")
+        with open(cfg, "w") as f:
+            f.write(CONFIG)
+        drops = sum((["--drop-gnss", f"{a:.3f}:{b:.3f}"] for a, b in windows), [])
+        base = [args.sextant, "ins", "--imu", imu, "--gnss", gnss, "--config", cfg] + drops
+        for name, extra in (("filter", []), ("smoother", ["--smooth"])):
+            out = os.path.join(tmp, f"{name}.csv")
+            r = subprocess.run(base + ["-o", out] + extra, capture_output=True, text=True)
+            if r.returncode != 0:
+                sys.exit(f"failed: {' '.join(base)}\n{r.stderr}")
+            e = score.errors(score.nav_csv(out), ref)
+            hor = np.hypot(e["n_m"], e["e_m"])
+            per = []
+            for a, b in windows:
+                m = (e["t_s"] >= a) & (e["t_s"] <= b) & np.isfinite(hor)
+                per.append((float(np.sqrt(np.mean(hor[m] ** 2))) if m.any() else float("nan"), float(hor[m].max()) if m.any() else float("nan")))
+            inside = np.zeros_like(hor, dtype=bool)
+            for a, b in windows:
+                inside |= (e["t_s"] >= a) & (e["t_s"] <= b)
+            inside &= np.isfinite(hor)
+            results[name] = {
+                "per_window": per,
+                "bridged_rms_m": float(np.sqrt(np.mean(hor[inside] ** 2))),
+                "bridged_max_m": float(hor[inside].max()),
+                "aided_rms_m": float(np.sqrt(np.mean(hor[~inside & np.isfinite(hor)] ** 2))),
+            }
+    print(f"walk: {len(windows)} GNSS drops of {args.window:.0f} s; reference = RTK fixed epochs inside them\n")
+    print("| solution | " + " | ".join(f"window {a - t0:.0f}–{b - t0:.0f} s RMS / max m" for a, b in windows) + " | all windows RMS m | max m |")
+    print("|---|" + "---|" * (len(windows) + 2))
+    for name in ("filter", "smoother"):
+        r = results[name]
+        cells = " | ".join(f"{x:.2f} / {y:.2f}" for x, y in r["per_window"])
+        print(f"| {name} | {cells} | {r['bridged_rms_m']:.2f} | {r['bridged_max_m']:.2f} |")
+    if args.json:
+        with open(args.json, "w") as f:
+            json.dump(results, f, indent=1)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,166 @@
+//! The second part of `sextant demo`: a simulated car drive with a 60 s tunnel, navigated by
+//! GNSS alone, by the GNSS/INS filter and by the filter plus the RTS smoother.
+//!
+//! The scenario is examples/car_tunnel.toml and the filter configuration
+//! examples/ins_car_tunnel.toml, both compiled into the binary. The simulator's truth refers to
+//! the GNSS antenna, so the solutions are scored there (`output_point = "antenna"`).
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use sextant_io::nav_input::{GnssCsvReader, RecordSource, TruthCsvReader, TruthRecord};
+
+use crate::cmd::ins::errors::{markdown, ErrorTable, Pose, TrajectoryErrors};
+use crate::cmd::{ins, simulate};
+
+const SCENARIO: &str = include_str!("../../../../../examples/car_tunnel.toml");
+const INS_CONFIG: &str = include_str!("../../../../../examples/ins_car_tunnel.toml");
+
+fn pose(r: &TruthRecord) -> Pose {
+    Pose {
+        t_s: r.t_s,
+        lat_rad: r.lat_deg.to_radians(),
+        lon_rad: r.lon_deg.to_radians(),
+        alt_m: r.alt_m,
+        rpy_rad: [r.roll_deg.to_radians(), r.pitch_deg.to_radians(), r.yaw_deg.to_radians()],
+    }
+}
+
+/// GNSS alone: every fix against the truth at its time; the longest gap between fixes, s.
+fn gnss_only(gnss_csv: &Path, truth_csv: &Path) -> anyhow::Result<(ErrorTable, f64)> {
+    let mut gnss = GnssCsvReader::open(gnss_csv)?;
+    let mut truth = TruthCsvReader::open(truth_csv)?;
+    let mut errors = TrajectoryErrors::new();
+    let (mut before, mut after): (Option<Pose>, Option<Pose>) = (None, None);
+    let mut last_fix: Option<f64> = None;
+    let mut longest_gap = 0.0_f64;
+    while let Some(g) = gnss.next_record()? {
+        while after.is_none_or(|a| a.t_s < g.t_s) {
+            match truth.next_record()? {
+                Some(r) => {
+                    before = after.take();
+                    after = Some(pose(&r));
+                }
+                None => break,
+            }
+        }
+        if let Some(t) = last_fix {
+            longest_gap = longest_gap.max(g.t_s - t);
+        }
+        last_fix = Some(g.t_s);
+        let reference = match (before, after) {
+            (_, Some(a)) if a.t_s == g.t_s => a,
+            (Some(b), Some(a)) if b.t_s <= g.t_s && g.t_s <= a.t_s => Pose::lerp(&b, &a, g.t_s),
+            _ => continue,
+        };
+        let fix = Pose {
+            t_s: g.t_s,
+            lat_rad: g.lat_deg.to_radians(),
+            lon_rad: g.lon_deg.to_radians(),
+            alt_m: g.alt_m,
+            rpy_rad: [f64::NAN; 3],
+        };
+        errors.push(&fix, &reference, false);
+    }
+    Ok((errors.table(), longest_gap))
+}
+
+/// Simulates, navigates and prints the comparison; `keep` keeps the files there.
+pub fn run(keep: Option<&Path>) -> anyhow::Result<()> {
+    let dir: PathBuf = match keep {
+        Some(d) => d.to_path_buf(),
+        None => std::env::temp_dir().join(format!("sextant-demo-{}", std::process::id())),
+    };
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let result = navigate(&dir);
+    if keep.is_none() {
+        // Best effort: a leftover temporary folder is not worth failing the demo over.
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    result
+}
+
+fn navigate(dir: &Path) -> anyhow::Result<()> {
+    println!("GNSS/INS: a simulated 347 s car drive with a 60 s tunnel (examples/car_tunnel.toml)\n");
+    let scenario = dir.join("car_tunnel.toml");
+    let config = dir.join("ins_car_tunnel.toml");
+    std::fs::write(&scenario, SCENARIO)?;
+    std::fs::write(&config, INS_CONFIG)?;
+    let sim = dir.join("sim");
+    simulate::run(&simulate::Args {
+        scenario: Some(scenario),
+        motion_def: None,
+        imu_grade: None,
+        imu_rate_hz: None,
+        gnss_rate_hz: None,
+        seed: None,
+        runs: 1,
+        output: sim.clone(),
+    })
+    .context("simulating the demo scenario")?;
+    let args = ins::Args {
+        imu: Some(sim.join("imu.csv")),
+        gnss: Some(sim.join("gnss.csv")),
+        heading: None,
+        gnss_ins_sim: None,
+        kf_gins: None,
+        kf_gins_initial_state: false,
+        output: dir.join("smoothed.csv"),
+        config: Some(config.clone()),
+        smooth: true,
+        filter_output: Some(dir.join("filter.csv")),
+        rate_hz: None,
+        kml: Some(dir.join("smoothed.kml")),
+        truth: Some(sim.join("truth.csv").display().to_string()),
+        drop_gnss: Vec::new(),
+        no_mag: false,
+        verbose: false,
+    };
+    let cfg = ins::config::load(Some(&config))?;
+    let report = ins::driver::run(&args, &cfg).context("navigating the demo scenario")?;
+    let (gnss, gap_s) = gnss_only(&sim.join("gnss.csv"), &sim.join("truth.csv"))?;
+    let table = |name: &str| {
+        report
+            .tables
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| t.clone())
+            .with_context(|| format!("no {name} error table"))
+    };
+    let (filter, smoother) = (table("filter")?, table("smoother")?);
+    print!("{}", report.summary());
+    println!();
+    print!(
+        "{}",
+        markdown(&[("GNSS alone (fixes)", gnss.clone()), ("GNSS/INS filter", filter.clone()), ("filter + RTS smoother", smoother.clone())])
+    );
+    println!(
+        "\nGNSS alone has no position for {gap_s:.1} s in the tunnel; the filter coasts through it on the IMU \
+         (peak {:.2} m, {:.2} m when GNSS returns) and the smoother bridges it (peak {:.2} m).",
+        filter.outage_peak_m, filter.outage_end_m, smoother.outage_peak_m
+    );
+    let mut problems = Vec::new();
+    if !(filter.horizontal_rms_m < gnss.horizontal_rms_m) {
+        problems.push(format!(
+            "filter horizontal RMS {:.3} m is not below GNSS alone ({:.3} m)",
+            filter.horizontal_rms_m, gnss.horizontal_rms_m
+        ));
+    }
+    if !(smoother.horizontal_rms_m <= filter.horizontal_rms_m) {
+        problems.push(format!(
+            "smoother horizontal RMS {:.3} m is above the filter's {:.3} m",
+            smoother.horizontal_rms_m, filter.horizontal_rms_m
+        ));
+    }
+    if !(smoother.outage_peak_m < 0.5 * filter.outage_peak_m) {
+        problems.push(format!(
+            "smoother peak in the tunnel {:.3} m is not below half the filter's {:.3} m",
+            smoother.outage_peak_m, filter.outage_peak_m
+        ));
+    }
+    if !problems.is_empty() {
+        bail!("the demo's navigation result is out of bounds: {}", problems.join("; "));
+    }
+    println!("All navigation results are inside their bounds.");
+    Ok(())
+}

@@ -1,0 +1,246 @@
+//! `sextant ins --config ins.toml`: every [`InsParams`] field under its own name (units in the
+//! name, angles in degrees) plus the command's own settings; a missing key keeps the library
+//! default. Unknown keys are errors naming the key, so a typo cannot pass silently.
+
+use std::path::Path;
+
+use anyhow::{bail, Context};
+use serde::Deserialize;
+use sextant::fusion::ins::{InsParams, MagnetometerUse};
+
+/// Where the output position refers to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum OutputPoint {
+    /// The IMU (the filter's own reference point).
+    #[default]
+    Imu,
+    /// The GNSS antenna: IMU + C_nb · lever arm.
+    Antenna,
+}
+
+/// Where the smoother keeps its nodes between the passes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SmootherStore {
+    /// In memory.
+    #[default]
+    Memory,
+    /// In a temporary file (removed afterwards).
+    File,
+}
+
+/// The command's own settings (not filter parameters).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Settings {
+    /// Position reference of the output.
+    pub output_point: OutputPoint,
+    /// GNSS 1-σ north/east position when the source has none, m.
+    pub gnss_sigma_ne_m: Option<f64>,
+    /// GNSS 1-σ down position when the source has none, m.
+    pub gnss_sigma_d_m: Option<f64>,
+    /// GNSS 1-σ velocity per axis when the source has none, m/s.
+    pub gnss_sigma_v_m_s: Option<f64>,
+    /// Use GNSS velocity when the source has it.
+    pub use_gnss_velocity: bool,
+    /// Use RTK-float (and worse) fixes, not only fixed ones, when the source reports quality.
+    pub use_float_fixes: bool,
+    /// Smoother node store.
+    pub smoother_store: SmootherStore,
+    /// Dual-antenna baseline (primary → secondary antenna) in the body frame, m.
+    pub heading_baseline_b_m: nalgebra::Vector3<f64>,
+}
+
+/// Everything `--config` sets.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// Filter parameters.
+    pub params: InsParams,
+    /// Command settings.
+    pub settings: Settings,
+    /// `[initial_state]`: start from this state instead of self-aligning.
+    pub initial_state: Option<InitialState>,
+}
+
+/// An initial state given in the configuration (degrees, metres, m/s).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct InitialState {
+    /// Latitude, °.
+    pub lat_deg: f64,
+    /// Longitude, °.
+    pub lon_deg: f64,
+    /// Ellipsoidal height, m.
+    pub alt_m: f64,
+    /// NED velocity, m/s.
+    #[serde(default)]
+    pub v_ned_m_s: [f64; 3],
+    /// Roll, pitch, yaw (3-2-1), °.
+    pub rpy_deg: [f64; 3],
+}
+
+macro_rules! overlay {
+    ($(#[$m:meta])* struct $name:ident { $($field:ident : $ty:ty),* $(,)? } extra { $($xfield:ident : $xty:ty),* $(,)? }) => {
+        $(#[$m])*
+        struct $name {
+            $($field: Option<$ty>,)*
+            $($xfield: Option<$xty>,)*
+        }
+        impl $name {
+            fn apply(&self, p: &mut InsParams) {
+                $(if let Some(v) = self.$field { p.$field = v.into(); })*
+            }
+        }
+    };
+}
+
+overlay! {
+    #[derive(Debug, Default, Deserialize)]
+    #[serde(deny_unknown_fields)]
+    struct File {
+        gyro_arw_deg_per_sqrt_hr: f64,
+        accel_vrw_m_s_per_sqrt_hr: f64,
+        gyro_bias_instability_deg_per_hr: f64,
+        gyro_bias_corr_time_s: f64,
+        accel_bias_instability_mg: f64,
+        accel_bias_corr_time_s: f64,
+        gyro_bias_init_deg_per_hr: f64,
+        accel_bias_init_mg: f64,
+        estimate_scale_factors: bool,
+        gyro_scale_factor_ppm: f64,
+        accel_scale_factor_ppm: f64,
+        scale_factor_corr_time_s: f64,
+        estimate_lever_arm: bool,
+        gnss_lever_arm_b_m: [f64; 3],
+        lever_arm_sigma_m: f64,
+        estimate_mounting: bool,
+        mounting_sigma_deg: f64,
+        imu_mounting_rpy_deg: [f64; 3],
+        covariance_interval_s: f64,
+        max_delay_s: f64,
+        gnss_latency_s: f64,
+        gate_probability: f64,
+        downweight_probability: f64,
+        max_consecutive_rejections: u32,
+        align_static_time_s: f64,
+        align_min_speed_m_s: f64,
+        align_course_sigma_deg: f64,
+        mag_heading_sigma_deg: f64,
+        magnetic_decimal_year: f64,
+        static_window_s: f64,
+        static_accel_std_m_s2: f64,
+        static_gyro_max_deg_s: f64,
+        static_max_speed_m_s: f64,
+        zupt_sigma_m_s: f64,
+        zaru_sigma_deg_per_hr: f64,
+        nhc_enabled: bool,
+        nhc_sigma_m_s: f64,
+        heading_observable_accel_m_s2: f64,
+        heading_observable_window_s: f64,
+        mag_min_interval_s: f64,
+        initial_pos_sigma_m: f64,
+        initial_vel_sigma_m_s: f64,
+        initial_tilt_sigma_deg: f64,
+        initial_yaw_sigma_deg: f64,
+    }
+    extra {
+        magnetometer: String,
+        magnetic_declination_deg: f64,
+        initial_state: InitialState,
+        output_point: OutputPoint,
+        gnss_sigma_ne_m: f64,
+        gnss_sigma_d_m: f64,
+        gnss_sigma_v_m_s: f64,
+        use_gnss_velocity: bool,
+        use_float_fixes: bool,
+        smoother_store: SmootherStore,
+        heading_baseline_b_m: [f64; 3],
+    }
+}
+
+fn positive(key: &str, v: Option<f64>) -> anyhow::Result<Option<f64>> {
+    match v {
+        Some(x) if !(x.is_finite() && x > 0.0) => {
+            bail!("`{key}` = {x}: expected a finite positive number")
+        }
+        v => Ok(v),
+    }
+}
+
+/// Reads `path` (or the defaults when `None`).
+pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
+    let file: File = match path {
+        Some(p) => {
+            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?
+        }
+        None => File::default(),
+    };
+    let at = |e: anyhow::Error| match path {
+        Some(p) => e.context(p.display().to_string()),
+        None => e,
+    };
+    let mut params = InsParams::default();
+    file.apply(&mut params);
+    if let Some(m) = &file.magnetometer {
+        params.magnetometer = match m.as_str() {
+            "off" => MagnetometerUse::Off,
+            "alignment_and_static" => MagnetometerUse::AlignmentAndStatic,
+            "always" => MagnetometerUse::Always,
+            other => {
+                return Err(at(anyhow::anyhow!(
+                    "`magnetometer` = \"{other}\": expected \"off\", \"alignment_and_static\" or \"always\""
+                )))
+            }
+        };
+    }
+    if file.magnetic_declination_deg.is_some() {
+        params.magnetic_declination_deg = file.magnetic_declination_deg;
+    }
+    let settings = Settings {
+        output_point: file.output_point.unwrap_or_default(),
+        gnss_sigma_ne_m: positive("gnss_sigma_ne_m", file.gnss_sigma_ne_m).map_err(at)?,
+        gnss_sigma_d_m: positive("gnss_sigma_d_m", file.gnss_sigma_d_m).map_err(at)?,
+        gnss_sigma_v_m_s: positive("gnss_sigma_v_m_s", file.gnss_sigma_v_m_s).map_err(at)?,
+        use_gnss_velocity: file.use_gnss_velocity.unwrap_or(true),
+        use_float_fixes: file.use_float_fixes.unwrap_or(true),
+        smoother_store: file.smoother_store.unwrap_or_default(),
+        heading_baseline_b_m: file.heading_baseline_b_m.map_or(nalgebra::Vector3::x(), nalgebra::Vector3::from),
+    };
+    Ok(Config {
+        params,
+        settings,
+        initial_state: file.initial_state,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load_text(text: &str) -> anyhow::Result<Config> {
+        let dir = std::env::temp_dir().join(format!("sextant-ins-config-{}", std::process::id()));
+        std::fs::create_dir_all(&dir)?;
+        let p = dir.join(format!("{:x}.toml", text.len() * 31 + text.as_bytes()[0] as usize));
+        std::fs::write(&p, text)?;
+        let r = load(Some(&p));
+        std::fs::remove_file(&p)?;
+        r
+    }
+
+    #[test]
+    fn keys_override_defaults_and_typos_are_named() {
+        let c = load_text("gyro_arw_deg_per_sqrt_hr = 0.7\nimu_mounting_rpy_deg = [180.0, 0.0, -90.0]\nmagnetometer = \"off\"\noutput_point = \"antenna\"\n").unwrap();
+        assert_eq!(c.params.gyro_arw_deg_per_sqrt_hr, 0.7);
+        assert_eq!(c.params.imu_mounting_rpy_deg, [180.0, 0.0, -90.0]);
+        assert_eq!(c.params.magnetometer, MagnetometerUse::Off);
+        assert_eq!(c.settings.output_point, OutputPoint::Antenna);
+        assert_eq!(c.params.accel_vrw_m_s_per_sqrt_hr, InsParams::default().accel_vrw_m_s_per_sqrt_hr);
+        let e = load_text("gyro_arw_deg_per_sqrt_h = 0.7\n").unwrap_err();
+        assert!(format!("{e:#}").contains("gyro_arw_deg_per_sqrt_h"), "{e:#}");
+        let e = load_text("gnss_sigma_ne_m = -1.0\n").unwrap_err();
+        assert!(format!("{e:#}").contains("gnss_sigma_ne_m"), "{e:#}");
+        let e = load_text("magnetometer = \"sometimes\"\n").unwrap_err();
+        assert!(format!("{e:#}").contains("sometimes"), "{e:#}");
+    }
+}

@@ -1,0 +1,281 @@
+//! The navigation CSV of `sextant ins` (one row per output epoch) and its KML track.
+//!
+//! Columns: time; position (°, °, m), NED velocity (m/s), 3-2-1 attitude (°); the 1-σ of each;
+//! the estimated gyroscope (°/h) and accelerometer (mg) biases with their 1-σ; flags (0/1):
+//! `aligned`, `gnss_used` and `gnss_rejected` (a GNSS fix accepted / rejected since the
+//! previous row), `gnss_outage`, `zupt` (a zero-velocity update since the previous row),
+//! `static`, `heading_observable`. Rows before the alignment completes carry NaN (empty)
+//! navigation fields and `aligned` = 0, so that there is one row per output epoch.
+//!
+//! Attitude σ: the filter's attitude error is a small rotation ψ in NED; yaw's σ is that of ψ_D,
+//! roll's and pitch's are ψ_N and ψ_E rotated into the heading frame (their correlation
+//! neglected).
+
+use std::path::Path;
+
+use nalgebra::Vector3;
+use sextant::attitude::Euler321;
+use sextant::fusion::ins::NominalState;
+use sextant_io::export::TrackPoint;
+use sextant_io::sensor_csv::NumericCsvWriter;
+
+use super::config::OutputPoint;
+
+/// Output column names, in order.
+pub const COLUMNS: [&str; 38] = [
+    "t_s",
+    "lat_deg",
+    "lon_deg",
+    "alt_m",
+    "vn_m_s",
+    "ve_m_s",
+    "vd_m_s",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
+    "sigma_n_m",
+    "sigma_e_m",
+    "sigma_d_m",
+    "sigma_vn_m_s",
+    "sigma_ve_m_s",
+    "sigma_vd_m_s",
+    "sigma_roll_deg",
+    "sigma_pitch_deg",
+    "sigma_yaw_deg",
+    "gyr_bias_x_deg_h",
+    "gyr_bias_y_deg_h",
+    "gyr_bias_z_deg_h",
+    "acc_bias_x_mg",
+    "acc_bias_y_mg",
+    "acc_bias_z_mg",
+    "sigma_gyr_bias_x_deg_h",
+    "sigma_gyr_bias_y_deg_h",
+    "sigma_gyr_bias_z_deg_h",
+    "sigma_acc_bias_x_mg",
+    "sigma_acc_bias_y_mg",
+    "sigma_acc_bias_z_mg",
+    "aligned",
+    "gnss_used",
+    "gnss_rejected",
+    "gnss_outage",
+    "zupt",
+    "static",
+    "heading_observable",
+];
+
+/// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-9° (0.1 mm), metres to
+/// 0.1 mm, velocities to 0.01 mm/s, angles to 1e-6°, σ and biases to 6 digits after the point.
+const DECIMALS: [usize; 38] = [
+    4, 9, 9, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 4, 4, 4, 5, 5, 5, 0, 0, 0, 0, 0, 0, 0,
+];
+
+const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
+const M_S2_TO_MG: f64 = 1000.0 / sextant::sensors::units::G0_M_S2;
+
+/// Flags of one output row.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RowFlags {
+    /// The filter is aligned (navigation fields are valid).
+    pub aligned: bool,
+    /// A GNSS fix was accepted since the previous row.
+    pub gnss_used: bool,
+    /// A GNSS fix was rejected since the previous row.
+    pub gnss_rejected: bool,
+    /// No GNSS has been accepted for longer than the outage threshold.
+    pub gnss_outage: bool,
+    /// A zero-velocity update was applied since the previous row.
+    pub zupt: bool,
+    /// The static detector fires.
+    pub is_static: bool,
+    /// Heading is observable.
+    pub heading_observable: bool,
+}
+
+impl RowFlags {
+    /// Packs into one byte (for the smoother's stored pass).
+    pub fn pack(self) -> u8 {
+        [
+            self.aligned,
+            self.gnss_used,
+            self.gnss_rejected,
+            self.gnss_outage,
+            self.zupt,
+            self.is_static,
+            self.heading_observable,
+        ]
+        .iter()
+        .enumerate()
+        .fold(0, |acc, (i, &b)| acc | (u8::from(b) << i))
+    }
+
+    /// Inverse of [`RowFlags::pack`].
+    pub fn unpack(b: u8) -> Self {
+        let bit = |i: u32| b & (1 << i) != 0;
+        Self {
+            aligned: bit(0),
+            gnss_used: bit(1),
+            gnss_rejected: bit(2),
+            gnss_outage: bit(3),
+            zupt: bit(4),
+            is_static: bit(5),
+            heading_observable: bit(6),
+        }
+    }
+}
+
+/// One-σ values of a row, in SI units (m, m/s, rad, rad/s, m/s²).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RowSigmas {
+    /// Position N, E, D.
+    pub pos_ned_m: Vector3<f64>,
+    /// Velocity N, E, D.
+    pub vel_ned_m_s: Vector3<f64>,
+    /// Attitude error ψ N, E, D.
+    pub att_ned_rad: Vector3<f64>,
+    /// Gyroscope bias.
+    pub gyro_bias_rad_s: Vector3<f64>,
+    /// Accelerometer bias.
+    pub accel_bias_m_s2: Vector3<f64>,
+}
+
+impl RowSigmas {
+    /// All NaN (before alignment).
+    pub fn unknown() -> Self {
+        let n = Vector3::repeat(f64::NAN);
+        Self {
+            pos_ned_m: n,
+            vel_ned_m_s: n,
+            att_ned_rad: n,
+            gyro_bias_rad_s: n,
+            accel_bias_m_s2: n,
+        }
+    }
+}
+
+/// Position of the output reference point.
+pub fn output_position(state: &NominalState, point: OutputPoint) -> (f64, f64, f64) {
+    let lla = &state.lla;
+    match point {
+        OutputPoint::Imu => (lla.lat_rad(), lla.lon_rad(), lla.alt_m()),
+        OutputPoint::Antenna => {
+            let d_ned = state.q_nb * state.lever_arm_b_m;
+            let r = sextant::earth::Radii::at(lla);
+            let h = lla.alt_m();
+            (
+                lla.lat_rad() + d_ned.x / (r.meridian_m + h),
+                lla.lon_rad() + d_ned.y / ((r.transverse_m + h) * lla.lat_rad().cos()),
+                h - d_ned.z,
+            )
+        }
+    }
+}
+
+/// Writes rows of the navigation CSV.
+pub struct NavWriter {
+    csv: NumericCsvWriter<std::io::BufWriter<std::fs::File>>,
+    point: OutputPoint,
+    row: [f64; 38],
+}
+
+impl NavWriter {
+    /// Creates `path`.
+    pub fn create(path: &Path, point: OutputPoint) -> anyhow::Result<Self> {
+        let csv = NumericCsvWriter::create(path, &COLUMNS)?.with_decimals(&DECIMALS)?;
+        Ok(Self {
+            csv,
+            point,
+            row: [f64::NAN; 38],
+        })
+    }
+
+    /// Writes one row; `state` (with the vehicle attitude `e`) is `None` before alignment.
+    pub fn write(
+        &mut self,
+        t_s: f64,
+        state: Option<(&NominalState, &Euler321)>,
+        sigmas: &RowSigmas,
+        flags: RowFlags,
+    ) -> anyhow::Result<()> {
+        let r = &mut self.row;
+        r.fill(f64::NAN);
+        r[0] = t_s;
+        if let Some((s, e)) = state {
+            let (lat, lon, alt) = output_position(s, self.point);
+            r[1] = lat.to_degrees();
+            r[2] = lon.to_degrees();
+            r[3] = alt;
+            r[4..7].copy_from_slice(s.v_ned_m_s.as_slice());
+            r[7] = e.roll_rad().to_degrees();
+            r[8] = e.pitch_rad().to_degrees();
+            r[9] = e.yaw_rad().to_degrees();
+            let (sy, cy) = e.yaw_rad().sin_cos();
+            let a = &sigmas.att_ned_rad;
+            let roll = ((cy * a.x).powi(2) + (sy * a.y).powi(2)).sqrt();
+            let pitch = ((sy * a.x).powi(2) + (cy * a.y).powi(2)).sqrt();
+            r[10..13].copy_from_slice(sigmas.pos_ned_m.as_slice());
+            r[13..16].copy_from_slice(sigmas.vel_ned_m_s.as_slice());
+            r[16] = roll.to_degrees();
+            r[17] = pitch.to_degrees();
+            r[18] = a.z.to_degrees();
+            for i in 0..3 {
+                r[19 + i] = s.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
+                r[22 + i] = s.accel_bias_m_s2[i] * M_S2_TO_MG;
+                r[25 + i] = sigmas.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
+                r[28 + i] = sigmas.accel_bias_m_s2[i] * M_S2_TO_MG;
+            }
+        }
+        let f = [
+            flags.aligned,
+            flags.gnss_used,
+            flags.gnss_rejected,
+            flags.gnss_outage,
+            flags.zupt,
+            flags.is_static,
+            flags.heading_observable,
+        ];
+        for (i, b) in f.iter().enumerate() {
+            r[31 + i] = f64::from(u8::from(*b));
+        }
+        self.csv.write_row(r)?;
+        Ok(())
+    }
+
+    /// Flushes the file.
+    pub fn finish(mut self) -> anyhow::Result<()> {
+        self.csv.flush()?;
+        Ok(())
+    }
+}
+
+/// Collects a decimated track (at most 10 points per second) for the KML output.
+#[derive(Debug, Default)]
+pub struct TrackCollector {
+    points: Vec<TrackPoint>,
+    last_t: f64,
+}
+
+impl TrackCollector {
+    /// Adds a point if 0.1 s have passed since the last one.
+    pub fn push(&mut self, t_s: f64, lat_rad: f64, lon_rad: f64, alt_m: f64, absolute_time: bool) {
+        if !self.points.is_empty() && t_s - self.last_t < 0.1 {
+            return;
+        }
+        self.last_t = t_s;
+        self.points.push(TrackPoint {
+            t_gpst_s: absolute_time.then_some(t_s),
+            lat_deg: lat_rad.to_degrees(),
+            lon_deg: lon_rad.to_degrees(),
+            alt_m,
+        });
+    }
+
+    /// Writes the KML file.
+    pub fn write(&self, path: &Path, name: &str) -> anyhow::Result<()> {
+        let mut f = std::io::BufWriter::new(
+            std::fs::File::create(path).map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?,
+        );
+        sextant_io::export::kml::write_kml(&mut f, name, &self.points)?;
+        std::io::Write::flush(&mut f)?;
+        Ok(())
+    }
+}

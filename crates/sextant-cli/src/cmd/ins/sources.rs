@@ -1,0 +1,127 @@
+//! The inputs of `sextant ins` as time-ordered record streams, whatever their format.
+
+use std::path::Path;
+
+use anyhow::{bail, Context};
+use sextant_io::nav_input::{
+    GnssCsvReader, GnssInsSim, GnssRecord, HeadingCsvReader, HeadingRecord, ImuCsvReader,
+    ImuRecord, KfGinsConfig, RecordSource, RtklibPosReader, TruthCsvReader, TruthRecord,
+};
+
+use super::Args;
+
+/// A boxed stream of records of one kind.
+pub type Stream<T> = Box<dyn RecordSource<Item = T>>;
+
+/// GNSS uncertainties a source implies when its records carry none.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpliedSigmas {
+    /// North/east position, m.
+    pub ne_m: f64,
+    /// Down position, m.
+    pub d_m: f64,
+    /// Velocity per axis, m/s.
+    pub v_m_s: f64,
+}
+
+/// gnss-ins-sim's default GPS error model (its `gps_err`: σ 5 m N/E, 7 m D, 0.05 m/s), used
+/// for its folders, which do not store the σ.
+pub const GNSS_INS_SIM_SIGMAS: ImpliedSigmas = ImpliedSigmas {
+    ne_m: 5.0,
+    d_m: 7.0,
+    v_m_s: 0.05,
+};
+
+/// A generic single-point receiver, for CSV input without σ columns.
+pub const GENERIC_SIGMAS: ImpliedSigmas = ImpliedSigmas {
+    ne_m: 3.0,
+    d_m: 5.0,
+    v_m_s: 0.1,
+};
+
+/// The opened inputs.
+pub struct Inputs {
+    /// IMU samples (with magnetometer when the source has one).
+    pub imu: Stream<ImuRecord>,
+    /// GNSS fixes.
+    pub gnss: Option<Stream<GnssRecord>>,
+    /// Dual-antenna headings.
+    pub heading: Option<Stream<HeadingRecord>>,
+    /// σ used for GNSS records without their own.
+    pub implied_sigmas: ImpliedSigmas,
+    /// A KF-GINS configuration, when the input came from one.
+    pub kf_gins: Option<KfGinsConfig>,
+    /// Name of the data set for messages.
+    pub name: String,
+}
+
+fn boxed<T, R: RecordSource<Item = T> + 'static>(r: R) -> Stream<T> {
+    Box::new(r)
+}
+
+/// Opens a GNSS file by its content: an RTKLIB `.pos` (header lines starting with `%`) or the
+/// project's GNSS CSV.
+fn open_gnss(path: &Path) -> anyhow::Result<Stream<GnssRecord>> {
+    let mut head = [0u8; 1];
+    let first = std::fs::File::open(path)
+        .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
+        .with_context(|| format!("opening GNSS file {}", path.display()))?;
+    let is_pos = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("pos")) || (first == 1 && head[0] == b'%');
+    Ok(if is_pos {
+        boxed(RtklibPosReader::open(path)?)
+    } else {
+        boxed(GnssCsvReader::open(path)?)
+    })
+}
+
+/// Opens the `--truth` reference (again for each pass that needs it): a truth CSV, or the
+/// gnss-ins-sim folder's own reference files with `--truth gnss-ins-sim`.
+pub fn open_truth(args: &Args) -> anyhow::Result<Option<Stream<TruthRecord>>> {
+    match (args.truth.as_deref(), &args.gnss_ins_sim) {
+        (None, _) => Ok(None),
+        (Some("gnss-ins-sim"), Some(dir)) => Ok(Some(boxed(GnssInsSim::new(dir).truth()?))),
+        (Some("gnss-ins-sim"), None) => bail!("--truth gnss-ins-sim needs --gnss-ins-sim DIR"),
+        (Some(t), _) => Ok(Some(boxed(TruthCsvReader::open(t)?))),
+    }
+}
+
+/// Opens the inputs `args` names.
+pub fn open(args: &Args) -> anyhow::Result<Inputs> {
+    let heading = match &args.heading {
+        Some(p) => Some(boxed(HeadingCsvReader::open(p)?)),
+        None => None,
+    };
+    if let Some(dir) = &args.gnss_ins_sim {
+        let sim = GnssInsSim::new(dir);
+        return Ok(Inputs {
+            imu: boxed(sim.imu()?),
+            gnss: Some(boxed(sim.gnss()?)),
+            heading,
+            implied_sigmas: GNSS_INS_SIM_SIGMAS,
+            kf_gins: None,
+            name: dir.display().to_string(),
+        });
+    }
+    if let Some(yaml) = &args.kf_gins {
+        let cfg = KfGinsConfig::from_file(yaml)?;
+        return Ok(Inputs {
+            imu: boxed(cfg.imu_reader()?),
+            gnss: Some(boxed(cfg.gnss_reader()?)),
+            heading,
+            implied_sigmas: GENERIC_SIGMAS,
+            name: yaml.display().to_string(),
+            kf_gins: Some(cfg),
+        });
+    }
+    let Some(imu) = &args.imu else {
+        bail!("no IMU input: give --imu FILE.csv, --gnss-ins-sim DIR or --kf-gins CONFIG.yaml");
+    };
+    Ok(Inputs {
+        imu: boxed(ImuCsvReader::open(imu)?),
+        gnss: args.gnss.as_deref().map(open_gnss).transpose()?,
+        heading,
+        implied_sigmas: GENERIC_SIGMAS,
+        kf_gins: None,
+        name: imu.display().to_string(),
+    })
+}
