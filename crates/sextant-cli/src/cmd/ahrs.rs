@@ -197,7 +197,8 @@ impl Config {
     }
 }
 
-const COLUMNS: [&str; 19] = [
+/// The output columns (also written by `sextant live --ahrs` to CSV).
+pub(crate) const COLUMNS: [&str; 19] = [
     "t_s",
     "q_w",
     "q_x",
@@ -220,21 +221,36 @@ const COLUMNS: [&str; 19] = [
 ];
 
 fn params(args: &Args) -> anyhow::Result<Params> {
+    let wmm = match (args.lat_deg, args.lon_deg, args.year) {
+        (Some(lat), Some(lon), Some(year)) => Some((lat, lon, args.height_m, year)),
+        _ => None,
+    };
+    load_params(args.config.as_deref(), args.declination_deg, wmm)
+}
+
+/// AHRS parameters: defaults, overridden by the TOML file `config`, then the declination from
+/// WMM2025 at `wmm` = (lat °, lon °, height m, decimal year), then `declination_deg`
+/// (shared with `sextant live --ahrs`).
+pub(crate) fn load_params(
+    config: Option<&std::path::Path>,
+    declination_deg: Option<f64>,
+    wmm: Option<(f64, f64, f64, f64)>,
+) -> anyhow::Result<Params> {
     let mut p = Params::default();
-    if let Some(path) = &args.config {
+    if let Some(path) = config {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("reading config {}", path.display()))?;
         let config: Config =
             toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))?;
         config.apply(&mut p);
     }
-    if let (Some(lat), Some(lon), Some(year)) = (args.lat_deg, args.lon_deg, args.year) {
+    if let Some((lat, lon, height_m, year)) = wmm {
         let field = MagneticModel::Wmm2025
-            .field(lat.to_radians(), lon.to_radians(), args.height_m, year)
+            .field(lat.to_radians(), lon.to_radians(), height_m, year)
             .context("computing the WMM2025 declination")?;
         p.declination_rad = field.declination_rad;
     }
-    if let Some(d) = args.declination_deg {
+    if let Some(d) = declination_deg {
         p.declination_rad = d.to_radians();
     }
     p.validate().context("AHRS parameters")?;
@@ -255,43 +271,49 @@ struct Output {
 
 impl Output {
     fn write(&mut self, t_s: f64, e: &AhrsEstimate) -> anyhow::Result<()> {
-        let q_out = match self.frame {
-            Frame::Ned => e.q_nb,
-            Frame::Enu => q_enu_ned() * e.q_nb,
-        };
-        let (roll, pitch, yaw) = e.q_nb.euler_angles();
-        let q = q_out.quaternion();
-        let flag = |b: bool| if b { 1.0 } else { 0.0 };
-        let b = e.gyr_bias_rad_s.map(f64::to_degrees);
-        let s = e.gyr_bias_sigma_rad_s.map(f64::to_degrees);
-        let st: Status = e.status;
-        self.row = [
-            t_s,
-            q.w,
-            q.i,
-            q.j,
-            q.k,
-            yaw.to_degrees(),
-            pitch.to_degrees(),
-            roll.to_degrees(),
-            b.x,
-            b.y,
-            b.z,
-            s.x,
-            s.y,
-            s.z,
-            flag(st.rest),
-            flag(st.acc_rejected),
-            flag(st.mag_disturbed),
-            flag(st.skipped),
-            flag(st.time_jump),
-        ];
+        self.row = estimate_row(t_s, e, self.frame);
         self.writer.write_row(&self.row)?;
         Ok(())
     }
 }
 
-fn to_input(s: &SensorSample, previous_t: Option<f64>) -> anyhow::Result<AhrsSample> {
+/// One output row ([`COLUMNS`]) for the estimate `e` at time `t_s`, quaternion in `frame`.
+pub(crate) fn estimate_row(t_s: f64, e: &AhrsEstimate, frame: Frame) -> [f64; 19] {
+    let q_out = match frame {
+        Frame::Ned => e.q_nb,
+        Frame::Enu => q_enu_ned() * e.q_nb,
+    };
+    let (roll, pitch, yaw) = e.q_nb.euler_angles();
+    let q = q_out.quaternion();
+    let flag = |b: bool| if b { 1.0 } else { 0.0 };
+    let b = e.gyr_bias_rad_s.map(f64::to_degrees);
+    let s = e.gyr_bias_sigma_rad_s.map(f64::to_degrees);
+    let st: Status = e.status;
+    [
+        t_s,
+        q.w,
+        q.i,
+        q.j,
+        q.k,
+        yaw.to_degrees(),
+        pitch.to_degrees(),
+        roll.to_degrees(),
+        b.x,
+        b.y,
+        b.z,
+        s.x,
+        s.y,
+        s.z,
+        flag(st.rest),
+        flag(st.acc_rejected),
+        flag(st.mag_disturbed),
+        flag(st.skipped),
+        flag(st.time_jump),
+    ]
+}
+
+/// The filter input for sample `s`, `dt_s` from the previous sample time (0 for the first).
+pub(crate) fn to_input(s: &SensorSample, previous_t: Option<f64>) -> anyhow::Result<AhrsSample> {
     let Some(gyr) = s.gyr_rad_s else {
         bail!("the input has no gyroscope columns (gyr_x_rad_s, …)");
     };

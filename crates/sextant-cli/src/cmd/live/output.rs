@@ -1,0 +1,202 @@
+//! Output formats of `sextant live`: how a [`Solution`] is written as NMEA, VectorNav ASCII
+//! or CSV.
+//!
+//! | format | position solution | attitude solution (AHRS) |
+//! |---|---|---|
+//! | `nmea` | GGA, RMC (+ HDT with a yaw) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
+//! | `vn-ascii` (= `vn-ypr`) | `$VNINS` | `$VNYPR` |
+//! | `vn-qtn` | `$VNINS` | `$VNQTN` (scalar last) |
+//! | `csv` | `host_s,t_s,t_valid_host_s,lat_deg,lon_deg,alt_m` | the `sextant ahrs` columns |
+//!
+//! VectorNav lines carry the 8-bit XOR checksum and the device's number formats. A CSV output
+//! takes its columns from its first solution and skips solutions of the other kind.
+
+use anyhow::{bail, Context};
+use sextant_io::nmea;
+use sextant_io::sensor_csv::NumericCsvWriter;
+use sextant_io::vectornav::ascii::{Qtn, Ypr};
+use sextant_io::vectornav::{AsciiMessage, AsyncMessage, Checksum};
+
+use super::super::ahrs::{estimate_row, Frame, COLUMNS};
+use super::super::convert::{point_utc, vn_ins_line, write_nmea_point};
+use super::filter::{AttitudeSolution, Solution};
+use super::io::Sink;
+
+/// Output formats.
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+pub enum Format {
+    /// NMEA 0183.
+    Nmea,
+    /// VectorNav ASCII, attitude as `$VNYPR`.
+    VnYpr,
+    /// VectorNav ASCII, attitude as `$VNQTN`.
+    VnQtn,
+    /// CSV.
+    Csv,
+}
+
+const NAV_COLUMNS: [&str; 6] = [
+    "host_s",
+    "t_s",
+    "t_valid_host_s",
+    "lat_deg",
+    "lon_deg",
+    "alt_m",
+];
+
+enum State {
+    Text(Sink),
+    Csv(NumericCsvWriter<Sink>, bool),
+    /// Only while switching states.
+    Empty,
+}
+
+/// One `--out FORMAT=TARGET`.
+pub struct Output {
+    format: Format,
+    state: State,
+    text: String,
+    /// Solutions written.
+    pub written: u64,
+}
+
+/// Context of a solution: the chunk's host stamp and the mapped time of validity.
+#[derive(Debug, Clone, Copy)]
+pub struct Stamp {
+    /// Host time of the chunk that produced the solution, s.
+    pub host_s: f64,
+    /// Sensor time mapped to host time (time of validity), s; NaN if not yet known.
+    pub t_valid_host_s: f64,
+}
+
+impl Output {
+    /// Parses `FORMAT=TARGET`.
+    pub fn parse(spec: &str) -> anyhow::Result<Self> {
+        let (fmt, target) = spec.split_once('=').with_context(|| {
+            format!("--out `{spec}`: expected FORMAT=TARGET, e.g. nmea=out.nmea")
+        })?;
+        let format = match fmt {
+            "nmea" => Format::Nmea,
+            "vn-ascii" | "vn-ypr" => Format::VnYpr,
+            "vn-qtn" => Format::VnQtn,
+            "csv" => Format::Csv,
+            f => bail!("--out format `{f}`: expected nmea, vn-ascii (vn-ypr), vn-qtn or csv"),
+        };
+        Ok(Output {
+            format,
+            state: State::Text(Sink::parse(target)?),
+            text: String::new(),
+            written: 0,
+        })
+    }
+
+    /// Writes one solution.
+    pub fn write(&mut self, sol: &Solution, stamp: Stamp, talker: &str) -> anyhow::Result<()> {
+        self.text.clear();
+        match (self.format, sol) {
+            (Format::Csv, _) => return self.write_csv(sol, stamp),
+            (Format::Nmea, Solution::Nav(p)) => {
+                let utc = point_utc(p, None)
+                    .unwrap_or(sextant_io::export::time::gpst_to_utc(stamp.host_s));
+                write_nmea_point(&mut self.text, talker, p, utc)?;
+            }
+            (Format::Nmea, Solution::Attitude(a)) => nmea_heading(&mut self.text, talker, a)?,
+            (Format::VnYpr | Format::VnQtn, Solution::Nav(p)) => {
+                self.text.push_str(&vn_ins_line(p));
+            }
+            (Format::VnYpr, Solution::Attitude(a)) => {
+                let (roll, pitch, yaw) = a.estimate.q_nb.euler_angles();
+                AsciiMessage::Async(AsyncMessage::Ypr(Ypr {
+                    ypr_deg: [yaw, pitch, roll].map(f64::to_degrees),
+                }))
+                .write(&mut self.text, Checksum::Xor8);
+            }
+            (Format::VnQtn, Solution::Attitude(a)) => {
+                let q = a.estimate.q_nb.quaternion();
+                AsciiMessage::Async(AsyncMessage::Qtn(Qtn {
+                    quat_xyzw: [q.i, q.j, q.k, q.w],
+                }))
+                .write(&mut self.text, Checksum::Xor8);
+            }
+        }
+        if let State::Text(sink) = &mut self.state {
+            std::io::Write::write_all(sink, self.text.as_bytes())?;
+        }
+        self.written += 1;
+        Ok(())
+    }
+
+    fn write_csv(&mut self, sol: &Solution, stamp: Stamp) -> anyhow::Result<()> {
+        let is_nav = matches!(sol, Solution::Nav(_));
+        self.state = match std::mem::replace(&mut self.state, State::Empty) {
+            State::Text(sink) if is_nav => State::Csv(
+                NumericCsvWriter::new(sink, "live CSV output", &NAV_COLUMNS)?,
+                true,
+            ),
+            State::Text(sink) => State::Csv(
+                NumericCsvWriter::new(sink, "live CSV output", &COLUMNS)?,
+                false,
+            ),
+            other => other,
+        };
+        let State::Csv(w, nav_columns) = &mut self.state else {
+            return Ok(());
+        };
+        match sol {
+            Solution::Nav(p) if *nav_columns => w.write_row(&[
+                stamp.host_s,
+                p.t_s,
+                stamp.t_valid_host_s,
+                p.lat_deg,
+                p.lon_deg,
+                p.alt_m,
+            ])?,
+            Solution::Attitude(a) if !*nav_columns => {
+                w.write_row(&estimate_row(a.t_s, &a.estimate, Frame::Ned))?
+            }
+            _ => return Ok(()),
+        }
+        self.written += 1;
+        Ok(())
+    }
+
+    /// Flushes buffered file output.
+    pub fn flush(&mut self) -> anyhow::Result<()> {
+        match &mut self.state {
+            State::Text(s) => std::io::Write::flush(s)?,
+            State::Csv(w, _) => w.flush()?,
+            State::Empty => {}
+        }
+        Ok(())
+    }
+}
+
+/// `$xxTHS` (and `$xxHDT` when the heading is magnetic, i.e. true after the declination).
+fn nmea_heading(out: &mut String, talker: &str, a: &AttitudeSolution) -> anyhow::Result<()> {
+    let (_, _, yaw) = a.estimate.q_nb.euler_angles();
+    let heading_deg = yaw.to_degrees().rem_euclid(360.0);
+    // rem_euclid can round up to exactly 360.0 for tiny negative angles.
+    let heading_deg = if heading_deg >= 360.0 {
+        0.0
+    } else {
+        heading_deg
+    };
+    if a.heading_referenced {
+        nmea::write_hdt(
+            out,
+            talker,
+            &nmea::Hdt {
+                heading_deg: Some(heading_deg),
+            },
+        )?;
+    }
+    nmea::write_ths(
+        out,
+        talker,
+        &nmea::Ths {
+            heading_deg: Some(heading_deg),
+            mode: Some(if a.heading_referenced { 'A' } else { 'E' }),
+        },
+    )?;
+    Ok(())
+}
