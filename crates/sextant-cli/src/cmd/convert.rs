@@ -1,9 +1,11 @@
 //! `sextant convert IN -o OUT`: converts between raw device logs (VectorNav ASCII/binary, UBX,
 //! NMEA, mixed on one stream), the sensor CSV schema, a navigation CSV, and track formats
-//! (NMEA, VectorNav ASCII, GPX 1.1, KML 2.2 `gx:Track`, GeoJSON).
+//! (NMEA, VectorNav ASCII, GPX 1.1, KML 2.2 `gx:Track`, GeoJSON, MCAP and ROS 2 bag
+//! directories with `sensor_msgs/Imu` and `nav_msgs/Odometry`).
 //!
 //! Formats come from the extensions (`.csv`, `.nmea`, `.vna`, `.vnb`, `.ubx`, `.gpx`, `.kml`,
-//! `.geojson`; anything else is read as a raw log) or `--from` / `--to`.
+//! `.geojson`, `.mcap`, a path ending in `/` for a ROS 2 bag directory; anything else is read
+//! as a raw log) or `--from` / `--to`.
 //!
 //! **Navigation CSV**: `t_s` (or `t_ns`), `lat_deg`, `lon_deg`, `alt_m` (ellipsoidal), optional
 //! `vel_n_m_s, vel_e_m_s, vel_d_m_s`, `yaw_deg, pitch_deg, roll_deg`, and optional `t_utc_s`.
@@ -22,6 +24,8 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
 use nalgebra::Vector3;
+use sextant_io::export::mcap::McapWriter;
+use sextant_io::export::ros2bag::Ros2BagWriter;
 use sextant_io::export::time::{
     gpst_from_week_tow, gpst_to_utc, parse_utc, unix_from_civil, utc_to_gpst, week_tow_from_gpst,
     Civil, GPS_EPOCH_UNIX_S,
@@ -74,6 +78,8 @@ pub enum To {
     Geojson,
     /// MCAP with ROS 2 sensor_msgs/Imu (/imu) and nav_msgs/Odometry (/odom).
     Mcap,
+    /// ROS 2 bag directory (metadata.yaml + DIR_0.mcap, the MCAP of `mcap`).
+    Ros2bag,
 }
 
 /// Arguments of `sextant convert`.
@@ -567,6 +573,9 @@ fn infer_from(path: &Path) -> anyhow::Result<From> {
 }
 
 fn infer_to(path: &Path, has_samples: bool) -> anyhow::Result<To> {
+    if path.as_os_str().to_string_lossy().ends_with('/') || path.is_dir() {
+        return Ok(To::Ros2bag);
+    }
     Ok(match ext(path).as_str() {
         "csv" if has_samples => To::SensorCsv,
         "csv" => To::NavCsv,
@@ -577,7 +586,9 @@ fn infer_to(path: &Path, has_samples: bool) -> anyhow::Result<To> {
         "kml" => To::Kml,
         "geojson" | "json" => To::Geojson,
         "mcap" => To::Mcap,
-        e => bail!("cannot infer the output format from extension `.{e}`: pass --to"),
+        e => bail!(
+            "cannot infer the output format from extension `.{e}`: pass --to (a path ending in `/` is a ROS 2 bag directory)"
+        ),
     })
 }
 
@@ -837,7 +848,22 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             }
             out.flush()?;
         }
-        To::Mcap => write_mcap(&args.output, &samples, &points, epoch)?,
+        To::Mcap => {
+            let mut w = McapWriter::new(create(&args.output)?)?;
+            write_ros_messages(&mut w, &samples, &points, epoch)?;
+            w.finish()?;
+        }
+        To::Ros2bag => {
+            let mut bag = Ros2BagWriter::create(&args.output)?;
+            write_ros_messages(bag.mcap(), &samples, &points, epoch)?;
+            let stats = bag.finish()?;
+            eprintln!(
+                "ROS 2 bag {}: {} /imu, {} /odom messages",
+                args.output.display(),
+                stats.imu.count,
+                stats.odom.count
+            );
+        }
         To::Gpx | To::Kml | To::Geojson => {
             need_points()?;
             let t = track(&points, epoch)?;
@@ -873,17 +899,17 @@ fn ros_orientation(ypr_deg: [f64; 3]) -> ([f64; 4], nalgebra::Matrix3<f64>) {
     ([q.i, q.j, q.k, q.w], c_nb)
 }
 
-fn write_mcap(
-    path: &Path,
+/// Writes the IMU samples on `/imu` and the positions on `/odom` (ENU about the first one).
+fn write_ros_messages<W: Write + std::io::Seek>(
+    w: &mut McapWriter<W>,
     samples: &[SensorSample],
     points: &[NavPoint],
     epoch: Option<f64>,
 ) -> anyhow::Result<()> {
-    use sextant_io::export::mcap::{frd_to_flu, ImuMsg, McapWriter, OdometryMsg};
+    use sextant_io::export::mcap::{frd_to_flu, ImuMsg, OdometryMsg};
     if samples.is_empty() && points.is_empty() {
         bail!("nothing to write to MCAP: no IMU samples and no positions");
     }
-    let mut w = McapWriter::new(create(path)?)?;
     for s in samples {
         w.write_imu(&ImuMsg {
             t_s: s.t_s,
@@ -916,7 +942,6 @@ fn write_mcap(
             })?;
         }
     }
-    w.finish()?;
     Ok(())
 }
 

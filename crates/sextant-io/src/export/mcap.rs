@@ -177,6 +177,78 @@ pub enum McapError {
     BadTime(f64),
 }
 
+/// Message count and time span of one topic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct TopicStats {
+    /// Messages written.
+    pub count: u64,
+    /// Smallest log time, ns since 1970 (0 when `count` is 0).
+    pub first_ns: u64,
+    /// Largest log time, ns since 1970.
+    pub last_ns: u64,
+}
+
+impl TopicStats {
+    fn add(&mut self, ns: u64) {
+        if self.count == 0 {
+            self.first_ns = ns;
+            self.last_ns = ns;
+        }
+        self.first_ns = self.first_ns.min(ns);
+        self.last_ns = self.last_ns.max(ns);
+        self.count += 1;
+    }
+
+    /// The combined statistics of `self` and `other`.
+    pub fn merge(&self, other: &TopicStats) -> TopicStats {
+        match (self.count, other.count) {
+            (0, _) => *other,
+            (_, 0) => *self,
+            _ => TopicStats {
+                count: self.count + other.count,
+                first_ns: self.first_ns.min(other.first_ns),
+                last_ns: self.last_ns.max(other.last_ns),
+            },
+        }
+    }
+}
+
+/// What [`McapWriter::finish`] wrote.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct McapStats {
+    /// The `/imu` topic.
+    pub imu: TopicStats,
+    /// The `/odom` topic.
+    pub odom: TopicStats,
+}
+
+/// The QoS profile of both channels as rosbag2 (format 9) stores it, a YAML sequence: the
+/// defaults of a ROS 2 publisher (keep last 10, reliable, volatile, automatic liveliness,
+/// infinite deadline, lifespan and lease duration). Written as the channels'
+/// `offered_qos_profiles` metadata (as the rosbag2 MCAP plugin does) and in a bag's
+/// `metadata.yaml`; readers match the two.
+pub const QOS_PROFILE_YAML: &str = "- history: keep_last
+  depth: 10
+  reliability: reliable
+  durability: volatile
+  deadline:
+    sec: 9223372036
+    nsec: 854775807
+  lifespan:
+    sec: 9223372036
+    nsec: 854775807
+  liveliness: automatic
+  liveliness_lease_duration:
+    sec: 9223372036
+    nsec: 854775807
+  avoid_ros_namespace_conventions: false
+";
+
+/// ROS 2 type name of the `/imu` topic.
+pub const IMU_TYPE: &str = "sensor_msgs/msg/Imu";
+/// ROS 2 type name of the `/odom` topic.
+pub const ODOMETRY_TYPE: &str = "nav_msgs/msg/Odometry";
+
 /// Writes `/imu` (`sensor_msgs/msg/Imu`, frame `base_link`) and `/odom`
 /// (`nav_msgs/msg/Odometry`, frame `odom`, child `base_link`) channels.
 pub struct McapWriter<W: Write + Seek> {
@@ -184,6 +256,7 @@ pub struct McapWriter<W: Write + Seek> {
     imu: u16,
     odom: u16,
     seq: u32,
+    stats: McapStats,
 }
 
 impl<W: Write + Seek> McapWriter<W> {
@@ -193,19 +266,20 @@ impl<W: Write + Seek> McapWriter<W> {
             .compression(None)
             .profile("ros2")
             .create(out)?;
-        let si = w.add_schema("sensor_msgs/msg/Imu", "ros2msg", imu_schema().as_bytes())?;
-        let so = w.add_schema(
-            "nav_msgs/msg/Odometry",
-            "ros2msg",
-            odometry_schema().as_bytes(),
-        )?;
-        let imu = w.add_channel(si, "/imu", "cdr", &BTreeMap::new())?;
-        let odom = w.add_channel(so, "/odom", "cdr", &BTreeMap::new())?;
+        let si = w.add_schema(IMU_TYPE, "ros2msg", imu_schema().as_bytes())?;
+        let so = w.add_schema(ODOMETRY_TYPE, "ros2msg", odometry_schema().as_bytes())?;
+        let meta = BTreeMap::from([(
+            "offered_qos_profiles".to_string(),
+            QOS_PROFILE_YAML.to_string(),
+        )]);
+        let imu = w.add_channel(si, "/imu", "cdr", &meta)?;
+        let odom = w.add_channel(so, "/odom", "cdr", &meta)?;
         Ok(McapWriter {
             w,
             imu,
             odom,
             seq: 0,
+            stats: McapStats::default(),
         })
     }
 
@@ -224,6 +298,11 @@ impl<W: Write + Seek> McapWriter<W> {
             },
             data,
         )?;
+        if channel_id == self.imu {
+            self.stats.imu.add(ns);
+        } else {
+            self.stats.odom.add(ns);
+        }
         Ok(())
     }
 
@@ -239,9 +318,9 @@ impl<W: Write + Seek> McapWriter<W> {
         self.write(self.odom, m.t_s, &d)
     }
 
-    /// Writes the summary and footer.
-    pub fn finish(mut self) -> Result<(), McapError> {
+    /// Writes the summary and footer; returns what was written.
+    pub fn finish(mut self) -> Result<McapStats, McapError> {
         self.w.finish()?;
-        Ok(())
+        Ok(self.stats)
     }
 }
