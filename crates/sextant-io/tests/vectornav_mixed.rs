@@ -274,11 +274,25 @@ fn chunking_does_not_matter() {
     }
 }
 
+/// Fields of `mixed_stream.bin` (a synthesized stream) printed in other formats than real
+/// devices use (see `vectornav_published.rs`): message, field indices (0-based after the
+/// name), the device format. Our writer prints the device format; everything else is equal.
+const SYNTHETIC_FORMATS: [(&str, &[usize], &str); 3] = [
+    (
+        "VNINE",
+        &[6, 7, 8],
+        "ECEF position %+012.3f (stream: %+010.1f)",
+    ),
+    ("VNIMU", &[9], "temperature %+05.1f (stream: %+06.1f)"),
+    ("VNGPS", &[14], "time accuracy %.2E (stream: %.1E)"),
+];
+
 #[test]
 fn ascii_messages_write_back_byte_for_byte() {
     let (frames, _) = run(STREAM.len());
-    for (offset, kind, bytes) in frames.iter().filter(|f| f.1 == FrameKind::VnAscii) {
-        let _ = kind;
+    let mut exact = 0;
+    let mut reformatted = 0;
+    for (offset, _, bytes) in frames.iter().filter(|f| f.1 == FrameKind::VnAscii) {
         let msg = AsciiMessage::parse(bytes).unwrap();
         let ck = if bytes[bytes.len() - 7] == b'*' {
             sextant_io::vectornav::Checksum::Crc16
@@ -286,8 +300,34 @@ fn ascii_messages_write_back_byte_for_byte() {
             sextant_io::vectornav::Checksum::Xor8
         };
         let line = msg.to_line(ck);
-        assert_eq!(line.as_bytes(), &bytes[..], "packet@{offset}");
+        let original = std::str::from_utf8(bytes).unwrap();
+        let name = &original[1..6];
+        match SYNTHETIC_FORMATS.iter().find(|(n, _, _)| *n == name) {
+            None => {
+                assert_eq!(line, original, "packet@{offset}");
+                exact += 1;
+            }
+            Some((_, idx, what)) => {
+                let split = |l: &str| -> Vec<String> {
+                    let body = &l[7..l.rfind('*').unwrap()];
+                    body.split(',').map(str::to_string).collect()
+                };
+                let (a, b) = (split(&line), split(original));
+                assert_eq!(a.len(), b.len(), "packet@{offset}");
+                for i in 0..a.len() {
+                    if idx.contains(&i) {
+                        let (x, y): (f64, f64) = (a[i].parse().unwrap(), b[i].parse().unwrap());
+                        assert_eq!(x, y, "packet@{offset} field {i} ({what})");
+                        assert_ne!(a[i], b[i], "packet@{offset} field {i}: expected {what}");
+                    } else {
+                        assert_eq!(a[i], b[i], "packet@{offset} field {i}");
+                    }
+                }
+                reformatted += 1;
+            }
+        }
     }
+    assert_eq!((exact, reformatted), (6, 3));
 }
 
 #[test]

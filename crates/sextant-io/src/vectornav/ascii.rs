@@ -29,14 +29,21 @@ pub enum Checksum {
 enum Fmt {
     /// Fixed point: explicit sign?, total width (zero padded), decimals.
     F(bool, usize, usize),
-    /// Scientific with one decimal and a two-digit exponent (`2.0E-08`).
-    E1,
+    /// Scientific with this many decimals and a two-digit exponent (`%.2E`: `2.10E-08`).
+    E(usize),
     /// Four uppercase hex digits.
     Hex4,
     /// Decimal integer zero padded to a width.
     D(usize),
 }
 
+// Number formats as devices print them. Sources (see docs/devices.md, "ASCII number
+// formats"): device captures first (device_lines.txt; published VN-200 $VNGPS, $VNGPE,
+// $VNIMU and VN-300 $VNISE lines), else the checksum-valid register read responses of
+// VectorNav's register reference (reproduced in the VersaSync User Manual, appendix 5.3.4),
+// whose fields an async message repeats. The IMU-family register examples (MAG, MAR, GYR,
+// YMR, QMR) print narrower fields (`+1.0640`, `-0.001222`) than every device capture
+// (`-00.8012`, `-00.002081`): the captures win.
 const YPR: Fmt = Fmt::F(true, 8, 3);
 const QUAT: Fmt = Fmt::F(true, 9, 6);
 const MAG: Fmt = Fmt::F(true, 8, 4);
@@ -48,17 +55,22 @@ const LAT: Fmt = Fmt::F(true, 12, 8);
 const LON: Fmt = Fmt::F(true, 13, 8);
 const ALT: Fmt = Fmt::F(true, 10, 3);
 const VEL: Fmt = Fmt::F(true, 8, 3);
-const ECEF: Fmt = Fmt::F(true, 10, 1);
-const GPE_ECEF: Fmt = Fmt::F(true, 12, 3);
+/// ECEF position of GPE (VN-200 capture), INE (register 64 example) and ISE (same).
+const ECEF: Fmt = Fmt::F(true, 12, 3);
+/// GPS/GPE time accuracy (VN-200 captures `2.10E-08`, `6.00E-09`).
+const TIME_ACC: Fmt = Fmt::E(2);
 const ATT_U: Fmt = Fmt::F(false, 4, 1);
 const POS_U: Fmt = Fmt::F(false, 4, 1);
 const VEL_U: Fmt = Fmt::F(false, 4, 2);
-const TEMP: Fmt = Fmt::F(true, 6, 1);
+/// IMU temperature (VN-200 capture `+20.7`).
+const TEMP: Fmt = Fmt::F(true, 5, 1);
 const PRES: Fmt = Fmt::F(true, 8, 3);
+/// Not checked against any device output (no capture or example found).
 const DCM: Fmt = Fmt::F(true, 9, 6);
-const DT: Fmt = Fmt::F(false, 8, 6);
-const DTHETA: Fmt = Fmt::F(true, 9, 4);
-const DVEL: Fmt = Fmt::F(true, 8, 4);
+/// DTV (register 80 example `+0.665016,-000.119,…,-000.025,…`).
+const DT: Fmt = Fmt::F(true, 9, 6);
+const DTHETA: Fmt = Fmt::F(true, 8, 3);
+const DVEL: Fmt = Fmt::F(true, 8, 3);
 
 /// Comma-separated fields of a message body.
 struct Fields<'a> {
@@ -101,8 +113,8 @@ impl AsciiField for f64 {
         let _ = match fmt {
             Fmt::F(true, w, p) => write!(out, "{:+0w$.p$}", self),
             Fmt::F(false, w, p) => write!(out, "{:0w$.p$}", self),
-            Fmt::E1 => {
-                let s = format!("{:.1E}", self);
+            Fmt::E(p) => {
+                let s = format!("{:.p$E}", self);
                 match s.split_once('E') {
                     Some((mant, exp)) => {
                         let e: i32 = exp.parse().unwrap_or(0);
@@ -274,7 +286,7 @@ ascii_messages! {
         /** Velocity NED, m/s. */ vel_ned_m_s: [f64; 3] = VEL,
         /** Position accuracy N, E, D, m. */ pos_acc_ned_m: [f64; 3] = VEL,
         /** Speed accuracy, m/s. */ speed_acc_m_s: f64 = VEL,
-        /** Time accuracy, s. */ time_acc_s: f64 = Fmt::E1,
+        /** Time accuracy, s. */ time_acc_s: f64 = TIME_ACC,
     }
     /// `$VNGPE`: GNSS solution, ECEF.
     Gpe = "GPE", 21 {
@@ -282,11 +294,11 @@ ascii_messages! {
         /** GPS week. */ week: u16 = WEEK,
         /** Fix type. */ fix: u8 = Fmt::D(0),
         /** Satellites used. */ num_sats: u8 = Fmt::D(2),
-        /** ECEF position, m. */ pos_ecef_m: [f64; 3] = GPE_ECEF,
+        /** ECEF position, m. */ pos_ecef_m: [f64; 3] = ECEF,
         /** ECEF velocity, m/s. */ vel_ecef_m_s: [f64; 3] = VEL,
         /** Position accuracy X, Y, Z, m. */ pos_acc_m: [f64; 3] = VEL,
         /** Speed accuracy, m/s. */ speed_acc_m_s: f64 = VEL,
-        /** Time accuracy, s. */ time_acc_s: f64 = Fmt::E1,
+        /** Time accuracy, s. */ time_acc_s: f64 = TIME_ACC,
     }
     /// `$VNINS`: INS solution, LLA.
     Ins = "INS", 22 {
