@@ -4,7 +4,9 @@
 #    socat pseudo-terminal pair at 5 Hz; gpsd (read-only, `-b`) reads the other end, and
 #    `gpspipe -w` must report TPVs with our position, speed and track.
 # 2. Live: a writer plays a VectorNav ($VNINS + $VNYMR) + NMEA log at 10 Hz into pty pair 1;
-#    `sextant live` reads it as a serial port and writes NMEA to pty pair 2, read by gpsd.
+#    `sextant live --ahrs` reads it as a serial port, runs the AHRS on the $VNYMR samples and
+#    writes NMEA (GGA/RMC/HDT of the fixes with the AHRS heading, THS/HDT per IMU sample) to
+#    pty pair 2, read by gpsd.
 #    Pair 1 is unplugged (socat killed) and replugged mid-run: the run continues, reports the
 #    gap, and gpsd keeps getting our positions.
 # Installs gpsd, gpsd-clients and socat with apt-get when missing; prints "skipped" and exits 0
@@ -119,7 +121,7 @@ for _ in $(seq 50); do [[ -e "$work/B1" && -e "$work/B2" ]] && break; sleep 0.1;
 port2=$((port + 1))
 gpsd -N -n -b -S "$port2" -F "$work/gpsd2.sock" "$work/B2" 2>"$work/gpsd2.log" &
 pids+=($!)
-"$SEXTANT" live -i "serial:$work/B1:115200:8N1" -o "nmea=serial:$work/A2:115200" \
+"$SEXTANT" live -i "serial:$work/B1:115200:8N1" --ahrs --rate-hz 10 -o "nmea=serial:$work/A2:115200" \
   -o "csv=$work/live.csv" --record "$work/live.sxraw" --duration-s 14 --status 2>"$work/live.err" &
 live=$!
 pids+=($live)
@@ -163,7 +165,7 @@ if not all(abs(m["lat"] - 40.1) < 1e-3 and abs(m["lon"] + 88.2) < 1e-3 for m in 
 rows = len(open(sys.argv[2]).readlines()) - 1
 print(f"gpsd_test: ok: live: {len(tpvs)} TPVs through sextant live -> pty -> gpsd, {rows} solutions, gap survived")
 PY
-grep -E "gap|solutions written" "$work/live.err" | sed 's/^/gpsd_test: /'
+grep -E "gap|solutions_written|imu_rate_hz" "$work/live.err" | sed 's/^/gpsd_test: /'
 # The recorded raw input replays to the same CSV bit for bit.
-"$SEXTANT" live --replay "$work/live.sxraw" -o "csv=$work/replay.csv" 2>/dev/null
+"$SEXTANT" live --replay "$work/live.sxraw" --ahrs --rate-hz 10 -o "csv=$work/replay.csv" 2>/dev/null
 cmp "$work/live.csv" "$work/replay.csv" && echo "gpsd_test: ok: replay of the live recording is bit-identical"

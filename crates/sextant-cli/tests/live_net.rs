@@ -145,7 +145,7 @@ fn udp_input_decodes_every_datagram() {
     let out_udp = d.join("udp.csv").to_str().unwrap().to_string();
     let run = spawn(&[
         "live",
-        "-i",
+        "--imu",
         "udp:127.0.0.1:0",
         "--ahrs",
         "-o",
