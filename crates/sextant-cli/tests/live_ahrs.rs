@@ -151,12 +151,17 @@ fn live_ahrs_equals_batch_ahrs_and_replays_bit_for_bit() {
 #[test]
 fn recorded_log_plays_at_recorded_speed_and_reports_its_rate() {
     let dir = tempfile_dir("live_ahrs_rate");
-    // 3 s at 100 Hz, one packet per chunk, recorded host stamps 10 ms apart.
+    // 3 s at 100 Hz, one packet per chunk, recorded host stamps 10 ms apart; packet 150 has
+    // a flipped payload bit (its CRC fails: rejected, counted, the run goes on).
     let log = p(&dir, "imu.sxraw");
     let mut rec = RawRecorder::new(fs::File::create(&log).unwrap()).unwrap();
     let n = 301u64;
     for k in 0..n {
-        rec.record_ns(1_000_000_000 + k * 10_000_000, &imu_packet(k))
+        let mut packet = imu_packet(k);
+        if k == 150 {
+            packet[20] ^= 0x10;
+        }
+        rec.record_ns(1_000_000_000 + k * 10_000_000, &packet)
             .unwrap();
     }
     rec.flush().unwrap();
@@ -180,13 +185,14 @@ fn recorded_log_plays_at_recorded_speed_and_reports_its_rate() {
         (host_hz / RATE_HZ - 1.0).abs() < 0.05,
         "host rate {host_hz} Hz"
     );
+    // Sensor clock: 300 samples delivered (one rejected) over 3 s of sensor time.
     assert!(
-        (sensor_hz / RATE_HZ - 1.0).abs() < 1e-9,
+        (sensor_hz - 299.0 / 3.0).abs() < 1e-3, // printed with 3 decimals
         "sensor rate {sensor_hz} Hz"
     );
-    assert_eq!(summary_value(&lines, "imu_samples"), n as f64);
-    assert_eq!(summary_value(&lines, "rejected"), 0.0);
-    assert_eq!(summary_value(&lines, "solutions_written"), n as f64);
+    assert_eq!(summary_value(&lines, "imu_samples"), (n - 1) as f64);
+    assert_eq!(summary_value(&lines, "rejected"), 1.0);
+    assert_eq!(summary_value(&lines, "solutions_written"), (n - 1) as f64);
     // Status lines (once a second): the IMU rate of the last interval, the filter state.
     let status: Vec<&String> = lines.iter().filter(|l| l.starts_with("in0 ")).collect();
     assert!(status.len() >= 2, "{lines:#?}");
@@ -200,6 +206,8 @@ fn recorded_log_plays_at_recorded_speed_and_reports_its_rate() {
         .unwrap();
     assert!((hz / RATE_HZ - 1.0).abs() < 0.1, "status rate {hz}: {full}");
     assert!(full.contains("AHRS magnetic heading"), "{full}");
+    // The rejected packet shows in the status lines after t = 1.5 s.
+    assert!(status.last().unwrap().contains(" rej 1 "), "{status:#?}");
     let latency = summary_value(&lines, "latency_mean_ms");
     eprintln!("measured: host rate {host_hz:.3} Hz, mean chunk-to-output latency {latency:.3} ms");
 }
