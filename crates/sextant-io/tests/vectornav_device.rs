@@ -81,11 +81,11 @@ fn checksum_errors_are_reported() {
 #[test]
 fn register_commands_round_trip() {
     for line in [
-        "$VNRRG,05,115200",
-        "$VNWRG,06,14",
+        "$VNRRG,5,115200",
+        "$VNWRG,6,14",
         "$VNASY,0",
         "$VNERR,03",
-        "$VNRRG,01,VN-200T-CR",
+        "$VNRRG,1,VN-200T-CR",
     ] {
         let body = &line[1..];
         let ck = body.bytes().fold(0u8, |a, b| a ^ b);

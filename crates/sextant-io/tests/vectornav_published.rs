@@ -33,6 +33,9 @@ fn async_name(reg: u8) -> &'static str {
         59 => "GPE",
         64 => "INE",
         80 => "DTV",
+        8 => "YPR",
+        9 => "QTN",
+        18 => "ACC",
         r => panic!("no async message for register {r} in this test"),
     }
 }
@@ -40,13 +43,26 @@ fn async_name(reg: u8) -> &'static str {
 #[test]
 fn async_lines_write_back_byte_for_byte() {
     let mut n = 0;
-    for line in lines().filter(|l| !l.starts_with("$VNRRG") && !l.starts_with("$VNISE")) {
+    for line in lines().filter(|l| {
+        !l.starts_with("$VNRRG") && !l.starts_with("$VNWRG") && !l.starts_with("$VNISE")
+    }) {
         let msg = AsciiMessage::parse(line.as_bytes()).unwrap_or_else(|e| panic!("{line}: {e}"));
         assert!(matches!(msg, AsciiMessage::Async(_)));
         assert_eq!(msg.to_line(Checksum::Xor8), format!("{line}\r\n"));
         n += 1;
     }
     assert_eq!(n, 3);
+}
+
+#[test]
+fn register_commands_and_replies_write_back_byte_for_byte() {
+    let mut n = 0;
+    for line in lines().filter(|l| l.starts_with("$VNRRG") || l.starts_with("$VNWRG")) {
+        let msg = AsciiMessage::parse(line.as_bytes()).unwrap_or_else(|e| panic!("{line}: {e}"));
+        assert_eq!(msg.to_line(Checksum::Xor8), format!("{line}\r\n"));
+        n += 1;
+    }
+    assert_eq!(n, 10);
 }
 
 #[test]
@@ -57,6 +73,9 @@ fn register_responses_write_back_as_their_async_messages() {
         else {
             panic!("{line}")
         };
+        if reg == 5 {
+            continue; // baud rate: a configuration register, no async message
+        }
         let name = async_name(reg);
         let as_async = format!("$VN{name},{}*XX", values.join(","));
         let msg =
@@ -75,7 +94,7 @@ fn register_responses_write_back_as_their_async_messages() {
         );
         names.push(name);
     }
-    assert_eq!(names, ["GPS", "GPE", "INE", "DTV"]);
+    assert_eq!(names, ["GPS", "GPE", "INE", "DTV", "YPR", "QTN", "ACC"]);
 }
 
 #[test]

@@ -495,7 +495,8 @@ impl AsciiMessage {
                 } else {
                     "WRG"
                 });
-                let _ = write!(out, ",{reg:02}");
+                // Devices print the register id without padding (`$VNRRG,5,9600*65`).
+                let _ = write!(out, ",{reg}");
                 for v in values {
                     out.push(',');
                     out.push_str(v);
