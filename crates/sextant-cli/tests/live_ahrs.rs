@@ -149,6 +149,55 @@ fn live_ahrs_equals_batch_ahrs_and_replays_bit_for_bit() {
 }
 
 #[test]
+fn live_reads_the_same_ahrs_config_as_sextant_ahrs() {
+    let dir = tempfile_dir("live_ahrs_config");
+    let vnb = p(&dir, "imu.vnb");
+    fs::write(&vnb, imu_stream(500)).unwrap();
+    let toml = p(&dir, "ahrs.toml");
+    fs::write(
+        &toml,
+        "declination_deg = 10.0\ngyr_noise_deg_s_sqrt_hz = 0.02\n",
+    )
+    .unwrap();
+    sextant(&["convert", &vnb, "-o", &p(&dir, "imu.csv")]);
+    sextant(&[
+        "ahrs",
+        &p(&dir, "imu.csv"),
+        "-o",
+        &p(&dir, "batch.csv"),
+        "--config",
+        &toml,
+    ]);
+    let live = |extra: &[&str], out: &str| {
+        let mut a = vec!["live", "-i"];
+        let input = format!("file:{vnb}");
+        let o = format!("csv={}", p(&dir, out));
+        a.extend([input.as_str(), "--ahrs", "-o", o.as_str()]);
+        a.extend(extra);
+        sextant(&a);
+        fs::read(p(&dir, out)).unwrap()
+    };
+    let with = live(&["--config", &toml], "live.csv");
+    assert!(with == fs::read(p(&dir, "batch.csv")).unwrap());
+    // The declination of the file shifts the heading by 10°.
+    let without = live(&[], "default.csv");
+    assert!(with != without);
+    let last = |b: &[u8]| -> f64 {
+        let t = String::from_utf8(b.to_vec()).unwrap();
+        t.lines()
+            .last()
+            .unwrap()
+            .split(',')
+            .nth(5)
+            .unwrap()
+            .parse()
+            .unwrap()
+    };
+    let d = (last(&with) - last(&without) + 180.0).rem_euclid(360.0) - 180.0;
+    assert!((d - 10.0).abs() < 0.5, "heading shift {d}");
+}
+
+#[test]
 fn recorded_log_plays_at_recorded_speed_and_reports_its_rate() {
     let dir = tempfile_dir("live_ahrs_rate");
     // 3 s at 100 Hz, one packet per chunk, recorded host stamps 10 ms apart; packet 150 has

@@ -46,7 +46,7 @@ use super::convert::{Extractor, RawContent};
 pub struct Args {
     /// Input: `serial:PATH[:BAUD[:8N1]]`, `tcp:HOST:PORT`, `udp:[HOST:]PORT` (bind),
     /// `file:PATH` (a `--record` log plays at recorded speed, other files as fast as read) or
-    /// `-` (stdin). Repeat for an IMU and a GNSS source (`--imu` is the same option).
+    /// `-` (stdin). Repeat for an IMU and a GNSS source.
     #[arg(long = "input", short = 'i', visible_alias = "imu")]
     pub inputs: Vec<String>,
     /// Replay recorded logs (`--record` output) as fast as possible instead of live inputs.
