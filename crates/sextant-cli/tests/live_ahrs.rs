@@ -1,7 +1,7 @@
 //! `sextant live --ahrs`: the real-time AHRS on a VectorNav binary stream gives exactly what
 //! `sextant ahrs` gives on the same samples (the batch command is the judge: same filter,
-//! same parameters, same time steps), its VectorNav ASCII ($VNYPR, $VNQTN) and NMEA ($GNHDT,
-//! $GNTHS) outputs carry the same attitude with valid checksums, a replay of the recorded raw
+//! same parameters, same time steps), its VectorNav ASCII ($VNYPR, $VNQTN), VectorNav binary
+//! and NMEA ($GNHDT, $GNTHS) outputs carry the same attitude with valid checksums, a replay of the recorded raw
 //! input reproduces every output bit for bit, and a recorded log played at recorded speed is
 //! reported at its true sample rate (within 5 %).
 
@@ -13,7 +13,8 @@ use std::time::Instant;
 
 use live_support::{imu_packet, imu_stream, spawn, summary_value, true_yaw_rad, RATE_HZ};
 use sextant_io::serial::RawRecorder;
-use sextant_io::vectornav::{AsciiMessage, AsyncMessage};
+use sextant_io::stream::Splitter;
+use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket};
 
 fn sextant(args: &[&str]) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_sextant"))
@@ -55,6 +56,7 @@ fn live_ahrs_equals_batch_ahrs_and_replays_bit_for_bit() {
             format!("vn-ypr={}", p(&dir, &format!("{tag}.ypr"))),
             format!("vn-qtn={}", p(&dir, &format!("{tag}.qtn"))),
             format!("nmea={}", p(&dir, &format!("{tag}.nmea"))),
+            format!("vn-binary={}", p(&dir, &format!("{tag}.vnb"))),
         ]
     };
     let mut args = vec![
@@ -123,6 +125,30 @@ fn live_ahrs_equals_batch_ahrs_and_replays_bit_for_bit() {
         nmea.lines().filter(|l| l.starts_with("$GNHDT")).count(),
         2000
     );
+    // VectorNav binary: one CRC-valid packet per sample (our splitter and parser), TimeStartup
+    // = the sample time, YPR and quaternion = the batch values rounded to f32.
+    let bin = fs::read(p(&dir, "live.vnb")).unwrap();
+    let mut splitter = Splitter::new();
+    splitter.push(&bin);
+    splitter.finish();
+    let mut packets = vec![];
+    while let Some(frame) = splitter.next_frame() {
+        packets.push(BinaryPacket::from_frame(&frame).unwrap());
+    }
+    assert_eq!(splitter.counters().rejected(), 0);
+    assert_eq!(packets.len(), 2000);
+    for (pk, row) in packets.iter().zip(&rows) {
+        let c = &pk.common;
+        assert_eq!(c.time_startup_ns, Some((row[0] * 1e9).round() as u64));
+        let ypr = c.ypr_deg.unwrap();
+        for (got, want) in ypr.iter().zip(&row[5..8]) {
+            assert!((f64::from(*got) - want).abs() < 1e-4, "{ypr:?} vs {row:?}");
+        }
+        let q = c.quat_xyzw.unwrap();
+        for (got, want) in q.iter().zip([row[2], row[3], row[4], row[1]]) {
+            assert_eq!(*got, want as f32);
+        }
+    }
     // The filter tracks the true heading of the synthetic motion (within 2° at the end).
     let last = rows.last().unwrap();
     let truth = true_yaw_rad(last[0]).to_degrees();
@@ -141,7 +167,7 @@ fn live_ahrs_equals_batch_ahrs_and_replays_bit_for_bit() {
     }
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     sextant(&args);
-    for ext in ["csv", "ypr", "qtn", "nmea"] {
+    for ext in ["csv", "ypr", "qtn", "nmea", "vnb"] {
         let a = fs::read(p(&dir, &format!("live.{ext}"))).unwrap();
         let b = fs::read(p(&dir, &format!("replay.{ext}"))).unwrap();
         assert!(a == b, "replay .{ext} differs");

@@ -55,7 +55,8 @@ pub struct Args {
     /// Record the raw input: input 0 to LOG, input k to LOG.k.
     #[arg(long)]
     pub record: Option<PathBuf>,
-    /// Output `FORMAT=TARGET`: FORMAT nmea | vn-ascii (= vn-ypr) | vn-qtn | csv; TARGET a
+    /// Output `FORMAT=TARGET`: FORMAT nmea | vn-ascii (= vn-ypr) | vn-qtn | vn-binary | csv;
+    /// TARGET a
     /// file path, `-` (stdout), `serial:PATH[:BAUD]`, `tcp-listen:[HOST:]PORT` (port 0 picks
     /// one, printed on stderr) or `udp:HOST:PORT`.
     #[arg(long = "out", short = 'o')]

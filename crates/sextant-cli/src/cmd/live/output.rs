@@ -6,19 +6,22 @@
 //! | `nmea` | GGA, RMC (+ HDT with a yaw) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
 //! | `vn-ascii` (= `vn-ypr`) | `$VNINS` | `$VNYPR` |
 //! | `vn-qtn` | `$VNINS` | `$VNQTN` (scalar last) |
+//! | `vn-binary` | binary, common group: GPS time, YPR, LLA, NED velocity | binary, common group: TimeStartup (the sample's sensor time), YPR, quaternion |
 //! | `csv` | `host_s,t_s,t_valid_host_s,lat_deg,lon_deg,alt_m` | the `sextant ahrs` columns |
 //!
 //! VectorNav lines carry the 8-bit XOR checksum and the device's number formats. A CSV output
 //! takes its columns from its first solution and skips solutions of the other kind.
 
 use anyhow::{bail, Context};
+use sextant_io::export::time::GPS_EPOCH_UNIX_S;
 use sextant_io::nmea;
 use sextant_io::sensor_csv::NumericCsvWriter;
 use sextant_io::vectornav::ascii::{Qtn, Ypr};
-use sextant_io::vectornav::{AsciiMessage, AsyncMessage, Checksum};
+use sextant_io::vectornav::binary::CommonGroup;
+use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket, Checksum};
 
 use super::super::ahrs::{estimate_row, Frame, COLUMNS};
-use super::super::convert::{point_utc, vn_ins_line, write_nmea_point};
+use super::super::convert::{point_utc, vn_ins_line, write_nmea_point, ABSOLUTE_T_S};
 use super::filter::{AttitudeSolution, Solution};
 use super::io::Sink;
 
@@ -31,6 +34,8 @@ pub enum Format {
     VnYpr,
     /// VectorNav ASCII, attitude as `$VNQTN`.
     VnQtn,
+    /// VectorNav binary packets (common group).
+    VnBinary,
     /// CSV.
     Csv,
 }
@@ -79,8 +84,11 @@ impl Output {
             "nmea" => Format::Nmea,
             "vn-ascii" | "vn-ypr" => Format::VnYpr,
             "vn-qtn" => Format::VnQtn,
+            "vn-binary" => Format::VnBinary,
             "csv" => Format::Csv,
-            f => bail!("--out format `{f}`: expected nmea, vn-ascii (vn-ypr), vn-qtn or csv"),
+            f => bail!(
+                "--out format `{f}`: expected nmea, vn-ascii (vn-ypr), vn-qtn, vn-binary or csv"
+            ),
         };
         Ok(Output {
             format,
@@ -95,6 +103,7 @@ impl Output {
         self.text.clear();
         match (self.format, sol) {
             (Format::Csv, _) => return self.write_csv(sol, stamp),
+            (Format::VnBinary, _) => return self.write_binary(sol),
             (Format::Nmea, Solution::Nav(p)) => {
                 let utc = point_utc(p, None)
                     .unwrap_or(sextant_io::export::time::gpst_to_utc(stamp.host_s));
@@ -121,6 +130,42 @@ impl Output {
         }
         if let State::Text(sink) = &mut self.state {
             std::io::Write::write_all(sink, self.text.as_bytes())?;
+        }
+        self.written += 1;
+        Ok(())
+    }
+
+    fn write_binary(&mut self, sol: &Solution) -> anyhow::Result<()> {
+        let f32s = |a: [f64; 3]| a.map(|v| v as f32);
+        let common = match sol {
+            Solution::Attitude(a) => {
+                let (roll, pitch, yaw) = a.estimate.q_nb.euler_angles();
+                let q = a.estimate.q_nb.quaternion();
+                CommonGroup {
+                    time_startup_ns: (a.t_s.is_finite() && a.t_s >= 0.0)
+                        .then(|| (a.t_s * 1e9).round() as u64),
+                    ypr_deg: Some(f32s([yaw, pitch, roll].map(f64::to_degrees))),
+                    quat_xyzw: Some([q.i, q.j, q.k, q.w].map(|v| v as f32)),
+                    ..Default::default()
+                }
+            }
+            Solution::Nav(p) => CommonGroup {
+                time_gps_ns: (p.t_s >= ABSOLUTE_T_S)
+                    .then(|| ((p.t_s - GPS_EPOCH_UNIX_S) * 1e9).round() as u64),
+                ypr_deg: p.ypr_deg.map(f32s),
+                position_lla: Some([p.lat_deg, p.lon_deg, p.alt_m]),
+                vel_ned_m_s: p.vel_ned_m_s.map(f32s),
+                ..Default::default()
+            },
+        };
+        let mut bytes = vec![];
+        BinaryPacket {
+            common,
+            ..Default::default()
+        }
+        .write(&mut bytes)?;
+        if let State::Text(sink) = &mut self.state {
+            std::io::Write::write_all(sink, &bytes)?;
         }
         self.written += 1;
         Ok(())
