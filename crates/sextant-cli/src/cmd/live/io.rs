@@ -35,8 +35,9 @@ fn bind_addr(spec: &str) -> String {
     }
 }
 
-/// Where an output goes. Writing never fails: a lost TCP client is dropped, a UDP send or a
-/// serial write that fails is skipped (the run goes on), a file error is reported at flush.
+/// Where an output goes. Writing to a device never fails: a lost (or, for 1 s, stalled) TCP
+/// client is dropped, a UDP send or a serial write that fails is skipped (the run goes on); a
+/// file or stdout error is returned.
 pub enum Sink {
     /// A file or stdout.
     Writer(Box<dyn Write + Send>),
@@ -100,9 +101,11 @@ impl Write for Sink {
             }
             Sink::Tcp { listener, clients } => {
                 while let Ok((c, _)) = listener.accept() {
-                    // Blocking writes: a slow client slows the pipeline rather than losing data.
+                    // Blocking writes (a slow client slows the pipeline rather than losing
+                    // data), but a client that takes no data for 1 s is dropped.
                     let _ = c.set_nonblocking(false);
                     let _ = c.set_nodelay(true);
+                    let _ = c.set_write_timeout(Some(Duration::from_secs(1)));
                     clients.push(c);
                 }
                 clients.retain_mut(|c| c.write_all(bytes).is_ok());
