@@ -1,5 +1,7 @@
 //! File formats and device protocols for Sextant.
 //!
+//! - [`nav_input`]: streaming readers of GNSS/INS inputs (project CSV, gnss-ins-sim, KF-GINS,
+//!   RTKLIB `.pos`) into IMU, GNSS and truth records.
 //! - [`sensor_csv`]: the self-describing sensor CSV schema (unit in every column name), a
 //!   streaming reader and writers of sensor samples and of general named numeric columns.
 //! - [`nmea_out`]: NMEA 0183 GGA/RMC/GSA/GSV sentence writers for `sextant spp --nmea`.
@@ -14,6 +16,7 @@
 #![warn(missing_docs)]
 
 pub mod export;
+pub mod nav_input;
 pub mod nmea;
 pub mod nmea_out;
 pub mod rinex;

@@ -48,7 +48,7 @@ pub use reader::SensorCsvReader;
 pub use schema::{
     AccelUnit, ExtraColumn, GyroUnit, MagUnit, SensorSchema, SensorUnit, TimeUnit, Triad,
 };
-pub use writer::{NumericCsvWriter, SensorCsvWriter, SensorLayout};
+pub use writer::{ColumnFormat, NumericCsvWriter, SensorCsvWriter, SensorLayout, MAX_DECIMALS};
 
 /// One sample, in library units. Reused across reads: [`SensorCsvReader::read_sample`]
 /// overwrites every field and resizes `extras` only when its length differs from the schema's.

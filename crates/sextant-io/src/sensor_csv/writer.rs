@@ -15,7 +15,8 @@ use super::SensorSample;
 
 /// Writes a header of named columns, then rows of f64 values in shortest round-trip form
 /// (`ryu`): reading a written value back gives the same bits. NaN is written `NaN`, infinities
-/// `inf` / `-inf`.
+/// `inf` / `-inf`. [`NumericCsvWriter::with_decimals`] switches columns to a fixed number of
+/// decimals (faster, and shorter for measured quantities).
 #[derive(Debug)]
 pub struct NumericCsvWriter<W: Write> {
     out: W,
@@ -23,7 +24,24 @@ pub struct NumericCsvWriter<W: Write> {
     columns: Vec<String>,
     line_no: u64,
     buf: Vec<u8>,
+    /// Per-column formats; empty means all [`ColumnFormat::Shortest`].
+    formats: Vec<ColumnFormat>,
 }
+
+/// How a [`NumericCsvWriter`] column writes its values.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ColumnFormat {
+    /// The shortest text that reads back to the same f64 (`ryu`), e.g. `0.1`, `1e-7`.
+    #[default]
+    Shortest,
+    /// A fixed number of decimals (at most [`MAX_DECIMALS`]), correctly rounded from the
+    /// exact binary value with ties to even: the same text as Rust's `format!("{:.N}", v)`
+    /// (including a `-` for negative values that round to zero).
+    Fixed(u8),
+}
+
+/// The largest number of decimals of [`ColumnFormat::Fixed`].
+pub const MAX_DECIMALS: u8 = 19;
 
 impl NumericCsvWriter<BufWriter<File>> {
     /// Creates (truncates) the file at `path` and writes the header.
@@ -32,6 +50,143 @@ impl NumericCsvWriter<BufWriter<File>> {
         let name = path.display().to_string();
         let file = File::create(path).map_err(|e| io_error(&name, 0, e))?;
         Self::new(BufWriter::new(file), name, columns)
+    }
+}
+
+/// 10^k for k = 0..=19 as u128.
+const POW10_U128: [u128; 20] = {
+    let mut p = [1u128; 20];
+    let mut k = 1;
+    while k < 20 {
+        p[k] = p[k - 1] * 10;
+        k += 1;
+    }
+    p
+};
+
+/// Appends finite `v` with `decimals` decimals, correctly rounded (ties to even) by integer
+/// arithmetic on the exact binary value: v = m·2^e, so v·10^d = m·10^d·2^e, one 128-bit
+/// product and a shift with the remainder compared to one half. Values whose scaled magnitude
+/// exceeds u64 fall back to the standard formatter (same text).
+fn write_fixed(buf: &mut Vec<u8>, v: f64, decimals: u8) {
+    let d = usize::from(decimals);
+    let bits = v.to_bits();
+    let negative = bits >> 63 == 1;
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), biased - 1075)
+    };
+    let product = u128::from(m) * POW10_U128[d];
+    let scaled = if e >= 0 {
+        // Exact integers: at most 64 bits fit the digit writer.
+        (e < 64 && product.leading_zeros() as i32 > e).then(|| product << e)
+    } else {
+        let s = e.unsigned_abs();
+        Some(if s >= 128 {
+            0
+        } else {
+            let q = product >> s;
+            let r = product & ((1u128 << s) - 1);
+            let half = 1u128 << (s - 1);
+            if r > half || (r == half && q & 1 == 1) {
+                q + 1
+            } else {
+                q
+            }
+        })
+    };
+    let Some(q) = scaled.and_then(|q| u64::try_from(q).ok()) else {
+        // Writing into a Vec cannot fail.
+        let _ = write!(buf, "{v:.d$}");
+        return;
+    };
+    if negative {
+        buf.push(b'-');
+    }
+    let mut digits = [b'0'; 24];
+    let mut n = q;
+    let mut len = 0;
+    while n > 0 {
+        digits[23 - len] = b'0' + (n % 10) as u8;
+        n /= 10;
+        len += 1;
+    }
+    // At least one digit before the point.
+    let len = len.max(d + 1);
+    let text = &digits[24 - len..];
+    let (int, frac) = text.split_at(len - d);
+    buf.extend_from_slice(int);
+    if d > 0 {
+        buf.push(b'.');
+        buf.extend_from_slice(frac);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::write_fixed;
+
+    fn fixed(v: f64, d: u8) -> String {
+        let mut buf = Vec::new();
+        write_fixed(&mut buf, v, d);
+        String::from_utf8(buf).unwrap()
+    }
+
+    #[test]
+    fn fixed_decimals_match_std_formatting() {
+        let cases = [
+            0.0,
+            -0.0,
+            0.5,
+            1.5,
+            2.5,
+            0.125,
+            0.375,
+            -0.001,
+            0.045,
+            1e-300,
+            5e-324,
+            47.3769,
+            -105.1471665,
+            1756402239.749,
+            9.80665,
+            123456789.987654321,
+            1e17,
+            1.8e19,
+            3e20,
+            f64::MAX,
+            -f64::MAX,
+            0.1,
+            0.7,
+            99.995,
+            -99.995,
+        ];
+        for v in cases {
+            for d in 0..=19u8 {
+                assert_eq!(fixed(v, d), format!("{v:.*}", usize::from(d)), "{v} {d}");
+            }
+        }
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..50_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if !v.is_finite() {
+                continue;
+            }
+            let d = (x % 20) as u8;
+            assert_eq!(fixed(v, d), format!("{v:.*}", usize::from(d)), "{v:e} {d}");
+            let small = (x >> 11) as f64 / (1u64 << 53) as f64 * 2e4 - 1e4;
+            assert_eq!(
+                fixed(small, d),
+                format!("{small:.*}", usize::from(d)),
+                "{small} {d}"
+            );
+        }
     }
 }
 
@@ -81,6 +236,7 @@ impl<W: Write> NumericCsvWriter<W> {
             columns,
             line_no: 0,
             buf: Vec::with_capacity(256),
+            formats: Vec::new(),
         };
         let header = writer.columns.join(",");
         writer.buf.extend_from_slice(header.as_bytes());
@@ -91,6 +247,40 @@ impl<W: Write> NumericCsvWriter<W> {
     /// The column names.
     pub fn columns(&self) -> &[String] {
         &self.columns
+    }
+
+    /// Writes every column with a fixed number of decimals, `decimals[i]` for column `i`
+    /// (see [`ColumnFormat::Fixed`]); e.g. `&[3, 9, 9, 3]` for `t_s, lat_deg, lon_deg, alt_m`.
+    pub fn with_decimals(self, decimals: &[usize]) -> Result<Self, CsvError> {
+        let formats: Vec<ColumnFormat> = decimals
+            .iter()
+            .map(|&d| ColumnFormat::Fixed(u8::try_from(d).unwrap_or(u8::MAX)))
+            .collect();
+        self.with_formats(&formats)
+    }
+
+    /// Sets the format of each column (one per column).
+    pub fn with_formats(mut self, formats: &[ColumnFormat]) -> Result<Self, CsvError> {
+        if formats.len() != self.columns.len() {
+            let problem = format!(
+                "{} column formats given for {} columns",
+                formats.len(),
+                self.columns.len()
+            );
+            return Err(self.error(None, problem));
+        }
+        for (i, f) in formats.iter().enumerate() {
+            if let ColumnFormat::Fixed(d) = f {
+                if *d > MAX_DECIMALS {
+                    let problem =
+                        format!("{d} decimals requested; at most {MAX_DECIMALS} are supported");
+                    let column = self.columns[i].clone();
+                    return Err(self.error(Some(&column), problem));
+                }
+            }
+        }
+        self.formats = formats.to_vec();
+        Ok(self)
     }
 
     /// Writes one row; `values` must have one value per column.
@@ -156,6 +346,9 @@ impl<W: Write> NumericCsvWriter<W> {
                 } else {
                     "-inf"
                 }
+            } else if let Some(&ColumnFormat::Fixed(d)) = self.formats.get(i) {
+                write_fixed(&mut self.buf, v, d);
+                continue;
             } else {
                 ryu.format_finite(v)
             };

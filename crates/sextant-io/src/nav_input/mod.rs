@@ -1,0 +1,30 @@
+//! Streaming readers of GNSS/INS inputs: IMU samples, GNSS fixes and truth from the project's
+//! CSV schemas and from other tools' files as they are (gnss-ins-sim folders, KF-GINS
+//! configuration and text files, RTKLIB `.pos` solutions). See `docs/ins_inputs.md`.
+//!
+//! Every reader streams in constant memory (one reused line buffer, no allocation per record),
+//! returns records in library units with their source line, and reports every problem as a
+//! [`NavInputError`] naming the file, the line, the field and what was wrong. Non-finite
+//! values are errors; so are times that go backwards (IMU times must increase).
+//!
+//! | source | IMU | GNSS | truth |
+//! |---|---|---|---|
+//! | gnss-ins-sim folder | [`GnssInsSim::imu`] | [`GnssInsSim::gnss`] | [`GnssInsSim::truth`] |
+//! | KF-GINS | [`KfGinsImuReader`] (`imu.txt`) | [`KfGinsGnssReader`] (`gnss.txt`) | [`KfGinsNavReader`] (`.nav`) |
+//! | RTKLIB | – | [`RtklibPosReader`] (`.pos`) | – |
+//! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
+
+mod error;
+mod gnss_ins_sim;
+mod kf_gins;
+mod records;
+mod text;
+
+pub use error::{NavInputError, NavInputErrorKind};
+pub use gnss_ins_sim::{
+    GnssInsSim, GnssInsSimGnssReader, GnssInsSimImuReader, GnssInsSimTruthReader, GnssOutage,
+};
+pub use kf_gins::{
+    KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
+};
+pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
