@@ -48,7 +48,6 @@ impl std::error::Error for NavInputError {
     fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
         match &self.kind {
             NavInputErrorKind::Io(e) => Some(e),
-            NavInputErrorKind::SensorCsv(e) => Some(e),
             _ => None,
         }
     }
@@ -60,9 +59,9 @@ pub enum NavInputErrorKind {
     /// Opening or reading failed.
     #[error("I/O error: {0}")]
     Io(std::io::Error),
-    /// The sensor CSV reader reported an error (its message carries its own location).
+    /// The sensor CSV reader reported an error (its location is in the [`NavInputError`]).
     #[error("{0}")]
-    SensorCsv(crate::sensor_csv::CsvError),
+    SensorCsv(crate::sensor_csv::CsvErrorKind),
     /// The file has no header row / no data where one is required.
     #[error("the file is empty; expected {expected}")]
     Empty {
@@ -155,6 +154,20 @@ pub enum NavInputErrorKind {
         /// What is wrong.
         problem: String,
     },
+}
+
+impl From<crate::sensor_csv::CsvError> for NavInputError {
+    fn from(e: crate::sensor_csv::CsvError) -> Self {
+        Self {
+            file: e.file,
+            line: e.line,
+            field: e.column,
+            kind: match e.kind {
+                crate::sensor_csv::CsvErrorKind::Io(io) => NavInputErrorKind::Io(io),
+                kind => NavInputErrorKind::SensorCsv(kind),
+            },
+        }
+    }
 }
 
 /// Shortens a field for an error message.

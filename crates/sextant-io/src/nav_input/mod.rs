@@ -15,16 +15,25 @@
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
 
 mod error;
+mod gnss_csv;
 mod gnss_ins_sim;
+mod imu_csv;
 mod kf_gins;
+mod named_csv;
 mod records;
+mod rtklib_pos;
 mod text;
+mod truth;
 
 pub use error::{NavInputError, NavInputErrorKind};
+pub use gnss_csv::GnssCsvReader;
 pub use gnss_ins_sim::{
     GnssInsSim, GnssInsSimGnssReader, GnssInsSimImuReader, GnssInsSimTruthReader, GnssOutage,
 };
+pub use imu_csv::ImuCsvReader;
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
+pub use rtklib_pos::{PosFormat, PosTimeScale, RtklibPosReader};
+pub use truth::TruthCsvReader;
