@@ -18,7 +18,7 @@ use sextant::sensors::units::{DEG_PER_RAD, RAD_PER_DEG};
 
 use super::error::{quote, NavInputError, NavInputErrorKind};
 use super::records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
-use super::text::{check_time, comma_fields, finite_f64, LineReader};
+use super::text::{check_time, Fields, LineReader};
 
 /// A gnss-ins-sim output folder.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -312,15 +312,14 @@ impl<const N: usize> SimFile<N> {
     /// Parses the current line.
     fn row(&self) -> Result<[f64; N], NavInputError> {
         let mut out = [0.0; N];
+        let mut fields = Fields::comma(self.lines.line());
         let mut count = 0;
-        for (i, field) in comma_fields(self.lines.line()).enumerate() {
+        for (i, o) in out.iter_mut().enumerate() {
+            let Some(v) = fields.next_finite() else { break };
+            *o = v.map_err(|kind| self.lines.error(Some(&self.names[i]), kind))? * self.scale[i];
             count = i + 1;
-            if i < N {
-                out[i] = finite_f64(field)
-                    .map_err(|kind| self.lines.error(Some(&self.names[i]), kind))?
-                    * self.scale[i];
-            }
         }
+        count += fields.count_rest();
         if count != N {
             return Err(self.lines.error(
                 None,

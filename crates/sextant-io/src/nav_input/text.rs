@@ -2,18 +2,26 @@
 //! and a fast, correctly rounded decimal parser.
 
 use std::fs::File;
-use std::io::{BufRead, BufReader};
+use std::io::Read;
 use std::path::Path;
 
 use super::error::{quote, NavInputError, NavInputErrorKind};
 
-/// Reads a text source line by line into one reused buffer, skipping blank lines and dropping
-/// the line end (LF or CR LF) and a UTF-8 byte-order mark on the first line.
+/// Bytes read from the source at a time (the buffer grows only for a longer line).
+const CHUNK: usize = 1 << 18;
+
+/// Reads a text source line by line, skipping blank lines and dropping the line end (LF or
+/// CR LF) and a UTF-8 byte-order mark on the first line. Lines are slices of one reused
+/// buffer (no copy per line); lines are found with `memchr`.
 pub(crate) struct LineReader {
-    reader: Box<dyn BufRead>,
+    source: Box<dyn Read>,
     buf: Vec<u8>,
-    len: usize,
+    /// Unread data is `buf[start..end]`.
     start: usize,
+    end: usize,
+    eof: bool,
+    /// The current line is `buf[line.0..line.1]`.
+    line: (usize, usize),
     line_no: u64,
     file: String,
 }
@@ -23,49 +31,84 @@ impl LineReader {
     pub(crate) fn open(path: &Path) -> Result<Self, NavInputError> {
         let name = path.display().to_string();
         let file = File::open(path).map_err(|e| NavInputError::io(&name, 0, e))?;
-        Ok(Self::new(
-            Box::new(BufReader::with_capacity(1 << 16, file)),
-            name,
-        ))
+        Ok(Self::new(Box::new(file), name))
     }
 
-    /// Reads from `reader`; `name` names the source in errors.
-    pub(crate) fn new(reader: Box<dyn BufRead>, name: String) -> Self {
+    /// Reads from `source`; `name` names the source in errors.
+    pub(crate) fn new(source: Box<dyn Read>, name: String) -> Self {
         Self {
-            reader,
-            buf: Vec::with_capacity(256),
-            len: 0,
+            source,
+            buf: vec![0; CHUNK],
             start: 0,
+            end: 0,
+            eof: false,
+            line: (0, 0),
             line_no: 0,
             file: name,
         }
     }
 
+    /// Moves the unread bytes to the front (growing the buffer when a line fills it) and
+    /// reads more.
+    fn refill(&mut self) -> Result<(), NavInputError> {
+        if self.start > 0 {
+            self.buf.copy_within(self.start..self.end, 0);
+            self.end -= self.start;
+            self.start = 0;
+        }
+        if self.end == self.buf.len() {
+            self.buf.resize(self.buf.len() * 2, 0);
+        }
+        loop {
+            match self.source.read(&mut self.buf[self.end..]) {
+                Ok(0) => {
+                    self.eof = true;
+                    return Ok(());
+                }
+                Ok(n) => {
+                    self.end += n;
+                    return Ok(());
+                }
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => {}
+                Err(e) => return Err(NavInputError::io(&self.file, self.line_no + 1, e)),
+            }
+        }
+    }
+
     /// Reads the next non-blank line. Returns `Ok(false)` at the end of the input.
+    #[inline]
     pub(crate) fn next_line(&mut self) -> Result<bool, NavInputError> {
         loop {
-            self.buf.clear();
-            let n = self
-                .reader
-                .read_until(b'\n', &mut self.buf)
-                .map_err(|e| NavInputError::io(&self.file, self.line_no + 1, e))?;
-            if n == 0 {
-                self.len = 0;
-                self.start = 0;
-                return Ok(false);
-            }
-            self.line_no += 1;
-            let mut len = self.buf.len();
-            while len > 0 && matches!(self.buf[len - 1], b'\n' | b'\r') {
-                len -= 1;
-            }
-            self.start = if self.line_no == 1 && self.buf[..len].starts_with(b"\xEF\xBB\xBF") {
-                3
-            } else {
-                0
+            let (from, mut to) = match memchr::memchr(b'\n', &self.buf[self.start..self.end]) {
+                Some(k) => {
+                    let line = (self.start, self.start + k);
+                    self.start += k + 1;
+                    line
+                }
+                None if self.eof => {
+                    if self.start == self.end {
+                        return Ok(false);
+                    }
+                    let line = (self.start, self.end);
+                    self.start = self.end;
+                    line
+                }
+                None => {
+                    self.refill()?;
+                    continue;
+                }
             };
-            self.len = len;
-            if self.buf[self.start..len]
+            self.line_no += 1;
+            if to > from && self.buf[to - 1] == b'\r' {
+                to -= 1;
+            }
+            let from = if self.line_no == 1 && self.buf[from..to].starts_with(b"\xEF\xBB\xBF") {
+                from + 3
+            } else {
+                from
+            };
+            self.line = (from, to);
+            if self.buf[from..to]
                 .iter()
                 .any(|b| !matches!(b, b' ' | b'\t'))
             {
@@ -75,8 +118,9 @@ impl LineReader {
     }
 
     /// The current line without its line end.
+    #[inline]
     pub(crate) fn line(&self) -> &[u8] {
-        &self.buf[self.start..self.len]
+        &self.buf[self.line.0..self.line.1]
     }
 
     /// The current line as text.
@@ -112,6 +156,123 @@ pub(crate) fn blank_fields(line: &[u8]) -> impl Iterator<Item = &[u8]> {
         .filter(|f| !f.is_empty())
 }
 
+/// A cursor over the fields of one line that parses numbers in place (one pass over the
+/// bytes: the number scanner stops at the separator).
+pub(crate) struct Fields<'a> {
+    line: &'a [u8],
+    pos: usize,
+    /// Fields separated by runs of spaces, tabs or commas (else by single commas).
+    blank: bool,
+    done: bool,
+}
+
+impl<'a> Fields<'a> {
+    /// Comma-separated fields (spaces and tabs around a field are ignored).
+    pub(crate) fn comma(line: &'a [u8]) -> Self {
+        Self {
+            line,
+            pos: 0,
+            blank: false,
+            done: false,
+        }
+    }
+
+    /// Fields separated by runs of spaces, tabs or commas.
+    pub(crate) fn blank(line: &'a [u8]) -> Self {
+        Self {
+            line,
+            pos: 0,
+            blank: true,
+            done: false,
+        }
+    }
+
+    fn is_separator(&self, b: u8) -> bool {
+        b == b',' || (self.blank && matches!(b, b' ' | b'\t'))
+    }
+
+    /// Moves to the start of the next field; false when none is left.
+    #[inline(always)]
+    fn start_field(&mut self) -> bool {
+        let n = self.line.len();
+        if self.blank {
+            while self.pos < n && matches!(self.line[self.pos], b' ' | b'\t' | b',') {
+                self.pos += 1;
+            }
+            self.pos < n
+        } else {
+            if self.done {
+                return false;
+            }
+            while self.pos < n && matches!(self.line[self.pos], b' ' | b'\t') {
+                self.pos += 1;
+            }
+            true
+        }
+    }
+
+    /// Ends a field whose text ends at `end` (exclusive, before trailing blanks).
+    #[inline(always)]
+    fn finish_field(&mut self, end: usize) {
+        let n = self.line.len();
+        if end >= n {
+            self.pos = n;
+            self.done = true;
+        } else {
+            // `end` is at the separator (comma mode: the comma).
+            self.pos = end + 1;
+        }
+    }
+
+    /// The next field's text (trimmed), or `None` when no field is left.
+    pub(crate) fn next_raw(&mut self) -> Option<&'a [u8]> {
+        if !self.start_field() {
+            return None;
+        }
+        let start = self.pos;
+        let rest = &self.line[start..];
+        let len = rest
+            .iter()
+            .position(|&b| self.is_separator(b))
+            .unwrap_or(rest.len());
+        self.finish_field(start + len);
+        Some(trim_spaces(&self.line[start..start + len]))
+    }
+
+    /// The next field as a finite number, or `None` when no field is left.
+    #[inline(always)]
+    pub(crate) fn next_finite(&mut self) -> Option<Result<f64, NavInputErrorKind>> {
+        if !self.start_field() {
+            return None;
+        }
+        let start = self.pos;
+        if let Some((d, end)) = scan_number(self.line, start) {
+            let mut sep = end;
+            if !self.blank {
+                while sep < self.line.len() && matches!(self.line[sep], b' ' | b'\t') {
+                    sep += 1;
+                }
+            }
+            if sep >= self.line.len() || self.is_separator(self.line[sep]) {
+                if let Some(v) = fast_value(&d) {
+                    self.finish_field(sep);
+                    return Some(Ok(v));
+                }
+            }
+        }
+        self.next_raw().map(finite_f64)
+    }
+
+    /// How many fields are left (consumes them).
+    pub(crate) fn count_rest(&mut self) -> usize {
+        let mut n = 0;
+        while self.next_raw().is_some() {
+            n += 1;
+        }
+        n
+    }
+}
+
 /// `field` without leading and trailing spaces and tabs.
 pub(crate) fn trim_spaces(mut field: &[u8]) -> &[u8] {
     while let [b' ' | b'\t', rest @ ..] = field {
@@ -136,84 +297,180 @@ pub(crate) struct Decimal {
     pub(crate) exp10: i32,
 }
 
-/// Scans `[+-]digits[.digits][(e|E)[+-]digits]` with at most 19 digits in the mantissa.
-/// `None` for anything else (more digits, NaN, infinity, hexadecimal, garbage).
+/// Scans a whole field `[+-]digits[.digits][(e|E)[+-]digits]` with at most 19 mantissa
+/// digits (leading zeros included). `None` for anything else (more digits, NaN, infinity,
+/// garbage), which the caller hands to the standard parser.
+#[inline(always)]
 pub(crate) fn scan_decimal(field: &[u8]) -> Option<Decimal> {
-    if field.is_empty() {
-        return None;
-    }
-    let (negative, mut rest) = match field {
-        [b'-', rest @ ..] => (true, rest),
-        [b'+', rest @ ..] => (false, rest),
-        _ => (false, field),
+    scan_number(field, 0).and_then(|(d, end)| (end == field.len()).then_some(d))
+}
+
+/// Scans the longest number `[+-]digits[.digits][(e|E)[+-]digits]` starting at `start`
+/// (at most 19 mantissa digits) and returns it with the index just past it.
+#[inline(always)]
+fn scan_number(field: &[u8], start: usize) -> Option<(Decimal, usize)> {
+    let n = field.len();
+    let (negative, mut i) = match field.get(start)? {
+        b'-' => (true, start + 1),
+        b'+' => (false, start + 1),
+        _ => (false, start),
     };
     let mut digits: u64 = 0;
-    let mut n_digits = 0u32;
-    let mut exp10: i32 = 0;
-    let mut seen_dot = false;
-    while let [c, tail @ ..] = rest {
-        match c {
-            b'0'..=b'9' => {
-                if n_digits > 0 || *c != b'0' {
-                    n_digits += 1;
-                }
-                digits = digits.wrapping_mul(10).wrapping_add(u64::from(c - b'0'));
-                if seen_dot {
-                    exp10 -= 1;
-                }
-            }
-            b'.' if !seen_dot => seen_dot = true,
-            _ => break,
-        }
-        rest = tail;
+    let int_start = i;
+    i = scan_digits(field, i, &mut digits);
+    let int_len = i - int_start;
+    let mut frac_len = 0;
+    if i < n && field[i] == b'.' {
+        i += 1;
+        let frac_start = i;
+        i = scan_digits(field, i, &mut digits);
+        frac_len = i - frac_start;
     }
-    let mantissa_len = field.len() - rest.len() - usize::from(matches!(field[0], b'-' | b'+'));
-    if n_digits > 19 || mantissa_len == usize::from(seen_dot) {
+    let mantissa_len = int_len + frac_len;
+    if mantissa_len == 0 || mantissa_len > 19 {
         return None;
     }
-    if let [b'e' | b'E', tail @ ..] = rest {
-        let (exp_negative, mut tail) = match tail {
-            [b'-', t @ ..] => (true, t),
-            [b'+', t @ ..] => (false, t),
-            _ => (false, tail),
+    let mut exp10 = -(frac_len as i32);
+    if i < n && (field[i] | 0x20) == b'e' {
+        i += 1;
+        let exp_negative = match field.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
         };
-        if tail.is_empty() {
+        let exp_start = i;
+        let mut e: i32 = 0;
+        while i < n {
+            let d = field[i].wrapping_sub(b'0');
+            if d > 9 {
+                break;
+            }
+            e = (e * 10 + i32::from(d)).min(100_000);
+            i += 1;
+        }
+        if i == exp_start {
+            // "1e" or "1e+": not a number (the standard parser refuses it too).
             return None;
         }
-        let mut e: i32 = 0;
-        while let [c @ b'0'..=b'9', t @ ..] = tail {
-            e = (e * 10 + i32::from(c - b'0')).min(100_000);
-            tail = t;
-        }
-        rest = tail;
         exp10 += if exp_negative { -e } else { e };
     }
-    rest.is_empty().then_some(Decimal {
-        negative,
-        digits,
-        exp10,
-    })
+    Some((
+        Decimal {
+            negative,
+            digits,
+            exp10,
+        },
+        i,
+    ))
+}
+
+/// The exactly rounded value of `d` when Clinger's fast path applies (mantissa ≤ 2⁵³, exact
+/// power of ten).
+#[inline(always)]
+fn fast_value(d: &Decimal) -> Option<f64> {
+    if d.digits <= 1 << 53 && d.exp10.unsigned_abs() <= 22 {
+        let m = d.digits as f64;
+        let v = if d.exp10 < 0 {
+            m / POW10[d.exp10.unsigned_abs() as usize]
+        } else {
+            m * POW10[d.exp10 as usize]
+        };
+        Some(if d.negative { -v } else { v })
+    } else {
+        None
+    }
+}
+
+/// Accumulates the decimal digits of `field` from `i` into `acc` (wrapping; the caller limits
+/// the count) and returns the index of the first non-digit. Eight bytes at a time, without a
+/// branch per digit: a SWAR test marks the non-digit bytes, the count of leading digits comes
+/// from the lowest mark, and those digits are combined by three multiplies.
+#[inline(always)]
+fn scan_digits(field: &[u8], mut i: usize, acc: &mut u64) -> usize {
+    const POW10_U64: [u64; 9] = [
+        1,
+        10,
+        100,
+        1_000,
+        10_000,
+        100_000,
+        1_000_000,
+        10_000_000,
+        100_000_000,
+    ];
+    loop {
+        let v = load8(field, i);
+        // Byte b is a digit iff b − '0' does not wrap and b + 0x46 stays below 0x80, i.e.
+        // 0x30 ≤ b ≤ 0x39. Bytes after the first non-digit may be disturbed by borrows; only
+        // the lowest mark is used.
+        let below = v.wrapping_sub(0x3030_3030_3030_3030);
+        let above = v.wrapping_add(0x4646_4646_4646_4646);
+        let marks = (below | above) & 0x8080_8080_8080_8080;
+        let k = if marks == 0 {
+            8
+        } else {
+            (marks.trailing_zeros() / 8) as usize
+        };
+        if k == 0 {
+            return i;
+        }
+        // The k digits to the top bytes, zeros (leading zero digits) below.
+        let digits = below << (8 * (8 - k));
+        *acc = acc
+            .wrapping_mul(POW10_U64[k])
+            .wrapping_add(eight_digits(digits));
+        i += k;
+        if k < 8 {
+            return i;
+        }
+    }
+}
+
+/// Eight bytes of `field` from `i` as a little-endian word; bytes past the end read as 0.
+#[inline(always)]
+fn load8(field: &[u8], i: usize) -> u64 {
+    let mut word = [0u8; 8];
+    match field.get(i..i + 8) {
+        Some(chunk) => word.copy_from_slice(chunk),
+        None => {
+            let rest = field.get(i..).unwrap_or(&[]);
+            word[..rest.len()].copy_from_slice(rest);
+        }
+    }
+    u64::from_le_bytes(word)
+}
+
+/// The value of eight digit values (0–9 each, most significant in the lowest byte): pairs,
+/// then quadruples, then the whole, each by one multiply, shift and mask.
+#[inline(always)]
+fn eight_digits(v: u64) -> u64 {
+    // Byte pairs: 10·d0 + d1 in the low byte of each 16-bit lane.
+    let pairs = (v.wrapping_mul(10) + (v >> 8)) & 0x00FF_00FF_00FF_00FF;
+    // Quadruples: 100·p0 + p1 in each 32-bit lane.
+    let quads = (pairs.wrapping_mul(100) + (pairs >> 16)) & 0x0000_FFFF_0000_FFFF;
+    // Whole: 10⁴·q0 + q1.
+    (quads.wrapping_mul(10_000) + (quads >> 32)) & 0xFFFF_FFFF
 }
 
 /// Parses a decimal number, correctly rounded: Clinger's exact fast path when the mantissa has
 /// at most 15 significant digits (below 2⁵³) and the power of ten is exact (|e| ≤ 22),
 /// otherwise the standard library's parser (which also reads `NaN` and `inf`).
+#[inline(always)]
 pub(crate) fn parse_f64(field: &[u8]) -> Option<f64> {
-    if let Some(d) = scan_decimal(field) {
-        if d.digits <= 1 << 53 && d.exp10.unsigned_abs() <= 22 {
-            let m = d.digits as f64;
-            let v = if d.exp10 < 0 {
-                m / POW10[d.exp10.unsigned_abs() as usize]
-            } else {
-                m * POW10[d.exp10 as usize]
-            };
-            return Some(if d.negative { -v } else { v });
-        }
+    if let Some(v) = scan_decimal(field).as_ref().and_then(fast_value) {
+        return Some(v);
     }
     std::str::from_utf8(field).ok()?.parse().ok()
 }
 
 /// A required finite number: empty, non-numeric and non-finite fields are errors.
+#[inline]
 pub(crate) fn finite_f64(field: &[u8]) -> Result<f64, NavInputErrorKind> {
     if field.is_empty() {
         return Err(NavInputErrorKind::EmptyField);
@@ -266,6 +523,71 @@ pub(crate) fn check_time(
 mod tests {
     use super::*;
 
+    /// A reader that hands out at most 3 bytes per read, to exercise refills mid-line.
+    struct Trickle(Vec<u8>, usize);
+    impl Read for Trickle {
+        fn read(&mut self, out: &mut [u8]) -> std::io::Result<usize> {
+            let n = (self.0.len() - self.1).min(3).min(out.len());
+            out[..n].copy_from_slice(&self.0[self.1..self.1 + n]);
+            self.1 += n;
+            Ok(n)
+        }
+    }
+
+    #[test]
+    fn line_reader_splits_skips_blank_lines_and_counts() {
+        let text = b"\xEF\xBB\xBFa,b\r\n\n  \t\n1,2\n3,4".to_vec();
+        let mut r = LineReader::new(Box::new(Trickle(text, 0)), "t".into());
+        let mut lines = Vec::new();
+        while r.next_line().unwrap() {
+            lines.push((r.line_no(), String::from_utf8(r.line().to_vec()).unwrap()));
+        }
+        assert_eq!(
+            lines,
+            [(1, "a,b".into()), (4, "1,2".into()), (5, "3,4".into())]
+        );
+        // A line longer than the buffer grows it.
+        let long = vec![b'7'; 3 * CHUNK];
+        let mut r = LineReader::new(Box::new(std::io::Cursor::new(long)), "t".into());
+        assert!(r.next_line().unwrap());
+        assert_eq!(r.line().len(), 3 * CHUNK);
+        assert!(!r.next_line().unwrap());
+    }
+
+    #[test]
+    fn field_cursor_parses_in_place_and_counts() {
+        let mut f = Fields::comma(b" 1.5 ,-2e3,, nan,7x ,8");
+        assert_eq!(f.next_finite().unwrap().unwrap(), 1.5);
+        assert_eq!(f.next_finite().unwrap().unwrap(), -2000.0);
+        assert!(matches!(
+            f.next_finite(),
+            Some(Err(NavInputErrorKind::EmptyField))
+        ));
+        assert!(matches!(
+            f.next_finite(),
+            Some(Err(NavInputErrorKind::NotFinite { .. }))
+        ));
+        match f.next_finite() {
+            Some(Err(NavInputErrorKind::NonNumeric { text })) => assert_eq!(text, "7x"),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(f.count_rest(), 1);
+        assert!(f.next_finite().is_none());
+        let mut f = Fields::comma(b"1,");
+        assert_eq!(f.next_finite().unwrap().unwrap(), 1.0);
+        assert!(matches!(
+            f.next_finite(),
+            Some(Err(NavInputErrorKind::EmptyField))
+        ));
+        assert!(f.next_finite().is_none());
+        let mut f = Fields::blank(b"  100000.01   0.5\t-3 ,4  ");
+        let v: Vec<f64> = std::iter::from_fn(|| f.next_finite().map(Result::unwrap)).collect();
+        assert_eq!(v, [100000.01, 0.5, -3.0, 4.0]);
+        let mut f = Fields::blank(b"1 2");
+        assert_eq!(f.next_finite().unwrap().unwrap(), 1.0);
+        assert_eq!(f.count_rest(), 1);
+    }
+
     #[test]
     fn parser_agrees_with_std_bit_for_bit() {
         let cases = [
@@ -304,6 +626,47 @@ mod tests {
         }
         for bad in ["", "-", ".", "1e", "1.2.3", "abc", "1,5", "e5", "--1"] {
             assert_eq!(parse_f64(bad.as_bytes()), None, "{bad}");
+        }
+    }
+
+    #[test]
+    fn random_shapes_agree_with_std() {
+        let mut x: u64 = 0xD1B5_4A32_D192_ED03;
+        let mut next = |m: u64| {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x % m
+        };
+        for _ in 0..50_000 {
+            let mut t = String::new();
+            if next(2) == 0 {
+                t.push('-');
+            }
+            for _ in 0..next(13) {
+                t.push((b'0' + next(10) as u8) as char);
+            }
+            if next(3) > 0 {
+                t.push('.');
+                for _ in 0..next(13) {
+                    t.push((b'0' + next(10) as u8) as char);
+                }
+            }
+            if next(5) == 0 {
+                t.push_str(&format!("e{}", next(60) as i64 - 30));
+            }
+            let line = format!("{t},{t}");
+            let std: Option<f64> = t.parse().ok();
+            assert_eq!(
+                parse_f64(t.as_bytes()).map(f64::to_bits),
+                std.map(f64::to_bits),
+                "{t}"
+            );
+            let mut f = Fields::comma(line.as_bytes());
+            for _ in 0..2 {
+                let ours = f.next_finite().unwrap().ok();
+                assert_eq!(ours.map(f64::to_bits), std.map(f64::to_bits), "{line}");
+            }
         }
     }
 

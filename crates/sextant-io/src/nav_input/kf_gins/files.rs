@@ -8,7 +8,7 @@ use super::super::error::{NavInputError, NavInputErrorKind};
 use super::super::records::{
     GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord,
 };
-use super::super::text::{blank_fields, check_time, finite_f64, LineReader};
+use super::super::text::{check_time, Fields, LineReader};
 
 /// A headerless numeric table read `N` leading columns at a time, time in column `time`
 /// (0-based), with an optional time window.
@@ -46,9 +46,11 @@ impl<const N: usize> Table<N> {
                 return Ok(None);
             }
             let mut row = [0.0; N];
+            let mut fields = Fields::blank(self.lines.line());
             let mut count = 0;
-            for (i, field) in blank_fields(self.lines.line()).take(N).enumerate() {
-                row[i] = finite_f64(field).map_err(|k| self.lines.error(Some(self.names[i]), k))?;
+            for (i, r) in row.iter_mut().enumerate() {
+                let Some(v) = fields.next_finite() else { break };
+                *r = v.map_err(|k| self.lines.error(Some(self.names[i]), k))?;
                 count = i + 1;
             }
             if count < N {
