@@ -495,8 +495,8 @@ impl RecordSource for GnssInsSimGnssReader {
             let g = self.gps.follow(lead)?;
             let visible = match &mut self.visibility {
                 Some(vis) => match vis.follow(lead)? {
-                    [v] if v == 1.0 => true,
-                    [v] if v == 0.0 => false,
+                    [1.0] => true,
+                    [0.0] => false,
                     [v] => {
                         return Err(vis.lines.error(
                             Some(&vis.names[0]),

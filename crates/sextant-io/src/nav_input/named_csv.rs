@@ -162,7 +162,7 @@ impl<const N: usize> NamedCsv<N> {
             return Err(self.lines.error(
                 None,
                 NavInputErrorKind::FieldCount {
-                    expected: format!("{} as in the header", self.targets.len()),
+                    expected: self.targets.len().to_string(),
                     found: count,
                 },
             ));

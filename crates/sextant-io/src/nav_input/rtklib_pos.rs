@@ -152,7 +152,7 @@ impl RtklibPosReader {
             return Err(self.lines.error(
                 None,
                 NavInputErrorKind::FieldCount {
-                    expected: format!("{} as in the header", l.min_tokens),
+                    expected: l.min_tokens.to_string(),
                     found: n,
                 },
             ));
@@ -488,5 +488,55 @@ impl RecordSource for RtklibPosReader {
                 .map_err(|k| self.lines.error(Some(&self.layout.names[0]), k))?;
             return Ok(Some(r));
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sextant::earth::Lla;
+
+    #[test]
+    fn ecef_sigma_rotates_into_ned() {
+        let at = Lla::from_degrees(40.1, -105.1, 1600.0).unwrap();
+        let c = c_ne(&at);
+        let p_ned = Matrix3::from_diagonal(&Vector3::new(1.0, 4.0, 9.0));
+        let p = c.transpose() * p_ned * c;
+        let signed = |v: f64| v.signum() * v.abs().sqrt();
+        let s = [
+            signed(p[(0, 0)]),
+            signed(p[(1, 1)]),
+            signed(p[(2, 2)]),
+            signed(p[(0, 1)]),
+            signed(p[(1, 2)]),
+            signed(p[(2, 0)]),
+        ];
+        let sigma = rotated_sigma(&c, &s);
+        assert!(
+            (sigma - Vector3::new(1.0, 2.0, 3.0)).amax() < 1e-12,
+            "{sigma}"
+        );
+    }
+
+    #[test]
+    fn times_are_correctly_rounded_gpst_seconds() {
+        let t = |a: &str, b: &str, s| time_s(a.as_bytes(), b.as_bytes(), s).unwrap();
+        assert_eq!(
+            t("2025/08/28", "17:30:39.749", PosTimeScale::Gpst),
+            1756402239.749
+        );
+        assert_eq!(
+            t("2025/08/28", "17:30:21.749", PosTimeScale::Utc),
+            1756402239.749
+        );
+        assert_eq!(
+            t("2025/08/29", "02:30:21.749", PosTimeScale::Jst),
+            1756402239.749
+        );
+        assert_eq!(t("2381", "408639.749", PosTimeScale::Gpst), 1756402239.749);
+        // Before 1981-07-01 GPST − UTC was 0.
+        assert_eq!(t("1980/01/06", "00:00:00", PosTimeScale::Utc), 315964800.0);
+        assert!(time_s(b"2025/08/28", b"24:00:00", PosTimeScale::Gpst).is_err());
+        assert!(time_s(b"2025/08/28", b"12:00:-1", PosTimeScale::Gpst).is_err());
     }
 }
