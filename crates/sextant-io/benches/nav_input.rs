@@ -1,13 +1,13 @@
 //! Navigation input throughput: the gnss-ins-sim three-file IMU reader and the KF-GINS
 //! `imu.txt` reader over a whole scenario (files in the page cache), in IMU records/s; and the
-//! `NumericCsvWriter` in fields/s, shortest round-trip vs fixed decimals. The readers skip with
+//! `NumericCsvWriter` in fields/s (and the sensor-CSV IMU reader on the walk data), shortest round-trip vs fixed decimals. The readers skip with
 //! a message when the shared data is absent.
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sextant_io::nav_input::{GnssInsSim, KfGinsImuReader, RecordSource};
+use sextant_io::nav_input::{GnssInsSim, ImuCsvReader, KfGinsImuReader, RecordSource};
 use sextant_io::sensor_csv::NumericCsvWriter;
 
 fn scenario() -> Option<PathBuf> {
@@ -28,6 +28,36 @@ fn drain<R: RecordSource>(mut reader: R) -> u64 {
     n
 }
 
+/// Nanoseconds this thread has run on a CPU (Linux `/proc/thread-self/schedstat`), to tell the
+/// code's speed from the machine's load.
+fn on_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat")
+        .ok()?
+        .split_whitespace()
+        .next()?
+        .parse()
+        .ok()
+}
+
+/// Reads whole files repeatedly for about a second; prints records/s by wall clock and by
+/// on-CPU time.
+fn whole_file(name: &str, mut read: impl FnMut() -> u64) {
+    let (wall0, cpu0) = (std::time::Instant::now(), on_cpu_ns());
+    let mut n = 0;
+    while wall0.elapsed().as_secs_f64() < 1.5 {
+        n += read();
+    }
+    let wall = wall0.elapsed().as_secs_f64();
+    let cpu = cpu0.zip(on_cpu_ns()).map(|(a, b)| (b - a) as f64 * 1e-9);
+    let cpu_text = cpu.map_or(String::new(), |c| {
+        format!(", {:.2} M/s on-CPU", n as f64 / c / 1e6)
+    });
+    eprintln!(
+        "whole-file {name}: {:.2} M records/s wall{cpu_text}",
+        n as f64 / wall / 1e6
+    );
+}
+
 fn readers(c: &mut Criterion) {
     let Some(dir) = scenario() else {
         eprintln!("nav_input: gnss-ins-sim data not found; reader benchmarks skipped");
@@ -37,6 +67,20 @@ fn readers(c: &mut Criterion) {
     let imu_txt = dir.join("kf-gins/imu.txt");
     let n_sim = drain(sim.imu().expect("opens"));
     let n_kf = drain(KfGinsImuReader::open(&imu_txt).expect("opens"));
+    for scenario in ["dev_city_outage", "dev_climb_turns"] {
+        let d = dir.with_file_name(scenario);
+        let s = GnssInsSim::new(&d);
+        whole_file(&format!("{scenario} gnss-ins-sim IMU"), || {
+            drain(s.imu().expect("opens"))
+        });
+        whole_file(&format!("{scenario} gnss-ins-sim truth"), || {
+            drain(s.truth().expect("opens"))
+        });
+        let txt = d.join("kf-gins/imu.txt");
+        whole_file(&format!("{scenario} KF-GINS imu.txt"), || {
+            drain(KfGinsImuReader::open(&txt).expect("opens"))
+        });
+    }
     let mut group = c.benchmark_group("nav_input_imu_records");
     group.sample_size(20);
     group.throughput(Throughput::Elements(n_sim));
@@ -47,6 +91,15 @@ fn readers(c: &mut Criterion) {
     group.bench_function("kf_gins_imu_txt", |b| {
         b.iter(|| drain(KfGinsImuReader::open(&imu_txt).expect("opens")))
     });
+    // The walk's IMU in the sensor CSV schema (g and deg/s), through `sensor_csv`.
+    let walk = Path::new("/work/shared/data/real/rtklibexplorer-walk_0827/sextant-csv/imu.csv");
+    if walk.is_file() {
+        let n = drain(ImuCsvReader::open(walk).expect("opens"));
+        group.throughput(Throughput::Elements(n));
+        group.bench_function("sensor_csv_walk_imu", |b| {
+            b.iter(|| drain(ImuCsvReader::open(walk).expect("opens")))
+        });
+    }
     group.finish();
 }
 
@@ -75,6 +128,19 @@ fn writer(c: &mut Criterion) {
     let rows = nav_rows(10_000);
     let names: Vec<String> = (0..19).map(|i| format!("c{i}")).collect();
     let decimals = [3, 9, 9, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 0, 0, 0];
+    for fixed in [false, true] {
+        let label = if fixed { "fixed decimals" } else { "shortest" };
+        whole_file(&format!("writer {label} (M fields)"), || {
+            let mut w = NumericCsvWriter::new(std::io::sink(), "sink", &names).expect("header");
+            if fixed {
+                w = w.with_decimals(&decimals).expect("one per column");
+            }
+            for r in &rows {
+                w.write_row(r).expect("row");
+            }
+            (rows.len() * 19) as u64
+        });
+    }
     let mut group = c.benchmark_group("nav_output_fields");
     group.sample_size(20);
     group.throughput(Throughput::Elements((rows.len() * 19) as u64));

@@ -310,13 +310,15 @@ impl<const N: usize> SimFile<N> {
     }
 
     /// Parses the current line.
+    #[inline]
     fn row(&self) -> Result<[f64; N], NavInputError> {
         let mut out = [0.0; N];
         let mut fields = Fields::comma(self.lines.line());
         let mut count = 0;
         for (i, o) in out.iter_mut().enumerate() {
             let Some(v) = fields.next_finite() else { break };
-            *o = v.map_err(|kind| self.lines.error(Some(&self.names[i]), kind))? * self.scale[i];
+            *o = v.map_err(|bad| self.lines.error(Some(&self.names[i]), bad.kind()))?
+                * self.scale[i];
             count = i + 1;
         }
         count += fields.count_rest();

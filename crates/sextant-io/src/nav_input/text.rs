@@ -239,9 +239,11 @@ impl<'a> Fields<'a> {
         Some(trim_spaces(&self.line[start..start + len]))
     }
 
-    /// The next field as a finite number, or `None` when no field is left.
+    /// The next field as a finite number, or `None` when no field is left. The error is the
+    /// field itself; [`BadField::kind`] says what is wrong with it (kept small so the happy
+    /// path returns in registers).
     #[inline(always)]
-    pub(crate) fn next_finite(&mut self) -> Option<Result<f64, NavInputErrorKind>> {
+    pub(crate) fn next_finite(&mut self) -> Option<Result<f64, BadField<'a>>> {
         if !self.start_field() {
             return None;
         }
@@ -260,7 +262,8 @@ impl<'a> Fields<'a> {
                 }
             }
         }
-        self.next_raw().map(finite_f64)
+        self.next_raw()
+            .map(|field| finite_f64(field).map_err(|_| BadField(field)))
     }
 
     /// How many fields are left (consumes them).
@@ -270,6 +273,24 @@ impl<'a> Fields<'a> {
             n += 1;
         }
         n
+    }
+}
+
+/// A field that is not a finite number.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BadField<'a>(&'a [u8]);
+
+impl BadField<'_> {
+    /// What is wrong with the field.
+    #[cold]
+    pub(crate) fn kind(self) -> NavInputErrorKind {
+        match finite_f64(self.0) {
+            Err(kind) => kind,
+            Ok(v) => NavInputErrorKind::BadValue {
+                text: quote(self.0),
+                expected: format!("a number (read {v})"),
+            },
+        }
     }
 }
 
@@ -310,11 +331,10 @@ pub(crate) fn scan_decimal(field: &[u8]) -> Option<Decimal> {
 #[inline(always)]
 fn scan_number(field: &[u8], start: usize) -> Option<(Decimal, usize)> {
     let n = field.len();
-    let (negative, mut i) = match field.get(start)? {
-        b'-' => (true, start + 1),
-        b'+' => (false, start + 1),
-        _ => (false, start),
-    };
+    // Branch-free sign: data signs are random, a branch on them mispredicts half the time.
+    let first = *field.get(start)?;
+    let negative = first == b'-';
+    let mut i = start + usize::from(negative | (first == b'+'));
     let mut digits: u64 = 0;
     let int_start = i;
     i = scan_digits(field, i, &mut digits);
@@ -375,13 +395,11 @@ fn scan_number(field: &[u8], start: usize) -> Option<(Decimal, usize)> {
 #[inline(always)]
 fn fast_value(d: &Decimal) -> Option<f64> {
     if d.digits <= 1 << 53 && d.exp10.unsigned_abs() <= 22 {
-        let m = d.digits as f64;
-        let v = if d.exp10 < 0 {
-            m / POW10[d.exp10.unsigned_abs() as usize]
-        } else {
-            m * POW10[d.exp10 as usize]
-        };
-        Some(if d.negative { -v } else { v })
+        // The sign goes on the exact mantissa (IEEE division and multiplication are
+        // sign-symmetric), without a branch.
+        let m = f64::from_bits((d.digits as f64).to_bits() | (u64::from(d.negative) << 63));
+        let p = POW10[d.exp10.unsigned_abs() as usize];
+        Some(if d.exp10 < 0 { m / p } else { m * p })
     } else {
         None
     }
@@ -436,14 +454,20 @@ fn scan_digits(field: &[u8], mut i: usize, acc: &mut u64) -> usize {
 #[inline(always)]
 fn load8(field: &[u8], i: usize) -> u64 {
     let mut word = [0u8; 8];
-    match field.get(i..i + 8) {
-        Some(chunk) => word.copy_from_slice(chunk),
-        None => {
-            let rest = field.get(i..).unwrap_or(&[]);
-            word[..rest.len()].copy_from_slice(rest);
+    let n = field.len();
+    if let Some(chunk) = field.get(i..i + 8) {
+        word.copy_from_slice(chunk);
+        u64::from_le_bytes(word)
+    } else if n >= 8 && i < n {
+        // The last eight bytes, shifted so that byte i comes first (no variable-length copy).
+        word.copy_from_slice(&field[n - 8..]);
+        u64::from_le_bytes(word) >> (8 * (8 - (n - i)))
+    } else {
+        for (w, &b) in word.iter_mut().zip(field.get(i..).unwrap_or(&[])) {
+            *w = b;
         }
+        u64::from_le_bytes(word)
     }
-    u64::from_le_bytes(word)
 }
 
 /// The value of eight digit values (0–9 each, most significant in the lowest byte): pairs,
@@ -560,14 +584,14 @@ mod tests {
         assert_eq!(f.next_finite().unwrap().unwrap(), 1.5);
         assert_eq!(f.next_finite().unwrap().unwrap(), -2000.0);
         assert!(matches!(
-            f.next_finite(),
+            f.next_finite().map(|r| r.map_err(BadField::kind)),
             Some(Err(NavInputErrorKind::EmptyField))
         ));
         assert!(matches!(
-            f.next_finite(),
+            f.next_finite().map(|r| r.map_err(BadField::kind)),
             Some(Err(NavInputErrorKind::NotFinite { .. }))
         ));
-        match f.next_finite() {
+        match f.next_finite().map(|r| r.map_err(BadField::kind)) {
             Some(Err(NavInputErrorKind::NonNumeric { text })) => assert_eq!(text, "7x"),
             other => panic!("{other:?}"),
         }
@@ -576,7 +600,7 @@ mod tests {
         let mut f = Fields::comma(b"1,");
         assert_eq!(f.next_finite().unwrap().unwrap(), 1.0);
         assert!(matches!(
-            f.next_finite(),
+            f.next_finite().map(|r| r.map_err(BadField::kind)),
             Some(Err(NavInputErrorKind::EmptyField))
         ));
         assert!(f.next_finite().is_none());

@@ -50,7 +50,7 @@ impl<const N: usize> Table<N> {
             let mut count = 0;
             for (i, r) in row.iter_mut().enumerate() {
                 let Some(v) = fields.next_finite() else { break };
-                *r = v.map_err(|k| self.lines.error(Some(self.names[i]), k))?;
+                *r = v.map_err(|bad| self.lines.error(Some(self.names[i]), bad.kind()))?;
                 count = i + 1;
             }
             if count < N {
