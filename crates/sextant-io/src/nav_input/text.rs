@@ -12,7 +12,7 @@ const CHUNK: usize = 1 << 18;
 
 /// Reads a text source line by line, skipping blank lines and dropping the line end (LF or
 /// CR LF) and a UTF-8 byte-order mark on the first line. Lines are slices of one reused
-/// buffer (no copy per line); lines are found with `memchr`.
+/// buffer (no copy per line).
 pub(crate) struct LineReader {
     source: Box<dyn Read>,
     buf: Vec<u8>,
@@ -79,7 +79,7 @@ impl LineReader {
     #[inline]
     pub(crate) fn next_line(&mut self) -> Result<bool, NavInputError> {
         loop {
-            let (from, mut to) = match memchr::memchr(b'\n', &self.buf[self.start..self.end]) {
+            let (from, mut to) = match find_newline(&self.buf[self.start..self.end]) {
                 Some(k) => {
                     let line = (self.start, self.start + k);
                     self.start += k + 1;
@@ -143,6 +143,32 @@ impl LineReader {
     pub(crate) fn error(&self, field: Option<&str>, kind: NavInputErrorKind) -> NavInputError {
         NavInputError::new(&self.file, self.line_no, field, kind)
     }
+}
+
+/// Index of the first LF in `hay`: a SWAR scan of the first 64 bytes (most lines are short,
+/// where a call into `memchr` costs more than the search), then `memchr`.
+#[inline(always)]
+fn find_newline(hay: &[u8]) -> Option<usize> {
+    const LF: u64 = 0x0A0A_0A0A_0A0A_0A0A;
+    const LOW: u64 = 0x0101_0101_0101_0101;
+    const HIGH: u64 = 0x8080_8080_8080_8080;
+    let mut i = 0;
+    while i < 64 {
+        let Some(chunk) = hay.get(i..i + 8) else {
+            break;
+        };
+        let mut word = [0u8; 8];
+        word.copy_from_slice(chunk);
+        // Zero bytes of x = word ^ LF mark LF: (x − 0x01…) & !x & 0x80… is non-zero exactly
+        // when some byte of x is zero, and its lowest set bit is at the first zero byte.
+        let x = u64::from_le_bytes(word) ^ LF;
+        let zero = x.wrapping_sub(LOW) & !x & HIGH;
+        if zero != 0 {
+            return Some(i + (zero.trailing_zeros() / 8) as usize);
+        }
+        i += 8;
+    }
+    memchr::memchr(b'\n', &hay[i..]).map(|k| i + k)
 }
 
 /// Splits a comma-separated line into fields with surrounding spaces and tabs removed.
@@ -556,6 +582,25 @@ mod tests {
             self.1 += n;
             Ok(n)
         }
+    }
+
+    #[test]
+    fn newline_search_finds_the_first_lf() {
+        for len in 0..150 {
+            for at in [0, 1, 7, 8, 9, 63, 64, 65, 100] {
+                let mut hay = vec![b'x'; len];
+                if at < len {
+                    hay[at] = b'\n';
+                    if at + 1 < len {
+                        hay[at + 1] = b'\n';
+                    }
+                }
+                let expected = hay.iter().position(|&b| b == b'\n');
+                assert_eq!(find_newline(&hay), expected, "{len} {at}");
+            }
+        }
+        // Bytes 0x0B (LF + 1) and 0x8A must not be taken for LF.
+        assert_eq!(find_newline(b"\x0b\x8a\x09\x0a"), Some(3));
     }
 
     #[test]

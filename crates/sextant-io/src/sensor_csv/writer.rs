@@ -103,26 +103,62 @@ fn write_fixed(buf: &mut Vec<u8>, v: f64, decimals: u8) {
         let _ = write!(buf, "{v:.d$}");
         return;
     };
-    if negative {
-        buf.push(b'-');
-    }
-    let mut digits = [b'0'; 24];
+    // Right to left into a small stage, two digits at a time: the d decimals (zero-padded),
+    // the point, the integer digits (at least one), the sign; then one copy.
+    let mut stage = [0u8; 32];
+    let mut pos = stage.len();
     let mut n = q;
-    let mut len = 0;
-    while n > 0 {
-        digits[23 - len] = b'0' + (n % 10) as u8;
+    let mut left = d;
+    while left >= 2 {
+        pos -= 2;
+        stage[pos..pos + 2].copy_from_slice(pair((n % 100) as usize));
+        n /= 100;
+        left -= 2;
+    }
+    if left == 1 {
+        pos -= 1;
+        stage[pos] = b'0' + (n % 10) as u8;
         n /= 10;
-        len += 1;
     }
-    // At least one digit before the point.
-    let len = len.max(d + 1);
-    let text = &digits[24 - len..];
-    let (int, frac) = text.split_at(len - d);
-    buf.extend_from_slice(int);
     if d > 0 {
-        buf.push(b'.');
-        buf.extend_from_slice(frac);
+        pos -= 1;
+        stage[pos] = b'.';
     }
+    while n >= 100 {
+        pos -= 2;
+        stage[pos..pos + 2].copy_from_slice(pair((n % 100) as usize));
+        n /= 100;
+    }
+    if n >= 10 {
+        pos -= 2;
+        stage[pos..pos + 2].copy_from_slice(pair(n as usize));
+    } else {
+        pos -= 1;
+        stage[pos] = b'0' + n as u8;
+    }
+    if negative {
+        pos -= 1;
+        stage[pos] = b'-';
+    }
+    buf.extend_from_slice(&stage[pos..]);
+}
+
+/// "00", "01", …, "99".
+const DIGIT_PAIRS: [u8; 200] = {
+    let mut t = [0u8; 200];
+    let mut i = 0;
+    while i < 100 {
+        t[2 * i] = b'0' + (i / 10) as u8;
+        t[2 * i + 1] = b'0' + (i % 10) as u8;
+        i += 1;
+    }
+    t
+};
+
+/// The two digits of `n` < 100.
+#[inline(always)]
+fn pair(n: usize) -> &'static [u8] {
+    &DIGIT_PAIRS[2 * n..2 * n + 2]
 }
 
 #[cfg(test)]
