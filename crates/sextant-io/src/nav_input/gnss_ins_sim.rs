@@ -335,6 +335,7 @@ impl<const N: usize> SimFile<N> {
     }
 
     /// The next row of the file that drives the lockstep, or `None` at its end.
+    #[inline]
     fn lead(&mut self) -> Result<Option<[f64; N]>, NavInputError> {
         if self.lines.next_line()? {
             self.row().map(Some)
@@ -344,6 +345,7 @@ impl<const N: usize> SimFile<N> {
     }
 
     /// The row matching the lead file's current row.
+    #[inline]
     fn follow(&mut self, lead: &LineReader) -> Result<[f64; N], NavInputError> {
         if self.lines.next_line()? {
             self.row()
