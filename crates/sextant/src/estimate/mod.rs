@@ -22,6 +22,7 @@ pub mod kalman;
 pub mod least_squares;
 pub mod observers;
 pub mod pid;
+pub mod rts_node;
 pub mod ukf;
 
 pub use error::EstimateError;
@@ -31,6 +32,7 @@ pub use least_squares::{
     LsSolution, NlsSolution, Weighting,
 };
 pub use pid::{AntiWindup, Pid, PidConfig};
+pub use rts_node::RtsNode;
 pub use ukf::{MerweSigmaPoints, UnscentedKalmanFilter};
 
 /// The extended Kalman filter is the [`KalmanFilter`] type driven through its nonlinear methods

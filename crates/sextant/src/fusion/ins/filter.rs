@@ -1,0 +1,930 @@
+//! [`GnssIns`]: the loosely coupled error-state extended Kalman filter (primer sections
+//! 2.8–2.10): strapdown mechanization at every IMU sample, covariance propagation in blocks,
+//! sequential scalar Joseph updates, feedback of every correction into the nominal state.
+
+use super::alignment::{attitude, level, yaw_for_azimuth, AlignSums, HeadingSource};
+use super::error::InsFilterError;
+use super::gating::{
+    gate_and_update, Gate, Linearized, MeasurementKind, MeasurementOutcome, PartOutcome, Verdict,
+};
+use super::history::{History, Snapshot};
+use super::measurement::gnss::GnssMeasurement;
+use super::measurement::heading::HeadingMeasurement;
+use super::measurement::zupt::StaticDetector;
+use super::measurement::{baro, gnss, heading, magnetometer, nhc, zupt};
+use super::params::{InsParams, SiParams, StateLayout, ATT, BA, BG, POS, VEL};
+use super::process::{
+    process_noise_diag, propagate_covariance, system_matrix, transition, IntervalSums,
+};
+use super::state::NominalState;
+use crate::attitude::Euler321;
+use crate::earth::magnetic::{DateRange, MagneticModel};
+use crate::earth::Lla;
+use crate::estimate::RtsNode;
+use crate::ins::{ImuIncrement, InsState, Mechanization};
+use crate::math::{atan2, hypot, sqrt};
+use core::f64::consts::PI;
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// Seconds without an accepted GNSS fix after which [`SolutionFlags::gnss_outage`] is set.
+pub const GNSS_OUTAGE_S: f64 = 2.0;
+
+/// What one IMU sample did.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImuStatus {
+    /// Whether the filter is aligned (navigating).
+    pub aligned: bool,
+    /// Whether alignment completed at this sample.
+    pub just_aligned: bool,
+    /// The static detector's verdict when a window closed at this sample.
+    pub static_window: Option<bool>,
+    /// The ZUPT (main) / ZARU (second) applied at this sample, if any.
+    pub zupt: Option<MeasurementOutcome>,
+    /// The non-holonomic constraint applied at this sample, if any.
+    pub nhc: Option<MeasurementOutcome>,
+    /// Whether the covariance was propagated at this sample.
+    pub covariance_propagated: bool,
+}
+
+/// Status flags of a [`Solution`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SolutionFlags {
+    /// Aligned and navigating.
+    pub aligned: bool,
+    /// The last static-detector window was static (ZUPT/ZARU active).
+    pub static_detected: bool,
+    /// No GNSS fix was used in the last [`GNSS_OUTAGE_S`].
+    pub gnss_outage: bool,
+    /// Heading information (dual antenna, magnetometer, or GNSS velocity under horizontal
+    /// acceleration) arrived within `heading_observable_window_s`.
+    pub heading_observable: bool,
+}
+
+/// The filter's output at the latest IMU sample.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Solution {
+    /// Time, s.
+    pub t_s: f64,
+    /// Nominal state (meaningful only when `flags.aligned`).
+    pub state: NominalState,
+    /// Yaw, pitch, roll of the body (vehicle) frame.
+    pub euler: Euler321,
+    /// 1-σ of the position, north, east, down, m.
+    pub sigma_pos_ned_m: Vector3<f64>,
+    /// 1-σ of the velocity, m/s.
+    pub sigma_v_ned_m_s: Vector3<f64>,
+    /// 1-σ of the attitude error about north, east, down, rad (≈ roll, pitch, yaw σ when level
+    /// and heading north; the down component is the yaw σ for any heading).
+    pub sigma_att_ned_rad: Vector3<f64>,
+    /// 1-σ of the gyro bias, rad/s.
+    pub sigma_gyro_bias_rad_s: Vector3<f64>,
+    /// 1-σ of the accelerometer bias, m/s².
+    pub sigma_accel_bias_m_s2: Vector3<f64>,
+    /// Flags.
+    pub flags: SolutionFlags,
+    /// How the heading was initialized (`None` before alignment).
+    pub heading_source: Option<HeadingSource>,
+}
+
+/// Consecutive-rejection counters, one per measurement kind.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct Rejections {
+    gnss_pos: u32,
+    gnss_vel: u32,
+    heading: u32,
+    mag: u32,
+    baro: u32,
+}
+
+/// The loosely coupled GNSS/INS error-state EKF with `N` error states (15 plus the optional
+/// blocks enabled in [`InsParams`]; see [`StateLayout`]).
+#[derive(Debug, Clone)]
+pub struct GnssIns<const N: usize> {
+    params: InsParams,
+    si: SiParams,
+    layout: StateLayout,
+    tau: (f64, f64, f64),
+    c_bs: Matrix3<f64>,
+    mech: Mechanization,
+    state: NominalState,
+    heading_source: Option<HeadingSource>,
+    t_s: Option<f64>,
+    last_dt_s: f64,
+    p: SMatrix<f64, N, N>,
+    q_diag: SVector<f64, N>,
+    f_last: SMatrix<f64, N, N>,
+    sums: IntervalSums,
+    history: History,
+    detector: StaticDetector,
+    last_static: bool,
+    last_omega_b: Vector3<f64>,
+    align: AlignSums,
+    align_fix: Option<GnssMeasurement>,
+    align_heading: Option<HeadingMeasurement>,
+    declination_rad: Option<f64>,
+    rejections: Rejections,
+    last_gnss_used_t: f64,
+    last_heading_info_t: f64,
+    last_excitation_t: f64,
+    last_mag_t: f64,
+    node_pending: Option<(RtsNode<N>, NominalState)>,
+    node_ready: Option<(RtsNode<N>, NominalState)>,
+}
+
+fn diag3<const N: usize>(p: &SMatrix<f64, N, N>, i: usize) -> Vector3<f64> {
+    Vector3::new(
+        sqrt(p[(i, i)]),
+        sqrt(p[(i + 1, i + 1)]),
+        sqrt(p[(i + 2, i + 2)]),
+    )
+}
+
+impl<const N: usize> GnssIns<N> {
+    /// A filter, unaligned until alignment completes (immediately at the first IMU sample when
+    /// `params.initial_state` is given).
+    ///
+    /// # Errors
+    /// [`InsFilterError::Param`] for an invalid parameter, [`InsFilterError::StateDimension`]
+    /// when `N` does not match the enabled states.
+    pub fn new(params: InsParams) -> Result<Self, InsFilterError> {
+        let si = params.si_units()?;
+        let layout = StateLayout::from_params(&params);
+        if layout.n != N {
+            return Err(InsFilterError::StateDimension {
+                n: N,
+                needed: layout.n,
+            });
+        }
+        let tau = (
+            params.gyro_bias_corr_time_s,
+            params.accel_bias_corr_time_s,
+            params.scale_factor_corr_time_s,
+        );
+        let [r, p, y] = params.imu_mounting_rpy_deg;
+        let c_sb = Euler321::from_deg(y, p, r)
+            .map_err(|_| InsFilterError::Param {
+                name: "imu_mounting_rpy_deg",
+                value: p,
+                expected: "pitch within ±90°",
+            })?
+            .to_dcm();
+        let placeholder = NominalState::new(
+            0.0,
+            Lla::new(0.0, 0.0, 0.0).map_err(|_| InsFilterError::NonFinite {
+                what: "origin",
+                value: 0.0,
+            })?,
+            Vector3::zeros(),
+            nalgebra::UnitQuaternion::identity(),
+            layout,
+        );
+        Ok(Self {
+            si,
+            layout,
+            tau,
+            c_bs: c_sb.matrix().transpose(),
+            mech: Mechanization::new(params.compensation),
+            state: placeholder,
+            heading_source: None,
+            t_s: None,
+            last_dt_s: 0.0,
+            p: SMatrix::zeros(),
+            q_diag: process_noise_diag(&layout, &si, tau),
+            f_last: SMatrix::zeros(),
+            sums: IntervalSums::zero(),
+            history: History::new(params.max_delay_s),
+            detector: StaticDetector::new(
+                params.static_window_s,
+                params.static_accel_std_m_s2,
+                si.static_gyro_max_rad_s,
+            ),
+            last_static: false,
+            last_omega_b: Vector3::zeros(),
+            align: AlignSums::new(),
+            align_fix: None,
+            align_heading: None,
+            declination_rad: params.magnetic_declination_deg.map(|d| d * PI / 180.0),
+            rejections: Rejections::default(),
+            last_gnss_used_t: f64::NEG_INFINITY,
+            last_heading_info_t: f64::NEG_INFINITY,
+            last_excitation_t: f64::NEG_INFINITY,
+            last_mag_t: f64::NEG_INFINITY,
+            node_pending: None,
+            node_ready: None,
+            params,
+        })
+    }
+
+    /// The state layout.
+    pub fn layout(&self) -> StateLayout {
+        self.layout
+    }
+
+    /// The error-state covariance (meaningful once aligned).
+    pub fn covariance(&self) -> &SMatrix<f64, N, N> {
+        &self.p
+    }
+
+    /// Whether the filter is aligned.
+    pub fn is_aligned(&self) -> bool {
+        self.heading_source.is_some()
+    }
+
+    /// `x ⊕ δx` ([`NominalState::inject`]), the smoother's injection.
+    pub fn inject(state: &NominalState, dx: &SVector<f64, N>) -> NominalState {
+        state.inject(dx)
+    }
+
+    /// One IMU sample at `t_s` covering (t_prev, t_s], in the sensor frame (the mounting
+    /// rotation is applied here). Samples must come in increasing time order.
+    ///
+    /// # Errors
+    /// [`InsFilterError::TimeNotIncreasing`], [`InsFilterError::NonFinite`],
+    /// [`InsFilterError::Mechanization`] (NaN increment, dt ≤ 0, position out of range). On
+    /// error the filter is unchanged.
+    pub fn imu(&mut self, t_s: f64, inc: &ImuIncrement) -> Result<ImuStatus, InsFilterError> {
+        if !t_s.is_finite() {
+            return Err(InsFilterError::NonFinite {
+                what: "IMU time t_s",
+                value: t_s,
+            });
+        }
+        if let Some(prev) = self.t_s {
+            if t_s <= prev {
+                return Err(InsFilterError::TimeNotIncreasing {
+                    t_s,
+                    previous_s: prev,
+                });
+            }
+        }
+        inc.validate()?;
+        let dt = inc.dt_s;
+        let s = &self.state;
+        let mut dth = self.c_bs * inc.delta_theta_b_rad - s.gyro_bias_rad_s * dt;
+        let mut dv = self.c_bs * inc.delta_v_b_m_s - s.accel_bias_m_s2 * dt;
+        if self.layout.gyro_scale.is_some() {
+            dth.component_div_assign(&(Vector3::repeat(1.0) + s.gyro_scale));
+            dv.component_div_assign(&(Vector3::repeat(1.0) + s.accel_scale));
+        }
+        let omega_b = dth / dt;
+        let f_b = dv / dt;
+        let window = self.detector.add(&omega_b, &f_b, dt);
+        let mut status = ImuStatus {
+            aligned: self.is_aligned(),
+            just_aligned: false,
+            static_window: window.map(|w| w.is_static),
+            zupt: None,
+            nhc: None,
+            covariance_propagated: false,
+        };
+
+        if !self.is_aligned() {
+            if let Some(init) = self.params.initial_state {
+                self.t_s = Some(t_s);
+                self.last_dt_s = dt;
+                self.start(init, t_s, None, HeadingSource::Initial);
+                status.aligned = true;
+                status.just_aligned = true;
+                return Ok(status);
+            }
+            self.align.sum_f_b += f_b;
+            self.align.n += 1.0;
+            self.align.static_time_s += dt;
+            if let Some(w) = window {
+                self.last_static = w.is_static;
+                self.align.last_window_f_b = Some(w.mean_f_b);
+                if !w.is_static {
+                    let last = self.align.last_window_f_b;
+                    self.align = AlignSums::new();
+                    self.align.last_window_f_b = last;
+                }
+            }
+            self.t_s = Some(t_s);
+            self.last_dt_s = dt;
+            self.last_omega_b = omega_b;
+            if self.try_align(t_s) {
+                status.aligned = true;
+                status.just_aligned = true;
+            }
+            return Ok(status);
+        }
+
+        // Mechanization (unchanged filter on error).
+        let mut ins = InsState {
+            lla: self.state.lla,
+            v_ned_m_s: self.state.v_ned_m_s,
+            q_nb: self.state.q_nb,
+        };
+        let mut mech = self.mech;
+        let c_nb = self.state.q_nb.to_rotation_matrix().into_inner();
+        mech.step(
+            &mut ins,
+            &ImuIncrement {
+                dt_s: dt,
+                delta_theta_b_rad: dth,
+                delta_v_b_m_s: dv,
+            },
+        )?;
+        self.mech = mech;
+        self.state.lla = ins.lla;
+        self.state.v_ned_m_s = ins.v_ned_m_s;
+        self.state.q_nb = ins.q_nb;
+        self.state.t_s = t_s;
+        self.t_s = Some(t_s);
+        self.last_dt_s = dt;
+        self.last_omega_b = omega_b;
+        self.sums
+            .add(&c_nb, &dth, &dv, dt, self.layout.gyro_scale.is_some());
+        let f_n = c_nb * f_b;
+        if hypot(f_n.x, f_n.y) > self.params.heading_observable_accel_m_s2 {
+            self.last_excitation_t = t_s;
+        }
+        self.history.push(self.snapshot());
+
+        if self.sums.dt_s >= self.params.covariance_interval_s * (1.0 - 1e-9) {
+            self.propagate();
+            status.covariance_propagated = true;
+            if self.params.nhc_enabled {
+                status.nhc = Some(self.apply_nhc(t_s));
+            }
+        }
+        if let Some(w) = window {
+            let speed = self.state.v_ned_m_s.norm();
+            self.last_static = w.is_static && speed < self.params.static_max_speed_m_s;
+            if self.last_static {
+                status.zupt = Some(self.apply_zupt(t_s, &w.mean_omega_b));
+            }
+        }
+        Ok(status)
+    }
+
+    fn snapshot(&self) -> Snapshot {
+        Snapshot {
+            t_s: self.state.t_s,
+            lla: self.state.lla,
+            v: self.state.v_ned_m_s,
+            q_nb: self.state.q_nb,
+            omega_ib_b: self.last_omega_b,
+        }
+    }
+
+    /// Starts navigating from `state` with an honest initial covariance.
+    fn start(
+        &mut self,
+        mut state: NominalState,
+        t_s: f64,
+        sigmas: Option<[Vector3<f64>; 3]>,
+        source: HeadingSource,
+    ) {
+        state.t_s = t_s;
+        state.layout = self.layout;
+        let [sp, sv, sa] = sigmas.unwrap_or([
+            Vector3::repeat(self.params.initial_pos_sigma_m),
+            Vector3::repeat(self.params.initial_vel_sigma_m_s),
+            Vector3::new(
+                self.si.initial_tilt_sigma_rad,
+                self.si.initial_tilt_sigma_rad,
+                self.si.initial_yaw_sigma_rad,
+            ),
+        ]);
+        let mut p = SMatrix::<f64, N, N>::zeros();
+        for i in 0..3 {
+            p[(POS + i, POS + i)] = sp[i] * sp[i];
+            p[(VEL + i, VEL + i)] = sv[i] * sv[i];
+            p[(ATT + i, ATT + i)] = sa[i] * sa[i];
+            p[(BG + i, BG + i)] = self.si.gyro_bias_init_rad_s * self.si.gyro_bias_init_rad_s;
+            p[(BA + i, BA + i)] = self.si.accel_bias_init_m_s2 * self.si.accel_bias_init_m_s2;
+        }
+        let mut set = |idx: Option<usize>, sigma: f64| {
+            if let Some(k) = idx {
+                for i in 0..3 {
+                    p[(k + i, k + i)] = sigma * sigma;
+                }
+            }
+        };
+        set(self.layout.gyro_scale, self.si.gyro_sf_sigma);
+        set(self.layout.accel_scale, self.si.accel_sf_sigma);
+        set(self.layout.lever_arm, self.params.lever_arm_sigma_m);
+        set(self.layout.mounting, self.si.mounting_sigma_rad);
+        if self.layout.lever_arm.is_none() || state.lever_arm_b_m == Vector3::zeros() {
+            state.lever_arm_b_m = self.params.gnss_lever_arm_b_m;
+        }
+        self.p = p;
+        self.state = state;
+        self.heading_source = Some(source);
+        self.mech = Mechanization::new(self.params.compensation);
+        self.sums = IntervalSums::zero();
+        self.history.clear();
+        self.history.push(self.snapshot());
+        self.last_heading_info_t = t_s;
+        if self.declination_rad.is_none()
+            && self.params.magnetometer != super::params::MagnetometerUse::Off
+        {
+            self.declination_rad = self.wmm_declination(&state.lla);
+        }
+        if self.params.smoothing {
+            let node = RtsNode {
+                t_s,
+                phi_from_prev: SMatrix::identity(),
+                p_prior: p,
+                dx_injected: SVector::zeros(),
+                p_post: p,
+            };
+            self.node_pending = Some((node, state));
+        }
+    }
+
+    fn wmm_declination(&self, lla: &Lla) -> Option<f64> {
+        MagneticModel::default()
+            .field_with(
+                lla.lat_rad(),
+                lla.lon_rad(),
+                lla.alt_m(),
+                self.params.magnetic_decimal_year,
+                DateRange::Extrapolate,
+            )
+            .ok()
+            .map(|f| f.declination_rad)
+    }
+
+    /// Tries to complete the alignment at `t_s`; true if it did.
+    fn try_align(&mut self, t_s: f64) -> bool {
+        let Some(fix) = self.align_fix else {
+            return false;
+        };
+        let Ok(lla) = Lla::new(fix.lat_rad, fix.lon_rad, fix.alt_m) else {
+            return false;
+        };
+        let static_ready = self.align.static_time_s >= self.params.align_static_time_s;
+        let tilt_sigma = (self.si.accel_bias_init_m_s2 / 9.8).max(0.05 * PI / 180.0);
+        if static_ready {
+            let Some(f) = self.align.mean_f_b() else {
+                return false;
+            };
+            let (roll, pitch) = level(&f);
+            let heading = if let Some(h) = self.align_heading {
+                Some((
+                    yaw_for_azimuth(roll, pitch, &h.baseline_b_m, h.heading_rad),
+                    h.sigma_heading_rad,
+                    HeadingSource::DualAntenna,
+                ))
+            } else if let (Some(m), true) = (
+                self.align.mean_mag_b(),
+                self.params.magnetometer != super::params::MagnetometerUse::Off,
+            ) {
+                let d = self.declination_rad.or_else(|| self.wmm_declination(&lla));
+                self.declination_rad = d;
+                d.map(|d| {
+                    (
+                        yaw_for_azimuth(roll, pitch, &m, d),
+                        self.si.mag_sigma_rad,
+                        HeadingSource::Magnetometer,
+                    )
+                })
+            } else {
+                None
+            };
+            if let Some((yaw, sy, src)) = heading {
+                let st = NominalState::new(
+                    t_s,
+                    lla,
+                    Vector3::zeros(),
+                    attitude(yaw, pitch, roll),
+                    self.layout,
+                );
+                let sv = 0.1;
+                self.start(
+                    st,
+                    t_s,
+                    Some([
+                        fix.sigma_ned_m,
+                        Vector3::repeat(sv),
+                        Vector3::new(tilt_sigma, tilt_sigma, sy),
+                    ]),
+                    src,
+                );
+                return true;
+            }
+        }
+        // In-motion alignment from the GNSS course.
+        let Some(v) = fix.v_ned_m_s.filter(|_| fix.velocity_valid()) else {
+            return false;
+        };
+        let speed_h = hypot(v.x, v.y);
+        if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
+            return false;
+        }
+        let yaw = atan2(v.y, v.x);
+        let pitch = atan2(-v.z, speed_h);
+        let roll = self
+            .align
+            .last_window_f_b
+            .map(|f| level(&f).0)
+            .unwrap_or(0.0);
+        let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
+        let lla = Lla::new(
+            lla.lat_rad() + super::state::ned_to_dlla(&lla, &(v * dt)).0,
+            lla.lon_rad() + super::state::ned_to_dlla(&lla, &(v * dt)).1,
+            lla.alt_m() - v.z * dt,
+        )
+        .unwrap_or(lla);
+        let st = NominalState::new(t_s, lla, v, attitude(yaw, pitch, roll), self.layout);
+        let ts = self.si.initial_tilt_sigma_rad;
+        self.start(
+            st,
+            t_s,
+            Some([
+                fix.sigma_ned_m,
+                fix.sigma_v_ned_m_s * 2.0,
+                Vector3::new(ts, ts, self.si.align_course_sigma_rad),
+            ]),
+            HeadingSource::Course,
+        );
+        true
+    }
+
+    /// Propagates the covariance over the accumulated interval.
+    fn propagate(&mut self) {
+        let t = self.sums.dt_s;
+        if t <= 0.0 {
+            return;
+        }
+        let f: SMatrix<f64, N, N> = system_matrix(
+            &self.layout,
+            self.tau,
+            &self.state.lla,
+            &self.state.v_ned_m_s,
+            &self.sums,
+        );
+        let phi = transition(&f, t);
+        propagate_covariance(&mut self.p, &phi, &self.q_diag, t);
+        self.f_last = f;
+        self.sums = IntervalSums::zero();
+        if self.params.smoothing {
+            self.node_ready = self.node_pending.take();
+            let node = RtsNode {
+                t_s: self.state.t_s,
+                phi_from_prev: phi,
+                p_prior: self.p,
+                dx_injected: SVector::zeros(),
+                p_post: self.p,
+            };
+            self.node_pending = Some((node, self.state));
+        }
+    }
+
+    /// Common checks of a measurement at `t_valid`; the nominal state there.
+    fn prepare(&mut self, t_valid: f64) -> Result<(Snapshot, f64), Verdict> {
+        if !t_valid.is_finite() {
+            return Err(Verdict::RejectedInvalid);
+        }
+        if !self.is_aligned() {
+            return Err(Verdict::NotAligned);
+        }
+        let now = self.state.t_s;
+        let delay = now - t_valid;
+        if delay > self.params.max_delay_s {
+            return Err(Verdict::RejectedTooOld);
+        }
+        if delay < -0.5 * self.last_dt_s - 1e-9 {
+            return Err(Verdict::RejectedAhead);
+        }
+        self.propagate();
+        if delay <= 1e-9 {
+            return Ok((self.snapshot(), 0.0));
+        }
+        self.history
+            .at(t_valid)
+            .map(|s| (s, delay))
+            .ok_or(Verdict::RejectedTooOld)
+    }
+
+    /// Gates and applies `m` (rows taken at a time `delay` s in the past: `H ← H (I − F Δt)`),
+    /// injecting the correction.
+    fn update<const M: usize>(
+        &mut self,
+        mut m: Linearized<N, M>,
+        delay: f64,
+        force: bool,
+    ) -> PartOutcome {
+        if delay > 0.0 {
+            for h in m.h.iter_mut() {
+                let hf = self.f_last.tr_mul(h);
+                *h -= hf * delay;
+            }
+        }
+        let gate = Gate {
+            reject_nis: self.si.gate_nis[M.min(3) - 1],
+            downweight_nis: self.si.downweight_nis[M.min(3) - 1],
+            force,
+        };
+        let mut dx = SVector::<f64, N>::zeros();
+        let out = gate_and_update(&mut self.p, &mut dx, &m, gate);
+        if out.verdict.used() {
+            self.feed_back(&dx);
+        }
+        out
+    }
+
+    /// Injects `dx` into the nominal state and the history (error-state reset).
+    fn feed_back(&mut self, dx: &SVector<f64, N>) {
+        self.state = self.state.inject(dx);
+        let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
+        self.history.correct(&v3(POS), &v3(VEL), &v3(ATT));
+        if let Some((node, st)) = self.node_pending.as_mut() {
+            node.dx_injected += dx;
+            node.p_post = self.p;
+            *st = self.state;
+        }
+    }
+
+    fn count(counter: &mut u32, out: &PartOutcome) {
+        if out.verdict == Verdict::RejectedGate {
+            *counter += 1;
+        } else if out.verdict.used() {
+            *counter = 0;
+        }
+    }
+
+    /// A GNSS fix: position (main part) and velocity (second part) at the antenna, each gated
+    /// and applied at the fix's time of validity. Before alignment the fix feeds the alignment.
+    pub fn gnss(&mut self, m: &GnssMeasurement) -> MeasurementOutcome {
+        let t_valid = m.t_s - self.params.gnss_latency_s;
+        let vel_dof = m.v_ned_m_s.map(|_| 3u8);
+        if !m.position_valid() {
+            return MeasurementOutcome::all(
+                MeasurementKind::Gnss,
+                t_valid,
+                Verdict::RejectedInvalid,
+                3,
+                vel_dof,
+            );
+        }
+        if !self.is_aligned() {
+            self.align_fix = Some(*m);
+            if let Some(t) = self.t_s {
+                self.try_align(t);
+            }
+            return MeasurementOutcome::all(
+                MeasurementKind::Gnss,
+                t_valid,
+                Verdict::NotAligned,
+                3,
+                vel_dof,
+            );
+        }
+        let (snap, delay) = match self.prepare(t_valid) {
+            Ok(x) => x,
+            Err(v) => {
+                return MeasurementOutcome::all(MeasurementKind::Gnss, t_valid, v, 3, vel_dof)
+            }
+        };
+        let lever = self.state.lever_arm_b_m;
+        let force = self.rejections.gnss_pos >= self.params.max_consecutive_rejections;
+        let pos = self.update(gnss::position(&self.layout, &snap, &lever, m), delay, force);
+        Self::count(&mut self.rejections.gnss_pos, &pos);
+        let vel = m.v_ned_m_s.map(|v| {
+            if !m.velocity_valid() {
+                return PartOutcome::skipped(Verdict::RejectedInvalid, 3);
+            }
+            let snap = self.history.at(t_valid).unwrap_or(snap);
+            let lever = self.state.lever_arm_b_m;
+            let force = self.rejections.gnss_vel >= self.params.max_consecutive_rejections;
+            let out = self.update(
+                gnss::velocity(&self.layout, &snap, &lever, &v, &m.sigma_v_ned_m_s),
+                delay,
+                force,
+            );
+            Self::count(&mut self.rejections.gnss_vel, &out);
+            out
+        });
+        if pos.verdict.used() || vel.is_some_and(|v| v.verdict.used()) {
+            self.last_gnss_used_t = t_valid;
+        }
+        if vel.is_some_and(|v| v.verdict.used()) && self.state.t_s - self.last_excitation_t < 1.0 {
+            self.last_heading_info_t = self.state.t_s;
+        }
+        MeasurementOutcome {
+            kind: MeasurementKind::Gnss,
+            t_valid_s: t_valid,
+            main: pos,
+            second: vel,
+        }
+    }
+
+    /// A dual-antenna heading (main) and pitch (second). Before alignment it feeds the
+    /// alignment.
+    pub fn heading(&mut self, m: &HeadingMeasurement) -> MeasurementOutcome {
+        let pitch_dof = m.pitch_rad.map(|_| 1u8);
+        if !m.valid() {
+            return MeasurementOutcome::all(
+                MeasurementKind::Heading,
+                m.t_s,
+                Verdict::RejectedInvalid,
+                1,
+                pitch_dof,
+            );
+        }
+        if !self.is_aligned() {
+            self.align_heading = Some(*m);
+            return MeasurementOutcome::all(
+                MeasurementKind::Heading,
+                m.t_s,
+                Verdict::NotAligned,
+                1,
+                pitch_dof,
+            );
+        }
+        let (snap, delay) = match self.prepare(m.t_s) {
+            Ok(x) => x,
+            Err(v) => {
+                return MeasurementOutcome::all(MeasurementKind::Heading, m.t_s, v, 1, pitch_dof)
+            }
+        };
+        let force = self.rejections.heading >= self.params.max_consecutive_rejections;
+        let main = self.update(
+            heading::heading(&snap, &m.baseline_b_m, m.heading_rad, m.sigma_heading_rad),
+            delay,
+            force,
+        );
+        Self::count(&mut self.rejections.heading, &main);
+        let second = m.pitch_rad.map(|p| {
+            let snap = self.history.at(m.t_s).unwrap_or(snap);
+            self.update(
+                heading::pitch(&snap, &m.baseline_b_m, p, m.sigma_pitch_rad),
+                delay,
+                force,
+            )
+        });
+        if main.verdict.used() {
+            self.last_heading_info_t = self.state.t_s;
+        }
+        MeasurementOutcome {
+            kind: MeasurementKind::Heading,
+            t_valid_s: m.t_s,
+            main,
+            second,
+        }
+    }
+
+    /// A magnetometer sample (sensor frame, µT). Used per [`InsParams::magnetometer`], at
+    /// most every `mag_min_interval_s`; before alignment it is averaged for the initial
+    /// heading.
+    pub fn magnetometer(&mut self, t_s: f64, mag_b_ut: &Vector3<f64>) -> MeasurementOutcome {
+        use super::params::MagnetometerUse;
+        let out =
+            |v: Verdict| MeasurementOutcome::all(MeasurementKind::Magnetometer, t_s, v, 1, None);
+        if !t_s.is_finite() || !mag_b_ut.iter().all(|c| c.is_finite()) || mag_b_ut.norm() == 0.0 {
+            return out(Verdict::RejectedInvalid);
+        }
+        if self.params.magnetometer == MagnetometerUse::Off {
+            return out(Verdict::Unused);
+        }
+        let m_b = self.c_bs * mag_b_ut;
+        if !self.is_aligned() {
+            self.align.sum_mag_b += m_b;
+            self.align.n_mag += 1.0;
+            return out(Verdict::NotAligned);
+        }
+        let wanted = match self.params.magnetometer {
+            MagnetometerUse::Always => true,
+            MagnetometerUse::AlignmentAndStatic => self.last_static,
+            MagnetometerUse::Off => false,
+        };
+        if !wanted || t_s - self.last_mag_t < self.params.mag_min_interval_s {
+            return out(Verdict::Unused);
+        }
+        let Some(d) = self
+            .declination_rad
+            .or_else(|| self.wmm_declination(&self.state.lla))
+        else {
+            return out(Verdict::Unused);
+        };
+        self.declination_rad = Some(d);
+        let (snap, delay) = match self.prepare(t_s) {
+            Ok(x) => x,
+            Err(v) => return out(v),
+        };
+        self.last_mag_t = t_s;
+        let force = self.rejections.mag >= self.params.max_consecutive_rejections;
+        let main = self.update(
+            magnetometer::mag_heading(&snap, &m_b, d, self.si.mag_sigma_rad),
+            delay,
+            force,
+        );
+        Self::count(&mut self.rejections.mag, &main);
+        if main.verdict.used() {
+            self.last_heading_info_t = self.state.t_s;
+        }
+        MeasurementOutcome {
+            kind: MeasurementKind::Magnetometer,
+            t_valid_s: t_s,
+            main,
+            second: None,
+        }
+    }
+
+    /// A barometric altitude (converted to ellipsoidal height by the caller), m, with 1-σ.
+    pub fn baro(&mut self, t_s: f64, alt_m: f64, sigma_m: f64) -> MeasurementOutcome {
+        let out = |v: Verdict| MeasurementOutcome::all(MeasurementKind::Baro, t_s, v, 1, None);
+        if !(alt_m.is_finite() && sigma_m.is_finite() && sigma_m > 0.0) {
+            return out(Verdict::RejectedInvalid);
+        }
+        let (snap, delay) = match self.prepare(t_s) {
+            Ok(x) => x,
+            Err(v) => return out(v),
+        };
+        let force = self.rejections.baro >= self.params.max_consecutive_rejections;
+        let main = self.update(baro::baro(&snap, alt_m, sigma_m), delay, force);
+        Self::count(&mut self.rejections.baro, &main);
+        MeasurementOutcome {
+            kind: MeasurementKind::Baro,
+            t_valid_s: t_s,
+            main,
+            second: None,
+        }
+    }
+
+    fn apply_zupt(&mut self, t_s: f64, mean_omega_b: &Vector3<f64>) -> MeasurementOutcome {
+        let (snap, delay) = match self.prepare(t_s) {
+            Ok(x) => x,
+            Err(v) => return MeasurementOutcome::all(MeasurementKind::Zupt, t_s, v, 3, Some(3)),
+        };
+        let main = self.update(zupt::zupt(&snap, self.params.zupt_sigma_m_s), delay, false);
+        let second = self.update(
+            zupt::zaru(&snap, mean_omega_b, self.si.zaru_sigma_rad_s),
+            delay,
+            false,
+        );
+        MeasurementOutcome {
+            kind: MeasurementKind::Zupt,
+            t_valid_s: t_s,
+            main,
+            second: Some(second),
+        }
+    }
+
+    fn apply_nhc(&mut self, t_s: f64) -> MeasurementOutcome {
+        let (snap, delay) = match self.prepare(t_s) {
+            Ok(x) => x,
+            Err(v) => return MeasurementOutcome::all(MeasurementKind::Nhc, t_s, v, 2, None),
+        };
+        let main = self.update(
+            nhc::nhc(
+                &self.layout,
+                &snap,
+                &self.state.mounting_rad,
+                self.params.nhc_sigma_m_s,
+            ),
+            delay,
+            false,
+        );
+        MeasurementOutcome {
+            kind: MeasurementKind::Nhc,
+            t_valid_s: t_s,
+            main,
+            second: None,
+        }
+    }
+
+    /// The solution at the latest IMU sample.
+    pub fn solution(&self) -> Solution {
+        let t = self.t_s.unwrap_or(f64::NAN);
+        let aligned = self.is_aligned();
+        Solution {
+            t_s: t,
+            state: self.state,
+            euler: Euler321::from_quat(&self.state.q_nb),
+            sigma_pos_ned_m: diag3(&self.p, POS),
+            sigma_v_ned_m_s: diag3(&self.p, VEL),
+            sigma_att_ned_rad: diag3(&self.p, ATT),
+            sigma_gyro_bias_rad_s: diag3(&self.p, BG),
+            sigma_accel_bias_m_s2: diag3(&self.p, BA),
+            flags: SolutionFlags {
+                aligned,
+                static_detected: self.last_static,
+                gnss_outage: aligned && t - self.last_gnss_used_t > GNSS_OUTAGE_S,
+                heading_observable: aligned
+                    && t - self.last_heading_info_t < self.params.heading_observable_window_s,
+            },
+            heading_source: self.heading_source,
+        }
+    }
+
+    /// The smoother node completed since the last call (when `params.smoothing`): call after
+    /// every [`imu`](Self::imu) and measurement call. Node k is finished when the covariance
+    /// is next propagated.
+    pub fn take_node(&mut self) -> Option<RtsNode<N>> {
+        self.take_node_with_state().map(|(n, _)| n)
+    }
+
+    /// As [`take_node`](Self::take_node), with the nominal state x⁺ after the node's updates.
+    pub fn take_node_with_state(&mut self) -> Option<(RtsNode<N>, NominalState)> {
+        self.node_ready.take()
+    }
+
+    /// The node still being built (the last one), at the end of the data.
+    pub fn finish_node(&mut self) -> Option<(RtsNode<N>, NominalState)> {
+        self.node_pending.take()
+    }
+}

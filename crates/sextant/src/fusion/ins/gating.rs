@@ -1,0 +1,222 @@
+//! Measurement update: χ² innovation gating, Huber-like down-weighting and sequential scalar
+//! Joseph-form updates in O(N²) each (primer eq. 2.49–2.50; Bierman 1977 for the sequential
+//! processing of uncorrelated components).
+
+use nalgebra::{SMatrix, SVector};
+
+/// What became of a measurement (or of one part of it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// Used with its nominal noise.
+    Accepted,
+    /// Used with an inflated noise (NIS above the down-weighting quantile, or taken after
+    /// too many consecutive rejections).
+    DownWeighted,
+    /// NIS above the χ² gate: not used.
+    RejectedGate,
+    /// A NaN or infinite value (or a σ ≤ 0): not used.
+    RejectedInvalid,
+    /// Time of validity older than `max_delay_s` behind the latest IMU sample.
+    RejectedTooOld,
+    /// Time of validity later than the latest IMU sample (feed the IMU first).
+    RejectedAhead,
+    /// The innovation covariance was not positive definite.
+    RejectedNumerical,
+    /// Not used because the filter is not aligned yet (it may have fed the alignment).
+    NotAligned,
+    /// Not used: this measurement is disabled in the parameters or not applicable now
+    /// (e.g. magnetometer while moving).
+    Unused,
+}
+
+impl Verdict {
+    /// Whether the measurement changed the state.
+    pub fn used(self) -> bool {
+        matches!(self, Verdict::Accepted | Verdict::DownWeighted)
+    }
+
+    /// Whether the measurement was refused as an outlier or as invalid.
+    pub fn rejected(self) -> bool {
+        matches!(
+            self,
+            Verdict::RejectedGate
+                | Verdict::RejectedInvalid
+                | Verdict::RejectedTooOld
+                | Verdict::RejectedAhead
+                | Verdict::RejectedNumerical
+        )
+    }
+}
+
+/// The outcome of one vector measurement part (e.g. GNSS position).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PartOutcome {
+    /// What happened.
+    pub verdict: Verdict,
+    /// Normalized innovation squared `yᵀ S⁻¹ y` with the nominal noise (NaN if not computed).
+    pub nis: f64,
+    /// Degrees of freedom of the NIS.
+    pub dof: u8,
+    /// Factor applied to the measurement noise R (1 unless down-weighted).
+    pub r_scale: f64,
+}
+
+impl PartOutcome {
+    /// A part not processed for `verdict`.
+    pub fn skipped(verdict: Verdict, dof: u8) -> Self {
+        Self {
+            verdict,
+            nis: f64::NAN,
+            dof,
+            r_scale: 1.0,
+        }
+    }
+}
+
+/// Which measurement an outcome belongs to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeasurementKind {
+    /// GNSS position (main) and velocity (second).
+    Gnss,
+    /// Dual-antenna heading (main) and pitch (second).
+    Heading,
+    /// Magnetometer heading.
+    Magnetometer,
+    /// Barometric altitude.
+    Baro,
+    /// Zero-velocity update (main) and zero-angular-rate update (second).
+    Zupt,
+    /// Non-holonomic constraint.
+    Nhc,
+}
+
+/// The report of one measurement call: every rejection is visible here.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeasurementOutcome {
+    /// Which measurement.
+    pub kind: MeasurementKind,
+    /// Its time of validity, s.
+    pub t_valid_s: f64,
+    /// Main part (position, heading, …).
+    pub main: PartOutcome,
+    /// Second part when the measurement has one (GNSS velocity, antenna pitch, ZARU).
+    pub second: Option<PartOutcome>,
+}
+
+impl MeasurementOutcome {
+    /// Whether any part changed the state.
+    pub fn used(&self) -> bool {
+        self.main.verdict.used() || self.second.is_some_and(|s| s.verdict.used())
+    }
+
+    /// Whether any part was rejected.
+    pub fn rejected(&self) -> bool {
+        self.main.verdict.rejected() || self.second.is_some_and(|s| s.verdict.rejected())
+    }
+
+    /// An outcome with every part set to `verdict`.
+    pub fn all(
+        kind: MeasurementKind,
+        t_valid_s: f64,
+        verdict: Verdict,
+        dof: u8,
+        second_dof: Option<u8>,
+    ) -> Self {
+        Self {
+            kind,
+            t_valid_s,
+            main: PartOutcome::skipped(verdict, dof),
+            second: second_dof.map(|d| PartOutcome::skipped(verdict, d)),
+        }
+    }
+}
+
+/// A linearized vector measurement with `M` uncorrelated components:
+/// innovation `y = z − h(x̂)`, Jacobian rows `H` (w.r.t. the error state), noise variances.
+pub(crate) struct Linearized<const N: usize, const M: usize> {
+    pub y: SVector<f64, M>,
+    pub h: [SVector<f64, N>; M],
+    pub r: SVector<f64, M>,
+}
+
+/// Gating thresholds for one NIS.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Gate {
+    pub reject_nis: f64,
+    pub downweight_nis: f64,
+    /// Take the measurement (down-weighted) even above the gate.
+    pub force: bool,
+}
+
+/// Gates `m` against `p` and, if it passes, updates `p` and accumulates the correction into
+/// `dx` by sequential scalar Joseph updates.
+pub(crate) fn gate_and_update<const N: usize, const M: usize>(
+    p: &mut SMatrix<f64, N, N>,
+    dx: &mut SVector<f64, N>,
+    m: &Linearized<N, M>,
+    gate: Gate,
+) -> PartOutcome {
+    let dof = M as u8;
+    // Joint innovation covariance S = H P Hᵀ + R.
+    let mut s = SMatrix::<f64, M, M>::zeros();
+    for i in 0..M {
+        let ph = *p * m.h[i];
+        for j in 0..M {
+            s[(j, i)] = m.h[j].dot(&ph);
+        }
+        s[(i, i)] += m.r[i];
+    }
+    let Some(chol) = s.cholesky() else {
+        return PartOutcome::skipped(Verdict::RejectedNumerical, dof);
+    };
+    let nis = m.y.dot(&chol.solve(&m.y));
+    if !nis.is_finite() {
+        return PartOutcome::skipped(Verdict::RejectedNumerical, dof);
+    }
+    let (verdict, r_scale) = if nis > gate.reject_nis && !gate.force {
+        return PartOutcome {
+            verdict: Verdict::RejectedGate,
+            nis,
+            dof,
+            r_scale: 1.0,
+        };
+    } else if nis > gate.downweight_nis {
+        (Verdict::DownWeighted, nis / gate.downweight_nis)
+    } else {
+        (Verdict::Accepted, 1.0)
+    };
+    for i in 0..M {
+        let yi = m.y[i] - m.h[i].dot(dx);
+        scalar_joseph(p, dx, &m.h[i], yi, m.r[i] * r_scale);
+    }
+    PartOutcome {
+        verdict,
+        nis,
+        dof,
+        r_scale,
+    }
+}
+
+/// One scalar update in Joseph form, O(N²):
+/// `K = P h / s`, `B = (I − K hᵀ) P = P − K aᵀ`, `P⁺ = B (I − K hᵀ)ᵀ + r K Kᵀ = B − (B h) Kᵀ + r K Kᵀ`,
+/// then symmetrized.
+pub(crate) fn scalar_joseph<const N: usize>(
+    p: &mut SMatrix<f64, N, N>,
+    dx: &mut SVector<f64, N>,
+    h: &SVector<f64, N>,
+    y: f64,
+    r: f64,
+) {
+    let a = *p * h;
+    let s = h.dot(&a) + r;
+    if !(s > 0.0 && s.is_finite()) {
+        return;
+    }
+    let k = a / s;
+    *dx += k * y;
+    let b = *p - k * a.transpose();
+    let c = b * h;
+    let mut np = b - c * k.transpose() + k * k.transpose() * r;
+    np = (np + np.transpose()) * 0.5;
+    *p = np;
+}

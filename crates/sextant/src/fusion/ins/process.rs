@@ -1,0 +1,241 @@
+//! The error-state process model: the continuous-time `F` of the navigation errors (NED,
+//! true − estimate convention; Shin 2001, UCGE 20156, ch. 3; Groves 2013, section 14.2),
+//! accumulated over a covariance interval and discretized as `Φ ≈ I + FT + ½(FT)²`, with the
+//! noise from the datasheet parameters (primer sections 2.8.2 and 3.1).
+//!
+//! Error states (see [`super::params::StateLayout`]): δr (NED, m), δv (NED, m/s), ψ (NED
+//! rotation, `C_nb,true = (I + [ψ×]) C_nb,est`), δb_g, δb_a (body), δs_g, δs_a (scale
+//! factors), δl (lever arm, body), δm (mounting).
+//!
+//! With `ω = ω_ib^b`, `f = f^b`, `C = C_nb`, `f^n = C f`, `ω_in = ω_ie + ω_en`:
+//! * `δṙ = δv` plus the curvature terms of the geodetic position rate (eq. 2.27);
+//! * `δv̇ = −[f^n×] ψ − [(2ω_ie + ω_en)×] δv + [v×](2 δω_ie + δω_en) + δg − C δb_a − C diag(f) δs_a`;
+//! * `ψ̇ = −[ω_in×] ψ − δω_in − C δb_g − C diag(ω) δs_g`;
+//! * biases and scale factors: first-order Gauss–Markov `−x/τ`; lever arm, mounting: constant.
+//!
+//! `C`, `C diag(f)`, `C diag(ω)` and `f^n` are averaged over the interval sample by sample
+//! (cheap sums); the rest is evaluated at the interval's end.
+
+use super::params::{SiParams, StateLayout, ATT, BA, BG, POS, VEL};
+use crate::earth::wgs84::OMEGA_IE_RAD_S;
+use crate::earth::{earth_rate_ned, transport_rate_ned, Lla, Ned, Radii};
+use crate::math::{cos, sin, sqrt, tan};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// `[v×]`: the cross-product matrix.
+#[inline]
+pub(crate) fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
+}
+
+/// Sums over the samples of one covariance interval.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct IntervalSums {
+    pub dt_s: f64,
+    /// Σ C Δv (nav-frame velocity increments from specific force).
+    pub dv_n: Vector3<f64>,
+    /// Σ C dt.
+    pub c_dt: Matrix3<f64>,
+    /// Σ C diag(Δv) (only with scale factors).
+    pub c_diag_dv: Matrix3<f64>,
+    /// Σ C diag(Δθ) (only with scale factors).
+    pub c_diag_dth: Matrix3<f64>,
+}
+
+impl IntervalSums {
+    pub fn zero() -> Self {
+        Self {
+            dt_s: 0.0,
+            dv_n: Vector3::zeros(),
+            c_dt: Matrix3::zeros(),
+            c_diag_dv: Matrix3::zeros(),
+            c_diag_dth: Matrix3::zeros(),
+        }
+    }
+
+    /// Adds one sample: `c_nb` at the sample, compensated body increments.
+    #[inline]
+    pub fn add(
+        &mut self,
+        c_nb: &Matrix3<f64>,
+        dth_b: &Vector3<f64>,
+        dv_b: &Vector3<f64>,
+        dt_s: f64,
+        scale_factors: bool,
+    ) {
+        self.dt_s += dt_s;
+        self.dv_n += c_nb * dv_b;
+        self.c_dt += c_nb * dt_s;
+        if scale_factors {
+            for j in 0..3 {
+                for i in 0..3 {
+                    self.c_diag_dv[(i, j)] += c_nb[(i, j)] * dv_b[j];
+                    self.c_diag_dth[(i, j)] += c_nb[(i, j)] * dth_b[j];
+                }
+            }
+        }
+    }
+}
+
+/// Writes a 3×3 block into `m` at (r, c).
+#[inline]
+fn put<const N: usize>(m: &mut SMatrix<f64, N, N>, r: usize, c: usize, b: &Matrix3<f64>) {
+    m.fixed_view_mut::<3, 3>(r, c).copy_from(b);
+}
+
+/// The continuous-time error dynamics `F` with the interval averages of `sums` and the
+/// navigation state (`lla`, `v`) at the interval's end.
+pub(crate) fn system_matrix<const N: usize>(
+    layout: &StateLayout,
+    params_tau: (f64, f64, f64),
+    lla: &Lla,
+    v: &Vector3<f64>,
+    sums: &IntervalSums,
+) -> SMatrix<f64, N, N> {
+    let mut f = SMatrix::<f64, N, N>::zeros();
+    let t = sums.dt_s;
+    let inv_t = if t > 0.0 { 1.0 / t } else { 0.0 };
+    let c = sums.c_dt * inv_t;
+    let f_n = sums.dv_n * inv_t;
+    let lat = lla.lat_rad();
+    let h = lla.alt_m();
+    let r = Radii::at(lla);
+    let rm = r.meridian_m + h;
+    let rn = r.transverse_m + h;
+    let (sl, cl) = (sin(lat), cos(lat));
+    let tl = tan(lat);
+    let w_ie = earth_rate_ned(lla).0;
+    let w_en = transport_rate_ned(lla, &Ned(*v)).0;
+    let w_in = w_ie + w_en;
+    let (vn, ve, vd) = (v.x, v.y, v.z);
+
+    // δω_en / δv and δω_en / δr, δω_ie / δr.
+    let den_dv = Matrix3::new(0.0, 1.0 / rn, 0.0, -1.0 / rm, 0.0, 0.0, 0.0, -tl / rn, 0.0);
+    let den_dr = Matrix3::new(
+        0.0,
+        0.0,
+        ve / (rn * rn),
+        0.0,
+        0.0,
+        -vn / (rm * rm),
+        -ve / (cl * cl * rn * rm),
+        0.0,
+        -ve * tl / (rn * rn),
+    );
+    let die_dr = Matrix3::new(
+        -OMEGA_IE_RAD_S * sl / rm,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -OMEGA_IE_RAD_S * cl / rm,
+        0.0,
+        0.0,
+    );
+
+    // Position rows.
+    let frr = Matrix3::new(
+        -vd / rm,
+        0.0,
+        vn / rm,
+        ve * tl / rm,
+        -(vd / rn + vn * tl / rm),
+        ve / rn,
+        0.0,
+        0.0,
+        0.0,
+    );
+    put(&mut f, POS, POS, &frr);
+    put(&mut f, POS, VEL, &Matrix3::identity());
+
+    // Velocity rows.
+    let vx = skew(v);
+    let g = crate::earth::normal_gravity(lat, h).unwrap_or(9.80665);
+    let r_geo = sqrt(r.meridian_m * r.transverse_m) + h;
+    let mut fvr = vx * (2.0 * die_dr + den_dr);
+    fvr[(2, 2)] += 2.0 * g / r_geo;
+    put(&mut f, VEL, POS, &fvr);
+    put(
+        &mut f,
+        VEL,
+        VEL,
+        &(-skew(&(2.0 * w_ie + w_en)) + vx * den_dv),
+    );
+    put(&mut f, VEL, ATT, &(-skew(&f_n)));
+    put(&mut f, VEL, BA, &(-c));
+
+    // Attitude rows.
+    put(&mut f, ATT, POS, &(-(die_dr + den_dr)));
+    put(&mut f, ATT, VEL, &(-den_dv));
+    put(&mut f, ATT, ATT, &(-skew(&w_in)));
+    put(&mut f, ATT, BG, &(-c));
+
+    // Sensor errors.
+    let (tau_g, tau_a, tau_s) = params_tau;
+    for i in 0..3 {
+        f[(BG + i, BG + i)] = -1.0 / tau_g;
+        f[(BA + i, BA + i)] = -1.0 / tau_a;
+    }
+    if let (Some(sg), Some(sa)) = (layout.gyro_scale, layout.accel_scale) {
+        put(&mut f, ATT, sg, &(-sums.c_diag_dth * inv_t));
+        put(&mut f, VEL, sa, &(-sums.c_diag_dv * inv_t));
+        for i in 0..3 {
+            f[(sg + i, sg + i)] = -1.0 / tau_s;
+            f[(sa + i, sa + i)] = -1.0 / tau_s;
+        }
+    }
+    f
+}
+
+/// Diagonal of the continuous process-noise spectral density `Q_c` (per unit time).
+pub(crate) fn process_noise_diag<const N: usize>(
+    layout: &StateLayout,
+    si: &SiParams,
+    params_tau: (f64, f64, f64),
+) -> SVector<f64, N> {
+    let mut q = SVector::<f64, N>::zeros();
+    let (tau_g, tau_a, tau_s) = params_tau;
+    let vrw2 = si.vrw_m_s_per_sqrt_s * si.vrw_m_s_per_sqrt_s;
+    let arw2 = si.arw_rad_per_sqrt_s * si.arw_rad_per_sqrt_s;
+    for i in 0..3 {
+        q[VEL + i] = vrw2;
+        q[ATT + i] = arw2;
+        q[BG + i] = 2.0 * si.gyro_bias_sigma_rad_s * si.gyro_bias_sigma_rad_s / tau_g;
+        q[BA + i] = 2.0 * si.accel_bias_sigma_m_s2 * si.accel_bias_sigma_m_s2 / tau_a;
+    }
+    if let (Some(sg), Some(sa)) = (layout.gyro_scale, layout.accel_scale) {
+        for i in 0..3 {
+            q[sg + i] = 2.0 * si.gyro_sf_sigma * si.gyro_sf_sigma / tau_s;
+            q[sa + i] = 2.0 * si.accel_sf_sigma * si.accel_sf_sigma / tau_s;
+        }
+    }
+    q
+}
+
+/// `Φ = I + FT + ½(FT)²`.
+pub(crate) fn transition<const N: usize>(f: &SMatrix<f64, N, N>, t: f64) -> SMatrix<f64, N, N> {
+    let ft = f * t;
+    let mut phi = ft * ft * 0.5 + ft;
+    for i in 0..N {
+        phi[(i, i)] += 1.0;
+    }
+    phi
+}
+
+/// `P ← Φ (P + ½ Q_c T) Φᵀ + ½ Q_c T` (trapezoidal discrete noise), symmetrized.
+pub(crate) fn propagate_covariance<const N: usize>(
+    p: &mut SMatrix<f64, N, N>,
+    phi: &SMatrix<f64, N, N>,
+    q_diag: &SVector<f64, N>,
+    t: f64,
+) {
+    for i in 0..N {
+        p[(i, i)] += 0.5 * q_diag[i] * t;
+    }
+    let mut np = phi * (*p) * phi.transpose();
+    for i in 0..N {
+        np[(i, i)] += 0.5 * q_diag[i] * t;
+    }
+    *p = (np + np.transpose()) * 0.5;
+}
