@@ -852,7 +852,7 @@ impl<const N: usize> GnssIns<N> {
         };
         let main = self.update(zupt::zupt(&snap, self.params.zupt_sigma_m_s), delay, false);
         let second = self.update(
-            zupt::zaru(&snap, mean_omega_b, self.si.zaru_sigma_rad_s),
+            zupt::zaru(&self.layout, &snap, mean_omega_b, self.si.zaru_sigma_rad_s),
             delay,
             false,
         );

@@ -36,3 +36,5 @@ pub use state::NominalState;
 
 /// The 15-state filter (position, velocity, attitude, gyro bias, accelerometer bias).
 pub type GnssIns15 = GnssIns<15>;
+#[cfg(test)]
+mod jacobian_tests;

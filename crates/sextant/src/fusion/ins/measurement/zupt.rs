@@ -3,7 +3,7 @@
 
 use super::super::gating::Linearized;
 use super::super::history::Snapshot;
-use super::super::params::{BG, VEL};
+use super::super::params::{StateLayout, BG, VEL};
 use crate::earth::earth_rate_ned;
 use crate::math::sqrt;
 use nalgebra::{SVector, Vector3};
@@ -105,8 +105,9 @@ pub(crate) fn zupt<const N: usize>(s: &Snapshot, sigma_m_s: f64) -> Linearized<N
 }
 
 /// ZARU: at rest the compensated rate must equal the Earth rate in the body frame;
-/// innovation `C_bn ω_ie − ω̂ = −δb_g`, rows `−I` on δb_g.
+/// innovation `C_bn ω_ie − ω̂ = −δb_g − diag(ω̂) δs_g`, rows `−I` on δb_g, `−diag(ω̂)` on δs_g.
 pub(crate) fn zaru<const N: usize>(
+    layout: &StateLayout,
     s: &Snapshot,
     mean_omega_b: &Vector3<f64>,
     sigma_rad_s: f64,
@@ -115,6 +116,9 @@ pub(crate) fn zaru<const N: usize>(
     let mut h = [SVector::<f64, N>::zeros(); 3];
     for (i, row) in h.iter_mut().enumerate() {
         row[BG + i] = -1.0;
+        if let Some(sg) = layout.gyro_scale {
+            row[sg + i] = -mean_omega_b[i];
+        }
     }
     Linearized {
         y: w_ie_b - mean_omega_b,
