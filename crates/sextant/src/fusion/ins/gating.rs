@@ -160,7 +160,7 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
     // Joint innovation covariance S = H P Hᵀ + R.
     let mut s = SMatrix::<f64, M, M>::zeros();
     for i in 0..M {
-        let ph = *p * m.h[i];
+        let ph = p_times_sparse(p, &m.h[i]);
         for j in 0..M {
             s[(j, i)] = m.h[j].dot(&ph);
         }
@@ -197,9 +197,10 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
     }
 }
 
-/// One scalar update in Joseph form, O(N²):
-/// `K = P h / s`, `B = (I − K hᵀ) P = P − K aᵀ`, `P⁺ = B (I − K hᵀ)ᵀ + r K Kᵀ = B − (B h) Kᵀ + r K Kᵀ`,
-/// then symmetrized.
+/// One scalar update in Joseph form, O(N²): with `a = P h`, `s = hᵀ a + r`, `K = a / s`,
+/// `P⁺ = (I − K hᵀ) P (I − K hᵀ)ᵀ + r K Kᵀ = P − K aᵀ − a Kᵀ + s K Kᵀ` (exact for any gain),
+/// evaluated on the upper triangle and mirrored, so `P⁺` is symmetric by construction.
+/// `a` skips the zero entries of `h` (most rows touch a few states).
 pub(crate) fn scalar_joseph<const N: usize>(
     p: &mut SMatrix<f64, N, N>,
     dx: &mut SVector<f64, N>,
@@ -207,16 +208,30 @@ pub(crate) fn scalar_joseph<const N: usize>(
     y: f64,
     r: f64,
 ) {
-    let a = *p * h;
+    let a = p_times_sparse(p, h);
     let s = h.dot(&a) + r;
     if !(s > 0.0 && s.is_finite()) {
         return;
     }
     let k = a / s;
     *dx += k * y;
-    let b = *p - k * a.transpose();
-    let c = b * h;
-    let mut np = b - c * k.transpose() + k * k.transpose() * r;
-    np = (np + np.transpose()) * 0.5;
-    *p = np;
+    for j in 0..N {
+        for i in 0..=j {
+            let v = p[(i, j)] - k[i] * a[j] - a[i] * k[j] + s * k[i] * k[j];
+            p[(i, j)] = v;
+            p[(j, i)] = v;
+        }
+    }
+}
+
+/// `P h`, skipping the zero entries of `h`.
+fn p_times_sparse<const N: usize>(p: &SMatrix<f64, N, N>, h: &SVector<f64, N>) -> SVector<f64, N> {
+    let mut a = SVector::<f64, N>::zeros();
+    for j in 0..N {
+        let hj = h[j];
+        if hj != 0.0 {
+            a.axpy(hj, &p.column(j), 1.0);
+        }
+    }
+    a
 }

@@ -213,17 +213,37 @@ pub(crate) fn process_noise_diag<const N: usize>(
     q
 }
 
+/// `A B`, skipping the zero entries of `B` (column-major: each nonzero `B_kj` adds a column
+/// of `A` to column `j`). `F` and `Φ` are block-sparse: about a third of `F`'s entries and
+/// half of `Φ`'s are nonzero for 15 states, and the optional blocks are sparser still.
+fn mul_sparse_right<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    b: &SMatrix<f64, N, N>,
+) -> SMatrix<f64, N, N> {
+    let mut out = SMatrix::<f64, N, N>::zeros();
+    for j in 0..N {
+        for k in 0..N {
+            let bkj = b[(k, j)];
+            if bkj != 0.0 {
+                out.column_mut(j).axpy(bkj, &a.column(k), 1.0);
+            }
+        }
+    }
+    out
+}
+
 /// `Φ = I + FT + ½(FT)²`.
 pub(crate) fn transition<const N: usize>(f: &SMatrix<f64, N, N>, t: f64) -> SMatrix<f64, N, N> {
     let ft = f * t;
-    let mut phi = ft * ft * 0.5 + ft;
+    let mut phi = mul_sparse_right(&ft, &ft) * 0.5 + ft;
     for i in 0..N {
         phi[(i, i)] += 1.0;
     }
     phi
 }
 
-/// `P ← Φ (P + ½ Q_c T) Φᵀ + ½ Q_c T` (trapezoidal discrete noise), symmetrized.
+/// `P ← Φ (P + ½ Q_c T) Φᵀ + ½ Q_c T` (trapezoidal discrete noise), symmetrized, with the
+/// products skipping the zeros of `Φ`: `M = P Φᵀ`, `Φ P Φᵀ = Mᵀ Φᵀ`.
 pub(crate) fn propagate_covariance<const N: usize>(
     p: &mut SMatrix<f64, N, N>,
     phi: &SMatrix<f64, N, N>,
@@ -233,9 +253,18 @@ pub(crate) fn propagate_covariance<const N: usize>(
     for i in 0..N {
         p[(i, i)] += 0.5 * q_diag[i] * t;
     }
-    let mut np = phi * (*p) * phi.transpose();
+    let phi_t = phi.transpose();
+    let m = mul_sparse_right(p, &phi_t);
+    let mut np = mul_sparse_right(&m.transpose(), &phi_t);
     for i in 0..N {
         np[(i, i)] += 0.5 * q_diag[i] * t;
     }
-    *p = (np + np.transpose()) * 0.5;
+    for j in 0..N {
+        for i in 0..j {
+            let v = 0.5 * (np[(i, j)] + np[(j, i)]);
+            np[(i, j)] = v;
+            np[(j, i)] = v;
+        }
+    }
+    *p = np;
 }
