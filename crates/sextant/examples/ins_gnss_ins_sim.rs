@@ -2,7 +2,7 @@
 //! `/work/shared/data/gnss-ins-sim/`), self-aligned, and prints the error against the truth
 //! (RMS over all IMU epochs, as in that folder's README).
 //!
-//! `cargo run --release -p sextant --example ins_gnss_ins_sim -- DIR [--no-vel] [--no-mag]`
+//! `cargo run --release -p sextant --example ins_gnss_ins_sim -- DIR [--no-vel] [--no-mag] [--nhc]`
 
 use nalgebra::Vector3;
 use sextant::earth::Radii;
@@ -32,10 +32,11 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let dir = args
         .get(1)
-        .expect("usage: ins_gnss_ins_sim DIR [--no-vel] [--no-mag]")
+        .expect("usage: ins_gnss_ins_sim DIR [--no-vel] [--no-mag] [--nhc]")
         .clone();
     let no_vel = args.iter().any(|a| a == "--no-vel");
     let no_mag = args.iter().any(|a| a == "--no-mag");
+    let nhc = args.iter().any(|a| a == "--nhc");
     let d2r = std::f64::consts::PI / 180.0;
     let time = read(&dir, "time.csv");
     let gyro = read(&dir, "gyro-0.csv");
@@ -54,9 +55,11 @@ fn main() {
         gyro_bias_corr_time_s: 100.0,
         accel_bias_instability_mg: 5e-5 / 9.80665 * 1e3,
         accel_bias_corr_time_s: 100.0,
+        nhc_enabled: nhc,
         ..InsParams::default()
     };
     let mut f = GnssIns15::new(params).expect("params");
+    let mut outage_h: Vec<f64> = vec![];
     let (mut eh, mut ev, mut eyaw, mut epitch, mut eroll) =
         (vec![], vec![], vec![], vec![], vec![]);
     let mut max_h: f64 = 0.0;
@@ -112,6 +115,9 @@ fn main() {
             * lla.lat_rad().cos();
         let h = dn.hypot(de);
         max_h = max_h.max(h);
+        if s.flags.gnss_outage {
+            outage_h.push(h);
+        }
         eh.push(h);
         ev.push(lla.alt_m() - ref_pos[k][2]);
         let [yaw, pitch, roll] = s.euler.to_deg();
@@ -121,6 +127,16 @@ fn main() {
         eroll.push(wrap(roll - ref_att[k][2]));
     }
     let el = start.elapsed().as_secs_f64();
+    let out_max = outage_h.iter().cloned().fold(0.0, f64::max);
+    println!(
+        "in GNSS outage: {} epochs, horizontal RMS {:.2} m, max {out_max:.2} m",
+        outage_h.len(),
+        if outage_h.is_empty() {
+            0.0
+        } else {
+            rms(&outage_h)
+        }
+    );
     println!(
         "{dir}: {} of {} IMU epochs aligned; GNSS used {used}, rejected {rejected}",
         eh.len(),
