@@ -53,6 +53,8 @@ pub(crate) struct AlignSums {
     pub n_mag: f64,
     /// Mean specific force of the last detector window (for in-motion leveling).
     pub last_window_f_b: Option<Vector3<f64>>,
+    /// Mean specific force of the last static period (kept when motion starts).
+    pub last_static_f_b: Option<Vector3<f64>>,
 }
 
 impl AlignSums {
@@ -64,6 +66,7 @@ impl AlignSums {
             sum_mag_b: Vector3::zeros(),
             n_mag: 0.0,
             last_window_f_b: None,
+            last_static_f_b: None,
         }
     }
 

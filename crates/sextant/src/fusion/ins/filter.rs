@@ -295,8 +295,14 @@ impl<const N: usize> GnssIns<N> {
                 self.align.last_window_f_b = Some(w.mean_f_b);
                 if !w.is_static {
                     let last = self.align.last_window_f_b;
+                    let leveled = self
+                        .align
+                        .mean_f_b()
+                        .filter(|_| self.align.static_time_s >= self.params.align_static_time_s);
+                    let last_static = leveled.or(self.align.last_static_f_b);
                     self.align = AlignSums::new();
                     self.align.last_window_f_b = last;
+                    self.align.last_static_f_b = last_static;
                 }
             }
             self.t_s = Some(t_s);
@@ -514,13 +520,15 @@ impl<const N: usize> GnssIns<N> {
         if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
             return false;
         }
+        // Tilt from the last static period if there was one, else from the last window's mean
+        // specific force (vehicle acceleration then tilts it: σ `initial_tilt_sigma_deg`).
         let yaw = atan2(v.y, v.x);
-        let pitch = atan2(-v.z, speed_h);
-        let roll = self
+        let (roll, pitch) = self
             .align
-            .last_window_f_b
-            .map(|f| level(&f).0)
-            .unwrap_or(0.0);
+            .last_static_f_b
+            .or(self.align.last_window_f_b)
+            .map(|f| level(&f))
+            .unwrap_or((0.0, atan2(-v.z, speed_h)));
         let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
         let lla = Lla::new(
             lla.lat_rad() + super::state::ned_to_dlla(&lla, &(v * dt)).0,
