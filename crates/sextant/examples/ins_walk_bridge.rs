@@ -79,7 +79,7 @@ fn main() {
         let t = r[0];
         let dt = t - last_t;
         last_t = t;
-        if !(dt > 0.0) {
+        if dt.is_nan() || dt <= 0.0 {
             continue;
         }
         let acc = Vector3::new(r[1], r[2], r[3]) * g0;
