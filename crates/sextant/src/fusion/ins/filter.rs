@@ -2,7 +2,9 @@
 //! 2.8–2.10): strapdown mechanization at every IMU sample, covariance propagation in blocks,
 //! sequential scalar Joseph updates, feedback of every correction into the nominal state.
 
-use super::alignment::{attitude, level, yaw_for_azimuth, AlignSums, HeadingSource};
+use super::alignment::{
+    attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,
+};
 use super::error::InsFilterError;
 use super::gating::{
     gate_and_update, Gate, Linearized, MeasurementKind, MeasurementOutcome, PartOutcome, Verdict,
@@ -295,14 +297,11 @@ impl<const N: usize> GnssIns<N> {
                 self.align.last_window_f_b = Some(w.mean_f_b);
                 if !w.is_static {
                     let last = self.align.last_window_f_b;
-                    let leveled = self
-                        .align
-                        .mean_f_b()
-                        .filter(|_| self.align.static_time_s >= self.params.align_static_time_s);
-                    let last_static = leveled.or(self.align.last_static_f_b);
+                    let (fix_v, fix_next) = (self.align.fix_v, self.align.fix_next);
                     self.align = AlignSums::new();
                     self.align.last_window_f_b = last;
-                    self.align.last_static_f_b = last_static;
+                    self.align.fix_v = fix_v;
+                    self.align.fix_next = fix_next;
                 }
             }
             self.t_s = Some(t_s);
@@ -520,15 +519,19 @@ impl<const N: usize> GnssIns<N> {
         if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
             return false;
         }
-        // Tilt from the last static period if there was one, else from the last window's mean
-        // specific force (vehicle acceleration then tilts it: σ `initial_tilt_sigma_deg`).
+        // Tilt from the last window's mean specific force against the GNSS acceleration
+        // minus gravity; without them, the flight-path angle and no roll.
         let yaw = atan2(v.y, v.x);
+        let pitch_v = atan2(-v.z, speed_h);
+        let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
         let (roll, pitch) = self
             .align
-            .last_static_f_b
-            .or(self.align.last_window_f_b)
-            .map(|f| level(&f))
-            .unwrap_or((0.0, atan2(-v.z, speed_h)));
+            .last_window_f_b
+            .zip(self.align.gnss_acceleration(0.5))
+            .and_then(|(f_b, a_n)| {
+                tilt_in_motion(yaw, &f_b, &(a_n - Vector3::new(0.0, 0.0, gamma)), pitch_v)
+            })
+            .unwrap_or((0.0, pitch_v));
         let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
         let lla = Lla::new(
             lla.lat_rad() + super::state::ned_to_dlla(&lla, &(v * dt)).0,
@@ -670,6 +673,9 @@ impl<const N: usize> GnssIns<N> {
         }
         if !self.is_aligned() {
             self.align_fix = Some(*m);
+            if let (Some(v), true) = (m.v_ned_m_s, m.velocity_valid()) {
+                self.align.push_fix_velocity(t_valid, v);
+            }
             if let Some(t) = self.t_s {
                 self.try_align(t);
             }
