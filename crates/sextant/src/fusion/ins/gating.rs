@@ -198,9 +198,10 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
 }
 
 /// One scalar update in Joseph form, O(N²): with `a = P h`, `s = hᵀ a + r`, `K = a / s`,
-/// `P⁺ = (I − K hᵀ) P (I − K hᵀ)ᵀ + r K Kᵀ = P − K aᵀ − a Kᵀ + s K Kᵀ` (exact for any gain),
-/// evaluated on the upper triangle and mirrored, so `P⁺` is symmetric by construction.
-/// `a` skips the zero entries of `h` (most rows touch a few states).
+/// `P⁺ = (I − K hᵀ) P (I − K hᵀ)ᵀ + r K Kᵀ = P − K aᵀ − a Kᵀ + s K Kᵀ` (exact for any gain)
+/// `= P − (K wᵀ + w Kᵀ)` with `w = a − ½ s K`. Each entry is `P_ij − (K_i w_j + w_i K_j)`,
+/// the same two products summed in either order for `(i, j)` and `(j, i)`, so `P⁺` stays
+/// exactly symmetric. `a` skips the zero entries of `h` (most rows touch a few states).
 pub(crate) fn scalar_joseph<const N: usize>(
     p: &mut SMatrix<f64, N, N>,
     dx: &mut SVector<f64, N>,
@@ -215,11 +216,11 @@ pub(crate) fn scalar_joseph<const N: usize>(
     }
     let k = a / s;
     *dx += k * y;
-    for j in 0..N {
-        for i in 0..=j {
-            let v = p[(i, j)] - k[i] * a[j] - a[i] * k[j] + s * k[i] * k[j];
-            p[(i, j)] = v;
-            p[(j, i)] = v;
+    let w = a - k * (0.5 * s);
+    let (ks, ws) = (k.as_slice(), w.as_slice());
+    for (col, (&kj, &wj)) in p.as_mut_slice().chunks_exact_mut(N).zip(ks.iter().zip(ws)) {
+        for ((pij, ki), wi) in col.iter_mut().zip(ks).zip(ws) {
+            *pij -= ki * wj + wi * kj;
         }
     }
 }
@@ -227,10 +228,11 @@ pub(crate) fn scalar_joseph<const N: usize>(
 /// `P h`, skipping the zero entries of `h`.
 fn p_times_sparse<const N: usize>(p: &SMatrix<f64, N, N>, h: &SVector<f64, N>) -> SVector<f64, N> {
     let mut a = SVector::<f64, N>::zeros();
-    for j in 0..N {
-        let hj = h[j];
+    for (col, &hj) in p.as_slice().chunks_exact(N).zip(h.as_slice()) {
         if hj != 0.0 {
-            a.axpy(hj, &p.column(j), 1.0);
+            for (ai, pij) in a.as_mut_slice().iter_mut().zip(col) {
+                *ai += pij * hj;
+            }
         }
     }
     a
