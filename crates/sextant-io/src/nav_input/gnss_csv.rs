@@ -9,7 +9,8 @@
 //! | `sigma_n_m`, `sigma_e_m`, `sigma_d_m` | m | optional 1-σ, all three or none |
 //! | `sigma_vn_m_s`, `sigma_ve_m_s`, `sigma_vd_m_s` | m/s | optional 1-σ, all three or none |
 //! | `fix_quality` | – | optional, RTKLIB Q codes: 1 fix, 2 float, 3 SBAS, 4 DGPS, 5 single, 6 PPP |
-//! | `n_sat` | – | optional |
+//! | `n_sat` (or `num_sats`) | – | optional |
+//! | `fix` (or `valid`) | – | optional: rows with 0 (no fix; their fields may be `NaN`) are skipped, as `sextant simulate` writes them |
 //!
 //! Other columns are ignored. In the optional groups an empty or `NaN` field means "not given
 //! at this epoch" (the whole group must then be empty); infinity is an error.
@@ -63,11 +64,22 @@ pub(crate) const fn velocity_want(axis: usize, required: bool) -> Want {
     want(names, required, prefix, "m_s")
 }
 
-static WANTS: [Want; 15] = [
+/// Latitude, longitude and height are required columns, but a row without a fix may leave
+/// them empty: their presence is checked at the header and their values per row.
+static WANTS: [Want; 16] = [
     T_S,
-    LAT,
-    LON,
-    ALT,
+    Want {
+        required: false,
+        ..LAT
+    },
+    Want {
+        required: false,
+        ..LON
+    },
+    Want {
+        required: false,
+        ..ALT
+    },
     velocity_want(0, false),
     velocity_want(1, false),
     velocity_want(2, false),
@@ -78,12 +90,16 @@ static WANTS: [Want; 15] = [
     want(&[("sigma_ve_m_s", 1.0)], false, "sigma_ve_", "m_s"),
     want(&[("sigma_vd_m_s", 1.0)], false, "sigma_vd_", "m_s"),
     want(&[("fix_quality", 1.0)], false, "", ""),
-    want(&[("n_sat", 1.0)], false, "", ""),
+    want(&[("n_sat", 1.0), ("num_sats", 1.0)], false, "", ""),
+    want(&[("fix", 1.0), ("valid", 1.0)], false, "", ""),
 ];
+
+/// Slot of the fix flag.
+const FIX: usize = 15;
 
 /// Streams a GNSS CSV file as [`GnssRecord`]s; see the module documentation.
 pub struct GnssCsvReader {
-    csv: NamedCsv<15>,
+    csv: NamedCsv<16>,
     has_velocity: bool,
     previous_t: Option<f64>,
 }
@@ -96,6 +112,19 @@ impl GnssCsvReader {
             &WANTS,
             "a header row: t_s, lat_deg, lon_deg, alt_m, …",
         )?;
+        for (slot, want) in [(1, &LAT), (2, &LON), (3, &ALT)] {
+            if !csv.has(slot) {
+                let names: Vec<&str> = want.names.iter().map(|(n, _)| *n).collect();
+                return Err(NavInputError::new(
+                    csv.lines.file(),
+                    1,
+                    Some(want.names[0].0),
+                    NavInputErrorKind::MissingColumn {
+                        expected: names.join(" or "),
+                    },
+                ));
+            }
+        }
         let has_velocity = csv.all_or_none(&[4, 5, 6])?;
         csv.all_or_none(&[7, 8, 9])?;
         csv.all_or_none(&[10, 11, 12])?;
@@ -112,7 +141,7 @@ impl GnssCsvReader {
     }
 
     /// An optional triad: all NaN → None, all finite → Some, mixed → error.
-    fn group(&self, v: &[f64; 15], first: usize) -> Result<Option<Vector3<f64>>, NavInputError> {
+    fn group(&self, v: &[f64; 16], first: usize) -> Result<Option<Vector3<f64>>, NavInputError> {
         let g = &v[first..first + 3];
         match g.iter().filter(|x| x.is_nan()).count() {
             3 => Ok(None),
@@ -149,11 +178,34 @@ impl RecordSource for GnssCsvReader {
     type Item = GnssRecord;
 
     fn next_record(&mut self) -> Result<Option<GnssRecord>, NavInputError> {
-        let Some(v) = self.csv.next_row()? else {
-            return Ok(None);
+        let v = loop {
+            let Some(v) = self.csv.next_row()? else {
+                return Ok(None);
+            };
+            check_time(&mut self.previous_t, v[0], false)
+                .map_err(|k| self.csv.lines.error(Some(self.csv.name(0)), k))?;
+            match self.count(v[FIX], FIX)? {
+                Some(0) => continue,
+                Some(1) | None => break v,
+                Some(_) => {
+                    return Err(self.csv.lines.error(
+                        Some(self.csv.name(FIX)),
+                        NavInputErrorKind::BadValue {
+                            text: v[FIX].to_string(),
+                            expected: "0 (no fix) or 1".to_string(),
+                        },
+                    ))
+                }
+            }
         };
-        check_time(&mut self.previous_t, v[0], false)
-            .map_err(|k| self.csv.lines.error(Some(self.csv.name(0)), k))?;
+        for slot in 1..=3 {
+            if v[slot].is_nan() {
+                return Err(self
+                    .csv
+                    .lines
+                    .error(Some(self.csv.name(slot)), NavInputErrorKind::EmptyField));
+            }
+        }
         Ok(Some(GnssRecord {
             t_s: v[0],
             lat_deg: v[1],

@@ -13,10 +13,13 @@
 //! | KF-GINS | [`KfGinsImuReader`] (`imu.txt`) | [`KfGinsGnssReader`] (`gnss.txt`) | [`KfGinsNavReader`] (`.nav`) |
 //! | RTKLIB | – | [`RtklibPosReader`] (`.pos`) | – |
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
+//!
+//! Dual-antenna headings: [`HeadingCsvReader`].
 
 mod error;
 mod gnss_csv;
 mod gnss_ins_sim;
+mod heading_csv;
 mod imu_csv;
 mod kf_gins;
 mod named_csv;
@@ -30,6 +33,7 @@ pub use gnss_csv::GnssCsvReader;
 pub use gnss_ins_sim::{
     GnssInsSim, GnssInsSimGnssReader, GnssInsSimImuReader, GnssInsSimTruthReader, GnssOutage,
 };
+pub use heading_csv::{HeadingCsvReader, HeadingRecord};
 pub use imu_csv::ImuCsvReader;
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,

@@ -254,12 +254,15 @@ fn in_windows(t: f64, windows: &[Window]) -> bool {
     windows.iter().any(|w| t >= w.start_s && t <= w.end_s)
 }
 
-fn gnss_measurement(g: &GnssRecord, implied: &ImpliedSigmas, s: &Settings) -> GnssMeasurement {
+/// The filter's GNSS measurement for record `g` (valid at `g.t_s`), delivered at
+/// `arrival_s` = `g.t_s` + the configured latency: the filter takes `t_s` as the receiver's
+/// time tag and applies the fix at `t_s − gnss_latency_s`, its time of validity.
+fn gnss_measurement(g: &GnssRecord, arrival_s: f64, implied: &ImpliedSigmas, s: &Settings) -> GnssMeasurement {
     let ne = s.gnss_sigma_ne_m.unwrap_or(implied.ne_m);
     let d = s.gnss_sigma_d_m.unwrap_or(implied.d_m);
     let v = s.gnss_sigma_v_m_s.unwrap_or(implied.v_m_s);
     GnssMeasurement {
-        t_s: g.t_s,
+        t_s: arrival_s,
         lat_rad: g.lat_deg.to_radians(),
         lon_rad: g.lon_deg.to_radians(),
         alt_m: g.alt_m,
@@ -426,7 +429,7 @@ impl<'a, const N: usize> Pass<'a, N> {
                 } else if !self.settings.use_float_fixes && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown) {
                     self.report.gnss[5] += 1;
                 } else {
-                    let o = ekf.gnss(&gnss_measurement(&g, &self.inputs.implied_sigmas, self.settings));
+                    let o = ekf.gnss(&gnss_measurement(&g, g.t_s + latency, &self.inputs.implied_sigmas, self.settings));
                     if o.used() {
                         self.report.gnss[1] += 1;
                         pending.gnss_used = true;
@@ -551,7 +554,7 @@ impl<'a, const N: usize> Pass<'a, N> {
                 }
                 _ => None,
             };
-            let euler = smoothed.as_ref().map(|(st, _)| GnssIns::<N>::vehicle_euler(st));
+            let euler = smoothed.as_ref().map(|(st, _)| Euler321::from_quat(&st.q_nb));
             if let (Some((st, _)), Some(e)) = (&smoothed, &euler) {
                 if let Some(tc) = truth.as_mut() {
                     if let Some(r) = tc.at(t)? {
