@@ -103,10 +103,12 @@ fn write_fixed(buf: &mut Vec<u8>, v: f64, decimals: u8) {
         let _ = write!(buf, "{v:.d$}");
         return;
     };
-    // Right to left into a small stage, two digits at a time: the d decimals (zero-padded),
-    // the point, the integer digits (at least one), the sign; then one copy.
-    let mut stage = [0u8; 32];
-    let mut pos = stage.len();
+    // Right to left into a small stage ending at TEXT_END, two digits at a time: the d
+    // decimals (zero-padded), the point, the integer digits (at least one), the sign. Then one
+    // copy of a constant 32 bytes (inlined, no memcpy call) and a truncation to the text.
+    const TEXT_END: usize = 32;
+    let mut stage = [0u8; 2 * TEXT_END];
+    let mut pos = TEXT_END;
     let mut n = q;
     let mut left = d;
     while left >= 2 {
@@ -140,7 +142,12 @@ fn write_fixed(buf: &mut Vec<u8>, v: f64, decimals: u8) {
         pos -= 1;
         stage[pos] = b'-';
     }
-    buf.extend_from_slice(&stage[pos..]);
+    let len = TEXT_END - pos;
+    let start = buf.len();
+    let mut window = [0u8; TEXT_END];
+    window.copy_from_slice(&stage[pos..pos + TEXT_END]);
+    buf.extend_from_slice(&window);
+    buf.truncate(start + len);
 }
 
 /// "00", "01", …, "99".
