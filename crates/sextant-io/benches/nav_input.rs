@@ -73,6 +73,10 @@ fn readers(c: &mut Criterion) {
         whole_file(&format!("{scenario} gnss-ins-sim IMU"), || {
             drain(s.imu().expect("opens"))
         });
+        let s3 = s.clone().without_magnetometer();
+        whole_file(&format!("{scenario} gnss-ins-sim IMU without mag"), || {
+            drain(s3.imu().expect("opens"))
+        });
         whole_file(&format!("{scenario} gnss-ins-sim truth"), || {
             drain(s.truth().expect("opens"))
         });

@@ -72,6 +72,10 @@ fn gnss_ins_sim_imu_truth_and_gnss_from_fixture() {
     assert_eq!(imu[19].t_s, 0.19);
     assert_eq!(imu[19].line, 21);
 
+    let no_mag = drain(sim.clone().without_magnetometer().imu().unwrap());
+    assert!(no_mag.iter().all(|r| r.mag_ut.is_none()));
+    assert_eq!(no_mag[7].data, imu[7].data);
+
     let truth = drain(sim.truth().unwrap());
     assert_eq!(truth.len(), 20);
     assert_eq!(

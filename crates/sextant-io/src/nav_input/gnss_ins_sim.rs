@@ -25,6 +25,7 @@ use super::text::{check_time, Fields, LineReader};
 pub struct GnssInsSim {
     dir: PathBuf,
     run: usize,
+    magnetometer: bool,
 }
 
 impl GnssInsSim {
@@ -33,7 +34,15 @@ impl GnssInsSim {
         Self {
             dir: dir.as_ref().to_path_buf(),
             run: 0,
+            magnetometer: true,
         }
+    }
+
+    /// Does not read `mag-K.csv` even if present (`mag_ut` is `None`): three files instead of
+    /// four, about a third faster.
+    pub fn without_magnetometer(mut self) -> Self {
+        self.magnetometer = false;
+        self
     }
 
     /// Selects simulation run `run` (files `gyro-{run}.csv`, …).
@@ -56,7 +65,7 @@ impl GnssInsSim {
             time: SimFile::open(&self.dir.join("time.csv"), &[TIME])?,
             gyro: SimFile::open(&self.dir.join(format!("gyro-{k}.csv")), &GYRO)?,
             accel: SimFile::open(&self.dir.join(format!("accel-{k}.csv")), &ACCEL)?,
-            mag: if mag_path.exists() {
+            mag: if self.magnetometer && mag_path.exists() {
                 Some(SimFile::open(&mag_path, &MAG)?)
             } else {
                 None
