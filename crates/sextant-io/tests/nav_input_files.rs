@@ -379,3 +379,50 @@ fn truth_csv_in_the_nav_output_schema() {
         "{message}"
     );
 }
+
+/// Random mutations of valid files (bytes replaced by digits, signs, separators, line ends,
+/// letters) never panic: every reader ends with records, `None` or an error.
+#[test]
+fn mutated_inputs_never_panic() {
+    let sources = [
+        std::fs::read(data("walk.pos")).unwrap(),
+        std::fs::read(data("walk_ecef.pos")).unwrap(),
+        std::fs::read(data("walk_dms.pos")).unwrap(),
+        std::fs::read(data("walk_gnss.csv")).unwrap(),
+        std::fs::read(data("walk_imu.csv")).unwrap(),
+        std::fs::read(data("kf_gins/imu.txt")).unwrap(),
+    ];
+    let alphabet = b"0123456789-+.,eE :/\n\r\t%naxQ\x00\xff";
+    let mut x: u64 = 0x1234_5678_9ABC_DEF1;
+    let mut next = |m: usize| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x % m as u64) as usize
+    };
+    fn run<R: RecordSource>(r: Result<R, sextant_io::nav_input::NavInputError>) {
+        if let Ok(mut r) = r {
+            while let Ok(Some(_)) = r.next_record() {}
+        }
+    }
+    for round in 0..300 {
+        let src = &sources[round % sources.len()];
+        let mut bytes = src.clone();
+        for _ in 0..1 + next(8) {
+            let at = next(bytes.len());
+            bytes[at] = alphabet[next(alphabet.len())];
+        }
+        if next(4) == 0 {
+            bytes.truncate(next(bytes.len()));
+        }
+        let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("nav_input_mutated");
+        std::fs::write(&path, &bytes).unwrap();
+        run(RtklibPosReader::open(&path));
+        run(GnssCsvReader::open(&path));
+        run(ImuCsvReader::open(&path));
+        run(TruthCsvReader::open(&path));
+        run(sextant_io::nav_input::KfGinsImuReader::open(&path));
+        run(sextant_io::nav_input::KfGinsGnssReader::open(&path));
+        run(sextant_io::nav_input::KfGinsNavReader::open(&path));
+    }
+}

@@ -265,6 +265,20 @@ fn kf_gins_errors_name_file_line_and_key() {
         "{}",
         err(&bad_lat)
     );
+    // Random ASCII mutations of the YAML never panic.
+    let alphabet = b"0123456789-+.,e :[]#\"'\n\t ax";
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    for _ in 0..500 {
+        let mut bytes = yaml.clone().into_bytes();
+        for _ in 0..3 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let at = (x % bytes.len() as u64) as usize;
+            bytes[at] = alphabet[(x >> 32) as usize % alphabet.len()];
+        }
+        let _ = KfGinsConfig::from_text(&String::from_utf8(bytes).unwrap(), path);
+    }
     // A relative path resolves against the YAML's folder.
     let c = KfGinsConfig::from_text(&yaml, path).unwrap();
     assert_eq!(c.imu_path, Path::new("/data/run/./imu.txt"));

@@ -392,14 +392,21 @@ fn time_s(first: &[u8], second: &[u8], scale: PosTimeScale) -> Result<f64, NavIn
         let (hm, sec) = split_last(second, b':', 2).ok_or_else(|| bad(calendar))?;
         let hm = ints::<2>(hm, b':').ok_or_else(|| bad(calendar))?;
         let [y, mo, d] = date;
-        let valid = (1..=12).contains(&mo) && (1..=31).contains(&d) && hm[0] < 24 && hm[1] < 60;
+        let valid = (1900..=2999).contains(&y)
+            && (1..=12).contains(&mo)
+            && (1..=31).contains(&d)
+            && (0..24).contains(&hm[0])
+            && (0..60).contains(&hm[1]);
         if !valid {
             return Err(bad(calendar));
         }
         let days = days_from_civil(y, mo as u32, d as u32);
         (days * 86_400 + hm[0] * 3600 + hm[1] * 60, sec, true)
     } else {
-        let week = ints::<1>(first, b'/').ok_or_else(|| bad("a GPS week and time of week"))?[0];
+        let week = ints::<1>(first, b'/')
+            .map(|[w]| w)
+            .filter(|w| (0..=100_000).contains(w))
+            .ok_or_else(|| bad("a GPS week (0–100000) and time of week"))?;
         (
             GPS_EPOCH_UNIX_S as i64 + week * WEEK_S as i64,
             second,
@@ -538,5 +545,8 @@ mod tests {
         assert_eq!(t("1980/01/06", "00:00:00", PosTimeScale::Utc), 315964800.0);
         assert!(time_s(b"2025/08/28", b"24:00:00", PosTimeScale::Gpst).is_err());
         assert!(time_s(b"2025/08/28", b"12:00:-1", PosTimeScale::Gpst).is_err());
+        assert!(time_s(b"999999999999999/01/01", b"00:00:00", PosTimeScale::Gpst).is_err());
+        assert!(time_s(b"99999999999999", b"0.0", PosTimeScale::Gpst).is_err());
+        assert!(time_s(b"2025/08/28", b"-1:00:00", PosTimeScale::Gpst).is_err());
     }
 }
