@@ -426,3 +426,34 @@ fn mutated_inputs_never_panic() {
         run(sextant_io::nav_input::KfGinsNavReader::open(&path));
     }
 }
+
+#[test]
+fn open_by_path_picks_the_reader() {
+    use sextant_io::nav_input::{open_gnss, open_imu, open_truth};
+    let first_t = |mut s: sextant_io::nav_input::GnssSource| s.next_record().unwrap().unwrap().t_s;
+    assert_eq!(
+        first_t(open_gnss(data("walk.pos")).unwrap()),
+        1756402239.749
+    );
+    assert_eq!(
+        first_t(open_gnss(data("walk_gnss.csv")).unwrap()),
+        1756402239.749
+    );
+    assert_eq!(
+        first_t(open_gnss(data("kf_gins/gnss.txt")).unwrap()),
+        100000.6
+    );
+    assert_eq!(first_t(open_gnss(data("gnss_ins_sim")).unwrap()), 288.5);
+    let mut imu = open_imu(data("gnss_ins_sim")).unwrap();
+    assert_eq!(imu.next_record().unwrap().unwrap().t_s, 0.0);
+    let mut imu = open_imu(data("kf_gins/imu.txt")).unwrap();
+    assert_eq!(imu.next_record().unwrap().unwrap().t_s, 100000.0);
+    let mut imu = open_imu(data("walk_imu.csv")).unwrap();
+    assert_eq!(imu.next_record().unwrap().unwrap().t_s, 1756402240.961);
+    let mut truth = open_truth(data("kf_gins/KF_GINS_Navresult.nav")).unwrap();
+    assert_eq!(truth.next_record().unwrap().unwrap().t_s, 100000.02);
+    let mut truth = open_truth(data("gnss_ins_sim")).unwrap();
+    assert_eq!(truth.next_record().unwrap().unwrap().yaw_deg, 30.0);
+    let err = open_gnss(data("walk.ubx")).err().unwrap().to_string();
+    assert!(err.ends_with("walk.ubx:0: cannot parse: cannot tell the input format from the path; expected a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv) or a KF-GINS GNSS file (.txt)"), "{err}");
+}

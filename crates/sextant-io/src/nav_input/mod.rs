@@ -13,6 +13,9 @@
 //! | KF-GINS | [`KfGinsImuReader`] (`imu.txt`) | [`KfGinsGnssReader`] (`gnss.txt`) | [`KfGinsNavReader`] (`.nav`) |
 //! | RTKLIB | – | [`RtklibPosReader`] (`.pos`) | – |
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
+//!
+//! [`open_imu`], [`open_gnss`] and [`open_truth`] pick the reader from the path (folder or
+//! extension) and return a boxed [`RecordSource`].
 
 mod error;
 mod gnss_csv;
@@ -20,6 +23,7 @@ mod gnss_ins_sim;
 mod imu_csv;
 mod kf_gins;
 mod named_csv;
+mod open;
 mod records;
 mod rtklib_pos;
 mod text;
@@ -34,6 +38,7 @@ pub use imu_csv::ImuCsvReader;
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
+pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{PosFormat, PosTimeScale, RtklibPosReader};
 pub use truth::TruthCsvReader;
