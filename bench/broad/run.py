@@ -8,7 +8,9 @@ reference (sensor -> ENU), q_d = q_est * q_ref^-1; total = 2 acos|w_d|, heading 
 2 atan|z_d/w_d|, inclination = 2 acos sqrt(w_d^2 + z_d^2); RMSE over movement samples with a
 reference, then the mean over trials. It prints a per-trial table, the means, and the
 throughput (samples/s) of each filter's compute (file I/O excluded; sextant's own timing is
-printed by the CLI with --timing), the fastest of --repeat interleaved runs per trial.
+printed by the CLI with --timing), the fastest of --repeat interleaved runs per trial. Both
+are timed as CPU time of the computing thread, so a loaded machine slows neither; the CLI's
+whole-process wall time (CSV parse and format included) is printed too.
 
 Usage: python3 bench/broad/run.py [--data DIR] [--sextant PATH] [--config ahrs.toml]
                                   [--json OUT.json] [--repeat N]
@@ -60,9 +62,14 @@ def score(q_est, q_ref, movement):
 
 
 def vqf_run(fn):
-    t0 = time.perf_counter()
+    # CPU time of this thread (VQF's C++ core runs on it), like the CLI's --timing.
+    t0 = time.thread_time()
     q = fn()
-    return q, time.perf_counter() - t0
+    return q, time.thread_time() - t0
+
+
+# Fastest whole-process wall time of `sextant ahrs` per (trial, offline), CSV I/O included.
+PROCESS_WALL_S = {}
 
 
 def run_sextant(exe, path, offline, config):
@@ -73,7 +80,11 @@ def run_sextant(exe, path, offline, config):
         cmd.append("--offline")
     if config:
         cmd += ["--config", config]
+    t0 = time.perf_counter()
     res = subprocess.run(cmd, capture_output=True, text=True)
+    PROCESS_WALL_S[offline] = min(PROCESS_WALL_S.get((path, offline), float("inf")),
+                                  time.perf_counter() - t0)
+    PROCESS_WALL_S[(path, offline)] = PROCESS_WALL_S[offline]
     if res.returncode != 0:
         raise RuntimeError(res.stderr)
     seconds = float(res.stderr.strip().split("filter_time_s=")[1].split()[0])
@@ -138,6 +149,10 @@ def main():
         print(f"  {n:16s} {total_samples / times[n]:14,.0f}")
     print(f"  ratio sextant / VQF (real time): {times['VQF'] / times['sextant']:.2f}")
     print(f"  ratio sextant / VQF (offline):   {times['VQF offline'] / times['sextant offline']:.2f}")
+    for off in (False, True):
+        wall = sum(v for k, v in PROCESS_WALL_S.items() if isinstance(k, tuple) and k[1] == off)
+        print(f"  sextant{' offline' if off else ''} whole process (wall, CSV read/write "
+              f"included): {total_samples / wall:,.0f} samples/s")
     if args.json:
         with open(args.json, "w") as f:
             json.dump({"trials": rows, "means": means, "samples": total_samples, "seconds": times}, f, indent=1)

@@ -56,7 +56,8 @@ pub struct Args {
     /// Decimal year for the declination (e.g. 2026.5).
     #[arg(long)]
     pub year: Option<f64>,
-    /// Print the filter's compute time (file I/O excluded) to stderr.
+    /// Print the filter's compute time (file I/O excluded; thread CPU time where the platform
+    /// reports it, and wall-clock time) to stderr.
     #[arg(long)]
     pub timing: bool,
 }
@@ -70,6 +71,8 @@ struct Config {
     gyr_bias_sigma_init_deg_s: Option<f64>,
     acc_noise_deg_sqrt_s: Option<f64>,
     acc_lp_tau_s: Option<f64>,
+    offline_acc_noise_deg_sqrt_s: Option<f64>,
+    offline_mag_noise_deg_sqrt_s: Option<f64>,
     gravity_m_s2: Option<f64>,
     acc_dynamic_fraction: Option<f64>,
     acc_reject_fraction: Option<f64>,
@@ -122,6 +125,16 @@ impl Config {
         );
         set(&mut p.acc_noise_rad_sqrt_s, self.acc_noise_deg_sqrt_s, &rad);
         set(&mut p.acc_lp_tau_s, self.acc_lp_tau_s, &same);
+        set(
+            &mut p.offline_acc_noise_rad_sqrt_s,
+            self.offline_acc_noise_deg_sqrt_s,
+            &rad,
+        );
+        set(
+            &mut p.offline_mag_noise_rad_sqrt_s,
+            self.offline_mag_noise_deg_sqrt_s,
+            &rad,
+        );
         set(&mut p.gravity_m_s2, self.gravity_m_s2, &same);
         set(
             &mut p.acc_dynamic_fraction,
@@ -303,6 +316,14 @@ fn to_input(s: &SensorSample, previous_t: Option<f64>) -> anyhow::Result<AhrsSam
     })
 }
 
+/// CPU time consumed by the calling thread, s (Linux `/proc/thread-self/schedstat`, whose
+/// first field is the time on CPU in ns); `None` where unavailable.
+fn thread_cpu_time_s() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: f64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns * 1e-9)
+}
+
 /// Runs `sextant ahrs`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let params = params(args)?;
@@ -329,19 +350,26 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         previous_t = Some(sample.t_s);
     }
     let start = std::time::Instant::now();
+    let cpu_start = thread_cpu_time_s();
     let estimates = if args.offline {
         smooth(params, use_mag, &inputs)?
     } else {
         run_batch(params, use_mag, &inputs)?
     };
-    let elapsed = start.elapsed().as_secs_f64();
+    let wall = start.elapsed().as_secs_f64();
+    // CPU time of this thread when the platform reports it (robust to a loaded machine),
+    // wall-clock time otherwise.
+    let elapsed = match (cpu_start, thread_cpu_time_s()) {
+        (Some(a), Some(b)) if b > a => b - a,
+        _ => wall,
+    };
     for (t, e) in times.iter().zip(&estimates) {
         out.write(*t, e)?;
     }
     out.writer.flush()?;
     if args.timing {
         eprintln!(
-            "filter_time_s={elapsed:.6} samples={} samples_per_s={:.0}",
+            "filter_time_s={elapsed:.6} filter_wall_s={wall:.6} samples={} samples_per_s={:.0}",
             inputs.len(),
             inputs.len() as f64 / elapsed.max(1e-12)
         );

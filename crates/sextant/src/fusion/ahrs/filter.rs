@@ -91,6 +91,15 @@ pub struct Ahrs {
     pub(crate) prediction: Option<Prediction>,
     rest: RestDetector,
     mag: MagDetector,
+    /// Sample time the low-pass filters were designed for: steps within a relative 1e-9 of
+    /// it reuse it, so that timestamp rounding (Δt = t_k − t_{k−1} jitters in the last bits)
+    /// does not redesign the filters (trigonometry, exponentials) on every sample.
+    filter_dt_s: f64,
+    /// (declination, sin, cos) for [`Ahrs::heading_innovation`].
+    declination_sin_cos: (f64, f64, f64),
+    /// Forward pass of the offline smoother: the measurement noise densities are
+    /// [`Params::offline_acc_noise_rad_sqrt_s`] and [`Params::offline_mag_noise_rad_sqrt_s`].
+    pub(crate) offline: bool,
 }
 
 /// The specific-force low-pass: 2nd-order Butterworth at f_c = √2/(2π τ) (VQF's choice of
@@ -130,6 +139,9 @@ impl Ahrs {
             prediction: None,
             rest: RestDetector::new(params.rest_filter_tau_s),
             mag: MagDetector::new(),
+            offline: false,
+            filter_dt_s: 0.0,
+            declination_sin_cos: (0.0, 0.0, 1.0),
         })
     }
 
@@ -235,6 +247,10 @@ impl Ahrs {
             .filter(|m| m.iter().all(|v| v.is_finite()))
             .map(|m| self.params.soft_iron * (m - self.params.hard_iron_ut))
             .filter(|m| m.norm() > 0.0);
+        if abs(dt_s - self.filter_dt_s) > 1e-9 * self.filter_dt_s {
+            self.filter_dt_s = dt_s;
+        }
+        let dt_f = self.filter_dt_s;
         if self.initialized && dt_s > self.params.max_dt_s {
             status.time_jump = true;
             self.initialized = false;
@@ -246,7 +262,7 @@ impl Ahrs {
                     self.initialize(acc, mag.as_ref());
                     status.initialized = true;
                     status.mag_used = self.heading_referenced;
-                    self.rest.update(&self.params, gyr_rad_s, Some(&acc), dt_s);
+                    self.rest.update(&self.params, gyr_rad_s, Some(&acc), dt_f);
                 }
                 None => {
                     status.skipped = true;
@@ -270,7 +286,7 @@ impl Ahrs {
 
         if let Some(gyr_lp) = self
             .rest
-            .update(&self.params, gyr_rad_s, acc.as_ref(), dt_s)
+            .update(&self.params, gyr_rad_s, acc.as_ref(), dt_f)
         {
             status.rest = true;
             self.rest_bias_update(&gyr_lp, dt_s);
@@ -282,12 +298,12 @@ impl Ahrs {
                     Some(v) => acc - omega.cross(&self.velocity_body(v)),
                     None => acc,
                 };
-                status.acc_rejected = !self.gravity_update(&acc, dt_s);
+                status.acc_rejected = !self.gravity_update(&acc, dt_s, dt_f);
             }
             None => status.acc_rejected = true,
         }
         if let Some(mag) = mag {
-            self.magnetic_update(&mag, omega.norm(), dt_s, &mut status);
+            self.magnetic_update(&mag, omega.norm(), dt_s, dt_f, &mut status);
         }
         self.inject_accumulated();
         status
@@ -364,7 +380,16 @@ impl Ahrs {
     /// Applies the error-state correction δx = (δθ_ned, δb) and resets it to zero.
     fn inject(&mut self, dx: &SMatrix<f64, 6, 1>) {
         let dtheta = Vector3::new(dx[0], dx[1], dx[2]);
-        let rotation = UnitQuaternion::from_scaled_axis(dtheta);
+        // Per-sample corrections are tiny (≈ 1e-5 rad): exp(δθ) to second order, renormalized
+        // (error O(|δθ|³)), without trigonometry; larger ones exactly.
+        let rotation = if dtheta.norm_squared() < 1e-8 {
+            UnitQuaternion::new_normalize(nalgebra::Quaternion::from_parts(
+                1.0 - dtheta.norm_squared() / 8.0,
+                dtheta * 0.5,
+            ))
+        } else {
+            UnitQuaternion::from_scaled_axis(dtheta)
+        };
         self.q_nb = rotation * self.q_nb;
         // Keep the filtered specific force expressed in the corrected navigation frame.
         self.acc_lp_n
@@ -398,9 +423,10 @@ impl Ahrs {
     }
 
     /// Gravity (tilt) update; returns whether the accelerometer was used.
-    fn gravity_update(&mut self, acc: &Vector3<f64>, dt_s: f64) -> bool {
+    /// `dt_f` is `dt_s` snapped to the low-pass's design step.
+    fn gravity_update(&mut self, acc: &Vector3<f64>, dt_s: f64, dt_f: f64) -> bool {
         // The low-passed specific force in NED, normalized, must be (0, 0, −1): f = −g.
-        let f_lp = self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_s);
+        let f_lp = self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_f);
         let p = &self.params;
         // Free fall (|f| far below g) carries no gravity information: no update while it
         // lasts (the low-pass still sees it, which only shrinks |f̄|, not its direction).
@@ -421,7 +447,12 @@ impl Ahrs {
         let u = f_lp / f_norm;
         let residual = -DOWN - u;
         let scale = 1.0 + (dev / p.acc_dynamic_fraction) * (dev / p.acc_dynamic_fraction);
-        let r = p.acc_noise_rad_sqrt_s * p.acc_noise_rad_sqrt_s / dt_s.max(1e-6) * scale;
+        let noise = if self.offline {
+            p.offline_acc_noise_rad_sqrt_s
+        } else {
+            p.acc_noise_rad_sqrt_s
+        };
+        let r = noise * noise / dt_s.max(1e-6) * scale;
         // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ.
         let mut h = SMatrix::<f64, 2, 6>::zeros();
         h[(0, 1)] = u.z;
@@ -440,14 +471,48 @@ impl Ahrs {
         true
     }
 
+    /// declination − atan2(m_E, m_N), wrapped to (−π, π]: the horizontal field is rotated by
+    /// the declination (cos/sin cached) and, for the usual small innovation (|tan| < 0.1),
+    /// atan is evaluated by its odd series to t¹¹ (error < 1e-13 rad) instead of libm's atan2.
+    fn heading_innovation(&mut self, m_north: f64, m_east: f64) -> f64 {
+        if self.declination_sin_cos.0 != self.params.declination_rad {
+            let (s, c) = crate::math::sin_cos(self.params.declination_rad);
+            self.declination_sin_cos = (self.params.declination_rad, s, c);
+        }
+        let (_, s, c) = self.declination_sin_cos;
+        // Field direction relative to the declination direction: x along, y across.
+        let x = c * m_north + s * m_east;
+        let y = c * m_east - s * m_north;
+        if x > 0.0 && abs(y) < 0.1 * x {
+            let t = y / x;
+            let t2 = t * t;
+            let series = t
+                * (1.0
+                    - t2 * (1.0 / 3.0
+                        - t2 * (1.0 / 5.0
+                            - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))));
+            -series
+        } else {
+            wrap_pi(self.params.declination_rad - atan2(m_east, m_north))
+        }
+    }
+
     /// Heading-only magnetometer update with disturbance detection.
-    fn magnetic_update(&mut self, mag: &Vector3<f64>, rate: f64, dt_s: f64, status: &mut Status) {
+    /// `dt_f` is `dt_s` snapped to the detectors' design step.
+    fn magnetic_update(
+        &mut self,
+        mag: &Vector3<f64>,
+        rate: f64,
+        dt_s: f64,
+        dt_f: f64,
+        status: &mut Status,
+    ) {
         let norm = mag.norm();
         let m_n = self.q_nb * mag;
         let dip = asin((m_n.z / norm).clamp(-1.0, 1.0));
         let verdict = self
             .mag
-            .update(&self.params, norm, dip, rate, dt_s, self.elapsed_s);
+            .update(&self.params, norm, dip, rate, dt_f, self.elapsed_s);
         match verdict {
             MagVerdict::Disturbed => {
                 status.mag_disturbed = true;
@@ -460,7 +525,7 @@ impl Ahrs {
         if horizontal < 0.05 * norm {
             return;
         }
-        let innovation = wrap_pi(self.params.declination_rad - atan2(m_n.y, m_n.x));
+        let innovation = self.heading_innovation(m_n.x, m_n.y);
         if !self.heading_referenced {
             self.q_nb = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), innovation) * self.q_nb;
             let sigma2 = self.params.init_heading_sigma_rad * self.params.init_heading_sigma_rad;
@@ -476,10 +541,12 @@ impl Ahrs {
         }
         // Heading noise grows as the horizontal field shrinks relative to the total.
         let ratio = norm / horizontal;
-        let r = self.params.mag_noise_rad_sqrt_s * self.params.mag_noise_rad_sqrt_s
-            / dt_s.max(1e-6)
-            * ratio
-            * ratio;
+        let noise = if self.offline {
+            self.params.offline_mag_noise_rad_sqrt_s
+        } else {
+            self.params.mag_noise_rad_sqrt_s
+        };
+        let r = noise * noise / dt_s.max(1e-6) * ratio * ratio;
         let p3 = self.p.column(2).into_owned();
         let s = p3[2] + r;
         let mut k = p3 / s;

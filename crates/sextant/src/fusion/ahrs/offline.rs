@@ -96,6 +96,7 @@ pub fn smooth(
     samples: &[AhrsSample],
 ) -> Result<Vec<AhrsEstimate>, AhrsError> {
     let mut ahrs = new_filter(params, use_mag)?;
+    ahrs.offline = true;
     ahrs.prediction = Some(Prediction {
         valid: false,
         q_nb: UnitQuaternion::identity(),

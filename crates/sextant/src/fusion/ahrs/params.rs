@@ -43,6 +43,10 @@ pub struct Params {
     /// before the gravity update, s: zero-mean dynamic accelerations (shaking, vibration,
     /// back-and-forth translation) average out instead of tilting the estimate.
     pub acc_lp_tau_s: f64,
+    /// `acc_noise_rad_sqrt_s` for the forward pass of the offline smoother, rad·√s (the
+    /// smoother uses each measurement twice, forward and backward, so it tolerates and wants
+    /// different weights).
+    pub offline_acc_noise_rad_sqrt_s: f64,
     /// Local gravity magnitude used to judge dynamic acceleration, m/s².
     pub gravity_m_s2: f64,
     /// Dynamic-acceleration scale, as a fraction of g: the accelerometer noise variance is
@@ -57,6 +61,8 @@ pub struct Params {
     pub acc_reject_timeout_s: f64,
     /// Heading measurement noise density of the tilt-compensated magnetometer, rad·√s.
     pub mag_noise_rad_sqrt_s: f64,
+    /// `mag_noise_rad_sqrt_s` for the forward pass of the offline smoother, rad·√s.
+    pub offline_mag_noise_rad_sqrt_s: f64,
     /// Relative deviation of the field norm from the learned reference that marks a magnetic
     /// disturbance.
     pub mag_norm_threshold: f64,
@@ -109,11 +115,13 @@ impl Default for Params {
             gyr_bias_sigma_init_rad_s: 1.0 * deg,
             acc_noise_rad_sqrt_s: 0.2 * deg,
             acc_lp_tau_s: 2.0,
+            offline_acc_noise_rad_sqrt_s: 0.12 * deg,
             gravity_m_s2: crate::sensors::units::G0_M_S2,
             acc_dynamic_fraction: 0.1,
             acc_reject_fraction: 0.5,
             acc_reject_timeout_s: 5.0,
             mag_noise_rad_sqrt_s: 0.04,
+            offline_mag_noise_rad_sqrt_s: 3.5 * deg,
             mag_norm_threshold: 0.1,
             mag_dip_threshold_rad: 10.0 * deg,
             mag_ref_tau_s: 20.0,
@@ -141,7 +149,15 @@ impl Params {
     /// Checks every field: densities, times and thresholds finite and positive, fractions in
     /// (0, 1], matrices finite.
     pub fn validate(&self) -> Result<(), AhrsError> {
-        let positive: [(&'static str, f64); 25] = [
+        let positive: [(&'static str, f64); 27] = [
+            (
+                "offline_mag_noise_rad_sqrt_s",
+                self.offline_mag_noise_rad_sqrt_s,
+            ),
+            (
+                "offline_acc_noise_rad_sqrt_s",
+                self.offline_acc_noise_rad_sqrt_s,
+            ),
             ("acc_lp_tau_s", self.acc_lp_tau_s),
             ("gyr_noise_rad_s_sqrt_hz", self.gyr_noise_rad_s_sqrt_hz),
             ("gyr_bias_rw_rad_s_sqrt_s", self.gyr_bias_rw_rad_s_sqrt_s),
