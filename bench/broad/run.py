@@ -68,8 +68,19 @@ def vqf_run(fn):
     return q, time.thread_time() - t0
 
 
-# Fastest whole-process wall time of `sextant ahrs` per (trial, offline), CSV I/O included.
-PROCESS_WALL_S = {}
+def process_wall(exe, path, offline, config):
+    """Whole-process wall time of one `sextant ahrs` run without --timing (CSV parse and
+    format included)."""
+    with tempfile.NamedTemporaryFile(suffix=".csv", delete=False) as f:
+        out = f.name
+    cmd = [exe, "ahrs", path, "-o", out, "--frame", "enu"] + (["--offline"] if offline else [])
+    if config:
+        cmd += ["--config", config]
+    t0 = time.perf_counter()
+    subprocess.run(cmd, check=True, capture_output=True)
+    seconds = time.perf_counter() - t0
+    os.unlink(out)
+    return seconds
 
 
 def run_sextant(exe, path, offline, config):
@@ -80,11 +91,7 @@ def run_sextant(exe, path, offline, config):
         cmd.append("--offline")
     if config:
         cmd += ["--config", config]
-    t0 = time.perf_counter()
     res = subprocess.run(cmd, capture_output=True, text=True)
-    PROCESS_WALL_S[offline] = min(PROCESS_WALL_S.get((path, offline), float("inf")),
-                                  time.perf_counter() - t0)
-    PROCESS_WALL_S[(path, offline)] = PROCESS_WALL_S[offline]
     if res.returncode != 0:
         raise RuntimeError(res.stderr)
     seconds = float(res.stderr.strip().split("filter_time_s=")[1].split()[0])
@@ -110,6 +117,7 @@ def main():
     names = ["sextant", "sextant offline", "VQF", "VQF offline"]
     rows = []
     times = {n: 0.0 for n in names}
+    process_s = {False: 0.0, True: 0.0}
     total_samples = 0
     for path in files:
         d = np.genfromtxt(path, delimiter=",", names=True)
@@ -135,6 +143,9 @@ def main():
                 best[k] = min(best[k], dt)
         for k in names:
             times[k] += best[k]
+        for off in (False, True):
+            process_s[off] += min(process_wall(args.sextant, path, off, args.config)
+                                  for _ in range(max(1, args.repeat)))
         rows.append((os.path.basename(path), {k: score(est[k], q_ref, d["movement"]) for k in names}))
 
     print("Per-trial RMSE, degrees: total / heading / inclination")
@@ -150,7 +161,7 @@ def main():
     print(f"  ratio sextant / VQF (real time): {times['VQF'] / times['sextant']:.2f}")
     print(f"  ratio sextant / VQF (offline):   {times['VQF offline'] / times['sextant offline']:.2f}")
     for off in (False, True):
-        wall = sum(v for k, v in PROCESS_WALL_S.items() if isinstance(k, tuple) and k[1] == off)
+        wall = process_s[off]
         print(f"  sextant{' offline' if off else ''} whole process (wall, CSV read/write "
               f"included): {total_samples / wall:,.0f} samples/s")
     if args.json:

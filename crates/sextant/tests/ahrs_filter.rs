@@ -389,3 +389,42 @@ fn hard_and_soft_iron_calibration_is_applied() {
     }
     assert!(angle_deg(&ahrs.q_nb(), &q) < 0.5);
 }
+
+#[test]
+fn decimated_kalman_steps_match_per_sample_steps() {
+    // At 400 Hz the default `update_period_s` (0.01 s) runs a Kalman step every 4th sample;
+    // `update_period_s = 0` runs one per sample. Both must recover the bias and agree.
+    let dt = 0.0025;
+    let bias = Vector3::new(0.008, -0.006, 0.01);
+    let per_sample = Params {
+        update_period_s: 0.0,
+        ..Params::default()
+    };
+    let mut decimated = Ahrs::new(Params::default()).unwrap();
+    let mut full = Ahrs::new(per_sample).unwrap();
+    let mut q = UnitQuaternion::identity();
+    let mut noise = Noise::new(9);
+    let (mut max_err, mut max_diff): (f64, f64) = (0.0, 0.0);
+    for k in 0..32_000 {
+        let t = k as f64 * dt;
+        let w = omega_at(t);
+        if k > 0 {
+            q *= UnitQuaternion::from_scaled_axis(w * dt);
+        }
+        let (g, a, m) = sense(&q, &w, &bias, &mut noise);
+        let step = if k == 0 { 0.0 } else { dt };
+        decimated.update(&g, Some(&a), Some(&m), step);
+        full.update(&g, Some(&a), Some(&m), step);
+        if t > 50.0 {
+            max_err = max_err.max(angle_deg(&decimated.q_nb(), &q));
+            max_diff = max_diff.max(angle_deg(&decimated.q_nb(), &full.q_nb()));
+        }
+    }
+    let bias_err = (decimated.gyr_bias_rad_s() - bias).norm();
+    assert!(bias_err < 2e-3, "bias error {bias_err} rad/s");
+    assert!(max_err < 1.5, "attitude error {max_err}°");
+    assert!(
+        max_diff < 0.2,
+        "decimated vs per-sample steps differ by {max_diff}°"
+    );
+}

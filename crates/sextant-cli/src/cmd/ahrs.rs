@@ -57,7 +57,7 @@ pub struct Args {
     #[arg(long)]
     pub year: Option<f64>,
     /// Print the filter's compute time (file I/O excluded; thread CPU time where the platform
-    /// reports it, and wall-clock time) to stderr.
+    /// reports it, and wall-clock time) to stderr; the filter is run repeatedly for it.
     #[arg(long)]
     pub timing: bool,
 }
@@ -95,6 +95,7 @@ struct Config {
     rest_filter_tau_s: Option<f64>,
     rest_bias_noise_deg_s_sqrt_s: Option<f64>,
     max_dt_s: Option<f64>,
+    update_period_s: Option<f64>,
     init_tilt_sigma_deg: Option<f64>,
     init_heading_sigma_deg: Option<f64>,
 }
@@ -195,6 +196,7 @@ impl Config {
             &rad,
         );
         set(&mut p.max_dt_s, self.max_dt_s, &same);
+        set(&mut p.update_period_s, self.update_period_s, &same);
         set(&mut p.init_tilt_sigma_rad, self.init_tilt_sigma_deg, &rad);
         set(
             &mut p.init_heading_sigma_rad,
@@ -349,20 +351,37 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         times.push(sample.t_s);
         previous_t = Some(sample.t_s);
     }
+    let filter = || {
+        if args.offline {
+            smooth(params, use_mag, &inputs)
+        } else {
+            run_batch(params, use_mag, &inputs)
+        }
+    };
     let start = std::time::Instant::now();
     let cpu_start = thread_cpu_time_s();
-    let estimates = if args.offline {
-        smooth(params, use_mag, &inputs)?
-    } else {
-        run_batch(params, use_mag, &inputs)?
-    };
-    let wall = start.elapsed().as_secs_f64();
-    // CPU time of this thread when the platform reports it (robust to a loaded machine),
-    // wall-clock time otherwise.
-    let elapsed = match (cpu_start, thread_cpu_time_s()) {
-        (Some(a), Some(b)) if b > a => b - a,
-        _ => wall,
-    };
+    let estimates = filter()?;
+    let mut wall = start.elapsed().as_secs_f64();
+    let mut elapsed = wall;
+    if args.timing {
+        // Thread CPU time (robust to a loaded machine) is only updated every scheduler tick,
+        // so repeat the computation until 0.3 s of it have accumulated and report the mean
+        // per run (wall time: the fastest run). Without a CPU clock, the fastest wall time.
+        let mut runs = 1u32;
+        let mut total_wall = wall;
+        while total_wall < 0.3 && runs < 200 {
+            let t = std::time::Instant::now();
+            filter()?;
+            let w = t.elapsed().as_secs_f64();
+            wall = wall.min(w);
+            total_wall += w;
+            runs += 1;
+        }
+        elapsed = match (cpu_start, thread_cpu_time_s()) {
+            (Some(a), Some(b)) if b > a => (b - a) / f64::from(runs),
+            _ => wall,
+        };
+    }
     for (t, e) in times.iter().zip(&estimates) {
         out.write(*t, e)?;
     }

@@ -95,6 +95,14 @@ pub struct Ahrs {
     /// it reuse it, so that timestamp rounding (Δt = t_k − t_{k−1} jitters in the last bits)
     /// does not redesign the filters (trigonometry, exponentials) on every sample.
     filter_dt_s: f64,
+    /// Time accumulated since the last Kalman step, s, and its snapped value (as
+    /// `filter_dt_s`) for the magnetic detector.
+    kf_dt_s: f64,
+    kf_dt_f: f64,
+    /// A free-fall sample was seen since the last Kalman step.
+    free_fall: bool,
+    /// Status of the last Kalman step (its rejection flags persist until the next one).
+    last_step: Status,
     /// (declination, sin, cos) for [`Ahrs::heading_innovation`].
     declination_sin_cos: (f64, f64, f64),
     /// Forward pass of the offline smoother: the measurement noise densities are
@@ -141,6 +149,10 @@ impl Ahrs {
             mag: MagDetector::new(),
             offline: false,
             filter_dt_s: 0.0,
+            kf_dt_s: 0.0,
+            kf_dt_f: 0.0,
+            free_fall: false,
+            last_step: Status::default(),
             declination_sin_cos: (0.0, 0.0, 1.0),
         })
     }
@@ -272,40 +284,70 @@ impl Ahrs {
             return status;
         }
         self.elapsed_s += dt_s;
-        self.propagate(gyr_rad_s, dt_s);
+        let omega = gyr_rad_s - self.bias_rad_s;
+        if let Ok(q) = integrate_delta_theta(&self.q_nb, &(omega * dt_s)) {
+            self.q_nb = q;
+        }
+        // Per sample: the detectors' and the specific force's low-pass filters.
+        let gyr_lp = self
+            .rest
+            .update(&self.params, gyr_rad_s, acc.as_ref(), dt_f);
+        status.rest = gyr_lp.is_some();
+        let f_lp = acc.map(|acc| {
+            let acc = match velocity {
+                Some(v) => acc - omega.cross(&self.velocity_body(v)),
+                None => acc,
+            };
+            // Free fall (|f| far below g) carries no gravity information: no update while it
+            // lasts (the low-pass still sees it, which only shrinks |f̄|, not its direction).
+            let p = &self.params;
+            if acc.norm() < (1.0 - p.acc_reject_fraction) * p.gravity_m_s2 {
+                self.free_fall = true;
+            }
+            self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_f)
+        });
+        self.kf_dt_s += dt_s;
+        let period = if self.offline {
+            0.0
+        } else {
+            self.params.update_period_s
+        };
+        if self.kf_dt_s < period * (1.0 - 1e-9) {
+            // Between Kalman steps: the flags of the last step.
+            status.acc_rejected = self.last_step.acc_rejected || f_lp.is_none();
+            status.mag_disturbed = self.last_step.mag_disturbed;
+            return status;
+        }
+        let step = self.kf_dt_s;
+        if abs(step - self.kf_dt_f) > 1e-9 * self.kf_dt_f {
+            self.kf_dt_f = step;
+        }
+        let step_f = self.kf_dt_f;
+        self.kf_dt_s = 0.0;
+        self.propagate_covariance(step);
         if let Some(pred) = &mut self.prediction {
             pred.valid = true;
             pred.q_nb = self.q_nb;
             pred.bias_rad_s = self.bias_rad_s;
             pred.p = self.p;
-            pred.g = self.q_nb.to_rotation_matrix().into_inner() * (-dt_s);
+            pred.g = self.q_nb.to_rotation_matrix().into_inner() * (-step);
         }
         // The updates below share the propagated state as linearization point; each one
         // corrects the residual for the correction accumulated so far (y − H δx).
         self.dx = SMatrix::zeros();
-
-        if let Some(gyr_lp) = self
-            .rest
-            .update(&self.params, gyr_rad_s, acc.as_ref(), dt_f)
-        {
-            status.rest = true;
-            self.rest_bias_update(&gyr_lp, dt_s);
+        if let Some(gyr_lp) = gyr_lp {
+            self.rest_bias_update(&gyr_lp, step);
         }
-        let omega = gyr_rad_s - self.bias_rad_s;
-        match acc {
-            Some(acc) => {
-                let acc = match velocity {
-                    Some(v) => acc - omega.cross(&self.velocity_body(v)),
-                    None => acc,
-                };
-                status.acc_rejected = !self.gravity_update(&acc, dt_s, dt_f);
-            }
-            None => status.acc_rejected = true,
-        }
+        let free_fall = core::mem::take(&mut self.free_fall);
+        status.acc_rejected = match f_lp {
+            Some(f_lp) => !self.gravity_update(&f_lp, free_fall, step),
+            None => true,
+        };
         if let Some(mag) = mag {
-            self.magnetic_update(&mag, omega.norm(), dt_s, dt_f, &mut status);
+            self.magnetic_update(&mag, omega.norm(), step, step_f, &mut status);
         }
         self.inject_accumulated();
+        self.last_step = status;
         status
     }
 
@@ -350,14 +392,14 @@ impl Ahrs {
         self.initialized = true;
         self.acc_reject_s = 0.0;
         self.acc_lp_n.reset();
+        self.kf_dt_s = 0.0;
+        self.free_fall = false;
     }
 
-    /// Φ = [[I, −C_nb Δt], [0, I]], Q = diag(σ_g² Δt I, σ_b² Δt I), done block-wise.
-    fn propagate(&mut self, gyr: &Vector3<f64>, dt_s: f64) {
-        let omega = gyr - self.bias_rad_s;
-        if let Ok(q) = integrate_delta_theta(&self.q_nb, &(omega * dt_s)) {
-            self.q_nb = q;
-        }
+    /// Covariance over the `dt_s` since the last Kalman step (the attitude was integrated
+    /// sample by sample): Φ = [[I, −C_nb Δt], [0, I]], Q = diag(σ_g² Δt I, σ_b² Δt I), done
+    /// block-wise.
+    fn propagate_covariance(&mut self, dt_s: f64) {
         let g = self.q_nb.to_rotation_matrix().into_inner() * (-dt_s);
         let a = self.p.fixed_view::<3, 3>(0, 0).into_owned();
         let b = self.p.fixed_view::<3, 3>(0, 3).into_owned();
@@ -422,15 +464,12 @@ impl Ahrs {
         self.p -= k * pht.transpose();
     }
 
-    /// Gravity (tilt) update; returns whether the accelerometer was used.
-    /// `dt_f` is `dt_s` snapped to the low-pass's design step.
-    fn gravity_update(&mut self, acc: &Vector3<f64>, dt_s: f64, dt_f: f64) -> bool {
+    /// Gravity (tilt) update with the low-passed specific force `f_lp` (NED); returns whether
+    /// the accelerometer was used (not in `free_fall`, not rejected as dynamic).
+    fn gravity_update(&mut self, f_lp: &Vector3<f64>, free_fall: bool, dt_s: f64) -> bool {
         // The low-passed specific force in NED, normalized, must be (0, 0, −1): f = −g.
-        let f_lp = self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_f);
         let p = &self.params;
-        // Free fall (|f| far below g) carries no gravity information: no update while it
-        // lasts (the low-pass still sees it, which only shrinks |f̄|, not its direction).
-        if acc.norm() < (1.0 - p.acc_reject_fraction) * p.gravity_m_s2 {
+        if free_fall {
             self.acc_reject_s += dt_s;
             return false;
         }
@@ -453,19 +492,16 @@ impl Ahrs {
             p.acc_noise_rad_sqrt_s
         };
         let r = noise * noise / dt_s.max(1e-6) * scale;
-        // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ.
-        let mut h = SMatrix::<f64, 2, 6>::zeros();
-        h[(0, 1)] = u.z;
-        h[(0, 2)] = -u.y;
-        h[(1, 0)] = -u.z;
-        h[(1, 2)] = u.x;
-        let pht = self.p * h.transpose();
-        let s = h * pht + Matrix2::identity() * r;
+        // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ (the bias
+        // columns of H are zero, so only the attitude columns of P enter).
+        let h = nalgebra::Matrix2x3::new(0.0, u.z, -u.y, -u.z, 0.0, u.x);
+        let pht = self.p.fixed_view::<6, 3>(0, 0) * h.transpose();
+        let s = h * pht.fixed_view::<3, 2>(0, 0) + Matrix2::identity() * r;
         let Some(s_inv) = s.try_inverse() else {
             return false;
         };
         let k = pht * s_inv;
-        let y = Vector2::new(residual.x, residual.y) - h * self.dx;
+        let y = Vector2::new(residual.x, residual.y) - h * self.dx.fixed_view::<3, 1>(0, 0);
         self.dx += k * y;
         self.p -= k * pht.transpose();
         true

@@ -97,6 +97,11 @@ pub struct Params {
     pub rest_filter_tau_s: f64,
     /// Noise density of the low-passed gyro as a direct bias measurement at rest, rad/s·√s.
     pub rest_bias_noise_rad_s_sqrt_s: f64,
+    /// Period of the Kalman steps (covariance propagation and the gravity, magnetometer and
+    /// rest updates, each weighted for the time since the previous step), s; the attitude is
+    /// integrated and the low-pass filters run with every sample. 0 runs a step per sample;
+    /// the offline smoother always does.
+    pub update_period_s: f64,
     /// A time step above this is a time jump, s: the attitude is re-initialized.
     pub max_dt_s: f64,
     /// Initial 1σ of roll and pitch after initialization from the accelerometer, rad.
@@ -138,6 +143,7 @@ impl Default for Params {
             rest_min_time_s: 1.5,
             rest_filter_tau_s: 0.5,
             rest_bias_noise_rad_s_sqrt_s: 1e-3,
+            update_period_s: 0.01,
             max_dt_s: 0.5,
             init_tilt_sigma_rad: 5.0 * deg,
             init_heading_sigma_rad: 30.0 * deg,
@@ -199,10 +205,13 @@ impl Params {
                 });
             }
         }
-        let non_negative = [(
-            "mag_new_field_min_rate_rad_s",
-            self.mag_new_field_min_rate_rad_s,
-        )];
+        let non_negative = [
+            (
+                "mag_new_field_min_rate_rad_s",
+                self.mag_new_field_min_rate_rad_s,
+            ),
+            ("update_period_s", self.update_period_s),
+        ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(AhrsError::InvalidParameter {
