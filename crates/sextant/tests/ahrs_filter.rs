@@ -346,8 +346,40 @@ fn smoother_beats_the_real_time_filter() {
     let mut ahrs = Ahrs::new(Params::default()).unwrap();
     for (s, e) in samples.iter().zip(&forward) {
         ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
-        assert_eq!(ahrs.q_nb(), e.q_nb);
+        assert_eq!(ahrs.q_nb_output(), e.q_nb);
     }
+}
+
+#[test]
+fn output_is_carried_forward_by_the_sensor_latency() {
+    let (samples, _) = motion_samples(4, 600);
+    let tau = 0.004;
+    let mut with = Ahrs::new(Params {
+        sensor_latency_s: tau,
+        ..Params::default()
+    })
+    .unwrap();
+    let mut without = Ahrs::new(Params {
+        sensor_latency_s: 0.0,
+        ..Params::default()
+    })
+    .unwrap();
+    for s in &samples {
+        with.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
+        without.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
+    }
+    // The state is the same; only the output leads by the rotation |ω − b| τ.
+    assert_eq!(with.q_nb(), without.q_nb());
+    assert_eq!(without.q_nb_output(), without.q_nb());
+    let rate = (samples[599].gyr_rad_s - with.gyr_bias_rad_s()).norm();
+    let lead = with.q_nb().angle_to(&with.q_nb_output());
+    // (ω uses the bias before this sample's correction, hence the small tolerance.)
+    assert!(
+        (lead - rate * tau).abs() < 1e-3 * rate * tau,
+        "lead {lead} rad, expected {}",
+        rate * tau
+    );
+    assert!(lead > 1e-4);
 }
 
 #[test]

@@ -96,6 +96,7 @@ struct Config {
     rest_bias_noise_deg_s_sqrt_s: Option<f64>,
     max_dt_s: Option<f64>,
     update_period_s: Option<f64>,
+    sensor_latency_s: Option<f64>,
     init_tilt_sigma_deg: Option<f64>,
     init_heading_sigma_deg: Option<f64>,
 }
@@ -197,6 +198,7 @@ impl Config {
         );
         set(&mut p.max_dt_s, self.max_dt_s, &same);
         set(&mut p.update_period_s, self.update_period_s, &same);
+        set(&mut p.sensor_latency_s, self.sensor_latency_s, &same);
         set(&mut p.init_tilt_sigma_rad, self.init_tilt_sigma_deg, &rad);
         set(
             &mut p.init_heading_sigma_rad,

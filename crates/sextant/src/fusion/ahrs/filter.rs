@@ -95,6 +95,8 @@ pub struct Ahrs {
     /// it reuse it, so that timestamp rounding (Δt = t_k − t_{k−1} jitters in the last bits)
     /// does not redesign the filters (trigonometry, exponentials) on every sample.
     filter_dt_s: f64,
+    /// Bias-corrected rate of the last sample, rad/s (for [`Ahrs::q_nb_output`]).
+    omega_rad_s: Vector3<f64>,
     /// Time accumulated since the last Kalman step, s, and its snapped value (as
     /// `filter_dt_s`) for the magnetic detector.
     kf_dt_s: f64,
@@ -123,6 +125,18 @@ fn acc_low_pass(tau_s: f64) -> Result<Biquad<3>, AhrsError> {
 
 const DOWN: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
+/// q ⊗ exp(ω τ): `q` carried forward by the latency `tau_s` at body rate `omega`.
+pub(crate) fn lead(
+    q: &UnitQuaternion<f64>,
+    omega: &Vector3<f64>,
+    tau_s: f64,
+) -> UnitQuaternion<f64> {
+    if tau_s == 0.0 {
+        return *q;
+    }
+    integrate_delta_theta(q, &(omega * tau_s)).unwrap_or(*q)
+}
+
 impl Ahrs {
     /// A 9-axis filter (magnetometer used when given) with parameters `params`.
     pub fn new(params: Params) -> Result<Self, AhrsError> {
@@ -149,6 +163,7 @@ impl Ahrs {
             mag: MagDetector::new(),
             offline: false,
             filter_dt_s: 0.0,
+            omega_rad_s: Vector3::zeros(),
             kf_dt_s: 0.0,
             kf_dt_f: 0.0,
             free_fall: false,
@@ -175,9 +190,17 @@ impl Ahrs {
         self.initialized
     }
 
-    /// Orientation of the sensor (body) frame with respect to NED: v_ned = q ⊗ v_b ⊗ q*.
+    /// Orientation of the sensor (body) frame with respect to NED: v_ned = q ⊗ v_b ⊗ q*, the
+    /// filter state at the last sample (as integrated, without latency compensation).
     pub fn q_nb(&self) -> UnitQuaternion<f64> {
         self.q_nb
+    }
+
+    /// [`q_nb`](Self::q_nb) carried forward by [`Params::sensor_latency_s`] with the last
+    /// bias-corrected rate ω: q ⊗ exp(ω τ) (eq. 2.23), the orientation at the sample's
+    /// timestamp when the sensor delivers its samples τ late. Equal to `q_nb` for τ = 0.
+    pub fn q_nb_output(&self) -> UnitQuaternion<f64> {
+        lead(&self.q_nb, &self.omega_rad_s, self.params.sensor_latency_s)
     }
 
     /// Gyro bias estimate, rad/s, body frame (subtracted from the measured rate).
@@ -285,6 +308,7 @@ impl Ahrs {
         }
         self.elapsed_s += dt_s;
         let omega = gyr_rad_s - self.bias_rad_s;
+        self.omega_rad_s = omega;
         if let Ok(q) = integrate_delta_theta(&self.q_nb, &(omega * dt_s)) {
             self.q_nb = q;
         }

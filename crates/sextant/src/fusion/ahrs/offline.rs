@@ -4,7 +4,7 @@ use alloc::vec::Vec;
 
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 
-use super::filter::{Ahrs, AhrsCovariance, Prediction, Status};
+use super::filter::{lead, Ahrs, AhrsCovariance, Prediction, Status};
 use super::params::{AhrsError, Params};
 
 /// One input sample for batch processing: sensor-frame gyro (rad/s), optional accelerometer
@@ -38,10 +38,11 @@ pub struct AhrsEstimate {
 }
 
 impl AhrsEstimate {
-    /// The current estimate of `ahrs`, with the `status` its last update returned.
+    /// The current estimate of `ahrs` (its latency-compensated
+    /// [`q_nb_output`](Ahrs::q_nb_output)), with the `status` its last update returned.
     pub fn of(ahrs: &Ahrs, status: Status) -> Self {
         Self {
-            q_nb: ahrs.q_nb(),
+            q_nb: ahrs.q_nb_output(),
             gyr_bias_rad_s: ahrs.gyr_bias_rad_s(),
             gyr_bias_sigma_rad_s: ahrs.gyr_bias_sigma_rad_s(),
             attitude_cov: ahrs.covariance().fixed_view::<3, 3>(0, 0).into_owned(),
@@ -112,16 +113,18 @@ pub fn smooth(
             p.valid = false;
         }
         let status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
-        out.push(AhrsEstimate::of(&ahrs, status));
+        let mut estimate = AhrsEstimate::of(&ahrs, status);
+        estimate.q_nb = ahrs.q_nb();
+        out.push(estimate);
         covs.push(*ahrs.covariance());
         preds.push(ahrs.prediction.filter(|p| p.valid && !status.initialized));
     }
     let n = samples.len();
-    if n < 2 {
-        return Ok(out);
-    }
     // Smoothed state at k + 1 (attitude, bias).
-    let mut next = (out[n - 1].q_nb, out[n - 1].gyr_bias_rad_s);
+    let Some(last) = out.last() else {
+        return Ok(out);
+    };
+    let mut next = (last.q_nb, last.gyr_bias_rad_s);
     for k in (0..n - 1).rev() {
         let (q_f, b_f) = (out[k].q_nb, out[k].gyr_bias_rad_s);
         let smoothed = preds[k + 1].and_then(|pr| {
@@ -141,6 +144,15 @@ pub fn smooth(
         next = smoothed.unwrap_or((q_f, b_f));
         out[k].q_nb = next.0;
         out[k].gyr_bias_rad_s = next.1;
+    }
+    // Latency compensation with the rate that follows each sample (the next sample's gyro,
+    // which integrates the interval after this timestamp).
+    let tau = params.sensor_latency_s;
+    for k in 0..n {
+        let gyr = samples[(k + 1).min(n - 1)].gyr_rad_s;
+        if gyr.iter().all(|v| v.is_finite()) {
+            out[k].q_nb = lead(&out[k].q_nb, &(gyr - out[k].gyr_bias_rad_s), tau);
+        }
     }
     Ok(out)
 }

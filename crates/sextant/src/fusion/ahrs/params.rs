@@ -102,6 +102,11 @@ pub struct Params {
     /// integrated and the low-pass filters run with every sample. 0 runs a step per sample;
     /// the offline smoother always does.
     pub update_period_s: f64,
+    /// Latency of the sensor samples behind their timestamps (the IMU's internal filter group
+    /// delay and transport delay), s: the output attitude ([`Ahrs::q_nb_output`](super::Ahrs::q_nb_output),
+    /// the batch and smoother results, the CLI) is the state carried forward by it with the
+    /// current rate. 0 disables the compensation.
+    pub sensor_latency_s: f64,
     /// A time step above this is a time jump, s: the attitude is re-initialized.
     pub max_dt_s: f64,
     /// Initial 1σ of roll and pitch after initialization from the accelerometer, rad.
@@ -144,6 +149,7 @@ impl Default for Params {
             rest_filter_tau_s: 0.5,
             rest_bias_noise_rad_s_sqrt_s: 1e-3,
             update_period_s: 0.01,
+            sensor_latency_s: 0.0025,
             max_dt_s: 0.5,
             init_tilt_sigma_rad: 5.0 * deg,
             init_heading_sigma_rad: 30.0 * deg,
@@ -211,6 +217,7 @@ impl Params {
                 self.mag_new_field_min_rate_rad_s,
             ),
             ("update_period_s", self.update_period_s),
+            ("sensor_latency_s", self.sensor_latency_s),
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
