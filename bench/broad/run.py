@@ -8,9 +8,11 @@ reference (sensor -> ENU), q_d = q_est * q_ref^-1; total = 2 acos|w_d|, heading 
 2 atan|z_d/w_d|, inclination = 2 acos sqrt(w_d^2 + z_d^2); RMSE over movement samples with a
 reference, then the mean over trials. It prints a per-trial table, the means, and the
 throughput (samples/s) of each filter's compute (file I/O excluded; sextant's own timing is
-printed by the CLI with --timing), the fastest of --repeat interleaved runs per trial. Both
-are timed as CPU time of the computing thread, so a loaded machine slows neither; the CLI's
-whole-process wall time (CSV parse and format included) is printed too.
+printed by the CLI with --timing), the best of --repeat interleaved rounds per trial. In each
+round every filter runs repeatedly for 0.3 s and is timed two ways: mean CPU time of the
+computing thread per run (a loaded machine slows neither filter's count) and the fastest
+wall-clock run. The CLI's whole-process wall time (CSV parse and format included) is printed
+too.
 
 Usage: python3 bench/broad/run.py [--data DIR] [--sextant PATH] [--config ahrs.toml]
                                   [--json OUT.json] [--repeat N]
@@ -62,10 +64,16 @@ def score(q_est, q_ref, movement):
 
 
 def vqf_run(fn):
-    # CPU time of this thread (VQF's C++ core runs on it), like the CLI's --timing.
-    t0 = time.thread_time()
-    q = fn()
-    return q, time.thread_time() - t0
+    """Runs `fn` repeatedly, like the CLI's --timing, until 0.3 s have passed: returns the
+    result and (mean CPU time of this thread per run — VQF's C++ core runs on it, fastest
+    wall time of one run)."""
+    cpu0, total, fastest, runs = time.thread_time(), 0.0, float("inf"), 0
+    while total < 0.3 and runs < 200:
+        t0 = time.perf_counter()
+        q = fn()
+        dt = time.perf_counter() - t0
+        total, fastest, runs = total + dt, min(fastest, dt), runs + 1
+    return q, ((time.thread_time() - cpu0) / runs, fastest)
 
 
 def process_wall(exe, path, offline, config):
@@ -94,7 +102,9 @@ def run_sextant(exe, path, offline, config):
     res = subprocess.run(cmd, capture_output=True, text=True)
     if res.returncode != 0:
         raise RuntimeError(res.stderr)
-    seconds = float(res.stderr.strip().split("filter_time_s=")[1].split()[0])
+    err = res.stderr.strip()
+    seconds = (float(err.split("filter_time_s=")[1].split()[0]),
+               float(err.split("filter_wall_s=")[1].split()[0]))
     data = np.genfromtxt(out, delimiter=",", names=True)
     os.unlink(out)
     q = np.stack([data["q_w"], data["q_x"], data["q_y"], data["q_z"]], axis=1)
@@ -117,6 +127,7 @@ def main():
     names = ["sextant", "sextant offline", "VQF", "VQF offline"]
     rows = []
     times = {n: 0.0 for n in names}
+    walls = {n: 0.0 for n in names}
     process_s = {False: 0.0, True: 0.0}
     total_samples = 0
     for path in files:
@@ -135,14 +146,15 @@ def main():
             "VQF offline": lambda: vqf_run(lambda: vqf.offlineVQF(gyr, acc, mag, ts)["quat9D"]),
         }
         est = {}
-        best = {k: float("inf") for k in names}
+        best = {k: (float("inf"), float("inf")) for k in names}
         # Interleave the filters so machine load affects all of them alike.
         for _ in range(max(1, args.repeat)):
             for k in names:
                 est[k], dt = runners[k]()
-                best[k] = min(best[k], dt)
+                best[k] = (min(best[k][0], dt[0]), min(best[k][1], dt[1]))
         for k in names:
-            times[k] += best[k]
+            times[k] += best[k][0]
+            walls[k] += best[k][1]
         for off in (False, True):
             process_s[off] += min(process_wall(args.sextant, path, off, args.config)
                                   for _ in range(max(1, args.repeat)))
@@ -155,18 +167,20 @@ def main():
     means = {n: tuple(float(np.mean([s[n][i] for _, s in rows])) for i in range(3)) for n in names}
     print(f"{'MEAN':48s}" + "".join(f"{'%.2f / %.2f / %.2f' % means[n]:>24s}" for n in names))
     print()
-    print(f"Throughput (compute only, fastest of {args.repeat} interleaved runs, samples/s):")
+    print(f"Throughput (compute only, best of {args.repeat} interleaved rounds, samples/s):")
+    print("  (mean thread CPU time per run | fastest wall-clock run)")
     for n in names:
-        print(f"  {n:16s} {total_samples / times[n]:14,.0f}")
-    print(f"  ratio sextant / VQF (real time): {times['VQF'] / times['sextant']:.2f}")
-    print(f"  ratio sextant / VQF (offline):   {times['VQF offline'] / times['sextant offline']:.2f}")
+        print(f"  {n:16s} {total_samples / times[n]:14,.0f} | {total_samples / walls[n]:14,.0f}")
+    for label, a, b in (("real time", "VQF", "sextant"), ("offline", "VQF offline", "sextant offline")):
+        print(f"  ratio sextant / VQF ({label}): CPU {times[a] / times[b]:.2f} | "
+              f"wall {walls[a] / walls[b]:.2f}")
     for off in (False, True):
         wall = process_s[off]
         print(f"  sextant{' offline' if off else ''} whole process (wall, CSV read/write "
               f"included): {total_samples / wall:,.0f} samples/s")
     if args.json:
         with open(args.json, "w") as f:
-            json.dump({"trials": rows, "means": means, "samples": total_samples, "seconds": times}, f, indent=1)
+            json.dump({"trials": rows, "means": means, "samples": total_samples, "cpu_seconds": times, "wall_seconds": walls}, f, indent=1)
 
 
 if __name__ == "__main__":

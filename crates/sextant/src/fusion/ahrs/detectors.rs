@@ -41,12 +41,14 @@ impl RestDetector {
         let acc_still = match acc {
             Some(acc) => {
                 let acc_lp = self.acc_lp.filter_dt(acc, dt_s);
-                (acc - acc_lp).norm() <= p.rest_acc_threshold_m_s2
+                (acc - acc_lp).norm_squared()
+                    <= p.rest_acc_threshold_m_s2 * p.rest_acc_threshold_m_s2
             }
             None => false,
         };
         let th = p.rest_gyr_threshold_rad_s;
-        if acc_still && (gyr - gyr_lp).norm() <= th && gyr_lp.norm() <= th {
+        let th2 = th * th;
+        if acc_still && (gyr - gyr_lp).norm_squared() <= th2 && gyr_lp.norm_squared() <= th2 {
             self.time_s += dt_s;
         } else {
             self.time_s = 0.0;

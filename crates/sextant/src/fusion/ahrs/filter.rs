@@ -95,6 +95,8 @@ pub struct Ahrs {
     /// it reuse it, so that timestamp rounding (Δt = t_k − t_{k−1} jitters in the last bits)
     /// does not redesign the filters (trigonometry, exponentials) on every sample.
     filter_dt_s: f64,
+    /// Hard/soft-iron parameters differ from (0, I): apply them.
+    mag_calibrated: bool,
     /// Bias-corrected rate of the last sample, rad/s (for [`Ahrs::q_nb_output`]).
     omega_rad_s: Vector3<f64>,
     /// Time accumulated since the last Kalman step, s, and its snapped value (as
@@ -125,6 +127,21 @@ fn acc_low_pass(tau_s: f64) -> Result<Biquad<3>, AhrsError> {
 
 const DOWN: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
 
+/// Eq. 2.23 for a finite per-sample Δθ: q ⊗ δq(Δθ), normalized (eq. 2.24). For the usual
+/// small increments (half-angle γ < 0.05 rad, i.e. below 5.7° per sample) cos γ and sin γ/γ
+/// come from their Taylor series to γ⁸ (truncation error < γ¹⁰/10! ≈ 3e-20), without libm
+/// trigonometry; larger ones go through [`integrate_delta_theta`].
+fn integrate_small(q: &UnitQuaternion<f64>, delta_theta: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let g2 = 0.25 * delta_theta.norm_squared();
+    if g2 >= 0.0025 {
+        return integrate_delta_theta(q, delta_theta).unwrap_or(*q);
+    }
+    let cos_g = 1.0 - g2 / 2.0 * (1.0 - g2 / 12.0 * (1.0 - g2 / 30.0 * (1.0 - g2 / 56.0)));
+    let sinc_g = 1.0 - g2 / 6.0 * (1.0 - g2 / 20.0 * (1.0 - g2 / 42.0 * (1.0 - g2 / 72.0)));
+    let dq = nalgebra::Quaternion::from_parts(cos_g, delta_theta * (0.5 * sinc_g));
+    UnitQuaternion::new_normalize(q.quaternion() * dq)
+}
+
 /// q ⊗ exp(ω τ): `q` carried forward by the latency `tau_s` at body rate `omega`.
 pub(crate) fn lead(
     q: &UnitQuaternion<f64>,
@@ -134,7 +151,7 @@ pub(crate) fn lead(
     if tau_s == 0.0 {
         return *q;
     }
-    integrate_delta_theta(q, &(omega * tau_s)).unwrap_or(*q)
+    integrate_small(q, &(omega * tau_s))
 }
 
 impl Ahrs {
@@ -164,6 +181,8 @@ impl Ahrs {
             offline: false,
             filter_dt_s: 0.0,
             omega_rad_s: Vector3::zeros(),
+            mag_calibrated: params.hard_iron_ut != Vector3::zeros()
+                || params.soft_iron != Matrix3::identity(),
             kf_dt_s: 0.0,
             kf_dt_f: 0.0,
             free_fall: false,
@@ -275,13 +294,19 @@ impl Ahrs {
             return status;
         }
         let acc = acc_m_s2
-            .filter(|a| a.iter().all(|v| v.is_finite()) && a.norm() > 0.0)
+            .filter(|a| a.iter().all(|v| v.is_finite()) && a.norm_squared() > 0.0)
             .copied();
         let mag = mag_ut
             .filter(|_| self.use_mag)
             .filter(|m| m.iter().all(|v| v.is_finite()))
-            .map(|m| self.params.soft_iron * (m - self.params.hard_iron_ut))
-            .filter(|m| m.norm() > 0.0);
+            .map(|m| {
+                if self.mag_calibrated {
+                    self.params.soft_iron * (m - self.params.hard_iron_ut)
+                } else {
+                    *m
+                }
+            })
+            .filter(|m| m.norm_squared() > 0.0);
         if abs(dt_s - self.filter_dt_s) > 1e-9 * self.filter_dt_s {
             self.filter_dt_s = dt_s;
         }
@@ -309,9 +334,7 @@ impl Ahrs {
         self.elapsed_s += dt_s;
         let omega = gyr_rad_s - self.bias_rad_s;
         self.omega_rad_s = omega;
-        if let Ok(q) = integrate_delta_theta(&self.q_nb, &(omega * dt_s)) {
-            self.q_nb = q;
-        }
+        self.q_nb = integrate_small(&self.q_nb, &(omega * dt_s));
         // Per sample: the detectors' and the specific force's low-pass filters.
         let gyr_lp = self
             .rest
@@ -325,7 +348,8 @@ impl Ahrs {
             // Free fall (|f| far below g) carries no gravity information: no update while it
             // lasts (the low-pass still sees it, which only shrinks |f̄|, not its direction).
             let p = &self.params;
-            if acc.norm() < (1.0 - p.acc_reject_fraction) * p.gravity_m_s2 {
+            let min_norm = (1.0 - p.acc_reject_fraction) * p.gravity_m_s2;
+            if acc.norm_squared() < min_norm * min_norm {
                 self.free_fall = true;
             }
             self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_f)
