@@ -424,9 +424,9 @@ fn hard_and_soft_iron_calibration_is_applied() {
 
 #[test]
 fn decimated_kalman_steps_match_per_sample_steps() {
-    // At 400 Hz the default `update_period_s` (0.01 s) runs a Kalman step every 4th sample;
+    // At 300 Hz the default `update_period_s` (0.01 s) runs a Kalman step every 3rd sample;
     // `update_period_s = 0` runs one per sample. Both must recover the bias and agree.
-    let dt = 0.0025;
+    let dt = 1.0 / 300.0;
     let bias = Vector3::new(0.008, -0.006, 0.01);
     let per_sample = Params {
         update_period_s: 0.0,
@@ -437,7 +437,7 @@ fn decimated_kalman_steps_match_per_sample_steps() {
     let mut q = UnitQuaternion::identity();
     let mut noise = Noise::new(9);
     let (mut max_err, mut max_diff): (f64, f64) = (0.0, 0.0);
-    for k in 0..32_000 {
+    for k in 0..24_000 {
         let t = k as f64 * dt;
         let w = omega_at(t);
         if k > 0 {

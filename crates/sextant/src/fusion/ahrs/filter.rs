@@ -34,13 +34,15 @@ pub struct Status {
     pub time_jump: bool,
     /// The rest detector reports the sensor at rest (the gyro bias is measured directly).
     pub rest: bool,
-    /// The accelerometer was missing, non-finite or rejected as dynamic acceleration.
+    /// The accelerometer was missing, non-finite or rejected as dynamic acceleration (between
+    /// two Kalman steps, see [`Params::update_period_s`], the last step's verdict).
     pub acc_rejected: bool,
-    /// The magnetometer sample disagreed with the learned reference field and was not used.
+    /// The magnetometer sample disagreed with the learned reference field and was not used
+    /// (between two Kalman steps, the last step's verdict).
     pub mag_disturbed: bool,
     /// A new reference field was adopted on this sample.
     pub mag_new_reference: bool,
-    /// The magnetometer corrected the heading on this sample.
+    /// The magnetometer corrected the heading on this sample (only on Kalman steps).
     pub mag_used: bool,
 }
 
@@ -71,6 +73,11 @@ pub(crate) struct Prediction {
 ///   gain zeroed, Joseph form), so a magnetic disturbance cannot tilt the solution. A learned
 ///   reference norm and dip gate it.
 /// - At rest, the low-passed gyro measures the bias directly.
+/// - The attitude is integrated and the low-pass filters run with every sample; the covariance
+///   and the measurement updates run once per [`Params::update_period_s`], weighted for the
+///   time since the previous step.
+/// - The output [`Ahrs::q_nb_output`] compensates the sensor latency
+///   ([`Params::sensor_latency_s`]).
 ///
 /// Per-sample work uses only fixed-size matrices; nothing allocates.
 #[derive(Debug, Clone, PartialEq)]
