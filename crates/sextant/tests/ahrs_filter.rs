@@ -346,8 +346,40 @@ fn smoother_beats_the_real_time_filter() {
     let mut ahrs = Ahrs::new(Params::default()).unwrap();
     for (s, e) in samples.iter().zip(&forward) {
         ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
-        assert_eq!(ahrs.q_nb(), e.q_nb);
+        assert_eq!(ahrs.q_nb_output(), e.q_nb);
     }
+}
+
+#[test]
+fn output_is_carried_forward_by_the_sensor_latency() {
+    let (samples, _) = motion_samples(4, 600);
+    let tau = 0.004;
+    let mut with = Ahrs::new(Params {
+        sensor_latency_s: tau,
+        ..Params::default()
+    })
+    .unwrap();
+    let mut without = Ahrs::new(Params {
+        sensor_latency_s: 0.0,
+        ..Params::default()
+    })
+    .unwrap();
+    for s in &samples {
+        with.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
+        without.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
+    }
+    // The state is the same; only the output leads by the rotation |ω − b| τ.
+    assert_eq!(with.q_nb(), without.q_nb());
+    assert_eq!(without.q_nb_output(), without.q_nb());
+    let rate = (samples[599].gyr_rad_s - with.gyr_bias_rad_s()).norm();
+    let lead = with.q_nb().angle_to(&with.q_nb_output());
+    // (ω uses the bias before this sample's correction, hence the small tolerance.)
+    assert!(
+        (lead - rate * tau).abs() < 1e-3 * rate * tau,
+        "lead {lead} rad, expected {}",
+        rate * tau
+    );
+    assert!(lead > 1e-4);
 }
 
 #[test]
@@ -388,4 +420,43 @@ fn hard_and_soft_iron_calibration_is_applied() {
         );
     }
     assert!(angle_deg(&ahrs.q_nb(), &q) < 0.5);
+}
+
+#[test]
+fn decimated_kalman_steps_match_per_sample_steps() {
+    // At 300 Hz the default `update_period_s` (0.01 s) runs a Kalman step every 3rd sample;
+    // `update_period_s = 0` runs one per sample. Both must recover the bias and agree.
+    let dt = 1.0 / 300.0;
+    let bias = Vector3::new(0.008, -0.006, 0.01);
+    let per_sample = Params {
+        update_period_s: 0.0,
+        ..Params::default()
+    };
+    let mut decimated = Ahrs::new(Params::default()).unwrap();
+    let mut full = Ahrs::new(per_sample).unwrap();
+    let mut q = UnitQuaternion::identity();
+    let mut noise = Noise::new(9);
+    let (mut max_err, mut max_diff): (f64, f64) = (0.0, 0.0);
+    for k in 0..24_000 {
+        let t = k as f64 * dt;
+        let w = omega_at(t);
+        if k > 0 {
+            q *= UnitQuaternion::from_scaled_axis(w * dt);
+        }
+        let (g, a, m) = sense(&q, &w, &bias, &mut noise);
+        let step = if k == 0 { 0.0 } else { dt };
+        decimated.update(&g, Some(&a), Some(&m), step);
+        full.update(&g, Some(&a), Some(&m), step);
+        if t > 50.0 {
+            max_err = max_err.max(angle_deg(&decimated.q_nb(), &q));
+            max_diff = max_diff.max(angle_deg(&decimated.q_nb(), &full.q_nb()));
+        }
+    }
+    let bias_err = (decimated.gyr_bias_rad_s() - bias).norm();
+    assert!(bias_err < 2e-3, "bias error {bias_err} rad/s");
+    assert!(max_err < 1.5, "attitude error {max_err}°");
+    assert!(
+        max_diff < 0.2,
+        "decimated vs per-sample steps differ by {max_diff}°"
+    );
 }

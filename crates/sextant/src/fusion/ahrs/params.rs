@@ -43,6 +43,10 @@ pub struct Params {
     /// before the gravity update, s: zero-mean dynamic accelerations (shaking, vibration,
     /// back-and-forth translation) average out instead of tilting the estimate.
     pub acc_lp_tau_s: f64,
+    /// `acc_noise_rad_sqrt_s` for the forward pass of the offline smoother, rad·√s (the
+    /// smoother uses each measurement twice, forward and backward, so it tolerates and wants
+    /// different weights).
+    pub offline_acc_noise_rad_sqrt_s: f64,
     /// Local gravity magnitude used to judge dynamic acceleration, m/s².
     pub gravity_m_s2: f64,
     /// Dynamic-acceleration scale, as a fraction of g: the accelerometer noise variance is
@@ -57,6 +61,8 @@ pub struct Params {
     pub acc_reject_timeout_s: f64,
     /// Heading measurement noise density of the tilt-compensated magnetometer, rad·√s.
     pub mag_noise_rad_sqrt_s: f64,
+    /// `mag_noise_rad_sqrt_s` for the forward pass of the offline smoother, rad·√s.
+    pub offline_mag_noise_rad_sqrt_s: f64,
     /// Relative deviation of the field norm from the learned reference that marks a magnetic
     /// disturbance.
     pub mag_norm_threshold: f64,
@@ -91,6 +97,16 @@ pub struct Params {
     pub rest_filter_tau_s: f64,
     /// Noise density of the low-passed gyro as a direct bias measurement at rest, rad/s·√s.
     pub rest_bias_noise_rad_s_sqrt_s: f64,
+    /// Period of the Kalman steps (covariance propagation and the gravity, magnetometer and
+    /// rest updates, each weighted for the time since the previous step), s; the attitude is
+    /// integrated and the low-pass filters run with every sample. 0 runs a step per sample;
+    /// the offline smoother always does.
+    pub update_period_s: f64,
+    /// Latency of the sensor samples behind their timestamps (the IMU's internal filter group
+    /// delay and transport delay), s: the output attitude ([`Ahrs::q_nb_output`](super::Ahrs::q_nb_output),
+    /// the batch and smoother results, the CLI) is the state carried forward by it with the
+    /// current rate. 0 disables the compensation.
+    pub sensor_latency_s: f64,
     /// A time step above this is a time jump, s: the attitude is re-initialized.
     pub max_dt_s: f64,
     /// Initial 1σ of roll and pitch after initialization from the accelerometer, rad.
@@ -109,11 +125,13 @@ impl Default for Params {
             gyr_bias_sigma_init_rad_s: 1.0 * deg,
             acc_noise_rad_sqrt_s: 0.2 * deg,
             acc_lp_tau_s: 2.0,
+            offline_acc_noise_rad_sqrt_s: 0.12 * deg,
             gravity_m_s2: crate::sensors::units::G0_M_S2,
             acc_dynamic_fraction: 0.1,
             acc_reject_fraction: 0.5,
             acc_reject_timeout_s: 5.0,
             mag_noise_rad_sqrt_s: 0.04,
+            offline_mag_noise_rad_sqrt_s: 3.5 * deg,
             mag_norm_threshold: 0.1,
             mag_dip_threshold_rad: 10.0 * deg,
             mag_ref_tau_s: 20.0,
@@ -130,6 +148,8 @@ impl Default for Params {
             rest_min_time_s: 1.5,
             rest_filter_tau_s: 0.5,
             rest_bias_noise_rad_s_sqrt_s: 1e-3,
+            update_period_s: 0.01,
+            sensor_latency_s: 0.0025,
             max_dt_s: 0.5,
             init_tilt_sigma_rad: 5.0 * deg,
             init_heading_sigma_rad: 30.0 * deg,
@@ -141,7 +161,15 @@ impl Params {
     /// Checks every field: densities, times and thresholds finite and positive, fractions in
     /// (0, 1], matrices finite.
     pub fn validate(&self) -> Result<(), AhrsError> {
-        let positive: [(&'static str, f64); 25] = [
+        let positive: [(&'static str, f64); 27] = [
+            (
+                "offline_mag_noise_rad_sqrt_s",
+                self.offline_mag_noise_rad_sqrt_s,
+            ),
+            (
+                "offline_acc_noise_rad_sqrt_s",
+                self.offline_acc_noise_rad_sqrt_s,
+            ),
             ("acc_lp_tau_s", self.acc_lp_tau_s),
             ("gyr_noise_rad_s_sqrt_hz", self.gyr_noise_rad_s_sqrt_hz),
             ("gyr_bias_rw_rad_s_sqrt_s", self.gyr_bias_rw_rad_s_sqrt_s),
@@ -183,10 +211,14 @@ impl Params {
                 });
             }
         }
-        let non_negative = [(
-            "mag_new_field_min_rate_rad_s",
-            self.mag_new_field_min_rate_rad_s,
-        )];
+        let non_negative = [
+            (
+                "mag_new_field_min_rate_rad_s",
+                self.mag_new_field_min_rate_rad_s,
+            ),
+            ("update_period_s", self.update_period_s),
+            ("sensor_latency_s", self.sensor_latency_s),
+        ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
                 return Err(AhrsError::InvalidParameter {
