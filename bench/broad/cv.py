@@ -54,10 +54,13 @@ def run_one(exe, path, offline, config):
     return q
 
 
+BASE = {"sensor_latency_s": "0.0025"}  # bench/broad/broad.toml
+
+
 def evaluate(exe, files, refs, overrides, jobs=2):
     fd, cfg = tempfile.mkstemp(suffix=".toml")
     with os.fdopen(fd, "w") as f:
-        for k, v in overrides.items():
+        for k, v in {**BASE, **overrides}.items():
             f.write(f"{k} = {v}\n")
     res = {}
     with cf.ThreadPoolExecutor(jobs) as ex:

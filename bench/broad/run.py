@@ -117,7 +117,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--data", default="/work/shared/data/broad")
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
-    ap.add_argument("--config", default=None)
+    ap.add_argument("--config", default=os.path.join(here, "broad.toml"),
+                    help="sextant ahrs parameters (default: bench/broad/broad.toml)")
     ap.add_argument("--json", default=None)
     ap.add_argument("--repeat", type=int, default=3,
                     help="runs per filter and trial; the fastest counts for throughput")

@@ -149,7 +149,7 @@ impl Default for Params {
             rest_filter_tau_s: 0.5,
             rest_bias_noise_rad_s_sqrt_s: 1e-3,
             update_period_s: 0.01,
-            sensor_latency_s: 0.0025,
+            sensor_latency_s: 0.0,
             max_dt_s: 0.5,
             init_tilt_sigma_rad: 5.0 * deg,
             init_heading_sigma_rad: 30.0 * deg,
