@@ -54,13 +54,18 @@ def run_one(exe, path, offline, config):
     return q
 
 
-BASE = {"sensor_latency_s": "0.0025"}  # bench/broad/broad.toml
+def base_config():
+    """The benchmark's parameter set, bench/broad/broad.toml (flat `key = value` lines)."""
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "broad.toml")
+    with open(path) as f:
+        pairs = (line.split("#")[0].split("=", 1) for line in f)
+        return {k.strip(): v.strip() for k, v in (p for p in pairs if len(p) == 2)}
 
 
 def evaluate(exe, files, refs, overrides, jobs=2):
     fd, cfg = tempfile.mkstemp(suffix=".toml")
     with os.fdopen(fd, "w") as f:
-        for k, v in {**BASE, **overrides}.items():
+        for k, v in {**base_config(), **overrides}.items():
             f.write(f"{k} = {v}\n")
     res = {}
     with cf.ThreadPoolExecutor(jobs) as ex:
