@@ -379,3 +379,81 @@ fn truth_csv_in_the_nav_output_schema() {
         "{message}"
     );
 }
+
+/// Random mutations of valid files (bytes replaced by digits, signs, separators, line ends,
+/// letters) never panic: every reader ends with records, `None` or an error.
+#[test]
+fn mutated_inputs_never_panic() {
+    let sources = [
+        std::fs::read(data("walk.pos")).unwrap(),
+        std::fs::read(data("walk_ecef.pos")).unwrap(),
+        std::fs::read(data("walk_dms.pos")).unwrap(),
+        std::fs::read(data("walk_gnss.csv")).unwrap(),
+        std::fs::read(data("walk_imu.csv")).unwrap(),
+        std::fs::read(data("kf_gins/imu.txt")).unwrap(),
+    ];
+    let alphabet = b"0123456789-+.,eE :/\n\r\t%naxQ\x00\xff";
+    let mut x: u64 = 0x1234_5678_9ABC_DEF1;
+    let mut next = |m: usize| {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x % m as u64) as usize
+    };
+    fn run<R: RecordSource>(r: Result<R, sextant_io::nav_input::NavInputError>) {
+        if let Ok(mut r) = r {
+            while let Ok(Some(_)) = r.next_record() {}
+        }
+    }
+    for round in 0..300 {
+        let src = &sources[round % sources.len()];
+        let mut bytes = src.clone();
+        for _ in 0..1 + next(8) {
+            let at = next(bytes.len());
+            bytes[at] = alphabet[next(alphabet.len())];
+        }
+        if next(4) == 0 {
+            bytes.truncate(next(bytes.len()));
+        }
+        let path = Path::new(env!("CARGO_TARGET_TMPDIR")).join("nav_input_mutated");
+        std::fs::write(&path, &bytes).unwrap();
+        run(RtklibPosReader::open(&path));
+        run(GnssCsvReader::open(&path));
+        run(ImuCsvReader::open(&path));
+        run(TruthCsvReader::open(&path));
+        run(sextant_io::nav_input::KfGinsImuReader::open(&path));
+        run(sextant_io::nav_input::KfGinsGnssReader::open(&path));
+        run(sextant_io::nav_input::KfGinsNavReader::open(&path));
+    }
+}
+
+#[test]
+fn open_by_path_picks_the_reader() {
+    use sextant_io::nav_input::{open_gnss, open_imu, open_truth};
+    let first_t = |mut s: sextant_io::nav_input::GnssSource| s.next_record().unwrap().unwrap().t_s;
+    assert_eq!(
+        first_t(open_gnss(data("walk.pos")).unwrap()),
+        1756402239.749
+    );
+    assert_eq!(
+        first_t(open_gnss(data("walk_gnss.csv")).unwrap()),
+        1756402239.749
+    );
+    assert_eq!(
+        first_t(open_gnss(data("kf_gins/gnss.txt")).unwrap()),
+        100000.6
+    );
+    assert_eq!(first_t(open_gnss(data("gnss_ins_sim")).unwrap()), 288.5);
+    let mut imu = open_imu(data("gnss_ins_sim")).unwrap();
+    assert_eq!(imu.next_record().unwrap().unwrap().t_s, 0.0);
+    let mut imu = open_imu(data("kf_gins/imu.txt")).unwrap();
+    assert_eq!(imu.next_record().unwrap().unwrap().t_s, 100000.0);
+    let mut imu = open_imu(data("walk_imu.csv")).unwrap();
+    assert_eq!(imu.next_record().unwrap().unwrap().t_s, 1756402240.961);
+    let mut truth = open_truth(data("kf_gins/KF_GINS_Navresult.nav")).unwrap();
+    assert_eq!(truth.next_record().unwrap().unwrap().t_s, 100000.02);
+    let mut truth = open_truth(data("gnss_ins_sim")).unwrap();
+    assert_eq!(truth.next_record().unwrap().unwrap().yaw_deg, 30.0);
+    let err = open_gnss(data("walk.ubx")).err().unwrap().to_string();
+    assert!(err.ends_with("walk.ubx:0: cannot parse: cannot tell the input format from the path; expected a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv) or a KF-GINS GNSS file (.txt)"), "{err}");
+}

@@ -72,6 +72,10 @@ fn gnss_ins_sim_imu_truth_and_gnss_from_fixture() {
     assert_eq!(imu[19].t_s, 0.19);
     assert_eq!(imu[19].line, 21);
 
+    let no_mag = drain(sim.clone().without_magnetometer().imu().unwrap());
+    assert!(no_mag.iter().all(|r| r.mag_ut.is_none()));
+    assert_eq!(no_mag[7].data, imu[7].data);
+
     let truth = drain(sim.truth().unwrap());
     assert_eq!(truth.len(), 20);
     assert_eq!(
@@ -261,6 +265,20 @@ fn kf_gins_errors_name_file_line_and_key() {
         "{}",
         err(&bad_lat)
     );
+    // Random ASCII mutations of the YAML never panic.
+    let alphabet = b"0123456789-+.,e :[]#\"'\n\t ax";
+    let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+    for _ in 0..500 {
+        let mut bytes = yaml.clone().into_bytes();
+        for _ in 0..3 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let at = (x % bytes.len() as u64) as usize;
+            bytes[at] = alphabet[(x >> 32) as usize % alphabet.len()];
+        }
+        let _ = KfGinsConfig::from_text(&String::from_utf8(bytes).unwrap(), path);
+    }
     // A relative path resolves against the YAML's folder.
     let c = KfGinsConfig::from_text(&yaml, path).unwrap();
     assert_eq!(c.imu_path, Path::new("/data/run/./imu.txt"));

@@ -15,6 +15,9 @@
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
 //!
 //! Dual-antenna headings: [`HeadingCsvReader`].
+//!
+//! [`open_imu`], [`open_gnss`] and [`open_truth`] pick the reader from the path (folder or
+//! extension) and return a boxed [`RecordSource`].
 
 mod error;
 mod gnss_csv;
@@ -23,6 +26,7 @@ mod heading_csv;
 mod imu_csv;
 mod kf_gins;
 mod named_csv;
+mod open;
 mod records;
 mod rtklib_pos;
 mod text;
@@ -38,6 +42,7 @@ pub use imu_csv::ImuCsvReader;
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
+pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{PosFormat, PosTimeScale, RtklibPosReader};
 pub use truth::TruthCsvReader;

@@ -34,13 +34,15 @@ pub struct Status {
     pub time_jump: bool,
     /// The rest detector reports the sensor at rest (the gyro bias is measured directly).
     pub rest: bool,
-    /// The accelerometer was missing, non-finite or rejected as dynamic acceleration.
+    /// The accelerometer was missing, non-finite or rejected as dynamic acceleration (between
+    /// two Kalman steps, see [`Params::update_period_s`], the last step's verdict).
     pub acc_rejected: bool,
-    /// The magnetometer sample disagreed with the learned reference field and was not used.
+    /// The magnetometer sample disagreed with the learned reference field and was not used
+    /// (between two Kalman steps, the last step's verdict).
     pub mag_disturbed: bool,
     /// A new reference field was adopted on this sample.
     pub mag_new_reference: bool,
-    /// The magnetometer corrected the heading on this sample.
+    /// The magnetometer corrected the heading on this sample (only on Kalman steps).
     pub mag_used: bool,
 }
 
@@ -71,6 +73,11 @@ pub(crate) struct Prediction {
 ///   gain zeroed, Joseph form), so a magnetic disturbance cannot tilt the solution. A learned
 ///   reference norm and dip gate it.
 /// - At rest, the low-passed gyro measures the bias directly.
+/// - The attitude is integrated and the low-pass filters run with every sample; the covariance
+///   and the measurement updates run once per [`Params::update_period_s`], weighted for the
+///   time since the previous step.
+/// - The output [`Ahrs::q_nb_output`] compensates the sensor latency
+///   ([`Params::sensor_latency_s`]).
 ///
 /// Per-sample work uses only fixed-size matrices; nothing allocates.
 #[derive(Debug, Clone, PartialEq)]
@@ -91,6 +98,27 @@ pub struct Ahrs {
     pub(crate) prediction: Option<Prediction>,
     rest: RestDetector,
     mag: MagDetector,
+    /// Sample time the low-pass filters were designed for: steps within a relative 1e-9 of
+    /// it reuse it, so that timestamp rounding (Δt = t_k − t_{k−1} jitters in the last bits)
+    /// does not redesign the filters (trigonometry, exponentials) on every sample.
+    filter_dt_s: f64,
+    /// Hard/soft-iron parameters differ from (0, I): apply them.
+    mag_calibrated: bool,
+    /// Bias-corrected rate of the last sample, rad/s (for [`Ahrs::q_nb_output`]).
+    omega_rad_s: Vector3<f64>,
+    /// Time accumulated since the last Kalman step, s, and its snapped value (as
+    /// `filter_dt_s`) for the magnetic detector.
+    kf_dt_s: f64,
+    kf_dt_f: f64,
+    /// A free-fall sample was seen since the last Kalman step.
+    free_fall: bool,
+    /// Status of the last Kalman step (its rejection flags persist until the next one).
+    last_step: Status,
+    /// (declination, sin, cos) for [`Ahrs::heading_innovation`].
+    declination_sin_cos: (f64, f64, f64),
+    /// Forward pass of the offline smoother: the measurement noise densities are
+    /// [`Params::offline_acc_noise_rad_sqrt_s`] and [`Params::offline_mag_noise_rad_sqrt_s`].
+    pub(crate) offline: bool,
 }
 
 /// The specific-force low-pass: 2nd-order Butterworth at f_c = √2/(2π τ) (VQF's choice of
@@ -105,6 +133,33 @@ fn acc_low_pass(tau_s: f64) -> Result<Biquad<3>, AhrsError> {
 }
 
 const DOWN: Vector3<f64> = Vector3::new(0.0, 0.0, 1.0);
+
+/// Eq. 2.23 for a finite per-sample Δθ: q ⊗ δq(Δθ), normalized (eq. 2.24). For the usual
+/// small increments (half-angle γ < 0.05 rad, i.e. below 5.7° per sample) cos γ and sin γ/γ
+/// come from their Taylor series to γ⁸ (truncation error < γ¹⁰/10! ≈ 3e-20), without libm
+/// trigonometry; larger ones go through [`integrate_delta_theta`].
+fn integrate_small(q: &UnitQuaternion<f64>, delta_theta: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let g2 = 0.25 * delta_theta.norm_squared();
+    if g2 >= 0.0025 {
+        return integrate_delta_theta(q, delta_theta).unwrap_or(*q);
+    }
+    let cos_g = 1.0 - g2 / 2.0 * (1.0 - g2 / 12.0 * (1.0 - g2 / 30.0 * (1.0 - g2 / 56.0)));
+    let sinc_g = 1.0 - g2 / 6.0 * (1.0 - g2 / 20.0 * (1.0 - g2 / 42.0 * (1.0 - g2 / 72.0)));
+    let dq = nalgebra::Quaternion::from_parts(cos_g, delta_theta * (0.5 * sinc_g));
+    UnitQuaternion::new_normalize(q.quaternion() * dq)
+}
+
+/// q ⊗ exp(ω τ): `q` carried forward by the latency `tau_s` at body rate `omega`.
+pub(crate) fn lead(
+    q: &UnitQuaternion<f64>,
+    omega: &Vector3<f64>,
+    tau_s: f64,
+) -> UnitQuaternion<f64> {
+    if tau_s == 0.0 {
+        return *q;
+    }
+    integrate_small(q, &(omega * tau_s))
+}
 
 impl Ahrs {
     /// A 9-axis filter (magnetometer used when given) with parameters `params`.
@@ -130,6 +185,16 @@ impl Ahrs {
             prediction: None,
             rest: RestDetector::new(params.rest_filter_tau_s),
             mag: MagDetector::new(),
+            offline: false,
+            filter_dt_s: 0.0,
+            omega_rad_s: Vector3::zeros(),
+            mag_calibrated: params.hard_iron_ut != Vector3::zeros()
+                || params.soft_iron != Matrix3::identity(),
+            kf_dt_s: 0.0,
+            kf_dt_f: 0.0,
+            free_fall: false,
+            last_step: Status::default(),
+            declination_sin_cos: (0.0, 0.0, 1.0),
         })
     }
 
@@ -151,9 +216,17 @@ impl Ahrs {
         self.initialized
     }
 
-    /// Orientation of the sensor (body) frame with respect to NED: v_ned = q ⊗ v_b ⊗ q*.
+    /// Orientation of the sensor (body) frame with respect to NED: v_ned = q ⊗ v_b ⊗ q*, the
+    /// filter state at the last sample (as integrated, without latency compensation).
     pub fn q_nb(&self) -> UnitQuaternion<f64> {
         self.q_nb
+    }
+
+    /// [`q_nb`](Self::q_nb) carried forward by [`Params::sensor_latency_s`] with the last
+    /// bias-corrected rate ω: q ⊗ exp(ω τ) (eq. 2.23), the orientation at the sample's
+    /// timestamp when the sensor delivers its samples τ late. Equal to `q_nb` for τ = 0.
+    pub fn q_nb_output(&self) -> UnitQuaternion<f64> {
+        lead(&self.q_nb, &self.omega_rad_s, self.params.sensor_latency_s)
     }
 
     /// Gyro bias estimate, rad/s, body frame (subtracted from the measured rate).
@@ -228,13 +301,23 @@ impl Ahrs {
             return status;
         }
         let acc = acc_m_s2
-            .filter(|a| a.iter().all(|v| v.is_finite()) && a.norm() > 0.0)
+            .filter(|a| a.iter().all(|v| v.is_finite()) && a.norm_squared() > 0.0)
             .copied();
         let mag = mag_ut
             .filter(|_| self.use_mag)
             .filter(|m| m.iter().all(|v| v.is_finite()))
-            .map(|m| self.params.soft_iron * (m - self.params.hard_iron_ut))
-            .filter(|m| m.norm() > 0.0);
+            .map(|m| {
+                if self.mag_calibrated {
+                    self.params.soft_iron * (m - self.params.hard_iron_ut)
+                } else {
+                    *m
+                }
+            })
+            .filter(|m| m.norm_squared() > 0.0);
+        if abs(dt_s - self.filter_dt_s) > 1e-9 * self.filter_dt_s {
+            self.filter_dt_s = dt_s;
+        }
+        let dt_f = self.filter_dt_s;
         if self.initialized && dt_s > self.params.max_dt_s {
             status.time_jump = true;
             self.initialized = false;
@@ -246,7 +329,7 @@ impl Ahrs {
                     self.initialize(acc, mag.as_ref());
                     status.initialized = true;
                     status.mag_used = self.heading_referenced;
-                    self.rest.update(&self.params, gyr_rad_s, Some(&acc), dt_s);
+                    self.rest.update(&self.params, gyr_rad_s, Some(&acc), dt_f);
                 }
                 None => {
                     status.skipped = true;
@@ -256,40 +339,70 @@ impl Ahrs {
             return status;
         }
         self.elapsed_s += dt_s;
-        self.propagate(gyr_rad_s, dt_s);
+        let omega = gyr_rad_s - self.bias_rad_s;
+        self.omega_rad_s = omega;
+        self.q_nb = integrate_small(&self.q_nb, &(omega * dt_s));
+        // Per sample: the detectors' and the specific force's low-pass filters.
+        let gyr_lp = self
+            .rest
+            .update(&self.params, gyr_rad_s, acc.as_ref(), dt_f);
+        status.rest = gyr_lp.is_some();
+        let f_lp = acc.map(|acc| {
+            let acc = match velocity {
+                Some(v) => acc - omega.cross(&self.velocity_body(v)),
+                None => acc,
+            };
+            // Free fall (|f| far below g) carries no gravity information: no update while it
+            // lasts (the low-pass still sees it, which only shrinks |f̄|, not its direction).
+            let p = &self.params;
+            let min_norm = (1.0 - p.acc_reject_fraction) * p.gravity_m_s2;
+            if acc.norm_squared() < min_norm * min_norm {
+                self.free_fall = true;
+            }
+            self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_f)
+        });
+        self.kf_dt_s += dt_s;
+        let period = if self.offline {
+            0.0
+        } else {
+            self.params.update_period_s
+        };
+        if self.kf_dt_s < period * (1.0 - 1e-9) {
+            // Between Kalman steps: the flags of the last step.
+            status.acc_rejected = self.last_step.acc_rejected || f_lp.is_none();
+            status.mag_disturbed = self.last_step.mag_disturbed;
+            return status;
+        }
+        let step = self.kf_dt_s;
+        if abs(step - self.kf_dt_f) > 1e-9 * self.kf_dt_f {
+            self.kf_dt_f = step;
+        }
+        let step_f = self.kf_dt_f;
+        self.kf_dt_s = 0.0;
+        self.propagate_covariance(step);
         if let Some(pred) = &mut self.prediction {
             pred.valid = true;
             pred.q_nb = self.q_nb;
             pred.bias_rad_s = self.bias_rad_s;
             pred.p = self.p;
-            pred.g = self.q_nb.to_rotation_matrix().into_inner() * (-dt_s);
+            pred.g = self.q_nb.to_rotation_matrix().into_inner() * (-step);
         }
         // The updates below share the propagated state as linearization point; each one
         // corrects the residual for the correction accumulated so far (y − H δx).
         self.dx = SMatrix::zeros();
-
-        if let Some(gyr_lp) = self
-            .rest
-            .update(&self.params, gyr_rad_s, acc.as_ref(), dt_s)
-        {
-            status.rest = true;
-            self.rest_bias_update(&gyr_lp, dt_s);
+        if let Some(gyr_lp) = gyr_lp {
+            self.rest_bias_update(&gyr_lp, step);
         }
-        let omega = gyr_rad_s - self.bias_rad_s;
-        match acc {
-            Some(acc) => {
-                let acc = match velocity {
-                    Some(v) => acc - omega.cross(&self.velocity_body(v)),
-                    None => acc,
-                };
-                status.acc_rejected = !self.gravity_update(&acc, dt_s);
-            }
-            None => status.acc_rejected = true,
-        }
+        let free_fall = core::mem::take(&mut self.free_fall);
+        status.acc_rejected = match f_lp {
+            Some(f_lp) => !self.gravity_update(&f_lp, free_fall, step),
+            None => true,
+        };
         if let Some(mag) = mag {
-            self.magnetic_update(&mag, omega.norm(), dt_s, &mut status);
+            self.magnetic_update(&mag, omega.norm(), step, step_f, &mut status);
         }
         self.inject_accumulated();
+        self.last_step = status;
         status
     }
 
@@ -334,14 +447,14 @@ impl Ahrs {
         self.initialized = true;
         self.acc_reject_s = 0.0;
         self.acc_lp_n.reset();
+        self.kf_dt_s = 0.0;
+        self.free_fall = false;
     }
 
-    /// Φ = [[I, −C_nb Δt], [0, I]], Q = diag(σ_g² Δt I, σ_b² Δt I), done block-wise.
-    fn propagate(&mut self, gyr: &Vector3<f64>, dt_s: f64) {
-        let omega = gyr - self.bias_rad_s;
-        if let Ok(q) = integrate_delta_theta(&self.q_nb, &(omega * dt_s)) {
-            self.q_nb = q;
-        }
+    /// Covariance over the `dt_s` since the last Kalman step (the attitude was integrated
+    /// sample by sample): Φ = [[I, −C_nb Δt], [0, I]], Q = diag(σ_g² Δt I, σ_b² Δt I), done
+    /// block-wise.
+    fn propagate_covariance(&mut self, dt_s: f64) {
         let g = self.q_nb.to_rotation_matrix().into_inner() * (-dt_s);
         let a = self.p.fixed_view::<3, 3>(0, 0).into_owned();
         let b = self.p.fixed_view::<3, 3>(0, 3).into_owned();
@@ -364,7 +477,16 @@ impl Ahrs {
     /// Applies the error-state correction δx = (δθ_ned, δb) and resets it to zero.
     fn inject(&mut self, dx: &SMatrix<f64, 6, 1>) {
         let dtheta = Vector3::new(dx[0], dx[1], dx[2]);
-        let rotation = UnitQuaternion::from_scaled_axis(dtheta);
+        // Per-sample corrections are tiny (≈ 1e-5 rad): exp(δθ) to second order, renormalized
+        // (error O(|δθ|³)), without trigonometry; larger ones exactly.
+        let rotation = if dtheta.norm_squared() < 1e-8 {
+            UnitQuaternion::new_normalize(nalgebra::Quaternion::from_parts(
+                1.0 - dtheta.norm_squared() / 8.0,
+                dtheta * 0.5,
+            ))
+        } else {
+            UnitQuaternion::from_scaled_axis(dtheta)
+        };
         self.q_nb = rotation * self.q_nb;
         // Keep the filtered specific force expressed in the corrected navigation frame.
         self.acc_lp_n
@@ -397,14 +519,12 @@ impl Ahrs {
         self.p -= k * pht.transpose();
     }
 
-    /// Gravity (tilt) update; returns whether the accelerometer was used.
-    fn gravity_update(&mut self, acc: &Vector3<f64>, dt_s: f64) -> bool {
+    /// Gravity (tilt) update with the low-passed specific force `f_lp` (NED); returns whether
+    /// the accelerometer was used (not in `free_fall`, not rejected as dynamic).
+    fn gravity_update(&mut self, f_lp: &Vector3<f64>, free_fall: bool, dt_s: f64) -> bool {
         // The low-passed specific force in NED, normalized, must be (0, 0, −1): f = −g.
-        let f_lp = self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_s);
         let p = &self.params;
-        // Free fall (|f| far below g) carries no gravity information: no update while it
-        // lasts (the low-pass still sees it, which only shrinks |f̄|, not its direction).
-        if acc.norm() < (1.0 - p.acc_reject_fraction) * p.gravity_m_s2 {
+        if free_fall {
             self.acc_reject_s += dt_s;
             return false;
         }
@@ -421,33 +541,69 @@ impl Ahrs {
         let u = f_lp / f_norm;
         let residual = -DOWN - u;
         let scale = 1.0 + (dev / p.acc_dynamic_fraction) * (dev / p.acc_dynamic_fraction);
-        let r = p.acc_noise_rad_sqrt_s * p.acc_noise_rad_sqrt_s / dt_s.max(1e-6) * scale;
-        // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ.
-        let mut h = SMatrix::<f64, 2, 6>::zeros();
-        h[(0, 1)] = u.z;
-        h[(0, 2)] = -u.y;
-        h[(1, 0)] = -u.z;
-        h[(1, 2)] = u.x;
-        let pht = self.p * h.transpose();
-        let s = h * pht + Matrix2::identity() * r;
+        let noise = if self.offline {
+            p.offline_acc_noise_rad_sqrt_s
+        } else {
+            p.acc_noise_rad_sqrt_s
+        };
+        let r = noise * noise / dt_s.max(1e-6) * scale;
+        // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ (the bias
+        // columns of H are zero, so only the attitude columns of P enter).
+        let h = nalgebra::Matrix2x3::new(0.0, u.z, -u.y, -u.z, 0.0, u.x);
+        let pht = self.p.fixed_view::<6, 3>(0, 0) * h.transpose();
+        let s = h * pht.fixed_view::<3, 2>(0, 0) + Matrix2::identity() * r;
         let Some(s_inv) = s.try_inverse() else {
             return false;
         };
         let k = pht * s_inv;
-        let y = Vector2::new(residual.x, residual.y) - h * self.dx;
+        let y = Vector2::new(residual.x, residual.y) - h * self.dx.fixed_view::<3, 1>(0, 0);
         self.dx += k * y;
         self.p -= k * pht.transpose();
         true
     }
 
+    /// declination − atan2(m_E, m_N), wrapped to (−π, π]: the horizontal field is rotated by
+    /// the declination (cos/sin cached) and, for the usual small innovation (|tan| < 0.1),
+    /// atan is evaluated by its odd series to t¹¹ (error < 1e-13 rad) instead of libm's atan2.
+    fn heading_innovation(&mut self, m_north: f64, m_east: f64) -> f64 {
+        if self.declination_sin_cos.0 != self.params.declination_rad {
+            let (s, c) = crate::math::sin_cos(self.params.declination_rad);
+            self.declination_sin_cos = (self.params.declination_rad, s, c);
+        }
+        let (_, s, c) = self.declination_sin_cos;
+        // Field direction relative to the declination direction: x along, y across.
+        let x = c * m_north + s * m_east;
+        let y = c * m_east - s * m_north;
+        if x > 0.0 && abs(y) < 0.1 * x {
+            let t = y / x;
+            let t2 = t * t;
+            let series = t
+                * (1.0
+                    - t2 * (1.0 / 3.0
+                        - t2 * (1.0 / 5.0
+                            - t2 * (1.0 / 7.0 - t2 * (1.0 / 9.0 - t2 * (1.0 / 11.0))))));
+            -series
+        } else {
+            wrap_pi(self.params.declination_rad - atan2(m_east, m_north))
+        }
+    }
+
     /// Heading-only magnetometer update with disturbance detection.
-    fn magnetic_update(&mut self, mag: &Vector3<f64>, rate: f64, dt_s: f64, status: &mut Status) {
+    /// `dt_f` is `dt_s` snapped to the detectors' design step.
+    fn magnetic_update(
+        &mut self,
+        mag: &Vector3<f64>,
+        rate: f64,
+        dt_s: f64,
+        dt_f: f64,
+        status: &mut Status,
+    ) {
         let norm = mag.norm();
         let m_n = self.q_nb * mag;
         let dip = asin((m_n.z / norm).clamp(-1.0, 1.0));
         let verdict = self
             .mag
-            .update(&self.params, norm, dip, rate, dt_s, self.elapsed_s);
+            .update(&self.params, norm, dip, rate, dt_f, self.elapsed_s);
         match verdict {
             MagVerdict::Disturbed => {
                 status.mag_disturbed = true;
@@ -460,7 +616,7 @@ impl Ahrs {
         if horizontal < 0.05 * norm {
             return;
         }
-        let innovation = wrap_pi(self.params.declination_rad - atan2(m_n.y, m_n.x));
+        let innovation = self.heading_innovation(m_n.x, m_n.y);
         if !self.heading_referenced {
             self.q_nb = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), innovation) * self.q_nb;
             let sigma2 = self.params.init_heading_sigma_rad * self.params.init_heading_sigma_rad;
@@ -476,10 +632,12 @@ impl Ahrs {
         }
         // Heading noise grows as the horizontal field shrinks relative to the total.
         let ratio = norm / horizontal;
-        let r = self.params.mag_noise_rad_sqrt_s * self.params.mag_noise_rad_sqrt_s
-            / dt_s.max(1e-6)
-            * ratio
-            * ratio;
+        let noise = if self.offline {
+            self.params.offline_mag_noise_rad_sqrt_s
+        } else {
+            self.params.mag_noise_rad_sqrt_s
+        };
+        let r = noise * noise / dt_s.max(1e-6) * ratio * ratio;
         let p3 = self.p.column(2).into_owned();
         let s = p3[2] + r;
         let mut k = p3 / s;
