@@ -1,6 +1,6 @@
 //! Measurement models: each turns a measurement and the nominal state at its time of validity
 //! into an innovation `y = z − h(x̂)`, Jacobian rows w.r.t. the error state and noise
-//! variances ([`super::gating`] does the rest).
+//! variances (the filter gates and applies them).
 
 pub mod baro;
 pub mod gnss;
