@@ -1,11 +1,9 @@
 //! The inputs of `sextant ins` as time-ordered record streams, whatever their format.
 
-use std::path::Path;
-
-use anyhow::{bail, Context};
+use anyhow::bail;
 use sextant_io::nav_input::{
-    GnssCsvReader, GnssInsSim, GnssRecord, HeadingCsvReader, HeadingRecord, ImuCsvReader,
-    ImuRecord, KfGinsConfig, RecordSource, RtklibPosReader, TruthCsvReader, TruthRecord,
+    self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader, HeadingRecord,
+    ImuRecord, KfGinsConfig, RecordSource, TruthRecord,
 };
 
 use super::Args;
@@ -59,21 +57,6 @@ fn boxed<T, R: RecordSource<Item = T> + 'static>(r: R) -> Stream<T> {
     Box::new(r)
 }
 
-/// Opens a GNSS file by its content: an RTKLIB `.pos` (header lines starting with `%`) or the
-/// project's GNSS CSV.
-fn open_gnss(path: &Path) -> anyhow::Result<Stream<GnssRecord>> {
-    let mut head = [0u8; 1];
-    let first = std::fs::File::open(path)
-        .and_then(|mut f| std::io::Read::read(&mut f, &mut head))
-        .with_context(|| format!("opening GNSS file {}", path.display()))?;
-    let is_pos = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("pos")) || (first == 1 && head[0] == b'%');
-    Ok(if is_pos {
-        boxed(RtklibPosReader::open(path)?)
-    } else {
-        boxed(GnssCsvReader::open(path)?)
-    })
-}
-
 /// Opens the `--truth` reference (again for each pass that needs it): a truth CSV, or the
 /// gnss-ins-sim folder's own reference files with `--truth gnss-ins-sim`.
 pub fn open_truth(args: &Args) -> anyhow::Result<Option<Stream<TruthRecord>>> {
@@ -81,7 +64,7 @@ pub fn open_truth(args: &Args) -> anyhow::Result<Option<Stream<TruthRecord>>> {
         (None, _) => Ok(None),
         (Some("gnss-ins-sim"), Some(dir)) => Ok(Some(boxed(GnssInsSim::new(dir).truth()?))),
         (Some("gnss-ins-sim"), None) => bail!("--truth gnss-ins-sim needs --gnss-ins-sim DIR"),
-        (Some(t), _) => Ok(Some(boxed(TruthCsvReader::open(t)?))),
+        (Some(t), _) => Ok(Some(nav_input::open_truth(t)?)),
     }
 }
 
@@ -117,7 +100,7 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
         bail!("no IMU input: give --imu FILE.csv, --gnss-ins-sim DIR or --kf-gins CONFIG.yaml");
     };
     Ok(Inputs {
-        imu: boxed(ImuCsvReader::open(imu)?),
+        imu: open_imu(imu)?,
         gnss: args.gnss.as_deref().map(open_gnss).transpose()?,
         heading,
         implied_sigmas: GENERIC_SIGMAS,
