@@ -70,13 +70,14 @@ def main():
     args = ap.parse_args()
     if not os.path.exists(args.sextant):
         subprocess.check_call(["cargo", "build", "--release", "-q", "-p", "sextant-cli"], cwd=root)
+    folders = [f for f in sorted(glob.glob(os.path.join(args.data, "*", ""))) if os.path.exists(os.path.join(f, "time.csv"))]
+    if not folders:
+        sys.exit(f"no gnss-ins-sim scenario folders (with time.csv) under {args.data}")
     results = {}
     extra = ["--config", args.config] if args.config else []
     with tempfile.TemporaryDirectory() as tmp:
-        for folder in sorted(glob.glob(os.path.join(args.data, "*", ""))):
+        for folder in folders:
             name = os.path.basename(os.path.normpath(folder))
-            if not os.path.exists(os.path.join(folder, "time.csv")):
-                continue
             ref = score.gnss_ins_sim_truth(folder)
             windows = score.outage_windows(folder)
             f_csv, s_csv = os.path.join(tmp, f"{name}.filter.csv"), os.path.join(tmp, f"{name}.smoothed.csv")

@@ -100,6 +100,9 @@ def wrap_deg(x):
 def interpolate(sol, t):
     """The solution at times `t` (NaN outside its span)."""
     out = {}
+    # Rows before the filter's alignment carry no solution (NaN): leave them out.
+    ok = np.isfinite(sol["lat_deg"]) & np.isfinite(sol["lon_deg"])
+    sol = {k: v[ok] for k, v in sol.items()}
     ts = sol["t_s"]
     for k, v in sol.items():
         if k == "t_s":

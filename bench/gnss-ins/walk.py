@@ -8,8 +8,8 @@ the RTS smoother. The bridged solution is compared with the RTK *fixed* epochs (
 ≈ 1 cm) inside the windows, which the filter never saw. Prints per-window and overall
 horizontal errors (RMS, max) of filter and smoother.
 
-The IMU is mounted rotated (roll, pitch, yaw) = (180°, 0°, −90°) from the body frame (data
-README); the antenna is at the IMU.
+The configuration (CONFIG below) gives a consumer IMU's noise, walking-speed in-motion
+alignment and the mounting; the antenna is at the IMU.
 
 Usage: python3 bench/gnss-ins/walk.py [--data DIR] [--sextant PATH] [--window 15] [--period 30]
                                       [--lead 20] [--json OUT.json]
@@ -27,9 +27,23 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import score  # noqa: E402
 
-CONFIG = """# rtklibexplorer walk: IMU axes rotated from the body frame, antenna at the IMU.
-imu_mounting_rpy_deg = [180.0, 0.0, -90.0]
-lever_arm_m = [0.0, 0.0, 0.0]
+CONFIG = """# rtklibexplorer walk: a consumer MEMS IMU held by a walker, antenna at the IMU.
+# The data README gives the IMU axes as (180, 0, -90) from the body frame; with that, body x is
+# not the walking direction (the in-motion alignment, which takes yaw from the course, starts
+# 90 degrees off). (180, 0, 180) puts body x along the walk: z up turned down, x backwards.
+imu_mounting_rpy_deg = [180.0, 0.0, 180.0]
+gnss_lever_arm_b_m = [0.0, 0.0, 0.0]
+# Consumer-grade IMU (primer Table 3.2 order of magnitude).
+gyro_arw_deg_per_sqrt_hr = 0.6
+accel_vrw_m_s_per_sqrt_hr = 0.15
+gyro_bias_instability_deg_per_hr = 20.0
+gyro_bias_init_deg_per_hr = 500.0
+accel_bias_instability_mg = 0.5
+accel_bias_init_mg = 10.0
+initial_tilt_sigma_deg = 3.0
+# Walking speed: align from the course above 0.7 m/s, with a loose course sigma.
+align_min_speed_m_s = 0.7
+align_course_sigma_deg = 20.0
 """
 
 
@@ -90,7 +104,7 @@ def main():
     print("|---|" + "---|" * (len(windows) + 2))
     for name in ("filter", "smoother"):
         r = results[name]
-        cells = " | ".join(f"{x:.2f} / {y:.2f}" for x, y in r["per_window"])
+        cells = " | ".join(f"{x:.2f} / {y:.2f}" if x == x else "no RTK fix" for x, y in r["per_window"])
         print(f"| {name} | {cells} | {r['bridged_rms_m']:.2f} | {r['bridged_max_m']:.2f} |")
     if args.json:
         with open(args.json, "w") as f:

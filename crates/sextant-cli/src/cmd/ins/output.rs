@@ -170,21 +170,46 @@ pub fn output_position(state: &NominalState, point: OutputPoint) -> (f64, f64, f
     }
 }
 
-/// Writes rows of the navigation CSV.
+/// Rows per batch handed to the formatting thread.
+const BATCH_ROWS: usize = 2048;
+
+type Row = [f64; 38];
+
+/// Writes rows of the navigation CSV. Formatting the numbers costs more than the filter, so a
+/// second thread formats and writes while the filter runs: rows go over in batches of
+/// [`BATCH_ROWS`], and the emptied batches come back for reuse (no allocation per row).
 pub struct NavWriter {
-    csv: NumericCsvWriter<std::io::BufWriter<std::fs::File>>,
     point: OutputPoint,
-    row: [f64; 38],
+    batch: Vec<Row>,
+    to_writer: Option<std::sync::mpsc::SyncSender<Vec<Row>>>,
+    recycled: std::sync::mpsc::Receiver<Vec<Row>>,
+    thread: Option<std::thread::JoinHandle<anyhow::Result<()>>>,
 }
 
 impl NavWriter {
     /// Creates `path`.
     pub fn create(path: &Path, point: OutputPoint) -> anyhow::Result<Self> {
-        let csv = NumericCsvWriter::create(path, &COLUMNS)?.with_decimals(&DECIMALS)?;
+        let mut csv = NumericCsvWriter::create(path, &COLUMNS)?.with_decimals(&DECIMALS)?;
+        let (to_writer, rows) = std::sync::mpsc::sync_channel::<Vec<Row>>(4);
+        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<Row>>();
+        let thread = std::thread::spawn(move || -> anyhow::Result<()> {
+            for mut batch in rows {
+                for r in &batch {
+                    csv.write_row(r)?;
+                }
+                batch.clear();
+                // The receiver is gone only when the writer is being dropped.
+                let _ = give_back.send(batch);
+            }
+            csv.flush()?;
+            Ok(())
+        });
         Ok(Self {
-            csv,
             point,
-            row: [f64::NAN; 38],
+            batch: Vec::with_capacity(BATCH_ROWS),
+            to_writer: Some(to_writer),
+            recycled,
+            thread: Some(thread),
         })
     }
 
@@ -196,8 +221,7 @@ impl NavWriter {
         sigmas: &RowSigmas,
         flags: RowFlags,
     ) -> anyhow::Result<()> {
-        let r = &mut self.row;
-        r.fill(f64::NAN);
+        let mut r = [f64::NAN; 38];
         r[0] = t_s;
         if let Some((s, e)) = state {
             let (lat, lon, alt) = output_position(s, self.point);
@@ -236,14 +260,39 @@ impl NavWriter {
         for (i, b) in f.iter().enumerate() {
             r[31 + i] = f64::from(u8::from(*b));
         }
-        self.csv.write_row(r)?;
+        self.batch.push(r);
+        if self.batch.len() == BATCH_ROWS {
+            self.send()?;
+        }
         Ok(())
     }
 
-    /// Flushes the file.
-    pub fn finish(mut self) -> anyhow::Result<()> {
-        self.csv.flush()?;
+    /// Hands the current batch to the writer thread and takes an empty one back.
+    fn send(&mut self) -> anyhow::Result<()> {
+        let next = self.recycled.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH_ROWS));
+        let full = std::mem::replace(&mut self.batch, next);
+        let sent = self.to_writer.as_ref().is_some_and(|tx| tx.send(full).is_ok());
+        if !sent {
+            // The thread stopped early: its error says why.
+            return Err(self.join().err().unwrap_or_else(|| anyhow::anyhow!("the CSV writer thread stopped")));
+        }
         Ok(())
+    }
+
+    fn join(&mut self) -> anyhow::Result<()> {
+        self.to_writer = None;
+        match self.thread.take() {
+            Some(t) => t.join().map_err(|_| anyhow::anyhow!("the CSV writer thread panicked"))?,
+            None => Ok(()),
+        }
+    }
+
+    /// Writes what is left and closes the file.
+    pub fn finish(mut self) -> anyhow::Result<()> {
+        if !self.batch.is_empty() {
+            self.send()?;
+        }
+        self.join()
     }
 }
 
