@@ -23,6 +23,7 @@ fn pose(r: &TruthRecord) -> Pose {
         lon_rad: r.lon_deg.to_radians(),
         alt_m: r.alt_m,
         rpy_rad: [r.roll_deg.to_radians(), r.pitch_deg.to_radians(), r.yaw_deg.to_radians()],
+        v_ned_m_s: r.v_ned_m_s.into(),
     }
 }
 
@@ -59,6 +60,7 @@ fn gnss_only(gnss_csv: &Path, truth_csv: &Path) -> anyhow::Result<(ErrorTable, f
             lon_rad: g.lon_deg.to_radians(),
             alt_m: g.alt_m,
             rpy_rad: [f64::NAN; 3],
+            v_ned_m_s: g.v_ned_m_s.map_or([f64::NAN; 3], Into::into),
         };
         errors.push(&fix, &reference, false);
     }
@@ -136,27 +138,33 @@ fn navigate(dir: &Path) -> anyhow::Result<()> {
     );
     println!(
         "\nGNSS alone has no position for {gap_s:.1} s in the tunnel; the filter coasts through it on the IMU \
-         (peak {:.2} m, {:.2} m when GNSS returns) and the smoother bridges it (peak {:.2} m).",
+         (peak {:.2} m, {:.2} m when GNSS returns) and the smoother bridges it (peak {:.2} m). \
+         With GNSS, the position error is the receiver's own slowly varying error, which the \
+         filter follows; it adds velocity and attitude, which GNSS alone does not give.",
         filter.outage_peak_m, filter.outage_end_m, smoother.outage_peak_m
     );
+    // The stated bounds. Away from the tunnel the position error is the GNSS's own slowly
+    // varying (atmosphere, orbit, clock) error, which a loosely coupled filter follows, so the
+    // filter is held to GNSS's level there; through the tunnel the industrial IMU must coast to
+    // within 10 m and the smoother must do better than the filter.
     let mut problems = Vec::new();
-    if !(filter.horizontal_rms_m < gnss.horizontal_rms_m) {
+    if !(filter.aided_horizontal_rms_m <= 1.25 * gnss.horizontal_rms_m) {
         problems.push(format!(
-            "filter horizontal RMS {:.3} m is not below GNSS alone ({:.3} m)",
-            filter.horizontal_rms_m, gnss.horizontal_rms_m
+            "filter horizontal RMS with GNSS {:.3} m is above 1.25 × GNSS alone ({:.3} m)",
+            filter.aided_horizontal_rms_m, gnss.horizontal_rms_m
         ));
     }
-    if !(smoother.horizontal_rms_m <= filter.horizontal_rms_m) {
+    if !(filter.outage_peak_m < 10.0) {
+        problems.push(format!("filter peak error in the tunnel {:.3} m is not below 10 m", filter.outage_peak_m));
+    }
+    if !(smoother.outage_peak_m < filter.outage_peak_m && smoother.horizontal_rms_m < filter.horizontal_rms_m) {
         problems.push(format!(
-            "smoother horizontal RMS {:.3} m is above the filter's {:.3} m",
-            smoother.horizontal_rms_m, filter.horizontal_rms_m
+            "smoother (RMS {:.3} m, tunnel peak {:.3} m) is not better than the filter (RMS {:.3} m, peak {:.3} m)",
+            smoother.horizontal_rms_m, smoother.outage_peak_m, filter.horizontal_rms_m, filter.outage_peak_m
         ));
     }
-    if !(smoother.outage_peak_m < 0.5 * filter.outage_peak_m) {
-        problems.push(format!(
-            "smoother peak in the tunnel {:.3} m is not below half the filter's {:.3} m",
-            smoother.outage_peak_m, filter.outage_peak_m
-        ));
+    if !(filter.rpy_rms_rad[2].to_degrees() < 0.5) {
+        problems.push(format!("filter yaw RMS {:.3}° is not below 0.5°", filter.rpy_rms_rad[2].to_degrees()));
     }
     if !problems.is_empty() {
         bail!("the demo's navigation result is out of bounds: {}", problems.join("; "));

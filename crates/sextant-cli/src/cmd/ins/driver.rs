@@ -179,6 +179,7 @@ fn pose_of(r: &TruthRecord) -> Pose {
         lon_rad: r.lon_deg.to_radians(),
         alt_m: r.alt_m,
         rpy_rad: [r.roll_deg.to_radians(), r.pitch_deg.to_radians(), r.yaw_deg.to_radians()],
+        v_ned_m_s: r.v_ned_m_s.into(),
     }
 }
 
@@ -301,6 +302,7 @@ fn pose_from(state: &NominalState, e: &Euler321, point: super::config::OutputPoi
         lon_rad,
         alt_m,
         rpy_rad: [e.roll_rad(), e.pitch_rad(), e.yaw_rad()],
+        v_ned_m_s: state.v_ned_m_s.into(),
     }
 }
 
@@ -407,10 +409,6 @@ impl<'a, const N: usize> Pass<'a, N> {
             let status = ekf
                 .imu(rec.t_s, &inc)
                 .with_context(|| format!("{}: IMU sample at line {} (t = {} s)", self.report.name, rec.line, rec.t_s))?;
-            if status.just_aligned {
-                let how = ekf.solution().heading_source.map_or("unknown".to_string(), |h| format!("{h:?}"));
-                self.report.aligned = Some((rec.t_s, how));
-            }
             if status.zupt.is_some_and(|z| z.used()) {
                 pending.zupt = true;
             }
@@ -463,6 +461,10 @@ impl<'a, const N: usize> Pass<'a, N> {
                 };
             }
             let sol = ekf.solution();
+            if sol.flags.aligned && self.report.aligned.is_none() {
+                let how = sol.heading_source.map_or("unknown".to_string(), |h| format!("{h:?}"));
+                self.report.aligned = Some((rec.t_s, how));
+            }
             let mut flags = pending;
             flags.aligned = sol.flags.aligned;
             flags.gnss_outage = sol.flags.gnss_outage;

@@ -22,6 +22,8 @@ pub struct Pose {
     pub alt_m: f64,
     /// Roll, pitch, yaw (rad), NaN where unknown.
     pub rpy_rad: [f64; 3],
+    /// NED velocity (m/s), NaN where unknown.
+    pub v_ned_m_s: [f64; 3],
 }
 
 impl Pose {
@@ -40,6 +42,11 @@ impl Pose {
                 mix_angle(a.rpy_rad[0], b.rpy_rad[0]),
                 mix(a.rpy_rad[1], b.rpy_rad[1]),
                 mix_angle(a.rpy_rad[2], b.rpy_rad[2]),
+            ],
+            v_ned_m_s: [
+                mix(a.v_ned_m_s[0], b.v_ned_m_s[0]),
+                mix(a.v_ned_m_s[1], b.v_ned_m_s[1]),
+                mix(a.v_ned_m_s[2], b.v_ned_m_s[2]),
             ],
         }
     }
@@ -81,12 +88,16 @@ pub struct ErrorTable {
     pub epochs: u64,
     /// Horizontal RMS, m.
     pub horizontal_rms_m: f64,
+    /// Horizontal RMS outside GNSS outages, m.
+    pub aided_horizontal_rms_m: f64,
     /// Horizontal 95th percentile, m (histogram, 1.5 % bins).
     pub horizontal_p95_m: f64,
     /// Horizontal maximum, m.
     pub horizontal_max_m: f64,
     /// Vertical RMS, m.
     pub vertical_rms_m: f64,
+    /// Velocity error RMS (3-D), m/s.
+    pub velocity_rms_m_s: f64,
     /// Roll, pitch, yaw RMS, rad.
     pub rpy_rms_rad: [f64; 3],
     /// Peak horizontal error inside any outage, m (NaN without outages).
@@ -99,7 +110,9 @@ pub struct ErrorTable {
 #[derive(Debug, Clone)]
 pub struct TrajectoryErrors {
     horizontal: Rms,
+    aided: Rms,
     vertical: Rms,
+    velocity: Rms,
     attitude: [Rms; 3],
     max_h: f64,
     histogram: Vec<u64>,
@@ -112,9 +125,17 @@ pub struct TrajectoryErrors {
 impl TrajectoryErrors {
     /// An empty accumulator.
     pub fn new() -> Self {
+        Self::default()
+    }
+}
+
+impl Default for TrajectoryErrors {
+    fn default() -> Self {
         Self {
             horizontal: Rms::default(),
+            aided: Rms::default(),
             vertical: Rms::default(),
+            velocity: Rms::default(),
             attitude: [Rms::default(); 3],
             max_h: f64::NAN,
             histogram: vec![0; BINS],
@@ -124,7 +145,9 @@ impl TrajectoryErrors {
             outage_end: f64::NAN,
         }
     }
+}
 
+impl TrajectoryErrors {
     /// Adds one epoch: the solution and the reference at the same time, and whether the epoch
     /// is inside a GNSS outage.
     pub fn push(&mut self, sol: &Pose, reference: &Pose, in_outage: bool) {
@@ -142,6 +165,11 @@ impl TrajectoryErrors {
         }
         self.horizontal.push(h);
         self.vertical.push(sol.alt_m - reference.alt_m);
+        if !in_outage {
+            self.aided.push(h);
+        }
+        let dv = [0, 1, 2].map(|i| sol.v_ned_m_s[i] - reference.v_ned_m_s[i]);
+        self.velocity.push((dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]).sqrt());
         for i in 0..3 {
             self.attitude[i].push(wrap_pi(sol.rpy_rad[i] - reference.rpy_rad[i]));
         }
@@ -174,9 +202,11 @@ impl TrajectoryErrors {
         ErrorTable {
             epochs: n,
             horizontal_rms_m: self.horizontal.value(),
+            aided_horizontal_rms_m: self.aided.value(),
             horizontal_p95_m: p95,
             horizontal_max_m: self.max_h,
             vertical_rms_m: self.vertical.value(),
+            velocity_rms_m_s: self.velocity.value(),
             rpy_rms_rad: [self.attitude[0].value(), self.attitude[1].value(), self.attitude[2].value()],
             outage_peak_m: self.outage_peak,
             outage_end_m: if self.in_outage {
@@ -199,22 +229,27 @@ fn nan_max(a: f64, b: f64) -> f64 {
 /// Formats error tables as a Markdown table, one row per named solution.
 pub fn markdown(rows: &[(&str, ErrorTable)]) -> String {
     let mut s = String::from(
-        "| solution | horizontal RMS m | 95 % m | max m | vertical RMS m | roll RMS ° | pitch RMS ° | yaw RMS ° | outage peak m | outage end m |\n|---|---|---|---|---|---|---|---|---|---|\n",
+        "| solution | horizontal RMS m | with GNSS m | 95 % m | max m | vertical RMS m | velocity RMS m/s | roll RMS ° | pitch RMS ° | yaw RMS ° | outage peak m | outage end m |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for (name, t) in rows {
-        let d = |x: f64| x.to_degrees();
-        s += &format!(
-            "| {name} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} |\n",
+        let cells = [
             t.horizontal_rms_m,
+            t.aided_horizontal_rms_m,
             t.horizontal_p95_m,
             t.horizontal_max_m,
             t.vertical_rms_m,
-            d(t.rpy_rms_rad[0]),
-            d(t.rpy_rms_rad[1]),
-            d(t.rpy_rms_rad[2]),
+            t.velocity_rms_m_s,
+            t.rpy_rms_rad[0].to_degrees(),
+            t.rpy_rms_rad[1].to_degrees(),
+            t.rpy_rms_rad[2].to_degrees(),
             t.outage_peak_m,
-            t.outage_end_m
-        );
+            t.outage_end_m,
+        ];
+        let text: Vec<String> = cells
+            .iter()
+            .map(|x| if x.is_finite() { format!("{x:.3}") } else { "–".to_string() })
+            .collect();
+        s += &format!("| {name} | {} |\n", text.join(" | "));
     }
     s
 }
@@ -230,6 +265,7 @@ mod tests {
             lon_rad: lon_deg.to_radians(),
             alt_m: alt,
             rpy_rad: [0.0, 0.0, yaw_deg.to_radians()],
+            v_ned_m_s: [1.0, 0.0, 0.0],
         }
     }
 
@@ -252,6 +288,8 @@ mod tests {
         assert!((tab.outage_peak_m - 10.0 * unit).abs() < 1e-6);
         assert!((tab.outage_end_m - 10.0 * unit).abs() < 1e-6);
         assert!((tab.vertical_rms_m - 1.0).abs() < 1e-12);
+        assert_eq!(tab.velocity_rms_m_s, 0.0);
+        assert!((tab.aided_horizontal_rms_m - unit).abs() < 1e-6);
         assert!((tab.rpy_rms_rad[2].to_degrees() - 2.0).abs() < 1e-9);
         let sum_sq: f64 = (0..100)
             .map(|k| if (50..=59).contains(&k) { ((k - 49) as f64 * unit).powi(2) } else { unit * unit })

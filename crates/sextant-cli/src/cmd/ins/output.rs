@@ -7,6 +7,9 @@
 //! `static`, `heading_observable`. Rows before the alignment completes carry NaN (empty)
 //! navigation fields and `aligned` = 0, so that there is one row per output epoch.
 //!
+//! Position is that of `output_point` (the IMU, or the GNSS antenna); velocity is the IMU's
+//! (the lever arm's rotation, C_nb (ω × l), adds centimetres per second at most in a car).
+//!
 //! Attitude σ: the filter's attitude error is a small rotation ψ in NED; yaw's σ is that of ψ_D,
 //! roll's and pitch's are ψ_N and ψ_E rotated into the heading frame (their correlation
 //! neglected).
