@@ -2,7 +2,7 @@
 //! `/work/shared/data/gnss-ins-sim/`), self-aligned, and prints the error against the truth
 //! (RMS over all IMU epochs, as in that folder's README).
 //!
-//! `cargo run --release -p sextant --example ins_gnss_ins_sim -- DIR [--no-vel] [--no-mag] [--nhc]`
+//! `cargo run --release -p sextant --example ins_gnss_ins_sim -- DIR [--no-vel] [--no-mag] [--nhc] [--trace] [--align-s S]`
 
 use nalgebra::Vector3;
 use sextant::earth::Radii;
@@ -32,11 +32,17 @@ fn main() {
     let args: Vec<String> = std::env::args().collect();
     let dir = args
         .get(1)
-        .expect("usage: ins_gnss_ins_sim DIR [--no-vel] [--no-mag] [--nhc]")
+        .expect("usage: ins_gnss_ins_sim DIR [--no-vel] [--no-mag] [--nhc] [--trace] [--align-s S]")
         .clone();
     let no_vel = args.iter().any(|a| a == "--no-vel");
     let no_mag = args.iter().any(|a| a == "--no-mag");
     let nhc = args.iter().any(|a| a == "--nhc");
+    let trace = args.iter().any(|a| a == "--trace");
+    let align_s: f64 = args
+        .iter()
+        .position(|a| a == "--align-s")
+        .and_then(|i| args.get(i + 1))
+        .map_or(2.0, |s| s.parse().unwrap());
     let d2r = std::f64::consts::PI / 180.0;
     let time = read(&dir, "time.csv");
     let gyro = read(&dir, "gyro-0.csv");
@@ -56,6 +62,7 @@ fn main() {
         accel_bias_instability_mg: 5e-5 / 9.80665 * 1e3,
         accel_bias_corr_time_s: 100.0,
         nhc_enabled: nhc,
+        align_static_time_s: align_s,
         ..InsParams::default()
     };
     let mut f = GnssIns15::new(params).expect("params");
@@ -125,6 +132,14 @@ fn main() {
         eyaw.push(wrap(yaw - ref_att[k][0]));
         epitch.push(wrap(pitch - ref_att[k][1]));
         eroll.push(wrap(roll - ref_att[k][2]));
+        if trace && (k % 2000 == 0 || (k < 2000 && k % 100 == 0)) {
+            let ba = s.state.accel_bias_m_s2 * 1e3 / 9.80665;
+            let bg = s.state.gyro_bias_rad_s / d2r * 3600.0;
+            println!(
+                "t {t:6.1} h {h:6.2} m  roll {:7.4} pitch {:7.4} yaw {:7.4} °  ba [{:.3} {:.3} {:.3}] mg  bg [{:.2} {:.2} {:.2}] °/h  σroll {:.3}°",
+                eroll.last().unwrap(), epitch.last().unwrap(), eyaw.last().unwrap(), ba.x, ba.y, ba.z, bg.x, bg.y, bg.z, s.sigma_att_ned_rad.x / d2r
+            );
+        }
     }
     let el = start.elapsed().as_secs_f64();
     let out_max = outage_h.iter().cloned().fold(0.0, f64::max);

@@ -140,7 +140,13 @@ fn outage_of_120_s_stays_within_3_sigma_and_recovers_without_a_jump() {
     println!("outage: max drift {drift:.2} m, worst |error|/σ {worst_ratio:.2}; recovery: error {e_before:.2} m → {e_after:.2} m by a jump of {jump:.2} m");
     assert!(worst_ratio < 3.0, "{worst_ratio}");
     assert!(e_after < e_before, "the first fix must reduce the error");
-    assert!(jump < e_before + 3.0, "jump {jump} vs error {e_before}");
+    // The jump is what the innovation warrants: it removes the error, with no overshoot
+    // beyond the remaining error (triangle inequality) and leaves under 10 % of it.
+    assert!(
+        jump <= e_before + e_after + 0.5,
+        "jump {jump} vs error {e_before} → {e_after}"
+    );
+    assert!(e_after < 0.1 * e_before, "{e_after} vs {e_before}");
     let sol = f.solution();
     let e_end = horizontal(&error(&sol, truth.last().unwrap()).0);
     assert!(e_end < 1.5, "recovered: {e_end}");

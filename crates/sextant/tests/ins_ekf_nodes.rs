@@ -48,11 +48,11 @@ fn nodes_follow_the_contract_and_smooth_an_outage() {
     assert!(nodes.len() > 300);
     let first = &nodes[0].0;
     assert_eq!(first.phi_from_prev, SMatrix::<f64, 15, 15>::identity());
-    // Node 0 is the start: P⁻ is the diagonal P0 (fixes at the alignment time update it).
-    assert_eq!(
-        first.p_prior,
-        SMatrix::<f64, 15, 15>::from_diagonal(&first.p_prior.diagonal())
-    );
+    // Node 0 is the start: P⁻ = P0 (position from the fix's σ, symmetric; fixes at the
+    // alignment time update it into P⁺).
+    assert_eq!(first.p_prior, first.p_prior.transpose());
+    assert_eq!(first.p_prior[(0, 0)], 4.0);
+    assert_eq!(first.p_prior[(2, 2)], 9.0);
     let mut updated = 0;
     for w in nodes.windows(2) {
         assert!(w[1].0.t_s > w[0].0.t_s);

@@ -357,7 +357,7 @@ impl<const N: usize> GnssIns<N> {
             let speed = self.state.v_ned_m_s.norm();
             self.last_static = w.is_static && speed < self.params.static_max_speed_m_s;
             if self.last_static {
-                status.zupt = Some(self.apply_zupt(t_s, &w.mean_omega_b));
+                status.zupt = Some(self.apply_zupt(t_s, &w.mean_omega_b, w.duration_s));
             }
         }
         Ok(status)
@@ -452,6 +452,32 @@ impl<const N: usize> GnssIns<N> {
             .map(|f| f.declination_rad)
     }
 
+    /// Static leveling absorbs the accelerometer bias into the tilt: from
+    /// `C_nb,est (f + b_a) = −g^n`, `ψ × g^n = −C_nb b_a`, i.e. `ψ_tilt = J b_a` with
+    /// `J = [[0, 1, 0], [−1, 0, 0], [0, 0, 0]] C_nb / g`. The initial covariance carries that
+    /// correlation (tilt `J P_ba Jᵀ` plus the averaging noise, cross terms `J P_ba`), so the
+    /// filter later splits a leveling residual between tilt and bias consistently.
+    fn correlate_leveling(&mut self, noise_rad: f64) {
+        let c = self.state.q_nb.to_rotation_matrix().into_inner();
+        let j = Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0) * c / 9.80665;
+        let p_ba: Matrix3<f64> = self.p.fixed_view::<3, 3>(BA, BA).into_owned();
+        let jpj = j * p_ba * j.transpose();
+        let mut p_att = (jpj + jpj.transpose()) * 0.5;
+        p_att[(0, 0)] += noise_rad * noise_rad;
+        p_att[(1, 1)] += noise_rad * noise_rad;
+        p_att[(2, 2)] = self.p[(ATT + 2, ATT + 2)];
+        let cross = j * p_ba;
+        self.p.fixed_view_mut::<3, 3>(ATT, ATT).copy_from(&p_att);
+        self.p.fixed_view_mut::<3, 3>(ATT, BA).copy_from(&cross);
+        self.p
+            .fixed_view_mut::<3, 3>(BA, ATT)
+            .copy_from(&cross.transpose());
+        if let Some((node, _)) = self.node_pending.as_mut() {
+            node.p_prior = self.p;
+            node.p_post = self.p;
+        }
+    }
+
     /// Tries to complete the alignment at `t_s`; true if it did.
     fn try_align(&mut self, t_s: f64) -> bool {
         let Some(fix) = self.align_fix else {
@@ -508,6 +534,8 @@ impl<const N: usize> GnssIns<N> {
                     ]),
                     src,
                 );
+                let noise = self.si.vrw_m_s_per_sqrt_s / sqrt(self.align.static_time_s) / 9.8;
+                self.correlate_leveling(noise.max(1e-5));
                 return true;
             }
         }
@@ -859,14 +887,29 @@ impl<const N: usize> GnssIns<N> {
         }
     }
 
-    fn apply_zupt(&mut self, t_s: f64, mean_omega_b: &Vector3<f64>) -> MeasurementOutcome {
+    /// ZUPT and ZARU at the end of a static window of `duration_s`; the ZARU noise adds the
+    /// angle random walk of the window mean, `ARW² / T`, to `zaru_sigma_deg_per_hr`.
+    fn apply_zupt(
+        &mut self,
+        t_s: f64,
+        mean_omega_b: &Vector3<f64>,
+        duration_s: f64,
+    ) -> MeasurementOutcome {
         let (snap, delay) = match self.prepare(t_s) {
             Ok(x) => x,
             Err(v) => return MeasurementOutcome::all(MeasurementKind::Zupt, t_s, v, 3, Some(3)),
         };
         let main = self.update(zupt::zupt(&snap, self.params.zupt_sigma_m_s), delay, false);
         let second = self.update(
-            zupt::zaru(&self.layout, &snap, mean_omega_b, self.si.zaru_sigma_rad_s),
+            zupt::zaru(
+                &self.layout,
+                &snap,
+                mean_omega_b,
+                sqrt(
+                    self.si.zaru_sigma_rad_s * self.si.zaru_sigma_rad_s
+                        + self.si.arw_rad_per_sqrt_s * self.si.arw_rad_per_sqrt_s / duration_s,
+                ),
+            ),
             delay,
             false,
         );

@@ -5,7 +5,7 @@ use super::gating::Linearized;
 use super::history::Snapshot;
 use super::measurement::gnss::GnssMeasurement;
 use super::measurement::{baro, gnss, heading, magnetometer, nhc, zupt};
-use super::params::{InsParams, StateLayout, BG};
+use super::params::{InsParams, StateLayout, ATT, BG};
 use super::process::{system_matrix, transition, IntervalSums};
 use super::state::NominalState;
 use crate::earth::{Lla, Radii};
@@ -125,11 +125,24 @@ fn measurement_jacobians_match_central_differences() {
     );
     check::<1>("pitch", &|x| heading::pitch(&snap(x), &b, 0.1, 0.01), 1e-5);
     let mag = Vector3::new(20.0, -5.0, 40.0);
+    // The magnetometer row is the field's azimuth model with the tilt columns dropped
+    // (heading-only update): check the full model, then that only ψ_N, ψ_E differ.
     check::<1>(
-        "magnetometer",
-        &|x| magnetometer::mag_heading(&snap(x), &mag, 0.05, 0.05),
+        "magnetometer field azimuth",
+        &|x| heading::heading(&snap(x), &mag, 0.05, 0.05),
         1e-5,
     );
+    let full = heading::heading::<N>(&snap(&nominal()), &mag, 0.05, 0.05);
+    let mag_row = magnetometer::mag_heading::<N>(&snap(&nominal()), &mag, 0.05, 0.05);
+    assert_eq!(mag_row.y, full.y);
+    for j in 0..N {
+        let expected = if j == ATT || j == ATT + 1 {
+            0.0
+        } else {
+            full.h[0][j]
+        };
+        assert_eq!(mag_row.h[0][j], expected, "magnetometer column {j}");
+    }
     check::<2>(
         "nhc",
         &|x| nhc::nhc(&l, &snap(x), &x.mounting_rad, 0.1),

@@ -88,7 +88,7 @@ pub struct InsParams {
     /// down-weighted, to recover from an over-confident covariance (default 20).
     pub max_consecutive_rejections: u32,
     // --- alignment ---
-    /// Static samples averaged for coarse leveling before alignment, s (default 2).
+    /// Static samples averaged for coarse leveling before alignment, s (default 1).
     pub align_static_time_s: f64,
     /// GNSS speed above which the course is taken as heading for in-motion alignment, m/s
     /// (default 3).
@@ -177,7 +177,7 @@ impl Default for InsParams {
             gate_probability: 0.9995,
             downweight_probability: 0.99,
             max_consecutive_rejections: 20,
-            align_static_time_s: 2.0,
+            align_static_time_s: 1.0,
             align_min_speed_m_s: 3.0,
             initial_state: None,
             align_course_sigma_deg: 5.0,

@@ -2,10 +2,15 @@
 //! `u = C_nb m_b`, must point at the magnetic declination `D` (WMM,
 //! [`crate::earth::magnetic`]). Only the azimuth is used, so a wrong field strength or dip
 //! does not matter and tilt is handled by the full rotation: the model is that of a baseline
-//! heading ([`super::heading`]) with the field as the baseline.
+//! heading ([`super::heading`]) with the field as the baseline. The update corrects heading
+//! only (its row keeps the ψ_D component): with the steep dip of mid latitudes the azimuth
+//! of the field also depends on tilt, and a declination or disturbance error would otherwise
+//! leak into roll and pitch (and, through the ZUPT, into the accelerometer bias), as the
+//! primer's AHRS does (section 3.5.4).
 
 use super::super::gating::Linearized;
 use super::super::history::Snapshot;
+use super::super::params::ATT;
 use super::heading::heading;
 use nalgebra::Vector3;
 
@@ -16,5 +21,8 @@ pub(crate) fn mag_heading<const N: usize>(
     declination_rad: f64,
     sigma_rad: f64,
 ) -> Linearized<N, 1> {
-    heading(s, mag_b_ut, declination_rad, sigma_rad)
+    let mut m = heading(s, mag_b_ut, declination_rad, sigma_rad);
+    m.h[0][ATT] = 0.0;
+    m.h[0][ATT + 1] = 0.0;
+    m
 }
