@@ -42,7 +42,9 @@ fn main() {
         .iter()
         .position(|a| a == "--align-s")
         .and_then(|i| args.get(i + 1))
-        .map_or(2.0, |s| s.parse().unwrap());
+        .map_or(InsParams::default().align_static_time_s, |s| {
+            s.parse().unwrap()
+        });
     let d2r = std::f64::consts::PI / 180.0;
     let time = read(&dir, "time.csv");
     let gyro = read(&dir, "gyro-0.csv");
