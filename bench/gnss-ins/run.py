@@ -6,7 +6,8 @@ For every scenario folder under DATA (default ../shared/data/gnss-ins-sim), runs
     sextant ins --gnss-ins-sim DIR -o filter.csv                 (forward filter, timed)
     sextant ins --gnss-ins-sim DIR -o smoothed.csv --smooth      (filter + RTS smoother, timed)
 
-self-aligned (no initial state given: Sextant's configuration is its defaults), scores both
+self-aligned (no initial state given; the configuration is gnss-ins-sim.toml: the defaults
+plus the vehicle's non-holonomic constraint), scores both
 against the scenario's truth (ref_*.csv) with `score.py`, scores KF-GINS's own solution
 (kf-gins/KF_GINS_Navresult.nav, started from the true state) the same way, and prints one table
 per scenario with the ratios to KF-GINS and the throughput (IMU samples per second, whole
@@ -64,7 +65,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--data", default=os.path.join(root, "..", "shared", "data", "gnss-ins-sim"))
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
-    ap.add_argument("--config", help="ins.toml passed to both runs")
+    ap.add_argument("--config", default=os.path.join(here, "gnss-ins-sim.toml"),
+                    help="ins.toml passed to both runs (default: bench/gnss-ins/gnss-ins-sim.toml)")
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--json", help="write all metrics here")
     args = ap.parse_args()

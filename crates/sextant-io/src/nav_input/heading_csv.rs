@@ -11,10 +11,10 @@
 use std::path::Path;
 
 use super::error::{NavInputError, NavInputErrorKind};
+use super::gnss_csv::T_S;
 use super::named_csv::{NamedCsv, Want};
 use super::records::RecordSource;
 use super::text::check_time;
-use super::gnss_csv::T_S;
 
 /// One dual-antenna heading.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,7 +36,12 @@ pub struct HeadingRecord {
 const RAD: f64 = 1.0;
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
-const fn angle(names: &'static [(&'static str, f64)], required: bool, prefix: &'static str, accepted: &'static str) -> Want {
+const fn angle(
+    names: &'static [(&'static str, f64)],
+    required: bool,
+    prefix: &'static str,
+    accepted: &'static str,
+) -> Want {
     Want {
         names,
         required,
@@ -47,10 +52,30 @@ const fn angle(names: &'static [(&'static str, f64)], required: bool, prefix: &'
 
 static WANTS: [Want; 6] = [
     T_S,
-    angle(&[("heading_deg", DEG), ("heading_rad", RAD)], false, "heading_", "heading_deg, heading_rad"),
-    angle(&[("sigma_heading_deg", DEG), ("sigma_heading_rad", RAD)], false, "sigma_heading_", "sigma_heading_deg, sigma_heading_rad"),
-    angle(&[("pitch_deg", DEG), ("pitch_rad", RAD)], false, "pitch_", "pitch_deg, pitch_rad"),
-    angle(&[("sigma_pitch_deg", DEG), ("sigma_pitch_rad", RAD)], false, "sigma_pitch_", "sigma_pitch_deg, sigma_pitch_rad"),
+    angle(
+        &[("heading_deg", DEG), ("heading_rad", RAD)],
+        false,
+        "heading_",
+        "heading_deg, heading_rad",
+    ),
+    angle(
+        &[("sigma_heading_deg", DEG), ("sigma_heading_rad", RAD)],
+        false,
+        "sigma_heading_",
+        "sigma_heading_deg, sigma_heading_rad",
+    ),
+    angle(
+        &[("pitch_deg", DEG), ("pitch_rad", RAD)],
+        false,
+        "pitch_",
+        "pitch_deg, pitch_rad",
+    ),
+    angle(
+        &[("sigma_pitch_deg", DEG), ("sigma_pitch_rad", RAD)],
+        false,
+        "sigma_pitch_",
+        "sigma_pitch_deg, sigma_pitch_rad",
+    ),
     angle(&[("valid", 1.0), ("fix", 1.0)], false, "", ""),
 ];
 
@@ -63,7 +88,11 @@ pub struct HeadingCsvReader {
 impl HeadingCsvReader {
     /// Opens `path` and checks its header.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, NavInputError> {
-        let csv = NamedCsv::open(path.as_ref(), &WANTS, "a header row: t_s, heading_deg, sigma_heading_deg, …")?;
+        let csv = NamedCsv::open(
+            path.as_ref(),
+            &WANTS,
+            "a header row: t_s, heading_deg, sigma_heading_deg, …",
+        )?;
         for slot in [1, 2] {
             if !csv.has(slot) {
                 return Err(NavInputError::new(
@@ -77,12 +106,18 @@ impl HeadingCsvReader {
             }
         }
         csv.all_or_none(&[3, 4])?;
-        Ok(Self { csv, previous_t: None })
+        Ok(Self {
+            csv,
+            previous_t: None,
+        })
     }
 
     fn required(&self, v: &[f64; 6], slot: usize) -> Result<f64, NavInputError> {
         if v[slot].is_nan() {
-            Err(self.csv.lines.error(Some(self.csv.name(slot)), NavInputErrorKind::EmptyField))
+            Err(self
+                .csv
+                .lines
+                .error(Some(self.csv.name(slot)), NavInputErrorKind::EmptyField))
         } else {
             Ok(v[slot])
         }
@@ -118,7 +153,11 @@ impl RecordSource for HeadingCsvReader {
                 heading_rad: self.required(&v, 1)?,
                 sigma_heading_rad: sigma,
                 pitch_rad: pitch,
-                sigma_pitch_rad: if pitch.is_some() { self.required(&v, 4)? } else { f64::NAN },
+                sigma_pitch_rad: if pitch.is_some() {
+                    self.required(&v, 4)?
+                } else {
+                    f64::NAN
+                },
                 line: self.csv.lines.line_no(),
             }));
         }

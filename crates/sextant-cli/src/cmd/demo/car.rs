@@ -22,7 +22,11 @@ fn pose(r: &TruthRecord) -> Pose {
         lat_rad: r.lat_deg.to_radians(),
         lon_rad: r.lon_deg.to_radians(),
         alt_m: r.alt_m,
-        rpy_rad: [r.roll_deg.to_radians(), r.pitch_deg.to_radians(), r.yaw_deg.to_radians()],
+        rpy_rad: [
+            r.roll_deg.to_radians(),
+            r.pitch_deg.to_radians(),
+            r.yaw_deg.to_radians(),
+        ],
         v_ned_m_s: r.v_ned_m_s.into(),
     }
 }
@@ -83,7 +87,9 @@ pub fn run(keep: Option<&Path>) -> anyhow::Result<()> {
 }
 
 fn navigate(dir: &Path) -> anyhow::Result<()> {
-    println!("GNSS/INS: a simulated 347 s car drive with a 60 s tunnel (examples/car_tunnel.toml)\n");
+    println!(
+        "GNSS/INS: a simulated 347 s car drive with a 60 s tunnel (examples/car_tunnel.toml)\n"
+    );
     let scenario = dir.join("car_tunnel.toml");
     let config = dir.join("ins_car_tunnel.toml");
     std::fs::write(&scenario, SCENARIO)?;
@@ -134,7 +140,11 @@ fn navigate(dir: &Path) -> anyhow::Result<()> {
     println!();
     print!(
         "{}",
-        markdown(&[("GNSS alone (fixes)", gnss.clone()), ("GNSS/INS filter", filter.clone()), ("filter + RTS smoother", smoother.clone())])
+        markdown(&[
+            ("GNSS alone (fixes)", gnss.clone()),
+            ("GNSS/INS filter", filter.clone()),
+            ("filter + RTS smoother", smoother.clone())
+        ])
     );
     println!(
         "\nGNSS alone has no position for {gap_s:.1} s in the tunnel; the filter coasts through it on the IMU \
@@ -155,19 +165,30 @@ fn navigate(dir: &Path) -> anyhow::Result<()> {
         ));
     }
     if !(filter.outage_peak_m < 10.0) {
-        problems.push(format!("filter peak error in the tunnel {:.3} m is not below 10 m", filter.outage_peak_m));
+        problems.push(format!(
+            "filter peak error in the tunnel {:.3} m is not below 10 m",
+            filter.outage_peak_m
+        ));
     }
-    if !(smoother.outage_peak_m < filter.outage_peak_m && smoother.horizontal_rms_m < filter.horizontal_rms_m) {
+    if !(smoother.outage_peak_m < filter.outage_peak_m
+        && smoother.horizontal_rms_m < filter.horizontal_rms_m)
+    {
         problems.push(format!(
             "smoother (RMS {:.3} m, tunnel peak {:.3} m) is not better than the filter (RMS {:.3} m, peak {:.3} m)",
             smoother.horizontal_rms_m, smoother.outage_peak_m, filter.horizontal_rms_m, filter.outage_peak_m
         ));
     }
     if !(filter.rpy_rms_rad[2].to_degrees() < 0.5) {
-        problems.push(format!("filter yaw RMS {:.3}° is not below 0.5°", filter.rpy_rms_rad[2].to_degrees()));
+        problems.push(format!(
+            "filter yaw RMS {:.3}° is not below 0.5°",
+            filter.rpy_rms_rad[2].to_degrees()
+        ));
     }
     if !problems.is_empty() {
-        bail!("the demo's navigation result is out of bounds: {}", problems.join("; "));
+        bail!(
+            "the demo's navigation result is out of bounds: {}",
+            problems.join("; ")
+        );
     }
     println!("All navigation results are inside their bounds.");
     Ok(())

@@ -171,7 +171,8 @@ fn positive(key: &str, v: Option<f64>) -> anyhow::Result<Option<f64>> {
 pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
     let file: File = match path {
         Some(p) => {
-            let text = std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
+            let text =
+                std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?;
             toml::from_str(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?
         }
         None => File::default(),
@@ -205,7 +206,9 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
         use_gnss_velocity: file.use_gnss_velocity.unwrap_or(true),
         use_float_fixes: file.use_float_fixes.unwrap_or(true),
         smoother_store: file.smoother_store.unwrap_or_default(),
-        heading_baseline_b_m: file.heading_baseline_b_m.map_or(nalgebra::Vector3::x(), nalgebra::Vector3::from),
+        heading_baseline_b_m: file
+            .heading_baseline_b_m
+            .map_or(nalgebra::Vector3::x(), nalgebra::Vector3::from),
     };
     Ok(Config {
         params,
@@ -221,7 +224,10 @@ mod tests {
     fn load_text(text: &str) -> anyhow::Result<Config> {
         let dir = std::env::temp_dir().join(format!("sextant-ins-config-{}", std::process::id()));
         std::fs::create_dir_all(&dir)?;
-        let p = dir.join(format!("{:x}.toml", text.len() * 31 + text.as_bytes()[0] as usize));
+        let p = dir.join(format!(
+            "{:x}.toml",
+            text.len() * 31 + text.as_bytes()[0] as usize
+        ));
         std::fs::write(&p, text)?;
         let r = load(Some(&p));
         std::fs::remove_file(&p)?;
@@ -235,9 +241,15 @@ mod tests {
         assert_eq!(c.params.imu_mounting_rpy_deg, [180.0, 0.0, -90.0]);
         assert_eq!(c.params.magnetometer, MagnetometerUse::Off);
         assert_eq!(c.settings.output_point, OutputPoint::Antenna);
-        assert_eq!(c.params.accel_vrw_m_s_per_sqrt_hr, InsParams::default().accel_vrw_m_s_per_sqrt_hr);
+        assert_eq!(
+            c.params.accel_vrw_m_s_per_sqrt_hr,
+            InsParams::default().accel_vrw_m_s_per_sqrt_hr
+        );
         let e = load_text("gyro_arw_deg_per_sqrt_h = 0.7\n").unwrap_err();
-        assert!(format!("{e:#}").contains("gyro_arw_deg_per_sqrt_h"), "{e:#}");
+        assert!(
+            format!("{e:#}").contains("gyro_arw_deg_per_sqrt_h"),
+            "{e:#}"
+        );
         let e = load_text("gnss_sigma_ne_m = -1.0\n").unwrap_err();
         assert!(format!("{e:#}").contains("gnss_sigma_ne_m"), "{e:#}");
         let e = load_text("magnetometer = \"sometimes\"\n").unwrap_err();

@@ -118,7 +118,8 @@ pub fn run(args: &Args, cfg: &Config) -> anyhow::Result<Report> {
     };
     report.run_time_s = start.elapsed().as_secs_f64();
     if !report.tables.is_empty() {
-        let rows: Vec<(&str, ErrorTable)> = report.tables.iter().map(|(n, t)| (*n, t.clone())).collect();
+        let rows: Vec<(&str, ErrorTable)> =
+            report.tables.iter().map(|(n, t)| (*n, t.clone())).collect();
         report.truth_table = Some(markdown(&rows));
     }
     Ok(report)
@@ -132,7 +133,8 @@ fn apply_kf_gins(p: &mut InsParams, k: &KfGinsConfig, use_initial_state: bool) {
     p.gyro_arw_deg_per_sqrt_hr = mean(&n.arw_rad_per_sqrt_s) * rad_to_deg * 60.0;
     p.accel_vrw_m_s_per_sqrt_hr = mean(&n.vrw_m_s_per_sqrt_s) * 60.0;
     p.gyro_bias_instability_deg_per_hr = mean(&n.gyr_bias_std_rad_s) * rad_to_deg * 3600.0;
-    p.accel_bias_instability_mg = mean(&n.acc_bias_std_m_s2) / sextant::sensors::units::G0_M_S2 * 1000.0;
+    p.accel_bias_instability_mg =
+        mean(&n.acc_bias_std_m_s2) / sextant::sensors::units::G0_M_S2 * 1000.0;
     p.gyro_bias_corr_time_s = n.corr_time_s;
     p.accel_bias_corr_time_s = n.corr_time_s;
     p.gnss_lever_arm_b_m = k.antenna_lever_arm_b_m;
@@ -140,7 +142,13 @@ fn apply_kf_gins(p: &mut InsParams, k: &KfGinsConfig, use_initial_state: bool) {
         let layout = StateLayout::from_params(p);
         let rpy = k.init_rpy_rad;
         if let Ok(e) = Euler321::new(rpy.z, rpy.y, rpy.x) {
-            let mut s = NominalState::new(k.start_time_s, k.init_position, k.init_v_ned_m_s, e.to_quat(), layout);
+            let mut s = NominalState::new(
+                k.start_time_s,
+                k.init_position,
+                k.init_v_ned_m_s,
+                e.to_quat(),
+                layout,
+            );
             s.gyro_bias_rad_s = k.init_gyr_bias_rad_s;
             s.accel_bias_m_s2 = k.init_acc_bias_m_s2;
             p.initial_state = Some(s);
@@ -154,7 +162,8 @@ fn apply_kf_gins(p: &mut InsParams, k: &KfGinsConfig, use_initial_state: bool) {
 
 fn initial_state(i: &InitialState, p: &InsParams) -> anyhow::Result<NominalState> {
     let lla = Lla::from_degrees(i.lat_deg, i.lon_deg, i.alt_m).context("[initial_state]")?;
-    let e = Euler321::from_deg(i.rpy_deg[2], i.rpy_deg[1], i.rpy_deg[0]).context("[initial_state] rpy_deg")?;
+    let e = Euler321::from_deg(i.rpy_deg[2], i.rpy_deg[1], i.rpy_deg[0])
+        .context("[initial_state] rpy_deg")?;
     Ok(NominalState::new(
         f64::NAN,
         lla,
@@ -178,7 +187,11 @@ fn pose_of(r: &TruthRecord) -> Pose {
         lat_rad: r.lat_deg.to_radians(),
         lon_rad: r.lon_deg.to_radians(),
         alt_m: r.alt_m,
-        rpy_rad: [r.roll_deg.to_radians(), r.pitch_deg.to_radians(), r.yaw_deg.to_radians()],
+        rpy_rad: [
+            r.roll_deg.to_radians(),
+            r.pitch_deg.to_radians(),
+            r.yaw_deg.to_radians(),
+        ],
         v_ned_m_s: r.v_ned_m_s.into(),
     }
 }
@@ -258,7 +271,12 @@ fn in_windows(t: f64, windows: &[Window]) -> bool {
 /// The filter's GNSS measurement for record `g` (valid at `g.t_s`), delivered at
 /// `arrival_s` = `g.t_s` + the configured latency: the filter takes `t_s` as the receiver's
 /// time tag and applies the fix at `t_s − gnss_latency_s`, its time of validity.
-fn gnss_measurement(g: &GnssRecord, arrival_s: f64, implied: &ImpliedSigmas, s: &Settings) -> GnssMeasurement {
+fn gnss_measurement(
+    g: &GnssRecord,
+    arrival_s: f64,
+    implied: &ImpliedSigmas,
+    s: &Settings,
+) -> GnssMeasurement {
     let ne = s.gnss_sigma_ne_m.unwrap_or(implied.ne_m);
     let d = s.gnss_sigma_d_m.unwrap_or(implied.d_m);
     let v = s.gnss_sigma_v_m_s.unwrap_or(implied.v_m_s);
@@ -268,7 +286,11 @@ fn gnss_measurement(g: &GnssRecord, arrival_s: f64, implied: &ImpliedSigmas, s: 
         lon_rad: g.lon_deg.to_radians(),
         alt_m: g.alt_m,
         sigma_ned_m: g.sigma_ned_m.unwrap_or(Vector3::new(ne, ne, d)),
-        v_ned_m_s: if s.use_gnss_velocity { g.v_ned_m_s } else { None },
+        v_ned_m_s: if s.use_gnss_velocity {
+            g.v_ned_m_s
+        } else {
+            None
+        },
         sigma_v_ned_m_s: g.sigma_v_ned_m_s.unwrap_or(Vector3::repeat(v)),
     }
 }
@@ -294,7 +316,12 @@ fn sigmas_of(sol: &Solution) -> RowSigmas {
     }
 }
 
-fn pose_from(state: &NominalState, e: &Euler321, point: super::config::OutputPoint, t_s: f64) -> Pose {
+fn pose_from(
+    state: &NominalState,
+    e: &Euler321,
+    point: super::config::OutputPoint,
+    t_s: f64,
+) -> Pose {
     let (lat_rad, lon_rad, alt_m) = output_position(state, point);
     Pose {
         t_s,
@@ -323,7 +350,11 @@ impl Decimator {
         match self.period_s {
             None => true,
             Some(p) if t_s + 1e-9 >= self.next_s => {
-                self.next_s = if self.next_s.is_finite() { self.next_s + p } else { t_s + p };
+                self.next_s = if self.next_s.is_finite() {
+                    self.next_s + p
+                } else {
+                    t_s + p
+                };
                 if self.next_s <= t_s {
                     self.next_s = t_s + p;
                 }
@@ -335,7 +366,12 @@ impl Decimator {
 }
 
 impl<'a, const N: usize> Pass<'a, N> {
-    fn new(args: &'a Args, cfg: &'a Config, params: InsParams, inputs: sources::Inputs) -> anyhow::Result<Self> {
+    fn new(
+        args: &'a Args,
+        cfg: &'a Config,
+        params: InsParams,
+        inputs: sources::Inputs,
+    ) -> anyhow::Result<Self> {
         let name = inputs.name.clone();
         Ok(Self {
             args,
@@ -353,8 +389,14 @@ impl<'a, const N: usize> Pass<'a, N> {
         let args = self.args;
         let point = self.settings.output_point;
         let mut ekf = GnssIns::<N>::new(self.params).context("filter parameters")?;
-        let forward_path = if args.smooth { args.filter_output.as_deref() } else { Some(args.output.as_path()) };
-        let mut nav = forward_path.map(|p| NavWriter::create(p, point)).transpose()?;
+        let forward_path = if args.smooth {
+            args.filter_output.as_deref()
+        } else {
+            Some(args.output.as_path())
+        };
+        let mut nav = forward_path
+            .map(|p| NavWriter::create(p, point))
+            .transpose()?;
         let mut truth = sources::open_truth(args)?.map(TruthCursor::new);
         let mut forward_errors = TrajectoryErrors::new();
         let mut track = args.kml.as_ref().map(|_| TrackCollector::default());
@@ -399,16 +441,22 @@ impl<'a, const N: usize> Pass<'a, N> {
             let dt = rec.t_s - t0;
             prev_t = Some(rec.t_s);
             let inc = match rec.data {
-                ImuData::Rates { gyr_rad_s, acc_m_s2 } => ImuIncrement::from_rates(&gyr_rad_s, &acc_m_s2, dt),
+                ImuData::Rates {
+                    gyr_rad_s,
+                    acc_m_s2,
+                } => ImuIncrement::from_rates(&gyr_rad_s, &acc_m_s2, dt),
                 ImuData::Increments { dtheta_rad, dv_m_s } => ImuIncrement {
                     dt_s: dt,
                     delta_theta_b_rad: dtheta_rad,
                     delta_v_b_m_s: dv_m_s,
                 },
             };
-            let status = ekf
-                .imu(rec.t_s, &inc)
-                .with_context(|| format!("{}: IMU sample at line {} (t = {} s)", self.report.name, rec.line, rec.t_s))?;
+            let status = ekf.imu(rec.t_s, &inc).with_context(|| {
+                format!(
+                    "{}: IMU sample at line {} (t = {} s)",
+                    self.report.name, rec.line, rec.t_s
+                )
+            })?;
             if status.zupt.is_some_and(|z| z.used()) {
                 pending.zupt = true;
             }
@@ -424,10 +472,17 @@ impl<'a, const N: usize> Pass<'a, N> {
                 self.report.gnss[0] += 1;
                 if in_windows(g.t_s, &args.drop_gnss) {
                     self.report.gnss[4] += 1;
-                } else if !self.settings.use_float_fixes && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown) {
+                } else if !self.settings.use_float_fixes
+                    && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown)
+                {
                     self.report.gnss[5] += 1;
                 } else {
-                    let o = ekf.gnss(&gnss_measurement(&g, g.t_s + latency, &self.inputs.implied_sigmas, self.settings));
+                    let o = ekf.gnss(&gnss_measurement(
+                        &g,
+                        g.t_s + latency,
+                        &self.inputs.implied_sigmas,
+                        self.settings,
+                    ));
                     if o.used() {
                         self.report.gnss[1] += 1;
                         pending.gnss_used = true;
@@ -462,7 +517,9 @@ impl<'a, const N: usize> Pass<'a, N> {
             }
             let sol = ekf.solution();
             if sol.flags.aligned && self.report.aligned.is_none() {
-                let how = sol.heading_source.map_or("unknown".to_string(), |h| format!("{h:?}"));
+                let how = sol
+                    .heading_source
+                    .map_or("unknown".to_string(), |h| format!("{h:?}"));
                 self.report.aligned = Some((rec.t_s, how));
             }
             let mut flags = pending;
@@ -482,7 +539,11 @@ impl<'a, const N: usize> Pass<'a, N> {
             if sol.flags.aligned {
                 if let Some(tc) = truth.as_mut() {
                     if let Some(r) = tc.at(rec.t_s)? {
-                        forward_errors.push(&pose_from(&sol.state, &sol.euler, point, rec.t_s), &r, sol.flags.gnss_outage);
+                        forward_errors.push(
+                            &pose_from(&sol.state, &sol.euler, point, rec.t_s),
+                            &r,
+                            sol.flags.gnss_outage,
+                        );
                     }
                 }
                 if !args.smooth {
@@ -495,7 +556,11 @@ impl<'a, const N: usize> Pass<'a, N> {
             if decimate.due(rec.t_s) {
                 if let Some(w) = nav.as_mut() {
                     let state = sol.flags.aligned.then_some((&sol.state, &sol.euler));
-                    let sig = if sol.flags.aligned { sigmas_of(&sol) } else { RowSigmas::unknown() };
+                    let sig = if sol.flags.aligned {
+                        sigmas_of(&sol)
+                    } else {
+                        RowSigmas::unknown()
+                    };
                     w.write(rec.t_s, state, &sig, flags)?;
                 }
                 pending = RowFlags::default();
@@ -548,15 +613,22 @@ impl<'a, const N: usize> Pass<'a, N> {
             }
             let smoothed = match spans.get(k) {
                 Some(sp) if flags.aligned && t >= sp.t_s => {
-                    let w = if sp.t_next_s > sp.t_s { ((t - sp.t_s) / (sp.t_next_s - sp.t_s)).min(1.0) } else { 0.0 };
+                    let w = if sp.t_next_s > sp.t_s {
+                        ((t - sp.t_s) / (sp.t_next_s - sp.t_s)).min(1.0)
+                    } else {
+                        0.0
+                    };
                     let dx = sp.dx + (sp.e_next - sp.dx) * w;
                     let next_sigma = spans.get(k + 1).map_or(sp.sigma, |n| n.sigma);
-                    let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w) + next_sigma.component_mul(&next_sigma) * w;
+                    let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w)
+                        + next_sigma.component_mul(&next_sigma) * w;
                     Some((GnssIns::<N>::inject(&s.state, &dx), var.map(f64::sqrt)))
                 }
                 _ => None,
             };
-            let euler = smoothed.as_ref().map(|(st, _)| Euler321::from_quat(&st.q_nb));
+            let euler = smoothed
+                .as_ref()
+                .map(|(st, _)| Euler321::from_quat(&st.q_nb));
             if let (Some((st, _)), Some(e)) = (&smoothed, &euler) {
                 if let Some(tc) = truth.as_mut() {
                     if let Some(r) = tc.at(t)? {

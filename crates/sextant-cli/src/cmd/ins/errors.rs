@@ -30,7 +30,11 @@ impl Pose {
     /// Linear interpolation between two poses at `t_s` (yaw, roll along the shorter arc).
     pub fn lerp(a: &Pose, b: &Pose, t_s: f64) -> Pose {
         let span = b.t_s - a.t_s;
-        let w = if span > 0.0 { (t_s - a.t_s) / span } else { 0.0 };
+        let w = if span > 0.0 {
+            (t_s - a.t_s) / span
+        } else {
+            0.0
+        };
         let mix = |x: f64, y: f64| x + w * (y - x);
         let mix_angle = |x: f64, y: f64| wrap_pi(x + w * wrap_pi(y - x));
         Pose {
@@ -169,12 +173,18 @@ impl TrajectoryErrors {
             self.aided.push(h);
         }
         let dv = [0, 1, 2].map(|i| sol.v_ned_m_s[i] - reference.v_ned_m_s[i]);
-        self.velocity.push((dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]).sqrt());
+        self.velocity
+            .push((dv[0] * dv[0] + dv[1] * dv[1] + dv[2] * dv[2]).sqrt());
         for i in 0..3 {
             self.attitude[i].push(wrap_pi(sol.rpy_rad[i] - reference.rpy_rad[i]));
         }
-        self.max_h = if self.max_h.is_nan() { h } else { self.max_h.max(h) };
-        let bin = ((h.max(1e-12).log10() - LOG_MIN) * BINS_PER_DECADE).clamp(0.0, (BINS - 1) as f64);
+        self.max_h = if self.max_h.is_nan() {
+            h
+        } else {
+            self.max_h.max(h)
+        };
+        let bin =
+            ((h.max(1e-12).log10() - LOG_MIN) * BINS_PER_DECADE).clamp(0.0, (BINS - 1) as f64);
         self.histogram[bin as usize] += 1;
         if in_outage {
             self.outage_peak = nan_max(self.outage_peak, h);
@@ -195,7 +205,9 @@ impl TrajectoryErrors {
             seen += c;
             if n > 0 && seen >= target {
                 // Upper edge of the bin, capped by the true maximum.
-                p95 = 10f64.powf(LOG_MIN + (i + 1) as f64 / BINS_PER_DECADE).min(self.max_h);
+                p95 = 10f64
+                    .powf(LOG_MIN + (i + 1) as f64 / BINS_PER_DECADE)
+                    .min(self.max_h);
                 break;
             }
         }
@@ -207,7 +219,11 @@ impl TrajectoryErrors {
             horizontal_max_m: self.max_h,
             vertical_rms_m: self.vertical.value(),
             velocity_rms_m_s: self.velocity.value(),
-            rpy_rms_rad: [self.attitude[0].value(), self.attitude[1].value(), self.attitude[2].value()],
+            rpy_rms_rad: [
+                self.attitude[0].value(),
+                self.attitude[1].value(),
+                self.attitude[2].value(),
+            ],
             outage_peak_m: self.outage_peak,
             outage_end_m: if self.in_outage {
                 nan_max(self.outage_end, self.outage_last)
@@ -247,7 +263,13 @@ pub fn markdown(rows: &[(&str, ErrorTable)]) -> String {
         ];
         let text: Vec<String> = cells
             .iter()
-            .map(|x| if x.is_finite() { format!("{x:.3}") } else { "–".to_string() })
+            .map(|x| {
+                if x.is_finite() {
+                    format!("{x:.3}")
+                } else {
+                    "–".to_string()
+                }
+            })
             .collect();
         s += &format!("| {name} | {} |\n", text.join(" | "));
     }
@@ -276,9 +298,17 @@ mod tests {
         let mut acc = TrajectoryErrors::new();
         for k in 0..100 {
             let t = k as f64;
-            let off = if (50..=59).contains(&k) { 1e-5 * (k - 49) as f64 } else { 1e-5 };
+            let off = if (50..=59).contains(&k) {
+                1e-5 * (k - 49) as f64
+            } else {
+                1e-5
+            };
             let outage = (50..=59).contains(&k);
-            acc.push(&pose(t, off, 0.0, 3.0, 179.0), &pose(t, 0.0, 0.0, 2.0, -179.0), outage);
+            acc.push(
+                &pose(t, off, 0.0, 3.0, 179.0),
+                &pose(t, 0.0, 0.0, 2.0, -179.0),
+                outage,
+            );
         }
         let tab = acc.table();
         let m = 6_335_439.327 + 2.0;
@@ -292,12 +322,22 @@ mod tests {
         assert!((tab.aided_horizontal_rms_m - unit).abs() < 1e-6);
         assert!((tab.rpy_rms_rad[2].to_degrees() - 2.0).abs() < 1e-9);
         let sum_sq: f64 = (0..100)
-            .map(|k| if (50..=59).contains(&k) { ((k - 49) as f64 * unit).powi(2) } else { unit * unit })
+            .map(|k| {
+                if (50..=59).contains(&k) {
+                    ((k - 49) as f64 * unit).powi(2)
+                } else {
+                    unit * unit
+                }
+            })
             .sum();
         assert!((tab.horizontal_rms_m - (sum_sq / 100.0).sqrt()).abs() < 1e-6);
         // 95th of 100 sorted values: 90 at `unit` and 1…10 units in the window → the 95th is
         // 5 units; the histogram reports it within its bin width.
-        assert!((tab.horizontal_p95_m / (5.0 * unit) - 1.0).abs() < 0.02, "{}", tab.horizontal_p95_m);
+        assert!(
+            (tab.horizontal_p95_m / (5.0 * unit) - 1.0).abs() < 0.02,
+            "{}",
+            tab.horizontal_p95_m
+        );
     }
 
     #[test]

@@ -97,7 +97,11 @@ pub struct Args {
     #[arg(long)]
     pub truth: Option<String>,
     /// Drop GNSS in this window (repeatable), `START:END` s in the input's time scale.
-    #[arg(long = "drop-gnss", value_name = "START:END", allow_hyphen_values = true)]
+    #[arg(
+        long = "drop-gnss",
+        value_name = "START:END",
+        allow_hyphen_values = true
+    )]
     pub drop_gnss: Vec<Window>,
     /// Ignore the magnetometer.
     #[arg(long)]

@@ -69,7 +69,8 @@ pub const COLUMNS: [&str; 38] = [
 /// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-9° (0.1 mm), metres to
 /// 0.1 mm, velocities to 0.01 mm/s, angles to 1e-6°, σ and biases to 6 digits after the point.
 const DECIMALS: [usize; 38] = [
-    4, 9, 9, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 4, 4, 4, 5, 5, 5, 0, 0, 0, 0, 0, 0, 0,
+    4, 9, 9, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 4, 4, 4, 5, 5, 5, 0,
+    0, 0, 0, 0, 0, 0,
 ];
 
 const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
@@ -272,12 +273,21 @@ impl NavWriter {
 
     /// Hands the current batch to the writer thread and takes an empty one back.
     fn send(&mut self) -> anyhow::Result<()> {
-        let next = self.recycled.try_recv().unwrap_or_else(|_| Vec::with_capacity(BATCH_ROWS));
+        let next = self
+            .recycled
+            .try_recv()
+            .unwrap_or_else(|_| Vec::with_capacity(BATCH_ROWS));
         let full = std::mem::replace(&mut self.batch, next);
-        let sent = self.to_writer.as_ref().is_some_and(|tx| tx.send(full).is_ok());
+        let sent = self
+            .to_writer
+            .as_ref()
+            .is_some_and(|tx| tx.send(full).is_ok());
         if !sent {
             // The thread stopped early: its error says why.
-            return Err(self.join().err().unwrap_or_else(|| anyhow::anyhow!("the CSV writer thread stopped")));
+            return Err(self
+                .join()
+                .err()
+                .unwrap_or_else(|| anyhow::anyhow!("the CSV writer thread stopped")));
         }
         Ok(())
     }
@@ -285,7 +295,9 @@ impl NavWriter {
     fn join(&mut self) -> anyhow::Result<()> {
         self.to_writer = None;
         match self.thread.take() {
-            Some(t) => t.join().map_err(|_| anyhow::anyhow!("the CSV writer thread panicked"))?,
+            Some(t) => t
+                .join()
+                .map_err(|_| anyhow::anyhow!("the CSV writer thread panicked"))?,
             None => Ok(()),
         }
     }
@@ -324,7 +336,8 @@ impl TrackCollector {
     /// Writes the KML file.
     pub fn write(&self, path: &Path, name: &str) -> anyhow::Result<()> {
         let mut f = std::io::BufWriter::new(
-            std::fs::File::create(path).map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?,
+            std::fs::File::create(path)
+                .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?,
         );
         sextant_io::export::kml::write_kml(&mut f, name, &self.points)?;
         std::io::Write::flush(&mut f)?;

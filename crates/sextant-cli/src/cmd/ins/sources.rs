@@ -2,8 +2,8 @@
 
 use anyhow::bail;
 use sextant_io::nav_input::{
-    self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader, HeadingRecord,
-    ImuRecord, KfGinsConfig, RecordSource, TruthRecord,
+    self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader,
+    HeadingRecord, ImuRecord, KfGinsConfig, RecordSource, TruthRecord,
 };
 
 use super::Args;
