@@ -270,7 +270,11 @@ fn gnss_csv_optional_columns_and_errors() {
         ),
         (
             "t_s,lat_deg,lon_deg,alt_m\n1,NaN,3,4\n",
-            ":2: field 'lat_deg': value \"NaN\" is not finite",
+            ":2: field 'lat_deg': invalid value \"NaN or empty\": a finite value (rows without a fix need fix = 0)",
+        ),
+        (
+            "t_s,lat_deg,lon_deg,alt_m,fix\n1,NaN,NaN,NaN,0\n2,1,3,4,2\n",
+            ":3: field 'fix': invalid value \"2\": 0 (no fix) or 1",
         ),
         (
             "t_s,lat_deg,lon_deg,alt_m,sigma_n_m,sigma_e_m,sigma_d_m\n1,2,3,4,1,,1\n",
@@ -456,4 +460,20 @@ fn open_by_path_picks_the_reader() {
     assert_eq!(truth.next_record().unwrap().unwrap().yaw_deg, 30.0);
     let err = open_gnss(data("walk.ubx")).err().unwrap().to_string();
     assert!(err.ends_with("walk.ubx:0: cannot parse: cannot tell the input format from the path; expected a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv) or a KF-GINS GNSS file (.txt)"), "{err}");
+}
+
+#[test]
+fn gnss_csv_skips_rows_without_a_fix_as_the_simulator_writes_them() {
+    // `sextant simulate` writes every epoch with `fix` 0/1 and NaN fields when there is none.
+    let path = temp(
+        "nav_input_gnss_fix.csv",
+        "t_s,t_report_s,fix,lat_deg,lon_deg,alt_m,num_sats\n0.0,0.05,1,47.1,8.5,400.0,9\n0.1,0.15,0,NaN,NaN,NaN,0\n0.2,0.25,1,47.2,8.6,401.0,8\n",
+    );
+    let fixes = drain(GnssCsvReader::open(&path).unwrap());
+    assert_eq!(
+        fixes.iter().map(|g| g.t_s).collect::<Vec<_>>(),
+        vec![0.0, 0.2]
+    );
+    assert_eq!(fixes[1].n_sat, Some(8));
+    assert_eq!(fixes[1].lat_deg, 47.2);
 }

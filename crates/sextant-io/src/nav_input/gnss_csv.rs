@@ -200,10 +200,13 @@ impl RecordSource for GnssCsvReader {
         };
         for slot in 1..=3 {
             if v[slot].is_nan() {
-                return Err(self
-                    .csv
-                    .lines
-                    .error(Some(self.csv.name(slot)), NavInputErrorKind::EmptyField));
+                return Err(self.csv.lines.error(
+                    Some(self.csv.name(slot)),
+                    NavInputErrorKind::BadValue {
+                        text: "NaN or empty".to_string(),
+                        expected: "a finite value (rows without a fix need fix = 0)".to_string(),
+                    },
+                ));
             }
         }
         Ok(Some(GnssRecord {

@@ -227,6 +227,7 @@ impl TruthCursor {
 
 /// One stored sample of the forward pass, for the smoother's output pass.
 struct StoredSample {
+    t_s: f64,
     state: NominalState,
     flags: u8,
 }
@@ -430,11 +431,24 @@ impl<'a, const N: usize> Pass<'a, N> {
                 if let Some(g) = gnss.as_mut() {
                     next_gnss = g.next_record()?;
                     if let Some(first) = &next_gnss {
-                        check_same_epoch(first, &rec)?;
+                        check_same_epoch(first, &rec, &self.inputs.gnss_name, &self.report.name)?;
                     }
                 }
                 if let Some(h) = heading.as_mut() {
                     next_heading = h.next_record()?;
+                }
+                // The first sample only starts the clock: its row is unaligned.
+                if store.is_some() {
+                    samples.push(StoredSample {
+                        t_s: rec.t_s,
+                        state: ekf.solution().state,
+                        flags: 0,
+                    });
+                }
+                if decimate.due(rec.t_s) {
+                    if let Some(w) = nav.as_mut() {
+                        w.write(rec.t_s, None, &RowSigmas::unknown(), RowFlags::default())?;
+                    }
                 }
                 continue;
             };
@@ -532,6 +546,7 @@ impl<'a, const N: usize> Pass<'a, N> {
                     st.push(&node)?;
                 }
                 samples.push(StoredSample {
+                    t_s: rec.t_s,
                     state: sol.state,
                     flags: flags.pack(),
                 });
@@ -606,7 +621,7 @@ impl<'a, const N: usize> Pass<'a, N> {
         let mut decimate = Decimator::new(self.args.rate_hz);
         let mut k = 0usize;
         for s in samples {
-            let t = s.state.t_s;
+            let t = s.t_s;
             let flags = RowFlags::unpack(s.flags);
             while k + 1 < spans.len() && spans[k + 1].t_s <= t {
                 k += 1;
@@ -684,11 +699,16 @@ fn backward<const N: usize>(store: &mut NodeStore<N>) -> anyhow::Result<Vec<Smoo
 
 /// Refuses a GNSS file whose first epoch is far from the IMU's first sample (another day, or
 /// another time scale).
-fn check_same_epoch(first_gnss: &GnssRecord, first_imu: &ImuRecord) -> anyhow::Result<()> {
+fn check_same_epoch(
+    first_gnss: &GnssRecord,
+    first_imu: &ImuRecord,
+    gnss_name: &str,
+    imu_name: &str,
+) -> anyhow::Result<()> {
     let gap = first_gnss.t_s - first_imu.t_s;
     if !(-3600.0..=86_400.0).contains(&gap) {
         bail!(
-            "GNSS line {}: t_s = {} is {:.0} s from the first IMU sample (line {}, t_s = {}): the files do not cover the same time (another day, or another time scale?)",
+            "{gnss_name}: GNSS line {}: t_s = {} is {:.0} s from the first IMU sample ({imu_name} line {}, t_s = {}): the files do not cover the same time (another day, or another time scale?)",
             first_gnss.line,
             first_gnss.t_s,
             gap,

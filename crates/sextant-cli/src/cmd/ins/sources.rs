@@ -51,6 +51,8 @@ pub struct Inputs {
     pub kf_gins: Option<KfGinsConfig>,
     /// Name of the data set for messages.
     pub name: String,
+    /// Name of the GNSS input for messages.
+    pub gnss_name: String,
 }
 
 fn boxed<T, R: RecordSource<Item = T> + 'static>(r: R) -> Stream<T> {
@@ -83,6 +85,7 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
             implied_sigmas: GNSS_INS_SIM_SIGMAS,
             kf_gins: None,
             name: dir.display().to_string(),
+            gnss_name: dir.join("gps-0.csv").display().to_string(),
         });
     }
     if let Some(yaml) = &args.kf_gins {
@@ -93,6 +96,7 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
             heading,
             implied_sigmas: GENERIC_SIGMAS,
             name: yaml.display().to_string(),
+            gnss_name: cfg.gnss_path.display().to_string(),
             kf_gins: Some(cfg),
         });
     }
@@ -106,5 +110,9 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
         implied_sigmas: GENERIC_SIGMAS,
         kf_gins: None,
         name: imu.display().to_string(),
+        gnss_name: args
+            .gnss
+            .as_ref()
+            .map_or_else(String::new, |p| p.display().to_string()),
     })
 }
