@@ -198,8 +198,8 @@ impl RecordSource for GnssCsvReader {
                 }
             }
         };
-        for slot in 1..=3 {
-            if v[slot].is_nan() {
+        for (slot, value) in v.iter().enumerate().take(4).skip(1) {
+            if value.is_nan() {
                 return Err(self.csv.lines.error(
                     Some(self.csv.name(slot)),
                     NavInputErrorKind::BadValue {

@@ -71,6 +71,11 @@ fn gnss_only(gnss_csv: &Path, truth_csv: &Path) -> anyhow::Result<(ErrorTable, f
     Ok((errors.table(), longest_gap))
 }
 
+/// `value ≤ bound`, false for NaN (a missing result is out of bounds).
+fn below(value: f64, bound: f64) -> bool {
+    value.partial_cmp(&bound).is_some_and(|o| o.is_le())
+}
+
 /// Simulates, navigates and prints the comparison; `keep` keeps the files there.
 pub fn run(keep: Option<&Path>) -> anyhow::Result<()> {
     let dir: PathBuf = match keep {
@@ -158,13 +163,13 @@ fn navigate(dir: &Path) -> anyhow::Result<()> {
     // filter is held to GNSS's level there; through the tunnel the industrial IMU must coast to
     // within 10 m and the smoother must do better than the filter.
     let mut problems = Vec::new();
-    if !(filter.aided_horizontal_rms_m <= 1.25 * gnss.horizontal_rms_m) {
+    if !below(filter.aided_horizontal_rms_m, 1.25 * gnss.horizontal_rms_m) {
         problems.push(format!(
             "filter horizontal RMS with GNSS {:.3} m is above 1.25 × GNSS alone ({:.3} m)",
             filter.aided_horizontal_rms_m, gnss.horizontal_rms_m
         ));
     }
-    if !(filter.outage_peak_m < 10.0) {
+    if !below(filter.outage_peak_m, 10.0) {
         problems.push(format!(
             "filter peak error in the tunnel {:.3} m is not below 10 m",
             filter.outage_peak_m
@@ -178,7 +183,7 @@ fn navigate(dir: &Path) -> anyhow::Result<()> {
             smoother.horizontal_rms_m, smoother.outage_peak_m, filter.horizontal_rms_m, filter.outage_peak_m
         ));
     }
-    if !(filter.rpy_rms_rad[2].to_degrees() < 0.5) {
+    if !below(filter.rpy_rms_rad[2].to_degrees(), 0.5) {
         problems.push(format!(
             "filter yaw RMS {:.3}° is not below 0.5°",
             filter.rpy_rms_rad[2].to_degrees()
