@@ -7,6 +7,7 @@ use std::path::Path;
 use anyhow::{bail, Context};
 use serde::Deserialize;
 use sextant::fusion::ins::{InsParams, MagnetometerUse};
+use sextant::ins::Compensation;
 
 /// Where the output position refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -145,6 +146,7 @@ overlay! {
     }
     extra {
         magnetometer: String,
+        compensation: String,
         magnetic_declination_deg: f64,
         initial_state: InitialState,
         output_point: OutputPoint,
@@ -195,6 +197,17 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
             }
         };
     }
+    if let Some(c) = &file.compensation {
+        params.compensation = match c.as_str() {
+            "two_sample" => Compensation::TwoSample,
+            "precompensated" => Compensation::Precompensated,
+            other => {
+                return Err(at(anyhow::anyhow!(
+                    "`compensation` = \"{other}\": expected \"two_sample\" or \"precompensated\""
+                )))
+            }
+        };
+    }
     if file.magnetic_declination_deg.is_some() {
         params.magnetic_declination_deg = file.magnetic_declination_deg;
     }
@@ -236,7 +249,8 @@ mod tests {
 
     #[test]
     fn keys_override_defaults_and_typos_are_named() {
-        let c = load_text("gyro_arw_deg_per_sqrt_hr = 0.7\nimu_mounting_rpy_deg = [180.0, 0.0, -90.0]\nmagnetometer = \"off\"\noutput_point = \"antenna\"\n").unwrap();
+        let c = load_text("gyro_arw_deg_per_sqrt_hr = 0.7\nimu_mounting_rpy_deg = [180.0, 0.0, -90.0]\nmagnetometer = \"off\"\noutput_point = \"antenna\"\ncompensation = \"precompensated\"\n").unwrap();
+        assert_eq!(c.params.compensation, Compensation::Precompensated);
         assert_eq!(c.params.gyro_arw_deg_per_sqrt_hr, 0.7);
         assert_eq!(c.params.imu_mounting_rpy_deg, [180.0, 0.0, -90.0]);
         assert_eq!(c.params.magnetometer, MagnetometerUse::Off);
