@@ -3,7 +3,7 @@
 use anyhow::bail;
 use sextant_io::nav_input::{
     self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader,
-    HeadingRecord, ImuRecord, KfGinsConfig, RecordSource, TruthRecord,
+    HeadingRecord, ImuRecord, KfGinsConfig, NavInputError, RecordSource, TruthRecord,
 };
 
 use super::Args;
@@ -59,6 +59,100 @@ fn boxed<T, R: RecordSource<Item = T> + 'static>(r: R) -> Stream<T> {
     Box::new(r)
 }
 
+/// Records per batch sent from the reading thread.
+const IMU_BATCH: usize = 4096;
+
+/// The IMU stream read and parsed on its own thread (parsing costs about as much as the filter
+/// step), handed over in batches; an error ends the stream after the records before it.
+struct ThreadedImu {
+    rx: std::sync::mpsc::Receiver<Result<Vec<ImuRecord>, NavInputError>>,
+    give_back: std::sync::mpsc::Sender<Vec<ImuRecord>>,
+    batch: std::vec::IntoIter<ImuRecord>,
+    done: bool,
+}
+
+impl ThreadedImu {
+    /// Spawns the reader; `open` runs on the new thread, so the reader need not be `Send`.
+    fn spawn<F>(open: F) -> Self
+    where
+        F: FnOnce() -> Result<Stream<ImuRecord>, NavInputError> + Send + 'static,
+    {
+        let (tx, rx) = std::sync::mpsc::sync_channel(4);
+        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<ImuRecord>>();
+        std::thread::spawn(move || {
+            let mut source = match open() {
+                Ok(s) => s,
+                Err(e) => {
+                    let _ = tx.send(Err(e));
+                    return;
+                }
+            };
+            loop {
+                let mut batch = recycled
+                    .try_recv()
+                    .unwrap_or_else(|_| Vec::with_capacity(IMU_BATCH));
+                batch.clear();
+                let mut failed = None;
+                while batch.len() < IMU_BATCH {
+                    match source.next_record() {
+                        Ok(Some(r)) => batch.push(r),
+                        Ok(None) => break,
+                        Err(e) => {
+                            failed = Some(e);
+                            break;
+                        }
+                    }
+                }
+                let last = batch.len() < IMU_BATCH;
+                // A closed receiver means the run stopped: nothing left to do.
+                if !batch.is_empty() && tx.send(Ok(batch)).is_err() {
+                    return;
+                }
+                if let Some(e) = failed {
+                    let _ = tx.send(Err(e));
+                    return;
+                }
+                if last {
+                    return;
+                }
+            }
+        });
+        Self {
+            rx,
+            give_back,
+            batch: Vec::new().into_iter(),
+            done: false,
+        }
+    }
+}
+
+impl RecordSource for ThreadedImu {
+    type Item = ImuRecord;
+
+    fn next_record(&mut self) -> Result<Option<ImuRecord>, NavInputError> {
+        loop {
+            if let Some(r) = self.batch.next() {
+                return Ok(Some(r));
+            }
+            if self.done {
+                return Ok(None);
+            }
+            match self.rx.recv() {
+                Ok(Ok(b)) => {
+                    let old = std::mem::replace(&mut self.batch, b.into_iter());
+                    // Hand the emptied allocation back to the reader thread.
+                    let _ = self.give_back.send(old.collect());
+                }
+                Ok(Err(e)) => {
+                    self.done = true;
+                    return Err(e);
+                }
+                Err(_) => self.done = true,
+            }
+        }
+    }
+}
+
 /// Opens the `--truth` reference (again for each pass that needs it): a truth CSV, or the
 /// gnss-ins-sim folder's own reference files with `--truth gnss-ins-sim`.
 pub fn open_truth(args: &Args) -> anyhow::Result<Option<Stream<TruthRecord>>> {
@@ -78,8 +172,9 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
     };
     if let Some(dir) = &args.gnss_ins_sim {
         let sim = GnssInsSim::new(dir);
+        let reader = sim.clone();
         return Ok(Inputs {
-            imu: boxed(sim.imu()?),
+            imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu()?)))),
             gnss: Some(boxed(sim.gnss()?)),
             heading,
             implied_sigmas: GNSS_INS_SIM_SIGMAS,
@@ -90,8 +185,9 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
     }
     if let Some(yaml) = &args.kf_gins {
         let cfg = KfGinsConfig::from_file(yaml)?;
+        let reader = cfg.clone();
         return Ok(Inputs {
-            imu: boxed(cfg.imu_reader()?),
+            imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu_reader()?)))),
             gnss: Some(boxed(cfg.gnss_reader()?)),
             heading,
             implied_sigmas: GENERIC_SIGMAS,
@@ -104,7 +200,10 @@ pub fn open(args: &Args) -> anyhow::Result<Inputs> {
         bail!("no IMU input: give --imu FILE.csv, --gnss-ins-sim DIR or --kf-gins CONFIG.yaml");
     };
     Ok(Inputs {
-        imu: open_imu(imu)?,
+        imu: {
+            let path = imu.clone();
+            boxed(ThreadedImu::spawn(move || open_imu(path)))
+        },
         gnss: args.gnss.as_deref().map(open_gnss).transpose()?,
         heading,
         implied_sigmas: GENERIC_SIGMAS,
