@@ -152,7 +152,7 @@ fn apply_kf_gins(p: &mut InsParams, k: &KfGinsConfig, use_initial_state: bool) {
     }
 }
 
-fn initial_state(i: &InitialState, p: &InsParams) -> anyhow::Result<NominalState> {
+pub(crate) fn initial_state(i: &InitialState, p: &InsParams) -> anyhow::Result<NominalState> {
     let lla = Lla::from_degrees(i.lat_deg, i.lon_deg, i.alt_m).context("[initial_state]")?;
     let e = Euler321::from_deg(i.rpy_deg[2], i.rpy_deg[1], i.rpy_deg[0]).context("[initial_state] rpy_deg")?;
     Ok(NominalState::new(
@@ -257,7 +257,7 @@ fn in_windows(t: f64, windows: &[Window]) -> bool {
 /// The filter's GNSS measurement for record `g` (valid at `g.t_s`), delivered at
 /// `arrival_s` = `g.t_s` + the configured latency: the filter takes `t_s` as the receiver's
 /// time tag and applies the fix at `t_s − gnss_latency_s`, its time of validity.
-fn gnss_measurement(g: &GnssRecord, arrival_s: f64, implied: &ImpliedSigmas, s: &Settings) -> GnssMeasurement {
+pub(crate) fn gnss_measurement(g: &GnssRecord, arrival_s: f64, implied: &ImpliedSigmas, s: &Settings) -> GnssMeasurement {
     let ne = s.gnss_sigma_ne_m.unwrap_or(implied.ne_m);
     let d = s.gnss_sigma_d_m.unwrap_or(implied.d_m);
     let v = s.gnss_sigma_v_m_s.unwrap_or(implied.v_m_s);

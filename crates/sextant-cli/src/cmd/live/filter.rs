@@ -1,12 +1,12 @@
 //! The navigation filter hook of `sextant live`: a [`Filter`] gets every IMU sample and every
 //! GNSS/INS fix of the pipeline and may answer each with a [`Solution`].
 //!
-//! Two filters exist: [`PassThrough`] (re-emits fixes) and [`AhrsFilter`]
-//! (`sextant::fusion::ahrs::Ahrs`, the same real-time filter and parameters as `sextant ahrs`).
-//! A GNSS/INS filter is added by implementing [`Filter`] for it (IMU samples propagate, fixes
-//! update; it answers with [`Solution::Nav`] carrying position, velocity and attitude), adding
-//! a [`FilterKind`] variant with its parameters and one arm in [`make_filter`]; the outputs
-//! already write [`Solution::Nav`] as NMEA GGA/RMC/HDT, `$VNINS` and navigation CSV.
+//! Three filters exist: [`PassThrough`] (re-emits fixes), [`AhrsFilter`]
+//! (`sextant::fusion::ahrs::Ahrs`, the same real-time filter and parameters as `sextant ahrs`)
+//! and the GNSS/INS of [`super::ins`] (`sextant::fusion::ins::GnssIns`, as `sextant ins`: IMU
+//! samples propagate, fixes update, it answers with [`Solution::Nav`] carrying position,
+//! velocity and attitude). The outputs write [`Solution::Nav`] as NMEA GGA/RMC/HDT, `$VNINS`,
+//! VectorNav binary and navigation CSV.
 
 use sextant::fusion::ahrs::{Ahrs, AhrsEstimate, Params, Status};
 use sextant_io::sensor_csv::SensorSample;
@@ -57,6 +57,9 @@ pub enum FilterKind {
         /// Use the magnetometer.
         use_mag: bool,
     },
+    /// The GNSS/INS (`sextant::fusion::ins::GnssIns`, as `sextant ins`) with this
+    /// configuration (`sextant ins --config` keys); see [`super::ins`].
+    Ins(Box<super::super::ins::config::Config>),
 }
 
 /// The filter for `kind`.
@@ -64,6 +67,7 @@ pub fn make_filter(kind: FilterKind) -> anyhow::Result<Box<dyn Filter>> {
     Ok(match kind {
         FilterKind::PassThrough => Box::new(PassThrough::default()),
         FilterKind::Ahrs { params, use_mag } => Box::new(AhrsFilter::new(*params, use_mag)?),
+        FilterKind::Ins(cfg) => super::ins::make_ins(&cfg)?,
     })
 }
 

@@ -22,6 +22,7 @@
 //! chunk-to-output latency (receipt of a chunk to its solutions written, mean and max).
 
 mod filter;
+mod ins;
 mod io;
 mod output;
 
@@ -47,7 +48,7 @@ pub struct Args {
     /// Input: `serial:PATH[:BAUD[:8N1]]`, `tcp:HOST:PORT`, `udp:[HOST:]PORT` (bind),
     /// `file:PATH` (a `--record` log plays at recorded speed, other files as fast as read) or
     /// `-` (stdin). Repeat for an IMU and a GNSS source.
-    #[arg(long = "input", short = 'i', visible_alias = "imu")]
+    #[arg(long = "input", short = 'i', visible_aliases = ["imu", "gnss"])]
     pub inputs: Vec<String>,
     /// Replay recorded logs (`--record` output) as fast as possible instead of live inputs.
     #[arg(long, num_args = 1.., conflicts_with = "inputs")]
@@ -62,10 +63,15 @@ pub struct Args {
     #[arg(long = "out", short = 'o')]
     pub outputs: Vec<String>,
     /// Run the AHRS (`sextant::fusion::ahrs`, as `sextant ahrs`) on the IMU samples.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "ins")]
     pub ahrs: bool,
-    /// AHRS parameter overrides (TOML, the keys of `sextant ahrs --config`).
-    #[arg(long, requires = "ahrs")]
+    /// Run the GNSS/INS (`sextant::fusion::ins`, as `sextant ins`) on the IMU samples and
+    /// GNSS fixes.
+    #[arg(long)]
+    pub ins: bool,
+    /// Filter configuration (TOML): the keys of `sextant ahrs --config` with `--ahrs`, of
+    /// `sextant ins --config` with `--ins`.
+    #[arg(long)]
     pub config: Option<PathBuf>,
     /// AHRS: ignore the magnetometer (6-axis, heading relative to the start).
     #[arg(long, requires = "ahrs")]
@@ -163,7 +169,12 @@ fn record_path(base: &Path, k: usize) -> PathBuf {
 }
 
 fn filter_kind(args: &Args) -> anyhow::Result<FilterKind> {
-    Ok(if args.ahrs {
+    if args.config.is_some() && !(args.ahrs || args.ins) {
+        bail!("--config needs --ahrs or --ins");
+    }
+    Ok(if args.ins {
+        FilterKind::Ins(Box::new(super::ins::config::load(args.config.as_deref())?))
+    } else if args.ahrs {
         FilterKind::Ahrs {
             params: Box::new(super::ahrs::load_params(
                 args.config.as_deref(),

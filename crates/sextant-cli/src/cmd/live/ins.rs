@@ -1,0 +1,332 @@
+//! `sextant live --ins`: the GNSS/INS filter ([`GnssIns`], the filter of `sextant ins`) in
+//! real time.
+//!
+//! **Feeding.** IMU samples (gyroscope and accelerometer; magnetometer when present and the
+//! configuration uses it) of one input propagate the filter, Δt from consecutive sensor times
+//! exactly as `sextant ins` computes it from a sensor CSV. GNSS fixes of any input are queued in
+//! the IMU's time base and handed to the filter once the IMU time has passed their arrival time
+//! (time of validity + `gnss_latency_s`), in time order, as `sextant ins` does — so the same
+//! samples and fixes at the same times give the same solution. A fix that arrives later than
+//! that (a slow GNSS stream) is applied at once; the filter applies it at its time of validity
+//! from its state history, or rejects it when it is older than that history.
+//!
+//! **Time bases** (primer 2.10.2). When both the IMU samples and the fixes carry absolute GPS
+//! time (≥ [`ABSOLUTE_T_S`]: VectorNav binary GPS time), the fix time is used as it is. Otherwise
+//! (VectorNav `TimeStartup`, untimed ASCII, NMEA/UBX GPS time on another clock) both clocks are
+//! mapped to host time by [`TimeMapper`]s (drift + lower-envelope offset; the fix clock with the
+//! configured receiver latency `gnss_latency_s` subtracted, so it maps to the time of validity)
+//! and the fix's time of validity is carried into the IMU clock through host time. Output times
+//! are GPS time (IMU time + the GPS − IMU offset measured at the last absolute fix) once a fix
+//! with absolute time was seen, else IMU sensor time.
+//!
+//! **Bad input** is counted and shown in the state line, never fatal: samples without gyro or
+//! accelerometer, non-finite values or times, non-increasing times, fixes without a finite time
+//! or before any IMU sample (no time base yet), invalid fixes (rejected by the filter).
+
+use std::collections::VecDeque;
+
+use anyhow::bail;
+use nalgebra::Vector3;
+use sextant::fusion::ins::{GnssIns, MagnetometerUse, StateLayout};
+use sextant::ins::ImuIncrement;
+use sextant_io::nav_input::{GnssQuality, GnssRecord};
+use sextant_io::sensor_csv::SensorSample;
+use sextant_io::timing::TimeMapper;
+
+use super::super::convert::{NavPoint, ABSOLUTE_T_S};
+use super::super::ins::config::{Config, Settings};
+use super::super::ins::driver::{gnss_measurement, initial_state};
+use super::super::ins::output::output_position;
+use super::super::ins::sources::GENERIC_SIGMAS;
+use super::filter::{Filter, Solution};
+
+/// Queued fixes beyond this many (no IMU progress) drop the oldest.
+const MAX_PENDING: usize = 10_000;
+
+/// The GNSS/INS filter for `cfg` (`sextant ins --config` keys), dispatched on the state
+/// dimension of its parameters (15/18/21/24/27, [`StateLayout::from_params`]).
+pub fn make_ins(cfg: &Config) -> anyhow::Result<Box<dyn Filter>> {
+    let mut params = cfg.params;
+    params.smoothing = false;
+    if let Some(init) = &cfg.initial_state {
+        params.initial_state = Some(initial_state(init, &params)?);
+    }
+    Ok(match StateLayout::from_params(&params).n {
+        15 => Box::new(InsFilter::<15>::new(cfg, params)?),
+        18 => Box::new(InsFilter::<18>::new(cfg, params)?),
+        21 => Box::new(InsFilter::<21>::new(cfg, params)?),
+        24 => Box::new(InsFilter::<24>::new(cfg, params)?),
+        27 => Box::new(InsFilter::<27>::new(cfg, params)?),
+        n => bail!("internal: unsupported state dimension {n}"),
+    })
+}
+
+/// A fix waiting for the IMU time to reach its arrival.
+#[derive(Debug, Clone, Copy)]
+struct Pending {
+    /// Time of validity in the IMU clock, s.
+    t_valid_s: f64,
+    rec: GnssRecord,
+}
+
+/// What happened to the input, for the state line.
+#[derive(Debug, Default, Clone, Copy)]
+struct Counts {
+    samples: u64,
+    incomplete: u64,
+    bad: u64,
+    other_source: u64,
+    filter_errors: u64,
+    fixes: u64,
+    used: u64,
+    rejected: u64,
+    before_alignment: u64,
+    untimed: u64,
+    dropped: u64,
+}
+
+/// The real-time GNSS/INS; see the module documentation.
+pub struct InsFilter<const N: usize> {
+    ekf: GnssIns<N>,
+    settings: Settings,
+    latency_s: f64,
+    mag_on: bool,
+    imu_source: Option<usize>,
+    prev_t: Option<f64>,
+    imu_absolute: bool,
+    imu_clock: TimeMapper,
+    fix_clocks: Vec<Option<TimeMapper>>,
+    gpst_minus_imu_s: Option<f64>,
+    pending: VecDeque<Pending>,
+    aligned_at: Option<f64>,
+    n: Counts,
+    last_error: Option<String>,
+}
+
+impl<const N: usize> InsFilter<N> {
+    fn new(cfg: &Config, params: sextant::fusion::ins::InsParams) -> anyhow::Result<Self> {
+        let ekf = GnssIns::<N>::new(params).map_err(|e| anyhow::anyhow!("INS parameters: {e}"))?;
+        Ok(Self {
+            ekf,
+            settings: cfg.settings.clone(),
+            latency_s: params.gnss_latency_s,
+            mag_on: params.magnetometer != MagnetometerUse::Off,
+            imu_source: None,
+            prev_t: None,
+            imu_absolute: false,
+            imu_clock: TimeMapper::new(400),
+            fix_clocks: vec![],
+            gpst_minus_imu_s: None,
+            pending: VecDeque::new(),
+            aligned_at: None,
+            n: Counts::default(),
+            last_error: None,
+        })
+    }
+
+    /// The time of validity of fix time `t_fix_s` (from `source`, arrived at `host_s`) in the
+    /// IMU clock, or `None` without an IMU time base yet.
+    fn fix_time_in_imu_clock(&mut self, t_fix_s: f64, source: usize, host_s: f64) -> Option<f64> {
+        if self.imu_absolute && t_fix_s >= ABSOLUTE_T_S {
+            return Some(t_fix_s);
+        }
+        if self.fix_clocks.len() <= source {
+            self.fix_clocks.resize(source + 1, None);
+        }
+        let latency = self.latency_s;
+        let clock = self.fix_clocks[source].get_or_insert_with(|| {
+            let mut c = TimeMapper::new(200);
+            c.set_fixed_latency_s(latency);
+            c
+        });
+        clock.observe(t_fix_s, host_s);
+        let valid_host = clock.to_host(t_fix_s)?;
+        let t_ref = self.prev_t?;
+        let h_ref = self.imu_clock.to_host(t_ref)?;
+        Some(t_ref + (valid_host - h_ref) / (1.0 + self.imu_clock.drift()))
+    }
+
+    fn apply(&mut self, p: &Pending) {
+        let o = self.ekf.gnss(&gnss_measurement(
+            &p.rec,
+            p.t_valid_s + self.latency_s,
+            &GENERIC_SIGMAS,
+            &self.settings,
+        ));
+        if o.used() {
+            self.n.used += 1;
+        } else if o.rejected() {
+            self.n.rejected += 1;
+        } else {
+            self.n.before_alignment += 1;
+        }
+    }
+
+    /// Applies the queued fixes whose arrival (validity + latency) is at or before `t_s`.
+    fn apply_due(&mut self, t_s: f64) {
+        while let Some(p) = self.pending.front().copied() {
+            if p.t_valid_s + self.latency_s > t_s {
+                break;
+            }
+            self.pending.pop_front();
+            self.apply(&p);
+        }
+    }
+
+    fn solution(&self, t_imu_s: f64) -> NavPoint {
+        let sol = self.ekf.solution();
+        let (lat, lon, alt) = output_position(&sol.state, self.settings.output_point);
+        let e = &sol.euler;
+        let v = sol.state.v_ned_m_s;
+        NavPoint {
+            t_s: t_imu_s + self.gpst_minus_imu_s.unwrap_or(0.0),
+            lat_deg: lat.to_degrees(),
+            lon_deg: lon.to_degrees(),
+            alt_m: alt,
+            vel_ned_m_s: Some([v.x, v.y, v.z]),
+            ypr_deg: Some([e.yaw_rad(), e.pitch_rad(), e.roll_rad()].map(f64::to_degrees)),
+        }
+    }
+}
+
+fn finite3(v: &Option<Vector3<f64>>) -> bool {
+    v.is_none_or(|v| v.iter().all(|x| x.is_finite()))
+}
+
+impl<const N: usize> Filter for InsFilter<N> {
+    fn on_sample(&mut self, s: &SensorSample, source: usize, host_s: f64) -> Option<Solution> {
+        let (Some(gyr), Some(acc)) = (s.gyr_rad_s, s.acc_m_s2) else {
+            self.n.incomplete += 1;
+            return None;
+        };
+        if *self.imu_source.get_or_insert(source) != source {
+            self.n.other_source += 1;
+            return None;
+        }
+        let increasing = self.prev_t.is_none_or(|t0| s.t_s > t0);
+        if !(s.t_s.is_finite()
+            && increasing
+            && finite3(&s.gyr_rad_s)
+            && finite3(&s.acc_m_s2)
+            && finite3(&s.mag_ut))
+        {
+            self.n.bad += 1;
+            return None;
+        }
+        self.n.samples += 1;
+        self.imu_clock.observe(s.t_s, host_s);
+        let Some(t0) = self.prev_t.replace(s.t_s) else {
+            self.imu_absolute = s.t_s >= ABSOLUTE_T_S;
+            return None;
+        };
+        let inc = ImuIncrement::from_rates(&gyr, &acc, s.t_s - t0);
+        let status = match self.ekf.imu(s.t_s, &inc) {
+            Ok(st) => st,
+            Err(e) => {
+                self.n.filter_errors += 1;
+                self.last_error = Some(format!("IMU sample t = {} s: {e}", s.t_s));
+                return None;
+            }
+        };
+        if status.just_aligned {
+            self.aligned_at = Some(s.t_s);
+        }
+        if self.mag_on {
+            if let Some(m) = s.mag_ut {
+                self.ekf.magnetometer(s.t_s, &m);
+            }
+        }
+        self.apply_due(s.t_s);
+        self.ekf
+            .is_aligned()
+            .then(|| Solution::Nav(self.solution(s.t_s)))
+    }
+
+    fn on_fix(&mut self, p: &NavPoint, source: usize, host_s: f64) -> Option<Solution> {
+        self.n.fixes += 1;
+        if !p.t_s.is_finite() {
+            self.n.untimed += 1;
+            return None;
+        }
+        let Some(t_valid_s) = self.fix_time_in_imu_clock(p.t_s, source, host_s) else {
+            self.n.untimed += 1;
+            return None;
+        };
+        if p.t_s >= ABSOLUTE_T_S {
+            self.gpst_minus_imu_s = Some(p.t_s - t_valid_s);
+        }
+        let rec = GnssRecord {
+            t_s: t_valid_s,
+            lat_deg: p.lat_deg,
+            lon_deg: p.lon_deg,
+            alt_m: p.alt_m,
+            v_ned_m_s: p.vel_ned_m_s.map(|v| Vector3::new(v[0], v[1], v[2])),
+            sigma_ned_m: None,
+            sigma_v_ned_m_s: None,
+            quality: GnssQuality::Unknown,
+            n_sat: None,
+            line: self.n.fixes,
+        };
+        let pending = Pending { t_valid_s, rec };
+        if self.prev_t.is_some_and(|t| t_valid_s + self.latency_s <= t) {
+            // Late: the IMU is already past its arrival time.
+            self.apply(&pending);
+            return None;
+        }
+        let at = self.pending.partition_point(|q| q.t_valid_s <= t_valid_s);
+        self.pending.insert(at, pending);
+        if self.pending.len() > MAX_PENDING {
+            self.pending.pop_front();
+            self.n.dropped += 1;
+        }
+        None
+    }
+
+    fn state(&self) -> String {
+        let n = &self.n;
+        let head = if self.ekf.is_aligned() {
+            let sol = self.ekf.solution();
+            let s = sol.sigma_pos_ned_m;
+            format!(
+                "INS aligned{} σ_h {:.2} m σ_v {:.2} m σ_yaw {:.2} deg{}",
+                self.aligned_at
+                    .map_or(String::new(), |t| format!(" at t = {t:.2} s")),
+                s.x.hypot(s.y),
+                s.z,
+                sol.sigma_att_ned_rad.z.to_degrees(),
+                if sol.flags.gnss_outage {
+                    " (GNSS outage)"
+                } else {
+                    ""
+                },
+            )
+        } else {
+            "INS aligning".to_string()
+        };
+        let mut extra = String::new();
+        for (k, label) in [
+            (n.incomplete, "samples without gyro+accel"),
+            (n.bad, "bad samples (non-finite or non-increasing)"),
+            (n.other_source, "samples of other inputs"),
+            (n.filter_errors, "samples refused by the filter"),
+            (n.untimed, "fixes without time base"),
+            (n.dropped, "queued fixes dropped"),
+        ] {
+            if k > 0 {
+                extra += &format!(", {k} {label} ignored");
+            }
+        }
+        if let Some(e) = &self.last_error {
+            extra += &format!(" (last: {e})");
+        }
+        format!(
+            "{head} | GNSS {} fixes: {} used, {} rejected, {} before alignment, {} queued | {} IMU samples{extra}",
+            n.fixes,
+            n.used,
+            n.rejected,
+            n.before_alignment,
+            self.pending.len(),
+            n.samples,
+        )
+    }
+}
