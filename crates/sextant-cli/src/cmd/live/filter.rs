@@ -10,6 +10,7 @@
 
 use sextant::fusion::ahrs::{Ahrs, AhrsEstimate, Params, Status};
 use sextant_io::sensor_csv::SensorSample;
+use sextant_io::stream::Message;
 
 use super::super::ahrs::to_input;
 use super::super::convert::NavPoint;
@@ -43,6 +44,14 @@ pub trait Filter {
     fn on_fix(&mut self, p: &NavPoint, source: usize, host_s: f64) -> Option<Solution>;
     /// One-line state for the status line.
     fn state(&self) -> String;
+    /// Every decoded message of `source`, before the samples and fixes of its chunk reach
+    /// [`Filter::on_sample`] / [`Filter::on_fix`] (for what a [`NavPoint`] does not carry:
+    /// NMEA RMC velocity, UBX NAV-PVT accuracies). Default: ignored.
+    fn on_message(&mut self, _msg: &Message, _source: usize) {}
+    /// A warning for the end of the run (e.g. the filter never produced a solution).
+    fn final_warning(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Which filter `sextant live` runs.

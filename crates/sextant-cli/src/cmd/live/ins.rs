@@ -30,8 +30,11 @@ use nalgebra::Vector3;
 use sextant::fusion::ins::{GnssIns, MagnetometerUse, StateLayout};
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord};
+use sextant_io::nmea::Sentence;
 use sextant_io::sensor_csv::SensorSample;
+use sextant_io::stream::Message;
 use sextant_io::timing::TimeMapper;
+use sextant_io::ubx::UbxMessage;
 
 use super::super::convert::{NavPoint, ABSOLUTE_T_S};
 use super::super::ins::config::{Config, Settings};
@@ -39,6 +42,23 @@ use super::super::ins::driver::{gnss_measurement, initial_state};
 use super::super::ins::output::output_position;
 use super::super::ins::sources::GENERIC_SIGMAS;
 use super::filter::{Filter, Solution};
+
+/// σ of the down velocity of an NMEA RMC fix (RMC has none: effectively unobserved), m/s.
+const RMC_SIGMA_VD_M_S: f64 = 100.0;
+/// How many recent RMC / NAV-PVT extras are kept for matching with their fixes.
+const EXTRAS: usize = 8;
+
+/// What a fix's message carried beyond the [`NavPoint`], matched by its exact latitude and
+/// longitude (the GGA and RMC of one epoch print the same digits; NAV-PVT is the fix itself).
+#[derive(Debug, Clone, Copy)]
+struct Extra {
+    lat_deg: f64,
+    lon_deg: f64,
+    /// RMC: horizontal velocity (north, east), m/s.
+    v_ne_m_s: Option<[f64; 2]>,
+    /// NAV-PVT: 1-σ horizontal, vertical position and speed accuracy, m, m, m/s.
+    acc: Option<[f64; 3]>,
+}
 
 /// Queued fixes beyond this many (no IMU progress) drop the oldest.
 const MAX_PENDING: usize = 10_000;
@@ -98,6 +118,7 @@ pub struct InsFilter<const N: usize> {
     fix_clocks: Vec<Option<TimeMapper>>,
     gpst_minus_imu_s: Option<f64>,
     pending: VecDeque<Pending>,
+    extras: VecDeque<Extra>,
     aligned_at: Option<f64>,
     n: Counts,
     last_error: Option<String>,
@@ -118,6 +139,7 @@ impl<const N: usize> InsFilter<N> {
             fix_clocks: vec![],
             gpst_minus_imu_s: None,
             pending: VecDeque::new(),
+            extras: VecDeque::new(),
             aligned_at: None,
             n: Counts::default(),
             last_error: None,
@@ -255,14 +277,39 @@ impl<const N: usize> Filter for InsFilter<N> {
         if p.t_s >= ABSOLUTE_T_S {
             self.gpst_minus_imu_s = Some(p.t_s - t_valid_s);
         }
+        let extra = self
+            .extras
+            .iter()
+            .rev()
+            .find(|e| e.lat_deg == p.lat_deg && e.lon_deg == p.lon_deg)
+            .copied();
+        let mut v_ned_m_s = p.vel_ned_m_s.map(|v| Vector3::new(v[0], v[1], v[2]));
+        let mut sigma_ned_m = None;
+        let mut sigma_v_ned_m_s = None;
+        if let Some(e) = extra {
+            if let (None, Some([vn, ve])) = (v_ned_m_s, e.v_ne_m_s) {
+                let sv = self
+                    .settings
+                    .gnss_sigma_v_m_s
+                    .unwrap_or(GENERIC_SIGMAS.v_m_s);
+                v_ned_m_s = Some(Vector3::new(vn, ve, 0.0));
+                sigma_v_ned_m_s = Some(Vector3::new(sv, sv, RMC_SIGMA_VD_M_S));
+            }
+            if let Some([h, v, s]) = e.acc.filter(|a| a.iter().all(|x| *x > 0.0)) {
+                // hAcc is a horizontal 1-σ radius: per axis h/√2.
+                let ne = h / std::f64::consts::SQRT_2;
+                sigma_ned_m = Some(Vector3::new(ne, ne, v));
+                sigma_v_ned_m_s = Some(Vector3::repeat(s));
+            }
+        }
         let rec = GnssRecord {
             t_s: t_valid_s,
             lat_deg: p.lat_deg,
             lon_deg: p.lon_deg,
             alt_m: p.alt_m,
-            v_ned_m_s: p.vel_ned_m_s.map(|v| Vector3::new(v[0], v[1], v[2])),
-            sigma_ned_m: None,
-            sigma_v_ned_m_s: None,
+            v_ned_m_s,
+            sigma_ned_m,
+            sigma_v_ned_m_s,
             quality: GnssQuality::Unknown,
             n_sat: None,
             line: self.n.fixes,
@@ -280,6 +327,54 @@ impl<const N: usize> Filter for InsFilter<N> {
             self.n.dropped += 1;
         }
         None
+    }
+
+    fn on_message(&mut self, msg: &Message, _source: usize) {
+        let extra = match msg {
+            Message::Nmea(n) => match &n.sentence {
+                Sentence::Rmc(r) => {
+                    match (r.valid, r.lat_deg, r.lon_deg, r.speed_m_s, r.course_deg) {
+                        (true, Some(lat_deg), Some(lon_deg), Some(v), Some(c)) => Some(Extra {
+                            lat_deg,
+                            lon_deg,
+                            v_ne_m_s: Some([v * c.to_radians().cos(), v * c.to_radians().sin()]),
+                            acc: None,
+                        }),
+                        _ => None,
+                    }
+                }
+                _ => None,
+            },
+            Message::Ubx(UbxMessage::NavPvt(p)) => Some(Extra {
+                lat_deg: p.lat_deg(),
+                lon_deg: p.lon_deg(),
+                v_ne_m_s: None,
+                acc: Some([
+                    p.h_acc_mm as f64 * 1e-3,
+                    p.v_acc_mm as f64 * 1e-3,
+                    p.s_acc_mm_s as f64 * 1e-3,
+                ]),
+            }),
+            _ => None,
+        };
+        if let Some(e) = extra {
+            self.extras.push_back(e);
+            if self.extras.len() > EXTRAS {
+                self.extras.pop_front();
+            }
+        }
+    }
+
+    fn final_warning(&self) -> Option<String> {
+        (!self.ekf.is_aligned()).then(|| {
+            format!(
+                "the INS never aligned ({} IMU samples, {} GNSS fixes{}): {}",
+                self.n.samples,
+                self.n.fixes,
+                if self.n.fixes > 0 && self.n.fixes == self.n.untimed { ", none with a time base" } else { "" },
+                "it needs GNSS fixes with velocity (RMC speed/course, NAV-PVT) while moving, or a magnetometer, or [initial_state]"
+            )
+        })
     }
 
     fn state(&self) -> String {

@@ -303,6 +303,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let mut content = RawContent::default();
         while let Some(frame) = st.splitter.next_frame() {
             if let Ok(msg) = decode(&frame) {
+                filter.on_message(&msg, chunk.source);
                 st.extractor.add(&msg, &mut content)?;
             }
         }
@@ -360,6 +361,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         r.flush()?;
     }
     summary(&sources, &outputs, &latency, filter.as_ref());
+    if let Some(w) = filter.final_warning() {
+        eprintln!("sextant live: warning: {w}");
+    }
     Ok(())
 }
 

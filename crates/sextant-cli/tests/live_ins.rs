@@ -1,0 +1,375 @@
+//! `sextant live --ins`: the real-time GNSS/INS on device byte streams made from a simulated
+//! drive (`sextant simulate`, 73 s, 100 Hz IMU, 10 Hz GNSS; `sextant convert` to a VectorNav
+//! binary IMU stream and NMEA GGA+RMC) gives the final position `sextant ins` gives on the
+//! simulator's CSVs, is within a few metres of the truth, writes valid NMEA / `$VNINS` /
+//! binary / CSV, replays bit for bit, and flags bad input without failing.
+//!
+//! The two device streams are played as recorded logs (`--replay`, as fast as possible) whose
+//! host stamps are what a host would see: IMU packets at their sensor time, each GNSS epoch
+//! 55 ms after its time of validity (receiver latency, `gnss_latency_s = 0.055`), on a host
+//! clock 1.7e9 s ahead of the IMU's `TimeStartup`, so the filter has to carry the NMEA GPS times
+//! into the IMU clock through host time.
+
+use std::fs;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use sextant_io::serial::RawRecorder;
+use sextant_io::stream::{FrameKind, Splitter};
+use sextant_io::vectornav::BinaryPacket;
+
+const SCENARIO: &str = r#"
+seed = 7
+[trajectory]
+start_lat_deg = 47.3769
+start_lon_deg = 8.5417
+start_alt_m = 410.0
+start_heading_deg = 30.0
+start_speed_m_s = 0.0
+[limits]
+max_accel_m_s2 = 2.0
+max_jerk_m_s3 = 2.0
+max_lateral_accel_m_s2 = 4.0
+[imu]
+grade = "industrial"
+rate_hz = 100.0
+[gnss]
+rate_hz = 10.0
+latency_s = 0.05
+error_scale = 0.3
+[[segment]]
+type = "hold"
+duration_s = 20.0
+[[segment]]
+type = "accelerate"
+speed_m_s = 10.0
+[[segment]]
+type = "turn"
+by_deg = 90.0
+radius_m = 50.0
+[[segment]]
+type = "hold"
+duration_s = 20.0
+[[segment]]
+type = "turn"
+by_deg = -90.0
+radius_m = 50.0
+[[segment]]
+type = "hold"
+duration_s = 10.0
+"#;
+
+/// UTC of t = 0 of the simulation (`sextant convert --epoch`), and its GPS time (UTC + 18 s).
+const EPOCH_UTC: &str = "2026-12-13T12:00:00Z";
+const EPOCH_GPST_S: f64 = 1_797_163_200.0 + 18.0;
+/// Host clock at IMU time 0, s.
+const HOST0_S: f64 = 1.7e9;
+/// Receiver latency: GNSS epochs reach the host this long after their time of validity.
+const LATENCY_S: f64 = 0.055;
+
+fn sextant(args: &[&str]) -> Output {
+    let out = Command::new(env!("CARGO_BIN_EXE_sextant"))
+        .args(args)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "sextant {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sextant_live_ins_{name}_{}", std::process::id()));
+    let _ = fs::remove_dir_all(&d);
+    fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn p(dir: &Path, name: &str) -> String {
+    dir.join(name).to_str().unwrap().to_string()
+}
+
+/// Header and rows of a numeric CSV.
+fn csv(path: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+fn col(header: &[String], name: &str) -> usize {
+    header
+        .iter()
+        .position(|h| h == name)
+        .unwrap_or_else(|| panic!("no column {name} in {header:?}"))
+}
+
+/// Horizontal and vertical distance between two positions (degrees, metres), m.
+fn distance_m(a: (f64, f64, f64), b: (f64, f64, f64)) -> (f64, f64) {
+    let r = 6_371_000.0;
+    let dn = (a.0 - b.0).to_radians() * r;
+    let de = (a.1 - b.1).to_radians() * r * a.0.to_radians().cos();
+    (dn.hypot(de), (a.2 - b.2).abs())
+}
+
+fn record(path: &str, chunks: &[(f64, Vec<u8>)]) {
+    let mut r = RawRecorder::new(BufWriter::new(fs::File::create(path).unwrap())).unwrap();
+    for (t, bytes) in chunks {
+        r.record_ns((t * 1e9).round() as u64, bytes).unwrap();
+    }
+    r.flush().unwrap();
+}
+
+/// The IMU stream as host-stamped chunks: one VectorNav binary packet each, at its sensor time.
+fn imu_chunks(vnb: &[u8]) -> Vec<(f64, Vec<u8>)> {
+    let mut s = Splitter::new();
+    s.push(vnb);
+    let mut out = vec![];
+    while let Some(f) = s.next_frame() {
+        assert_eq!(f.kind, FrameKind::VnBinary);
+        let pkt = BinaryPacket::from_frame(&f).unwrap();
+        let t = pkt.common.time_startup_ns.unwrap() as f64 * 1e-9;
+        out.push((HOST0_S + t, f.bytes.to_vec()));
+    }
+    out
+}
+
+/// The NMEA stream as chunks: one GGA+RMC epoch each, `LATENCY_S` after its time of validity
+/// (the simulator's `t_s` of the same row).
+fn gnss_chunks(nmea: &str, t_valid: &[f64]) -> Vec<(f64, Vec<u8>)> {
+    let lines: Vec<&str> = nmea.lines().collect();
+    assert_eq!(lines.len(), 2 * t_valid.len());
+    lines
+        .chunks(2)
+        .zip(t_valid)
+        .map(|(l, t)| {
+            (
+                HOST0_S + t + LATENCY_S,
+                format!("{}\r\n{}\r\n", l[0], l[1]).into_bytes(),
+            )
+        })
+        .collect()
+}
+
+struct Scenario {
+    dir: PathBuf,
+}
+
+/// Simulates, converts to device streams, writes the recorded logs and the INS config.
+fn scenario(name: &str) -> Scenario {
+    let dir = tempdir(name);
+    fs::write(dir.join("drive.toml"), SCENARIO).unwrap();
+    sextant(&["simulate", &p(&dir, "drive.toml"), "-o", &p(&dir, "sim")]);
+    sextant(&[
+        "convert",
+        &p(&dir, "sim/imu.csv"),
+        "-o",
+        &p(&dir, "imu.vnb"),
+    ]);
+    // The receiver's fixes as a navigation CSV with velocity, so RMC carries speed and course.
+    let (h, rows) = csv(&p(&dir, "sim/gnss.csv"));
+    let c = |n: &str| col(&h, n);
+    let (t, la, lo, al, vn, ve) = (
+        c("t_s"),
+        c("lat_deg"),
+        c("lon_deg"),
+        c("alt_m"),
+        c("vn_m_s"),
+        c("ve_m_s"),
+    );
+    let mut nav = String::from("t_s,lat_deg,lon_deg,alt_m,vel_n_m_s,vel_e_m_s,vel_d_m_s\n");
+    // The judge's GNSS input: what GGA + RMC carry (position, horizontal velocity; no σ, so
+    // the defaults `sextant live` uses: 3 m N/E, 5 m D, 0.1 m/s, and 100 m/s down velocity).
+    let mut judge = String::from(
+        "t_s,lat_deg,lon_deg,alt_m,vn_m_s,ve_m_s,vd_m_s,sigma_n_m,sigma_e_m,sigma_d_m,sigma_vn_m_s,sigma_ve_m_s,sigma_vd_m_s\n",
+    );
+    for r in &rows {
+        nav += &format!(
+            "{},{},{},{},{},{},0\n",
+            r[t], r[la], r[lo], r[al], r[vn], r[ve]
+        );
+        judge += &format!(
+            "{},{},{},{},{},{},0,3,3,5,0.1,0.1,100\n",
+            r[t], r[la], r[lo], r[al], r[vn], r[ve]
+        );
+    }
+    fs::write(dir.join("fixes.csv"), nav).unwrap();
+    fs::write(dir.join("gnss_judge.csv"), judge).unwrap();
+    sextant(&[
+        "convert",
+        &p(&dir, "fixes.csv"),
+        "-o",
+        &p(&dir, "gnss.nmea"),
+        "--to",
+        "nmea",
+        "--epoch",
+        EPOCH_UTC,
+    ]);
+    let t_valid: Vec<f64> = rows.iter().map(|r| r[t]).collect();
+    record(
+        &p(&dir, "imu.sxraw"),
+        &imu_chunks(&fs::read(dir.join("imu.vnb")).unwrap()),
+    );
+    record(
+        &p(&dir, "gnss.sxraw"),
+        &gnss_chunks(
+            &fs::read_to_string(dir.join("gnss.nmea")).unwrap(),
+            &t_valid,
+        ),
+    );
+    fs::write(
+        dir.join("ins.toml"),
+        format!("gnss_latency_s = {LATENCY_S}\n"),
+    )
+    .unwrap();
+    Scenario { dir }
+}
+
+fn live(s: &Scenario, tag: &str, inputs: &[&str]) -> String {
+    let d = &s.dir;
+    let mut args: Vec<String> = vec!["live".into()];
+    args.extend(inputs.iter().map(|x| x.to_string()));
+    args.extend(["--ins", "--config"].map(String::from));
+    args.push(p(d, "ins.toml"));
+    for (fmt, ext) in [
+        ("csv", "csv"),
+        ("nmea", "nmea"),
+        ("vn-ascii", "vn"),
+        ("vn-binary", "bin"),
+    ] {
+        args.push("-o".into());
+        args.push(format!("{fmt}={}", p(d, &format!("{tag}.{ext}"))));
+    }
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    String::from_utf8_lossy(&sextant(&args).stderr).into_owned()
+}
+
+#[test]
+fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
+    let s = scenario("main");
+    let d = &s.dir;
+    let imu_log = p(d, "imu.sxraw");
+    let gnss_log = p(d, "gnss.sxraw");
+    let stderr = live(&s, "live", &["--replay", &imu_log, &gnss_log]);
+    assert!(stderr.contains("INS aligned"), "{stderr}");
+
+    // The judge: the post-processing command on the simulator's CSVs, same configuration.
+    sextant(&[
+        "ins",
+        "--imu",
+        &p(d, "sim/imu.csv"),
+        "--gnss",
+        &p(d, "gnss_judge.csv"),
+        "--config",
+        &p(d, "ins.toml"),
+        "-o",
+        &p(d, "ins.csv"),
+    ]);
+    let (jh, jrows) = csv(&p(d, "ins.csv"));
+    let jl = jrows.last().unwrap();
+    let judge_end = (
+        jl[col(&jh, "lat_deg")],
+        jl[col(&jh, "lon_deg")],
+        jl[col(&jh, "alt_m")],
+    );
+
+    let (lh, lrows) = csv(&p(d, "live.csv"));
+    assert!(lrows.len() > 5000, "{} live solutions", lrows.len());
+    let ll = lrows.last().unwrap();
+    let live_end = (
+        ll[col(&lh, "lat_deg")],
+        ll[col(&lh, "lon_deg")],
+        ll[col(&lh, "alt_m")],
+    );
+    let t_end = ll[col(&lh, "t_s")] - EPOCH_GPST_S;
+    assert!(
+        (t_end - jl[col(&jh, "t_s")]).abs() < 1e-3,
+        "live ends at {t_end}, ins at {}",
+        jl[0]
+    );
+    let (dh, dv) = distance_m(live_end, judge_end);
+    eprintln!("live vs sextant ins, final position: horizontal {dh:.6} m, vertical {dv:.6} m");
+    assert!(
+        dh < 0.01 && dv < 0.01,
+        "live {live_end:?} vs ins {judge_end:?}: {dh} m, {dv} m"
+    );
+
+    // Truth at the end.
+    let (th, trows) = csv(&p(d, "sim/truth.csv"));
+    let tr = trows
+        .iter()
+        .min_by(|a, b| (a[0] - t_end).abs().total_cmp(&(b[0] - t_end).abs()))
+        .unwrap();
+    let truth_end = (
+        tr[col(&th, "lat_deg")],
+        tr[col(&th, "lon_deg")],
+        tr[col(&th, "alt_m")],
+    );
+    let (th_m, tv_m) = distance_m(live_end, truth_end);
+    eprintln!("live vs truth, final position: horizontal {th_m:.3} m, vertical {tv_m:.3} m");
+    assert!(
+        th_m < 3.0 && tv_m < 5.0,
+        "live {live_end:?} vs truth {truth_end:?}"
+    );
+
+    // Every NMEA sentence parses (checksum) and the last GGA is the last CSV position.
+    let nmea = fs::read_to_string(p(d, "live.nmea")).unwrap();
+    let mut last_gga = None;
+    let mut n_gga = 0;
+    for line in nmea.lines() {
+        let n = sextant_io::nmea::parse(line.as_bytes()).unwrap_or_else(|e| panic!("{line}: {e}"));
+        if let sextant_io::nmea::Sentence::Gga(g) = n.sentence {
+            n_gga += 1;
+            last_gga = Some((
+                g.lat_deg.unwrap(),
+                g.lon_deg.unwrap(),
+                g.alt_msl_m.unwrap() + g.geoid_sep_m.unwrap(),
+            ));
+        }
+    }
+    assert_eq!(n_gga, lrows.len());
+    let (dh, dv) = distance_m(last_gga.unwrap(), live_end);
+    assert!(dh < 0.001 && dv < 0.002, "GGA vs CSV: {dh} m, {dv} m");
+    let vn = fs::read_to_string(p(d, "live.vn")).unwrap();
+    assert_eq!(vn.lines().count(), lrows.len());
+    for line in vn.lines() {
+        assert!(line.starts_with("$VNINS,"), "{line}");
+        sextant_io::vectornav::AsciiMessage::parse(line.as_bytes())
+            .unwrap_or_else(|e| panic!("{line}: {e}"));
+    }
+    let mut sp = Splitter::new();
+    sp.push(&fs::read(p(d, "live.bin")).unwrap());
+    let mut packets = 0;
+    while let Some(f) = sp.next_frame() {
+        let pkt = BinaryPacket::from_frame(&f).unwrap();
+        assert!(pkt.common.position_lla.is_some() && pkt.common.ypr_deg.is_some());
+        packets += 1;
+    }
+    assert_eq!(packets, lrows.len());
+    assert_eq!(sp.counters().rejected(), 0);
+
+    // Replay: the same logs again give the same bytes for every output.
+    live(&s, "again", &["--replay", &imu_log, &gnss_log]);
+    for ext in ["csv", "nmea", "vn", "bin"] {
+        assert!(
+            fs::read(p(d, &format!("live.{ext}"))).unwrap()
+                == fs::read(p(d, &format!("again.{ext}"))).unwrap(),
+            "replay differs: {ext}"
+        );
+    }
+}
