@@ -7,7 +7,7 @@
 //! The two device streams are played as recorded logs (`--replay`, as fast as possible) whose
 //! host stamps are what a host would see: IMU packets at their sensor time, each GNSS epoch
 //! 55 ms after its time of validity (receiver latency, `gnss_latency_s = 0.055`), on a host
-//! clock 1.7e9 s ahead of the IMU's `TimeStartup`, so the filter has to carry the NMEA GPS times
+//! clock 10⁵ s ahead of the IMU's `TimeStartup`, so the filter has to carry the NMEA GPS times
 //! into the IMU clock through host time.
 
 use std::fs;
@@ -64,7 +64,11 @@ duration_s = 10.0
 const EPOCH_UTC: &str = "2026-12-13T12:00:00Z";
 const EPOCH_GPST_S: f64 = 1_797_163_200.0 + 18.0;
 /// Host clock at IMU time 0, s.
-const HOST0_S: f64 = 1.7e9;
+///
+/// Kept below 2⁵³ ns (104 days) so that ns → s → ns is exact: `RawReplay` hands the pipeline
+/// `ns as f64 * 1e-9`, and re-recording a replay with Unix-sized stamps (1.7e18 ns) would move
+/// them by a few hundred ns (a live run's own recording replays exactly at any size).
+const HOST0_S: f64 = 1.0e5;
 /// Receiver latency: GNSS epochs reach the host this long after their time of validity.
 const LATENCY_S: f64 = 0.055;
 
@@ -242,6 +246,18 @@ fn scenario(name: &str) -> Scenario {
 
 fn live(s: &Scenario, tag: &str, inputs: &[&str]) -> String {
     let d = &s.dir;
+    let out = Command::new(env!("CARGO_BIN_EXE_sextant"))
+        .args(live_args(s, tag, inputs))
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert!(out.status.success(), "sextant live: {stderr}");
+    let _ = d;
+    stderr
+}
+
+fn live_args(s: &Scenario, tag: &str, inputs: &[&str]) -> Vec<String> {
+    let d = &s.dir;
     let mut args: Vec<String> = vec!["live".into()];
     args.extend(inputs.iter().map(|x| x.to_string()));
     args.extend(["--ins", "--config"].map(String::from));
@@ -255,8 +271,7 @@ fn live(s: &Scenario, tag: &str, inputs: &[&str]) -> String {
         args.push("-o".into());
         args.push(format!("{fmt}={}", p(d, &format!("{tag}.{ext}"))));
     }
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
-    String::from_utf8_lossy(&sextant(&args).stderr).into_owned()
+    args
 }
 
 #[test]
@@ -265,7 +280,12 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
     let d = &s.dir;
     let imu_log = p(d, "imu.sxraw");
     let gnss_log = p(d, "gnss.sxraw");
-    let stderr = live(&s, "live", &["--replay", &imu_log, &gnss_log]);
+    let rec = p(d, "rec.sxraw");
+    let stderr = live(
+        &s,
+        "live",
+        &["--replay", &imu_log, &gnss_log, "--record", &rec],
+    );
     assert!(stderr.contains("INS aligned"), "{stderr}");
 
     // The judge: the post-processing command on the simulator's CSVs, same configuration.
@@ -363,8 +383,9 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
     assert_eq!(packets, lrows.len());
     assert_eq!(sp.counters().rejected(), 0);
 
-    // Replay: the same logs again give the same bytes for every output.
-    live(&s, "again", &["--replay", &imu_log, &gnss_log]);
+    // Replay of the run's own recording (input 0 → rec.sxraw, input 1 → rec.sxraw.1) gives the
+    // same bytes for every output.
+    live(&s, "again", &["--replay", &rec, &format!("{rec}.1")]);
     for ext in ["csv", "nmea", "vn", "bin"] {
         assert!(
             fs::read(p(d, &format!("live.{ext}"))).unwrap()
@@ -372,4 +393,103 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
             "replay differs: {ext}"
         );
     }
+}
+
+/// NMEA sentence with its checksum.
+fn sentence(body: &str) -> String {
+    let mut s = String::new();
+    sextant_io::nmea::write_sentence(&mut s, "GN", body).unwrap();
+    s
+}
+
+#[test]
+fn bad_input_is_flagged_not_fatal() {
+    let s = scenario("bad");
+    let d = &s.dir;
+    // A GNSS stream without fixes (GGA quality 0, RMC status V): no solution, a warning.
+    let nofix: Vec<(f64, Vec<u8>)> = (0..700)
+        .map(|k| {
+            let t = HOST0_S + k as f64 * 0.1 + LATENCY_S;
+            let text = sentence("GGA,120000.00,,,,,0,00,99.9,,M,,M,,")
+                + &sentence("RMC,120000.00,V,,,,,,,131226,,,N");
+            (t, text.into_bytes())
+        })
+        .collect();
+    record(&p(d, "nofix.sxraw"), &nofix);
+    let stderr = live(
+        &s,
+        "nofix",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "nofix.sxraw")],
+    );
+    assert!(
+        stderr.contains("warning: the INS never aligned (7285 IMU samples, 0 GNSS fixes"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("frames_nmea=1400"), "{stderr}");
+    assert_eq!(fs::read(p(d, "nofix.csv")).unwrap().len(), 0);
+
+    // A NaN in a sensor CSV: `sextant convert` and `sextant ins` refuse it with file:line.
+    let csv_text = fs::read_to_string(p(d, "sim/imu.csv")).unwrap();
+    let bad: Vec<String> = csv_text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i == 3000 {
+                let mut f: Vec<&str> = l.split(',').collect();
+                f[2] = "NaN";
+                f.join(",")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    fs::write(d.join("bad.csv"), bad.join("\n") + "\n").unwrap();
+    for args in [
+        vec!["convert", "bad.csv", "-o", "bad.vnb"],
+        vec![
+            "ins",
+            "--imu",
+            "bad.csv",
+            "--gnss",
+            "gnss_judge.csv",
+            "-o",
+            "bad_ins.csv",
+        ],
+    ] {
+        let out = Command::new(env!("CARGO_BIN_EXE_sextant"))
+            .current_dir(d)
+            .args(&args)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            !out.status.success()
+                && err.contains("bad.csv:3001")
+                && err.contains("gyr_y_rad_s")
+                && !err.contains("panicked"),
+            "{args:?}: {err}"
+        );
+    }
+
+    // The same NaN inside the device stream (a CRC-valid VectorNav packet with a NaN rate):
+    // `sextant live --ins` counts and skips that sample and still navigates.
+    let mut chunks = imu_chunks(&fs::read(d.join("imu.vnb")).unwrap());
+    let pkt = BinaryPacket::parse(&chunks[2999].1).unwrap();
+    let mut nan = pkt.clone();
+    nan.common.angular_rate_rad_s = Some([f32::NAN, 0.0, 0.0]);
+    chunks[2999].1.clear();
+    nan.write(&mut chunks[2999].1).unwrap();
+    record(&p(d, "imu_nan.sxraw"), &chunks);
+    let stderr = live(
+        &s,
+        "nan",
+        &["--replay", &p(d, "imu_nan.sxraw"), &p(d, "gnss.sxraw")],
+    );
+    assert!(
+        stderr.contains("1 bad samples (non-finite or non-increasing) ignored"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("INS aligned"), "{stderr}");
+    let (_, rows) = csv(&p(d, "nan.csv"));
+    assert!(rows.len() > 5000 && rows.iter().all(|r| r.iter().all(|v| v.is_finite())));
 }
