@@ -474,8 +474,7 @@ fn bad_input_is_flagged_not_fatal() {
     // The same NaN inside the device stream (a CRC-valid VectorNav packet with a NaN rate):
     // `sextant live --ins` counts and skips that sample and still navigates.
     let mut chunks = imu_chunks(&fs::read(d.join("imu.vnb")).unwrap());
-    let pkt = BinaryPacket::parse(&chunks[2999].1).unwrap();
-    let mut nan = pkt.clone();
+    let mut nan = BinaryPacket::parse(&chunks[2999].1).unwrap();
     nan.common.angular_rate_rad_s = Some([f32::NAN, 0.0, 0.0]);
     chunks[2999].1.clear();
     nan.write(&mut chunks[2999].1).unwrap();
