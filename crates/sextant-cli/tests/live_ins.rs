@@ -329,6 +329,64 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
         "live {live_end:?} vs ins {judge_end:?}: {dh} m, {dv} m"
     );
 
+    // Every live epoch against the judge's row at the same time: position, velocity, attitude.
+    let judge_at = |t: f64| {
+        jrows
+            .iter()
+            .find(|r| (r[0] - t).abs() < 1e-4)
+            .unwrap_or_else(|| panic!("no judge row at {t}"))
+    };
+    let names = [
+        "vn_m_s",
+        "ve_m_s",
+        "vd_m_s",
+        "roll_deg",
+        "pitch_deg",
+        "yaw_deg",
+    ];
+    let (mut max_h, mut max_v, mut max_vel, mut max_att) = (0f64, 0f64, 0f64, 0f64);
+    let first = jrows
+        .iter()
+        .position(|r| r[col(&jh, "aligned")] == 1.0)
+        .unwrap();
+    let t_first_live = lrows[0][col(&lh, "t_s")] - EPOCH_GPST_S;
+    assert!(
+        (t_first_live - jrows[first][0]).abs() < 1e-4,
+        "aligned at {t_first_live} vs {}",
+        jrows[first][0]
+    );
+    for r in lrows.iter().step_by(10) {
+        let j = judge_at(r[col(&lh, "t_s")] - EPOCH_GPST_S);
+        let pos = |row: &[f64], h: &[String]| {
+            (
+                row[col(h, "lat_deg")],
+                row[col(h, "lon_deg")],
+                row[col(h, "alt_m")],
+            )
+        };
+        let (dh, dv) = distance_m(pos(r, &lh), pos(j, &jh));
+        max_h = max_h.max(dh);
+        max_v = max_v.max(dv);
+        for (k, n) in names.iter().enumerate() {
+            let d = (r[col(&lh, n)] - j[col(&jh, n)]).abs();
+            if k < 3 {
+                max_vel = max_vel.max(d);
+            } else {
+                max_att = max_att.max((d + 180.0).rem_euclid(360.0) - 180.0);
+            }
+        }
+    }
+    eprintln!("live vs sextant ins, whole run: position {max_h:.6} m / {max_v:.6} m, velocity {max_vel:.6} m/s, attitude {max_att:.6} deg");
+    // Tolerances: the live filter sees the fixes through NMEA (GGA lat/lon to 1e-7 arcmin =
+    // 0.2 mm, heights to 1 mm, RMC speed to 0.001 kn = 0.5 mm/s, course to 0.01°) and the IMU
+    // through VectorNav binary f32 (7 digits); just after the alignment (yaw σ still degrees)
+    // the filter amplifies that rounding to ≈ 1 mm, 3.4 mm/s, 0.016° (measured), which then
+    // decays (< 0.001° after 40 s). Limits: 1 cm, 1 cm/s, 0.05°.
+    assert!(
+        max_h < 0.01 && max_v < 0.01 && max_vel < 0.01 && max_att < 0.05,
+        "{max_h} {max_v} {max_vel} {max_att}"
+    );
+
     // Truth at the end.
     let (th, trows) = csv(&p(d, "sim/truth.csv"));
     let tr = trows

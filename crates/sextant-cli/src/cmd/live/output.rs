@@ -7,7 +7,7 @@
 //! | `vn-ascii` (= `vn-ypr`) | `$VNINS` | `$VNYPR` |
 //! | `vn-qtn` | `$VNINS` | `$VNQTN` (scalar last) |
 //! | `vn-binary` | binary, common group: GPS time, YPR, LLA, NED velocity | binary, common group: TimeStartup (the sample's sensor time), YPR, quaternion |
-//! | `csv` | `host_s,t_s,t_valid_host_s,lat_deg,lon_deg,alt_m` | the `sextant ahrs` columns |
+//! | `csv` | `host_s,t_s,t_valid_host_s,lat_deg,lon_deg,alt_m` (+ `vn_m_s,ve_m_s,vd_m_s,roll_deg,pitch_deg,yaw_deg`, the `sextant ins` names, when the first solution has velocity and attitude) | the `sextant ahrs` columns |
 //!
 //! VectorNav lines carry the 8-bit XOR checksum and the device's number formats. A CSV output
 //! takes its columns from its first solution and skips solutions of the other kind.
@@ -40,18 +40,38 @@ pub enum Format {
     Csv,
 }
 
-const NAV_COLUMNS: [&str; 6] = [
+/// Columns of a position CSV: the live times, then the first columns of the `sextant ins` CSV
+/// (same names and units, `cmd::ins::output::COLUMNS`); the last six only when the first
+/// solution has velocity and attitude (an INS).
+const NAV_COLUMNS: [&str; 12] = [
     "host_s",
     "t_s",
     "t_valid_host_s",
     "lat_deg",
     "lon_deg",
     "alt_m",
+    "vn_m_s",
+    "ve_m_s",
+    "vd_m_s",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
 ];
+
+/// Which rows a CSV output takes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum CsvRows {
+    /// AHRS attitude (the `sextant ahrs` columns).
+    Attitude,
+    /// Positions: the first 6 [`NAV_COLUMNS`].
+    Position,
+    /// Positions with velocity and attitude: all [`NAV_COLUMNS`].
+    Navigation,
+}
 
 enum State {
     Text(Sink),
-    Csv(NumericCsvWriter<Sink>, bool),
+    Csv(NumericCsvWriter<Sink>, CsvRows),
     /// Only while switching states.
     Empty,
 }
@@ -172,31 +192,55 @@ impl Output {
     }
 
     fn write_csv(&mut self, sol: &Solution, stamp: Stamp) -> anyhow::Result<()> {
-        let is_nav = matches!(sol, Solution::Nav(_));
+        let rows = match sol {
+            Solution::Attitude(_) => CsvRows::Attitude,
+            Solution::Nav(p) if p.vel_ned_m_s.is_some() && p.ypr_deg.is_some() => {
+                CsvRows::Navigation
+            }
+            Solution::Nav(_) => CsvRows::Position,
+        };
         self.state = match std::mem::replace(&mut self.state, State::Empty) {
-            State::Text(sink) if is_nav => State::Csv(
-                NumericCsvWriter::new(sink, "live CSV output", &NAV_COLUMNS)?,
-                true,
-            ),
-            State::Text(sink) => State::Csv(
-                NumericCsvWriter::new(sink, "live CSV output", &COLUMNS)?,
-                false,
-            ),
+            State::Text(sink) => {
+                let columns: &[&str] = match rows {
+                    CsvRows::Attitude => &COLUMNS,
+                    CsvRows::Position => &NAV_COLUMNS[..6],
+                    CsvRows::Navigation => &NAV_COLUMNS,
+                };
+                State::Csv(
+                    NumericCsvWriter::new(sink, "live CSV output", columns)?,
+                    rows,
+                )
+            }
             other => other,
         };
-        let State::Csv(w, nav_columns) = &mut self.state else {
+        let State::Csv(w, kind) = &mut self.state else {
             return Ok(());
         };
-        match sol {
-            Solution::Nav(p) if *nav_columns => w.write_row(&[
-                stamp.host_s,
-                p.t_s,
-                stamp.t_valid_host_s,
-                p.lat_deg,
-                p.lon_deg,
-                p.alt_m,
-            ])?,
-            Solution::Attitude(a) if !*nav_columns => {
+        match (sol, *kind) {
+            (Solution::Nav(p), CsvRows::Position | CsvRows::Navigation) => {
+                let [vn, ve, vd] = p.vel_ned_m_s.unwrap_or([f64::NAN; 3]);
+                let [yaw, pitch, roll] = p.ypr_deg.unwrap_or([f64::NAN; 3]);
+                let row = [
+                    stamp.host_s,
+                    p.t_s,
+                    stamp.t_valid_host_s,
+                    p.lat_deg,
+                    p.lon_deg,
+                    p.alt_m,
+                    vn,
+                    ve,
+                    vd,
+                    roll,
+                    pitch,
+                    yaw,
+                ];
+                w.write_row(if *kind == CsvRows::Navigation {
+                    &row
+                } else {
+                    &row[..6]
+                })?
+            }
+            (Solution::Attitude(a), CsvRows::Attitude) => {
                 w.write_row(&estimate_row(a.t_s, &a.estimate, Frame::Ned))?
             }
             _ => return Ok(()),
