@@ -550,3 +550,119 @@ fn bad_input_is_flagged_not_fatal() {
     let (_, rows) = csv(&p(d, "nan.csv"));
     assert!(rows.len() > 5000 && rows.iter().all(|r| r.iter().all(|v| v.is_finite())));
 }
+
+/// The simulator's fixes as UBX NAV-PVT frames (UTC date and time valid, 1e-7° positions, mm
+/// heights, mm/s velocity, hAcc/vAcc/sAcc from the simulator's σ), each `LATENCY_S` after its
+/// time of validity; and the judge's CSV with exactly those values and the σ `sextant live`
+/// derives from them (hAcc/√2 per horizontal axis, vAcc, sAcc per velocity axis).
+fn ubx_chunks(gnss_csv: &str) -> (Vec<(f64, Vec<u8>)>, String) {
+    use sextant_io::ubx::{NavPvt, UbxMessage};
+    let (h, rows) = csv(gnss_csv);
+    let c = |n: &str| col(&h, n);
+    let mut judge = String::from(
+        "t_s,lat_deg,lon_deg,alt_m,vn_m_s,ve_m_s,vd_m_s,sigma_n_m,sigma_e_m,sigma_d_m,sigma_vn_m_s,sigma_ve_m_s,sigma_vd_m_s\n",
+    );
+    let mut chunks = vec![];
+    for r in &rows {
+        let t = r[c("t_s")];
+        let ms = (t * 1000.0).round() as i64;
+        let mm = |v: f64| (v * 1000.0).round() as i32;
+        let h_acc = (r[c("sigma_n_m")].hypot(r[c("sigma_e_m")]) * 1000.0).round() as u32;
+        let v_acc = (r[c("sigma_d_m")] * 1000.0).round() as u32;
+        let s_acc = (r[c("sigma_vn_m_s")] * 1000.0).round() as u32;
+        let pvt = NavPvt {
+            i_tow_ms: (ms % 604_800_000) as u32,
+            year: 2026,
+            month: 12,
+            day: 13,
+            hour: 12,
+            min: (ms / 60_000) as u8,
+            sec: ((ms / 1000) % 60) as u8,
+            nano_ns: ((ms % 1000) * 1_000_000) as i32,
+            valid: 3,
+            fix_type: 3,
+            flags: 1,
+            num_sv: 11,
+            lat_1e7_deg: (r[c("lat_deg")] * 1e7).round() as i32,
+            lon_1e7_deg: (r[c("lon_deg")] * 1e7).round() as i32,
+            height_mm: mm(r[c("alt_m")]),
+            h_acc_mm: h_acc,
+            v_acc_mm: v_acc,
+            vel_n_mm_s: mm(r[c("vn_m_s")]),
+            vel_e_mm_s: mm(r[c("ve_m_s")]),
+            vel_d_mm_s: mm(r[c("vd_m_s")]),
+            s_acc_mm_s: s_acc,
+            ..Default::default()
+        };
+        let mut bytes = vec![];
+        UbxMessage::NavPvt(pvt).write(&mut bytes).unwrap();
+        chunks.push((HOST0_S + t + LATENCY_S, bytes));
+        let ne = h_acc as f64 * 1e-3 / std::f64::consts::SQRT_2;
+        let sv = s_acc as f64 * 1e-3;
+        judge += &format!(
+            "{t},{},{},{},{},{},{},{ne},{ne},{},{sv},{sv},{sv}\n",
+            pvt.lat_deg(),
+            pvt.lon_deg(),
+            pvt.height_m(),
+            pvt.vel_n_mm_s as f64 * 1e-3,
+            pvt.vel_e_mm_s as f64 * 1e-3,
+            pvt.vel_d_mm_s as f64 * 1e-3,
+            v_acc as f64 * 1e-3,
+        );
+    }
+    (chunks, judge)
+}
+
+#[test]
+fn ubx_nav_pvt_fixes_with_their_accuracies() {
+    let s = scenario("ubx");
+    let d = &s.dir;
+    let (chunks, judge) = ubx_chunks(&p(d, "sim/gnss.csv"));
+    record(&p(d, "ubx.sxraw"), &chunks);
+    fs::write(d.join("ubx_judge.csv"), judge).unwrap();
+    let stderr = live(
+        &s,
+        "ubx",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "ubx.sxraw")],
+    );
+    assert!(
+        stderr.contains("frames_ubx=729") && stderr.contains("INS aligned"),
+        "{stderr}"
+    );
+    sextant(&[
+        "ins",
+        "--imu",
+        &p(d, "sim/imu.csv"),
+        "--gnss",
+        &p(d, "ubx_judge.csv"),
+        "--config",
+        &p(d, "ins.toml"),
+        "-o",
+        &p(d, "ubx_ins.csv"),
+    ]);
+    let (jh, jrows) = csv(&p(d, "ubx_ins.csv"));
+    let (lh, lrows) = csv(&p(d, "ubx.csv"));
+    let pos = |row: &[f64], h: &[String]| {
+        (
+            row[col(h, "lat_deg")],
+            row[col(h, "lon_deg")],
+            row[col(h, "alt_m")],
+        )
+    };
+    let (jl, ll) = (jrows.last().unwrap(), lrows.last().unwrap());
+    assert!((ll[col(&lh, "t_s")] - EPOCH_GPST_S - jl[0]).abs() < 1e-3);
+    let (dh, dv) = distance_m(pos(ll, &lh), pos(jl, &jh));
+    eprintln!("UBX: live vs sextant ins, final position: horizontal {dh:.6} m, vertical {dv:.6} m");
+    // Same values on both sides (the judge reads the NAV-PVT numbers); what differs is the
+    // f32 IMU and the time carried through host time (< 1 µs): 1 cm.
+    assert!(dh < 0.01 && dv < 0.01, "{dh} {dv}");
+    let (th, trows) = csv(&p(d, "sim/truth.csv"));
+    let t_end = ll[col(&lh, "t_s")] - EPOCH_GPST_S;
+    let tr = trows
+        .iter()
+        .min_by(|a, b| (a[0] - t_end).abs().total_cmp(&(b[0] - t_end).abs()))
+        .unwrap();
+    let (th_m, tv_m) = distance_m(pos(ll, &lh), pos(tr, &th));
+    eprintln!("UBX: live vs truth, final position: horizontal {th_m:.3} m, vertical {tv_m:.3} m");
+    assert!(th_m < 3.0 && tv_m < 5.0);
+}

@@ -10,12 +10,13 @@
 //! that (a slow GNSS stream) is applied at once; the filter applies it at its time of validity
 //! from its state history, or rejects it when it is older than that history.
 //!
-//! **Time bases** (primer 2.10.2). When both the IMU samples and the fixes carry absolute GPS
-//! time (≥ [`ABSOLUTE_T_S`]: VectorNav binary GPS time), the fix time is used as it is. Otherwise
-//! (VectorNav `TimeStartup`, untimed ASCII, NMEA/UBX GPS time on another clock) both clocks are
-//! mapped to host time by [`TimeMapper`]s (drift + lower-envelope offset; the fix clock with the
-//! configured receiver latency `gnss_latency_s` subtracted, so it maps to the time of validity)
-//! and the fix's time of validity is carried into the IMU clock through host time. Output times
+//! **Time bases** (primer 2.10.2). IMU samples carry their sensor clock (VectorNav
+//! `TimeStartup`, UBX ESF-MEAS time tag, `--rate-hz` counts for untimed ASCII), fixes the GNSS
+//! clock (NMEA UTC, UBX/VectorNav GPS time). Both are mapped to host time by [`TimeMapper`]s
+//! (drift + lower-envelope offset; one per input for the fixes, with the configured receiver
+//! latency `gnss_latency_s` subtracted, so it maps to the time of validity), and the fix's time
+//! of validity is carried into the IMU clock through host time:
+//! `t_imu = t_last + (host(t_fix) − host_imu(t_last)) / (1 + drift_imu)`. Output times
 //! are GPS time (IMU time + the GPS − IMU offset measured at the last absolute fix) once a fix
 //! with absolute time was seen, else IMU sensor time.
 //!
@@ -113,7 +114,6 @@ pub struct InsFilter<const N: usize> {
     mag_on: bool,
     imu_source: Option<usize>,
     prev_t: Option<f64>,
-    imu_absolute: bool,
     imu_clock: TimeMapper,
     fix_clocks: Vec<Option<TimeMapper>>,
     gpst_minus_imu_s: Option<f64>,
@@ -134,7 +134,6 @@ impl<const N: usize> InsFilter<N> {
             mag_on: params.magnetometer != MagnetometerUse::Off,
             imu_source: None,
             prev_t: None,
-            imu_absolute: false,
             imu_clock: TimeMapper::new(400),
             fix_clocks: vec![],
             gpst_minus_imu_s: None,
@@ -149,9 +148,6 @@ impl<const N: usize> InsFilter<N> {
     /// The time of validity of fix time `t_fix_s` (from `source`, arrived at `host_s`) in the
     /// IMU clock, or `None` without an IMU time base yet.
     fn fix_time_in_imu_clock(&mut self, t_fix_s: f64, source: usize, host_s: f64) -> Option<f64> {
-        if self.imu_absolute && t_fix_s >= ABSOLUTE_T_S {
-            return Some(t_fix_s);
-        }
         if self.fix_clocks.len() <= source {
             self.fix_clocks.resize(source + 1, None);
         }
@@ -238,7 +234,6 @@ impl<const N: usize> Filter for InsFilter<N> {
         self.n.samples += 1;
         self.imu_clock.observe(s.t_s, host_s);
         let Some(t0) = self.prev_t.replace(s.t_s) else {
-            self.imu_absolute = s.t_s >= ABSOLUTE_T_S;
             return None;
         };
         let inc = ImuIncrement::from_rates(&gyr, &acc, s.t_s - t0);
