@@ -233,9 +233,8 @@ impl<const N: usize> Filter for InsFilter<N> {
         }
         self.n.samples += 1;
         self.imu_clock.observe(s.t_s, host_s);
-        let Some(t0) = self.prev_t.replace(s.t_s) else {
-            return None;
-        };
+        // The first sample only starts the clock (as in `sextant ins`).
+        let t0 = self.prev_t.replace(s.t_s)?;
         let inc = ImuIncrement::from_rates(&gyr, &acc, s.t_s - t0);
         let status = match self.ekf.imu(s.t_s, &inc) {
             Ok(st) => st,
