@@ -486,6 +486,35 @@ fn bad_input_is_flagged_not_fatal() {
     assert!(stderr.contains("frames_nmea=1400"), "{stderr}");
     assert_eq!(fs::read(p(d, "nofix.csv")).unwrap().len(), 0);
 
+    // RMC only (no altitude): the fixes are counted and not used.
+    let (h, rows) = csv(&p(d, "sim/gnss.csv"));
+    let rmc: Vec<(f64, Vec<u8>)> = fs::read_to_string(d.join("gnss.nmea"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.starts_with("$GNRMC"))
+        .zip(&rows)
+        .map(|(l, r)| {
+            (
+                HOST0_S + r[col(&h, "t_s")] + LATENCY_S,
+                format!("{l}\r\n").into_bytes(),
+            )
+        })
+        .collect();
+    record(&p(d, "rmc.sxraw"), &rmc);
+    let stderr = live(
+        &s,
+        "rmc",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "rmc.sxraw")],
+    );
+    assert!(
+        stderr.contains("729 RMC-only fixes (no altitude) ignored"),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("warning: the INS never aligned"),
+        "{stderr}"
+    );
+
     // A NaN in a sensor CSV: `sextant convert` and `sextant ins` refuse it with file:line.
     let csv_text = fs::read_to_string(p(d, "sim/imu.csv")).unwrap();
     let bad: Vec<String> = csv_text

@@ -55,6 +55,8 @@ const EXTRAS: usize = 8;
 struct Extra {
     lat_deg: f64,
     lon_deg: f64,
+    /// From an RMC (which has no altitude).
+    rmc: bool,
     /// RMC: horizontal velocity (north, east), m/s.
     v_ne_m_s: Option<[f64; 2]>,
     /// NAV-PVT: 1-σ horizontal, vertical position and speed accuracy, m, m, m/s.
@@ -103,6 +105,7 @@ struct Counts {
     rejected: u64,
     before_alignment: u64,
     untimed: u64,
+    no_altitude: u64,
     dropped: u64,
 }
 
@@ -277,6 +280,12 @@ impl<const N: usize> Filter for InsFilter<N> {
             .rev()
             .find(|e| e.lat_deg == p.lat_deg && e.lon_deg == p.lon_deg)
             .copied();
+        // An RMC-only fix (the extractor's RMC point: velocity but altitude 0) would pull the
+        // height to 0 m: not used. (GGA points never carry velocity.)
+        if extra.is_some_and(|e| e.rmc) && (p.vel_ned_m_s.is_some() || p.alt_m == 0.0) {
+            self.n.no_altitude += 1;
+            return None;
+        }
         let mut v_ned_m_s = p.vel_ned_m_s.map(|v| Vector3::new(v[0], v[1], v[2]));
         let mut sigma_ned_m = None;
         let mut sigma_v_ned_m_s = None;
@@ -326,22 +335,25 @@ impl<const N: usize> Filter for InsFilter<N> {
     fn on_message(&mut self, msg: &Message, _source: usize) {
         let extra = match msg {
             Message::Nmea(n) => match &n.sentence {
-                Sentence::Rmc(r) => {
-                    match (r.valid, r.lat_deg, r.lon_deg, r.speed_m_s, r.course_deg) {
-                        (true, Some(lat_deg), Some(lon_deg), Some(v), Some(c)) => Some(Extra {
-                            lat_deg,
-                            lon_deg,
-                            v_ne_m_s: Some([v * c.to_radians().cos(), v * c.to_radians().sin()]),
-                            acc: None,
+                Sentence::Rmc(r) => match (r.valid, r.lat_deg, r.lon_deg) {
+                    (true, Some(lat_deg), Some(lon_deg)) => Some(Extra {
+                        lat_deg,
+                        lon_deg,
+                        rmc: true,
+                        v_ne_m_s: r.speed_m_s.zip(r.course_deg).map(|(v, c)| {
+                            let (s, c) = c.to_radians().sin_cos();
+                            [v * c, v * s]
                         }),
-                        _ => None,
-                    }
-                }
+                        acc: None,
+                    }),
+                    _ => None,
+                },
                 _ => None,
             },
             Message::Ubx(UbxMessage::NavPvt(p)) => Some(Extra {
                 lat_deg: p.lat_deg(),
                 lon_deg: p.lon_deg(),
+                rmc: false,
                 v_ne_m_s: None,
                 acc: Some([
                     p.h_acc_mm as f64 * 1e-3,
@@ -399,6 +411,7 @@ impl<const N: usize> Filter for InsFilter<N> {
             (n.other_source, "samples of other inputs"),
             (n.filter_errors, "samples refused by the filter"),
             (n.untimed, "fixes without time base"),
+            (n.no_altitude, "RMC-only fixes (no altitude)"),
             (n.dropped, "queued fixes dropped"),
         ] {
             if k > 0 {
