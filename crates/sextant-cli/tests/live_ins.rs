@@ -407,22 +407,55 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
 
     // Every NMEA sentence parses (checksum) and the last GGA is the last CSV position.
     let nmea = fs::read_to_string(p(d, "live.nmea")).unwrap();
-    let mut last_gga = None;
-    let mut n_gga = 0;
-    for line in nmea.lines() {
-        let n = sextant_io::nmea::parse(line.as_bytes()).unwrap_or_else(|e| panic!("{line}: {e}"));
-        if let sextant_io::nmea::Sentence::Gga(g) = n.sentence {
-            n_gga += 1;
-            last_gga = Some((
-                g.lat_deg.unwrap(),
-                g.lon_deg.unwrap(),
-                g.alt_msl_m.unwrap() + g.geoid_sep_m.unwrap(),
-            ));
+    // Per solution: GGA, RMC, HDT, VTG, each with a valid checksum, carrying the CSV's position
+    // (within the GGA digits), speed and course (RMC/VTG digits) and yaw (HDT, 0.01°).
+    use sextant_io::nmea::Sentence;
+    let lines: Vec<&str> = nmea.lines().collect();
+    assert_eq!(lines.len(), 4 * lrows.len());
+    let wrap = |d: f64| (d + 180.0).rem_euclid(360.0) - 180.0;
+    for (group, r) in lines.chunks(4).zip(&lrows).step_by(7) {
+        let parsed: Vec<Sentence> = group
+            .iter()
+            .map(|l| {
+                sextant_io::nmea::parse(l.as_bytes())
+                    .unwrap_or_else(|e| panic!("{l}: {e}"))
+                    .sentence
+            })
+            .collect();
+        let [Sentence::Gga(g), Sentence::Rmc(m), Sentence::Hdt(h), Sentence::Vtg(v)] = &parsed[..]
+        else {
+            panic!("{group:?}")
+        };
+        let gga = (
+            g.lat_deg.unwrap(),
+            g.lon_deg.unwrap(),
+            g.alt_msl_m.unwrap() + g.geoid_sep_m.unwrap(),
+        );
+        let (dh, dv) = distance_m(
+            gga,
+            (
+                r[col(&lh, "lat_deg")],
+                r[col(&lh, "lon_deg")],
+                r[col(&lh, "alt_m")],
+            ),
+        );
+        assert!(dh < 0.001 && dv < 0.002, "GGA vs CSV: {dh} m, {dv} m");
+        let (vn, ve) = (r[col(&lh, "vn_m_s")], r[col(&lh, "ve_m_s")]);
+        let course = ve.atan2(vn).to_degrees();
+        for (speed, c) in [
+            (m.speed_m_s, m.course_deg),
+            (v.speed_m_s, v.course_true_deg),
+        ] {
+            assert!((speed.unwrap() - vn.hypot(ve)).abs() < 0.001, "{group:?}");
+            if vn.hypot(ve) > 1.0 {
+                assert!(wrap(c.unwrap() - course).abs() < 0.006, "{group:?}");
+            }
         }
+        assert!(
+            wrap(h.heading_deg.unwrap() - r[col(&lh, "yaw_deg")]).abs() < 0.006,
+            "{group:?}"
+        );
     }
-    assert_eq!(n_gga, lrows.len());
-    let (dh, dv) = distance_m(last_gga.unwrap(), live_end);
-    assert!(dh < 0.001 && dv < 0.002, "GGA vs CSV: {dh} m, {dv} m");
     let vn = fs::read_to_string(p(d, "live.vn")).unwrap();
     assert_eq!(vn.lines().count(), lrows.len());
     for line in vn.lines() {

@@ -3,7 +3,7 @@
 //!
 //! | format | position solution | attitude solution (AHRS) |
 //! |---|---|---|
-//! | `nmea` | GGA, RMC (+ HDT with a yaw) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
+//! | `nmea` | GGA, RMC (+ HDT with a yaw, VTG with a velocity) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
 //! | `vn-ascii` (= `vn-ypr`) | `$VNINS` | `$VNYPR` |
 //! | `vn-qtn` | `$VNINS` | `$VNQTN` (scalar last) |
 //! | `vn-binary` | binary, common group: GPS time, YPR, LLA, NED velocity | binary, common group: TimeStartup (the sample's sensor time), YPR, quaternion |
@@ -128,6 +128,18 @@ impl Output {
                 let utc = point_utc(p, None)
                     .unwrap_or(sextant_io::export::time::gpst_to_utc(stamp.host_s));
                 write_nmea_point(&mut self.text, talker, p, utc)?;
+                if let Some([vn, ve, _]) = p.vel_ned_m_s {
+                    nmea::write_vtg(
+                        &mut self.text,
+                        talker,
+                        &nmea::Vtg {
+                            course_true_deg: Some(wrap_360(ve.atan2(vn).to_degrees())),
+                            course_mag_deg: None,
+                            speed_m_s: Some(vn.hypot(ve)),
+                            mode: Some('A'),
+                        },
+                    )?;
+                }
             }
             (Format::Nmea, Solution::Attitude(a)) => nmea_heading(&mut self.text, talker, a)?,
             (Format::VnYpr | Format::VnQtn, Solution::Nav(p)) => {
@@ -260,16 +272,20 @@ impl Output {
     }
 }
 
+/// `deg` in [0, 360) (`rem_euclid` can round up to exactly 360.0 for tiny negative angles).
+fn wrap_360(deg: f64) -> f64 {
+    let d = deg.rem_euclid(360.0);
+    if d >= 360.0 {
+        0.0
+    } else {
+        d
+    }
+}
+
 /// `$xxTHS` (and `$xxHDT` when the heading is magnetic, i.e. true after the declination).
 fn nmea_heading(out: &mut String, talker: &str, a: &AttitudeSolution) -> anyhow::Result<()> {
     let (_, _, yaw) = a.estimate.q_nb.euler_angles();
-    let heading_deg = yaw.to_degrees().rem_euclid(360.0);
-    // rem_euclid can round up to exactly 360.0 for tiny negative angles.
-    let heading_deg = if heading_deg >= 360.0 {
-        0.0
-    } else {
-        heading_deg
-    };
+    let heading_deg = wrap_360(yaw.to_degrees());
     if a.heading_referenced {
         nmea::write_hdt(
             out,
