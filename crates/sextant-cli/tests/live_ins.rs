@@ -611,6 +611,41 @@ fn bad_input_is_flagged_not_fatal() {
     assert!(stderr.contains("INS aligned"), "{stderr}");
     let (_, rows) = csv(&p(d, "nan.csv"));
     assert!(rows.len() > 5000 && rows.iter().all(|r| r.iter().all(|v| v.is_finite())));
+
+    // The IMU restarts (TimeStartup back to 0 at packet 4000, sample 40 s): bridged, the run
+    // carries on and ends within a few metres of the truth.
+    let mut chunks = imu_chunks(&fs::read(d.join("imu.vnb")).unwrap());
+    for (_, bytes) in chunks.iter_mut().skip(4000) {
+        let mut pkt = BinaryPacket::parse(bytes).unwrap();
+        pkt.common.time_startup_ns = pkt.common.time_startup_ns.map(|ns| ns - 39_990_000_000);
+        bytes.clear();
+        pkt.write(bytes).unwrap();
+    }
+    record(&p(d, "imu_restart.sxraw"), &chunks);
+    let stderr = live(
+        &s,
+        "restart",
+        &["--replay", &p(d, "imu_restart.sxraw"), &p(d, "gnss.sxraw")],
+    );
+    assert!(stderr.contains("1 IMU clock restarts bridged"), "{stderr}");
+    let (h, rows) = csv(&p(d, "restart.csv"));
+    let last = rows.last().unwrap();
+    let t_end = last[col(&h, "t_s")] - EPOCH_GPST_S;
+    let (th, trows) = csv(&p(d, "sim/truth.csv"));
+    let tr = trows
+        .iter()
+        .min_by(|a, b| (a[0] - t_end).abs().total_cmp(&(b[0] - t_end).abs()))
+        .unwrap();
+    assert!((t_end - 72.85).abs() < 0.01, "ends at {t_end}");
+    let pos = |r: &[f64], h: &[String]| {
+        (
+            r[col(h, "lat_deg")],
+            r[col(h, "lon_deg")],
+            r[col(h, "alt_m")],
+        )
+    };
+    let (dh, dv) = distance_m(pos(last, &h), pos(tr, &th));
+    assert!(dh < 3.0 && dv < 5.0, "{dh} {dv}");
 }
 
 /// The simulator's fixes as UBX NAV-PVT frames (UTC date and time valid, 1e-7° positions, mm

@@ -20,6 +20,9 @@
 //! are GPS time (IMU time + the GPS − IMU offset measured at the last absolute fix) once a fix
 //! with absolute time was seen, else IMU sensor time.
 //!
+//! **IMU clock restarts** (a backward step > 1 s: sensor reset) are bridged: the time continues
+//! from the last sample with the last step, so the filter and the time mapping carry on.
+//!
 //! **Bad input** is counted and shown in the state line, never fatal: samples without gyro or
 //! accelerometer, non-finite values or times, non-increasing times, fixes without a finite time
 //! or before any IMU sample (no time base yet), invalid fixes (rejected by the filter).
@@ -62,6 +65,10 @@ struct Extra {
     /// NAV-PVT: 1-σ horizontal, vertical position and speed accuracy, m, m, m/s.
     acc: Option<[f64; 3]>,
 }
+
+/// A backward step of the IMU clock larger than this is a sensor clock restart (the time
+/// continues from the last sample with the last step), s.
+const IMU_RESTART_S: f64 = 1.0;
 
 /// Queued fixes beyond this many (no IMU progress) drop the oldest.
 const MAX_PENDING: usize = 10_000;
@@ -106,6 +113,7 @@ struct Counts {
     before_alignment: u64,
     untimed: u64,
     no_altitude: u64,
+    restarts: u64,
     dropped: u64,
 }
 
@@ -117,6 +125,9 @@ pub struct InsFilter<const N: usize> {
     mag_on: bool,
     imu_source: Option<usize>,
     prev_t: Option<f64>,
+    /// Added to IMU sensor times (after clock restarts), s.
+    imu_offset_s: f64,
+    last_dt_s: f64,
     imu_clock: TimeMapper,
     fix_clocks: Vec<Option<TimeMapper>>,
     gpst_minus_imu_s: Option<f64>,
@@ -137,6 +148,8 @@ impl<const N: usize> InsFilter<N> {
             mag_on: params.magnetometer != MagnetometerUse::Off,
             imu_source: None,
             prev_t: None,
+            imu_offset_s: 0.0,
+            last_dt_s: 0.0,
             imu_clock: TimeMapper::new(400),
             fix_clocks: vec![],
             gpst_minus_imu_s: None,
@@ -224,8 +237,14 @@ impl<const N: usize> Filter for InsFilter<N> {
             self.n.other_source += 1;
             return None;
         }
-        let increasing = self.prev_t.is_none_or(|t0| s.t_s > t0);
-        if !(s.t_s.is_finite()
+        let mut t = s.t_s + self.imu_offset_s;
+        if let Some(t0) = self.prev_t.filter(|t0| t0 - t > IMU_RESTART_S) {
+            self.imu_offset_s += t0 - t + self.last_dt_s;
+            t = s.t_s + self.imu_offset_s;
+            self.n.restarts += 1;
+        }
+        let increasing = self.prev_t.is_none_or(|t0| t > t0);
+        if !(t.is_finite()
             && increasing
             && finite3(&s.gyr_rad_s)
             && finite3(&s.acc_m_s2)
@@ -235,30 +254,31 @@ impl<const N: usize> Filter for InsFilter<N> {
             return None;
         }
         self.n.samples += 1;
-        self.imu_clock.observe(s.t_s, host_s);
+        self.imu_clock.observe(t, host_s);
         // The first sample only starts the clock (as in `sextant ins`).
-        let t0 = self.prev_t.replace(s.t_s)?;
-        let inc = ImuIncrement::from_rates(&gyr, &acc, s.t_s - t0);
-        let status = match self.ekf.imu(s.t_s, &inc) {
+        let t0 = self.prev_t.replace(t)?;
+        self.last_dt_s = t - t0;
+        let inc = ImuIncrement::from_rates(&gyr, &acc, t - t0);
+        let status = match self.ekf.imu(t, &inc) {
             Ok(st) => st,
             Err(e) => {
                 self.n.filter_errors += 1;
-                self.last_error = Some(format!("IMU sample t = {} s: {e}", s.t_s));
+                self.last_error = Some(format!("IMU sample t = {} s: {e}", t));
                 return None;
             }
         };
         if status.just_aligned {
-            self.aligned_at = Some(s.t_s);
+            self.aligned_at = Some(t);
         }
         if self.mag_on {
             if let Some(m) = s.mag_ut {
-                self.ekf.magnetometer(s.t_s, &m);
+                self.ekf.magnetometer(t, &m);
             }
         }
-        self.apply_due(s.t_s);
+        self.apply_due(t);
         self.ekf
             .is_aligned()
-            .then(|| Solution::Nav(self.solution(s.t_s)))
+            .then(|| Solution::Nav(self.solution(t)))
     }
 
     fn on_fix(&mut self, p: &NavPoint, source: usize, host_s: f64) -> Option<Solution> {
@@ -417,6 +437,9 @@ impl<const N: usize> Filter for InsFilter<N> {
             if k > 0 {
                 extra += &format!(", {k} {label} ignored");
             }
+        }
+        if n.restarts > 0 {
+            extra += &format!(", {} IMU clock restarts bridged", n.restarts);
         }
         if let Some(e) = &self.last_error {
             extra += &format!(" (last: {e})");
