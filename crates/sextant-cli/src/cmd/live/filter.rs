@@ -1,15 +1,16 @@
 //! The navigation filter hook of `sextant live`: a [`Filter`] gets every IMU sample and every
 //! GNSS/INS fix of the pipeline and may answer each with a [`Solution`].
 //!
-//! Two filters exist: [`PassThrough`] (re-emits fixes) and [`AhrsFilter`]
-//! (`sextant::fusion::ahrs::Ahrs`, the same real-time filter and parameters as `sextant ahrs`).
-//! A GNSS/INS filter is added by implementing [`Filter`] for it (IMU samples propagate, fixes
-//! update; it answers with [`Solution::Nav`] carrying position, velocity and attitude), adding
-//! a [`FilterKind`] variant with its parameters and one arm in [`make_filter`]; the outputs
-//! already write [`Solution::Nav`] as NMEA GGA/RMC/HDT, `$VNINS` and navigation CSV.
+//! Three filters exist: [`PassThrough`] (re-emits fixes), [`AhrsFilter`]
+//! (`sextant::fusion::ahrs::Ahrs`, the same real-time filter and parameters as `sextant ahrs`)
+//! and the GNSS/INS of [`super::ins`] (`sextant::fusion::ins::GnssIns`, as `sextant ins`: IMU
+//! samples propagate, fixes update, it answers with [`Solution::Nav`] carrying position,
+//! velocity and attitude). The outputs write [`Solution::Nav`] as NMEA GGA/RMC/HDT, `$VNINS`,
+//! VectorNav binary and navigation CSV.
 
 use sextant::fusion::ahrs::{Ahrs, AhrsEstimate, Params, Status};
 use sextant_io::sensor_csv::SensorSample;
+use sextant_io::stream::Message;
 
 use super::super::ahrs::to_input;
 use super::super::convert::NavPoint;
@@ -43,6 +44,14 @@ pub trait Filter {
     fn on_fix(&mut self, p: &NavPoint, source: usize, host_s: f64) -> Option<Solution>;
     /// One-line state for the status line.
     fn state(&self) -> String;
+    /// Every decoded message of `source`, before the samples and fixes of its chunk reach
+    /// [`Filter::on_sample`] / [`Filter::on_fix`] (for what a [`NavPoint`] does not carry:
+    /// NMEA RMC velocity, UBX NAV-PVT accuracies). Default: ignored.
+    fn on_message(&mut self, _msg: &Message, _source: usize) {}
+    /// A warning for the end of the run (e.g. the filter never produced a solution).
+    fn final_warning(&self) -> Option<String> {
+        None
+    }
 }
 
 /// Which filter `sextant live` runs.
@@ -57,6 +66,9 @@ pub enum FilterKind {
         /// Use the magnetometer.
         use_mag: bool,
     },
+    /// The GNSS/INS (`sextant::fusion::ins::GnssIns`, as `sextant ins`) with this
+    /// configuration (`sextant ins --config` keys); see [`super::ins`].
+    Ins(Box<super::super::ins::config::Config>),
 }
 
 /// The filter for `kind`.
@@ -64,6 +76,7 @@ pub fn make_filter(kind: FilterKind) -> anyhow::Result<Box<dyn Filter>> {
     Ok(match kind {
         FilterKind::PassThrough => Box::new(PassThrough::default()),
         FilterKind::Ahrs { params, use_mag } => Box::new(AhrsFilter::new(*params, use_mag)?),
+        FilterKind::Ins(cfg) => super::ins::make_ins(&cfg)?,
     })
 }
 

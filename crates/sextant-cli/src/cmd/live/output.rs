@@ -3,11 +3,11 @@
 //!
 //! | format | position solution | attitude solution (AHRS) |
 //! |---|---|---|
-//! | `nmea` | GGA, RMC (+ HDT with a yaw) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
+//! | `nmea` | GGA, RMC (+ HDT with a yaw, VTG with a velocity) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
 //! | `vn-ascii` (= `vn-ypr`) | `$VNINS` | `$VNYPR` |
 //! | `vn-qtn` | `$VNINS` | `$VNQTN` (scalar last) |
 //! | `vn-binary` | binary, common group: GPS time, YPR, LLA, NED velocity | binary, common group: TimeStartup (the sample's sensor time), YPR, quaternion |
-//! | `csv` | `host_s,t_s,t_valid_host_s,lat_deg,lon_deg,alt_m` | the `sextant ahrs` columns |
+//! | `csv` | `host_s,t_s,t_valid_host_s,lat_deg,lon_deg,alt_m` (+ `vn_m_s,ve_m_s,vd_m_s,roll_deg,pitch_deg,yaw_deg`, the `sextant ins` names, when the first solution has velocity and attitude) | the `sextant ahrs` columns |
 //!
 //! VectorNav lines carry the 8-bit XOR checksum and the device's number formats. A CSV output
 //! takes its columns from its first solution and skips solutions of the other kind.
@@ -40,18 +40,38 @@ pub enum Format {
     Csv,
 }
 
-const NAV_COLUMNS: [&str; 6] = [
+/// Columns of a position CSV: the live times, then the first columns of the `sextant ins` CSV
+/// (same names and units, `cmd::ins::output::COLUMNS`); the last six only when the first
+/// solution has velocity and attitude (an INS).
+const NAV_COLUMNS: [&str; 12] = [
     "host_s",
     "t_s",
     "t_valid_host_s",
     "lat_deg",
     "lon_deg",
     "alt_m",
+    "vn_m_s",
+    "ve_m_s",
+    "vd_m_s",
+    "roll_deg",
+    "pitch_deg",
+    "yaw_deg",
 ];
+
+/// Which rows a CSV output takes.
+#[derive(Clone, Copy, PartialEq, Eq)]
+enum CsvRows {
+    /// AHRS attitude (the `sextant ahrs` columns).
+    Attitude,
+    /// Positions: the first 6 [`NAV_COLUMNS`].
+    Position,
+    /// Positions with velocity and attitude: all [`NAV_COLUMNS`].
+    Navigation,
+}
 
 enum State {
     Text(Sink),
-    Csv(NumericCsvWriter<Sink>, bool),
+    Csv(NumericCsvWriter<Sink>, CsvRows),
     /// Only while switching states.
     Empty,
 }
@@ -108,6 +128,18 @@ impl Output {
                 let utc = point_utc(p, None)
                     .unwrap_or(sextant_io::export::time::gpst_to_utc(stamp.host_s));
                 write_nmea_point(&mut self.text, talker, p, utc)?;
+                if let Some([vn, ve, _]) = p.vel_ned_m_s {
+                    nmea::write_vtg(
+                        &mut self.text,
+                        talker,
+                        &nmea::Vtg {
+                            course_true_deg: Some(wrap_360(ve.atan2(vn).to_degrees())),
+                            course_mag_deg: None,
+                            speed_m_s: Some(vn.hypot(ve)),
+                            mode: Some('A'),
+                        },
+                    )?;
+                }
             }
             (Format::Nmea, Solution::Attitude(a)) => nmea_heading(&mut self.text, talker, a)?,
             (Format::VnYpr | Format::VnQtn, Solution::Nav(p)) => {
@@ -172,31 +204,55 @@ impl Output {
     }
 
     fn write_csv(&mut self, sol: &Solution, stamp: Stamp) -> anyhow::Result<()> {
-        let is_nav = matches!(sol, Solution::Nav(_));
+        let rows = match sol {
+            Solution::Attitude(_) => CsvRows::Attitude,
+            Solution::Nav(p) if p.vel_ned_m_s.is_some() && p.ypr_deg.is_some() => {
+                CsvRows::Navigation
+            }
+            Solution::Nav(_) => CsvRows::Position,
+        };
         self.state = match std::mem::replace(&mut self.state, State::Empty) {
-            State::Text(sink) if is_nav => State::Csv(
-                NumericCsvWriter::new(sink, "live CSV output", &NAV_COLUMNS)?,
-                true,
-            ),
-            State::Text(sink) => State::Csv(
-                NumericCsvWriter::new(sink, "live CSV output", &COLUMNS)?,
-                false,
-            ),
+            State::Text(sink) => {
+                let columns: &[&str] = match rows {
+                    CsvRows::Attitude => &COLUMNS,
+                    CsvRows::Position => &NAV_COLUMNS[..6],
+                    CsvRows::Navigation => &NAV_COLUMNS,
+                };
+                State::Csv(
+                    NumericCsvWriter::new(sink, "live CSV output", columns)?,
+                    rows,
+                )
+            }
             other => other,
         };
-        let State::Csv(w, nav_columns) = &mut self.state else {
+        let State::Csv(w, kind) = &mut self.state else {
             return Ok(());
         };
-        match sol {
-            Solution::Nav(p) if *nav_columns => w.write_row(&[
-                stamp.host_s,
-                p.t_s,
-                stamp.t_valid_host_s,
-                p.lat_deg,
-                p.lon_deg,
-                p.alt_m,
-            ])?,
-            Solution::Attitude(a) if !*nav_columns => {
+        match (sol, *kind) {
+            (Solution::Nav(p), CsvRows::Position | CsvRows::Navigation) => {
+                let [vn, ve, vd] = p.vel_ned_m_s.unwrap_or([f64::NAN; 3]);
+                let [yaw, pitch, roll] = p.ypr_deg.unwrap_or([f64::NAN; 3]);
+                let row = [
+                    stamp.host_s,
+                    p.t_s,
+                    stamp.t_valid_host_s,
+                    p.lat_deg,
+                    p.lon_deg,
+                    p.alt_m,
+                    vn,
+                    ve,
+                    vd,
+                    roll,
+                    pitch,
+                    yaw,
+                ];
+                w.write_row(if *kind == CsvRows::Navigation {
+                    &row
+                } else {
+                    &row[..6]
+                })?
+            }
+            (Solution::Attitude(a), CsvRows::Attitude) => {
                 w.write_row(&estimate_row(a.t_s, &a.estimate, Frame::Ned))?
             }
             _ => return Ok(()),
@@ -216,16 +272,20 @@ impl Output {
     }
 }
 
+/// `deg` in [0, 360) (`rem_euclid` can round up to exactly 360.0 for tiny negative angles).
+fn wrap_360(deg: f64) -> f64 {
+    let d = deg.rem_euclid(360.0);
+    if d >= 360.0 {
+        0.0
+    } else {
+        d
+    }
+}
+
 /// `$xxTHS` (and `$xxHDT` when the heading is magnetic, i.e. true after the declination).
 fn nmea_heading(out: &mut String, talker: &str, a: &AttitudeSolution) -> anyhow::Result<()> {
     let (_, _, yaw) = a.estimate.q_nb.euler_angles();
-    let heading_deg = yaw.to_degrees().rem_euclid(360.0);
-    // rem_euclid can round up to exactly 360.0 for tiny negative angles.
-    let heading_deg = if heading_deg >= 360.0 {
-        0.0
-    } else {
-        heading_deg
-    };
+    let heading_deg = wrap_360(yaw.to_degrees());
     if a.heading_referenced {
         nmea::write_hdt(
             out,
