@@ -1319,18 +1319,6 @@ fn truth_row(s: &sextant::sim::truth::TruthState) -> [f64; 10] {
     ]
 }
 
-const TRUTH_COLUMNS: [&str; 10] = [
-    "t_s",
-    "lat_deg",
-    "lon_deg",
-    "alt_m",
-    "vn_m_s",
-    "ve_m_s",
-    "vd_m_s",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-];
 const GNSS_COLUMNS: [&str; 19] = [
     "t_s",
     "t_report_s",
@@ -1630,7 +1618,11 @@ fn run_one(plan: &Plan, seed: u64, dir: &Path, tick: &(dyn Fn(u64) + Sync)) -> a
             }),
             None => g,
         });
-    let mut truth_csv = NumericCsvWriter::create(dir.join("truth.csv"), &TRUTH_COLUMNS)?;
+    // The truth file has the navigation schema of `sextant ins` (its first ten columns).
+    let mut truth_csv = NumericCsvWriter::create(
+        dir.join("truth.csv"),
+        &crate::cmd::ins::output::COLUMNS[..10],
+    )?;
     let mut imu_rates = if plan.increments {
         None
     } else {

@@ -25,7 +25,8 @@ use super::named_csv::{NamedCsv, Want};
 use super::records::{GnssQuality, GnssRecord, RecordSource};
 use super::text::check_time;
 
-const fn want(
+/// A wanted column (`named_csv::Want`) from its parts.
+pub(crate) const fn want(
     names: &'static [(&'static str, f64)],
     required: bool,
     prefix: &'static str,

@@ -11,7 +11,7 @@
 use std::path::Path;
 
 use super::error::{NavInputError, NavInputErrorKind};
-use super::gnss_csv::T_S;
+use super::gnss_csv::{want, T_S};
 use super::named_csv::{NamedCsv, Want};
 use super::records::RecordSource;
 use super::text::check_time;
@@ -36,47 +36,33 @@ pub struct HeadingRecord {
 const RAD: f64 = 1.0;
 const DEG: f64 = core::f64::consts::PI / 180.0;
 
-const fn angle(
-    names: &'static [(&'static str, f64)],
-    required: bool,
-    prefix: &'static str,
-    accepted: &'static str,
-) -> Want {
-    Want {
-        names,
-        required,
-        prefix,
-        accepted,
-    }
-}
-
 static WANTS: [Want; 6] = [
     T_S,
-    angle(
+    want(
         &[("heading_deg", DEG), ("heading_rad", RAD)],
         false,
         "heading_",
         "heading_deg, heading_rad",
     ),
-    angle(
+    want(
         &[("sigma_heading_deg", DEG), ("sigma_heading_rad", RAD)],
         false,
         "sigma_heading_",
         "sigma_heading_deg, sigma_heading_rad",
     ),
-    angle(
+    want(
         &[("pitch_deg", DEG), ("pitch_rad", RAD)],
         false,
         "pitch_",
         "pitch_deg, pitch_rad",
     ),
-    angle(
+    want(
         &[("sigma_pitch_deg", DEG), ("sigma_pitch_rad", RAD)],
         false,
         "sigma_pitch_",
         "sigma_pitch_deg, sigma_pitch_rad",
     ),
-    angle(&[("valid", 1.0), ("fix", 1.0)], false, "", ""),
+    want(&[("valid", 1.0), ("fix", 1.0)], false, "", ""),
 ];
 
 /// Streams a heading CSV file; see the module documentation.

@@ -8,55 +8,29 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context};
-use sextant_io::nav_input::{GnssCsvReader, RecordSource, TruthCsvReader, TruthRecord};
+use sextant_io::nav_input::{GnssCsvReader, RecordSource, TruthCsvReader};
 
+use crate::cmd::ins::driver::TruthCursor;
 use crate::cmd::ins::errors::{markdown, ErrorTable, Pose, TrajectoryErrors};
 use crate::cmd::{ins, simulate};
 
 const SCENARIO: &str = include_str!("../../../../../examples/car_tunnel.toml");
 const INS_CONFIG: &str = include_str!("../../../../../examples/ins_car_tunnel.toml");
 
-fn pose(r: &TruthRecord) -> Pose {
-    Pose {
-        t_s: r.t_s,
-        lat_rad: r.lat_deg.to_radians(),
-        lon_rad: r.lon_deg.to_radians(),
-        alt_m: r.alt_m,
-        rpy_rad: [
-            r.roll_deg.to_radians(),
-            r.pitch_deg.to_radians(),
-            r.yaw_deg.to_radians(),
-        ],
-        v_ned_m_s: r.v_ned_m_s.into(),
-    }
-}
-
 /// GNSS alone: every fix against the truth at its time; the longest gap between fixes, s.
 fn gnss_only(gnss_csv: &Path, truth_csv: &Path) -> anyhow::Result<(ErrorTable, f64)> {
     let mut gnss = GnssCsvReader::open(gnss_csv)?;
-    let mut truth = TruthCsvReader::open(truth_csv)?;
+    let mut truth = TruthCursor::new(Box::new(TruthCsvReader::open(truth_csv)?));
     let mut errors = TrajectoryErrors::new();
-    let (mut before, mut after): (Option<Pose>, Option<Pose>) = (None, None);
     let mut last_fix: Option<f64> = None;
     let mut longest_gap = 0.0_f64;
     while let Some(g) = gnss.next_record()? {
-        while after.is_none_or(|a| a.t_s < g.t_s) {
-            match truth.next_record()? {
-                Some(r) => {
-                    before = after.take();
-                    after = Some(pose(&r));
-                }
-                None => break,
-            }
-        }
         if let Some(t) = last_fix {
             longest_gap = longest_gap.max(g.t_s - t);
         }
         last_fix = Some(g.t_s);
-        let reference = match (before, after) {
-            (_, Some(a)) if a.t_s == g.t_s => a,
-            (Some(b), Some(a)) if b.t_s <= g.t_s && g.t_s <= a.t_s => Pose::lerp(&b, &a, g.t_s),
-            _ => continue,
+        let Some(reference) = truth.at(g.t_s)? else {
+            continue;
         };
         let fix = Pose {
             t_s: g.t_s,

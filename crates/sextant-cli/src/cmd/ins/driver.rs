@@ -174,7 +174,7 @@ pub(crate) fn initial_state(i: &InitialState, p: &InsParams) -> anyhow::Result<N
 }
 
 /// A reference trajectory read alongside the solution, interpolated to its epochs.
-struct TruthCursor {
+pub(crate) struct TruthCursor {
     stream: Stream<TruthRecord>,
     before: Option<Pose>,
     after: Option<Pose>,
@@ -197,7 +197,8 @@ fn pose_of(r: &TruthRecord) -> Pose {
 }
 
 impl TruthCursor {
-    fn new(stream: Stream<TruthRecord>) -> Self {
+    /// Reads `stream` as needed.
+    pub(crate) fn new(stream: Stream<TruthRecord>) -> Self {
         Self {
             stream,
             before: None,
@@ -206,8 +207,8 @@ impl TruthCursor {
         }
     }
 
-    /// The reference at `t_s`, or `None` outside its span.
-    fn at(&mut self, t_s: f64) -> anyhow::Result<Option<Pose>> {
+    /// The reference at `t_s` (non-decreasing from call to call), or `None` outside its span.
+    pub(crate) fn at(&mut self, t_s: f64) -> anyhow::Result<Option<Pose>> {
         while !self.done && self.after.is_none_or(|a| a.t_s < t_s) {
             match self.stream.next_record()? {
                 Some(r) => {

@@ -43,20 +43,23 @@ pub enum Format {
 /// Columns of a position CSV: the live times, then the first columns of the `sextant ins` CSV
 /// (same names and units, `cmd::ins::output::COLUMNS`); the last six only when the first
 /// solution has velocity and attitude (an INS).
-const NAV_COLUMNS: [&str; 12] = [
-    "host_s",
-    "t_s",
-    "t_valid_host_s",
-    "lat_deg",
-    "lon_deg",
-    "alt_m",
-    "vn_m_s",
-    "ve_m_s",
-    "vd_m_s",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-];
+const NAV_COLUMNS: [&str; 12] = {
+    let nav = &crate::cmd::ins::output::COLUMNS;
+    [
+        "host_s",
+        nav[0],
+        "t_valid_host_s",
+        nav[1],
+        nav[2],
+        nav[3],
+        nav[4],
+        nav[5],
+        nav[6],
+        nav[7],
+        nav[8],
+        nav[9],
+    ]
+};
 
 /// Which rows a CSV output takes.
 #[derive(Clone, Copy, PartialEq, Eq)]
