@@ -56,7 +56,7 @@ fn other_calculators_run() {
         "--messages",
         "VNINS@50,VNIMU@200",
     ]);
-    assert!(s.contains("fits: 63.6 %"), "{s}");
+    assert!(s.contains("fits: 63.2 %"), "{s}");
     let r = ok(&[
         "budget",
         "rf",

@@ -126,18 +126,18 @@ fn streams(list: &[(&str, f64)]) -> Vec<Stream> {
 
 #[test]
 fn link_check_says_what_to_drop_or_which_baud() {
-    // VNINS@50 + VNIMU@200 at 115200 8-N-1: (142·50 + 111·200)·10 = 293 000 bit/s: 254 %.
+    // VNINS@50 + VNIMU@200 at 115200 8-N-1: (142·50 + 110·200)·10 = 291 000 bit/s: 253 %.
     let s = streams(&[("VNINS", 50.0), ("VNIMU", 200.0)]);
     let r = check_link(115200.0, Framing::EIGHT_N_ONE, &s, 1.0).unwrap();
-    assert!((r.utilization - 293_000.0 / 115_200.0).abs() < 1e-12);
+    assert!((r.utilization - 291_000.0 / 115_200.0).abs() < 1e-12);
     assert!(!r.fits());
     assert_eq!(r.required_standard_baud, Some(460800));
     assert_eq!(r.drop, vec!["VNIMU@200Hz".to_string()]);
     let advice = r.advice();
     assert!(advice.contains("use at least 460800 baud"), "{advice}");
     assert!(advice.contains("drop VNIMU@200Hz"), "{advice}");
-    // VNINS alone: 71 000 bit/s fits; VNIMU could run at up to (115200 − 71000)/1110 Hz.
-    assert!((r.streams[1].max_rate_hz - 44_200.0 / 1110.0).abs() < 1e-9);
+    // VNINS alone: 71 000 bit/s fits; VNIMU could run at up to (115200 − 71000)/1100 Hz.
+    assert!((r.streams[1].max_rate_hz - 44_200.0 / 1100.0).abs() < 1e-9);
     assert!((r.streams[0].time_per_message_s - 1420.0 / 115_200.0).abs() < 1e-15);
     // At 460800 it fits.
     let ok = check_link(460800.0, Framing::EIGHT_N_ONE, &s, 1.0).unwrap();

@@ -153,10 +153,10 @@ pub const VECTORNAV_ASCII: [(&str, usize); 9] = [
     ("VNQTN", 51),
     ("VNQMR", 135),
     ("VNINS", 142),
-    ("VNINE", 137),
+    ("VNINE", 143),
     ("VNISL", 160),
-    ("VNIMU", 111),
-    ("VNGPS", 144),
+    ("VNIMU", 110),
+    ("VNGPS", 145),
 ];
 
 /// Typical NMEA 0183 sentences as Sextant writes them, without checksum and line end.
