@@ -66,10 +66,12 @@ pub const COLUMNS: [&str; 38] = [
     "heading_observable",
 ];
 
-/// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-9° (0.1 mm), metres to
-/// 0.1 mm, velocities to 0.01 mm/s, angles to 1e-6°, σ and biases to 6 digits after the point.
+/// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-8° (about 1 mm), height to
+/// 1 mm, velocity to 1 mm/s, angles to 1e-4° (0.4″); σ to the same resolution, biases to
+/// 0.001 °/h and 1 µg. Enough for any navigation-grade solution, and each digit fewer is
+/// formatting time saved (the CSV is the largest cost of a run).
 const DECIMALS: [usize; 38] = [
-    4, 9, 9, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 6, 6, 6, 4, 4, 4, 5, 5, 5, 4, 4, 4, 5, 5, 5, 0,
+    4, 8, 8, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 0,
     0, 0, 0, 0, 0, 0,
 ];
 
