@@ -460,3 +460,45 @@ fn decimated_kalman_steps_match_per_sample_steps() {
         "decimated vs per-sample steps differ by {max_diff}°"
     );
 }
+
+#[test]
+fn smoother_leaves_out_a_heading_disturbance_the_detector_accepts() {
+    // A field turned by 40° about the vertical from 30 s to 40 s: norm and dip unchanged, so
+    // the disturbance detector accepts it; the smoother's second pass must leave it out.
+    let (mut samples, truth) = motion_samples(5, 7000);
+    let turn = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), 40f64.to_radians());
+    for (s, q) in samples.iter_mut().zip(&truth).skip(3000).take(1000) {
+        s.mag_ut = Some(q.inverse_transform_vector(&(turn * m_ned())));
+    }
+    let one_pass = Params {
+        offline_mag_outlier_rad: 0.0,
+        ..Params::default()
+    };
+    let heading_rms = |est: &[sextant::fusion::ahrs::AhrsEstimate]| {
+        let s: f64 = (2500..4500)
+            .map(|k| heading_deg(&est[k].q_nb, &truth[k]).powi(2))
+            .sum();
+        (s / 2000.0).sqrt()
+    };
+    let plain = smooth(one_pass, true, &samples).unwrap();
+    let robust = smooth(Params::default(), true, &samples).unwrap();
+    let (hp, hr) = (heading_rms(&plain), heading_rms(&robust));
+    assert!(
+        hp > 5.0,
+        "one-pass heading RMS {hp}° (the disturbance must show)"
+    );
+    assert!(
+        hr < 0.3 * hp,
+        "two-pass heading RMS {hr}° vs one pass {hp}°"
+    );
+    let flagged = robust[3000..4000]
+        .iter()
+        .filter(|e| e.status.mag_disturbed)
+        .count();
+    assert!(flagged > 800, "{flagged} of 1000 disturbed samples flagged");
+    let outside = robust[..2500]
+        .iter()
+        .filter(|e| e.status.mag_disturbed)
+        .count();
+    assert!(outside < 50, "{outside} undisturbed samples flagged");
+}

@@ -73,6 +73,8 @@ struct Config {
     acc_lp_tau_s: Option<f64>,
     offline_acc_noise_deg_sqrt_s: Option<f64>,
     offline_mag_noise_deg_sqrt_s: Option<f64>,
+    offline_mag_outlier_deg: Option<f64>,
+    offline_mag_outlier_tau_s: Option<f64>,
     gravity_m_s2: Option<f64>,
     acc_dynamic_fraction: Option<f64>,
     acc_reject_fraction: Option<f64>,
@@ -136,6 +138,16 @@ impl Config {
             &mut p.offline_mag_noise_rad_sqrt_s,
             self.offline_mag_noise_deg_sqrt_s,
             &rad,
+        );
+        set(
+            &mut p.offline_mag_outlier_rad,
+            self.offline_mag_outlier_deg,
+            &rad,
+        );
+        set(
+            &mut p.offline_mag_outlier_tau_s,
+            self.offline_mag_outlier_tau_s,
+            &same,
         );
         set(&mut p.gravity_m_s2, self.gravity_m_s2, &same);
         set(

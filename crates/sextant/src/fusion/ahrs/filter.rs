@@ -267,6 +267,27 @@ impl Ahrs {
         self.mag.reference()
     }
 
+    /// Heading residual declination − atan2(m_E, m_N), rad, of the raw magnetometer sample
+    /// `mag_ut` (calibrated as in [`update`](Self::update)) against the attitude `q_nb`;
+    /// `None` where the horizontal field is too weak to give a heading.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn heading_residual(
+        &self,
+        q_nb: &UnitQuaternion<f64>,
+        mag_ut: &Vector3<f64>,
+    ) -> Option<f64> {
+        let m = if self.mag_calibrated {
+            self.params.soft_iron * (mag_ut - self.params.hard_iron_ut)
+        } else {
+            *mag_ut
+        };
+        let m_n = q_nb * m;
+        if hypot(m_n.x, m_n.y) < 0.05 * m.norm() {
+            return None;
+        }
+        Some(wrap_pi(self.params.declination_rad - atan2(m_n.y, m_n.x)))
+    }
+
     /// One step: gyro `gyr_rad_s` (rad/s), optional accelerometer `acc_m_s2` (specific force,
     /// m/s²) and magnetometer `mag_ut` (µT, raw: the hard/soft-iron calibration of [`Params`]
     /// is applied here), all in the sensor frame, taken `dt_s` after the previous sample.

@@ -1,11 +1,13 @@
 //! Batch processing and the offline forward-backward smoother.
 
+use alloc::vec;
 use alloc::vec::Vec;
 
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 
 use super::filter::{lead, Ahrs, AhrsCovariance, Prediction, Status};
 use super::params::{AhrsError, Params};
+use crate::math::abs;
 
 /// One input sample for batch processing: sensor-frame gyro (rad/s), optional accelerometer
 /// (m/s²) and magnetometer (µT), and the time since the previous sample (s; ignored for the
@@ -79,22 +81,56 @@ fn forward(ahrs: &mut Ahrs, samples: &[AhrsSample]) -> Vec<AhrsEstimate> {
         .collect()
 }
 
-/// Offline smoothing: the real-time filter forward, then a Rauch–Tung–Striebel pass backwards
-/// over its stored filtered and predicted states (error-state form): with
-/// C_k = P_k Φ_{k+1}ᵀ (P⁻_{k+1})⁻¹ and the smoothed-minus-predicted error
-/// e_{k+1} = (log(q^s_{k+1} ⊗ (q⁻_{k+1})⁻¹), b^s_{k+1} − b⁻_{k+1}), the smoothed state is
-/// q^s_k = exp(δθ) ⊗ q_k, b^s_k = b_k + δb with (δθ, δb) = C_k e_{k+1}.
-///
-/// The mean recursion does not need the smoothed covariance, so it is not computed: the
-/// `attitude_cov` and `gyr_bias_sigma_rad_s` of the result are the forward filter's (an upper
-/// bound of the smoothed ones).
-///
-/// Samples the forward filter skipped, initializations and time jumps break the chain: the
-/// smoother restarts from the filtered state there.
-pub fn smooth(
+/// Heading residuals of the magnetometer samples the forward filter used, against the
+/// smoothed attitudes `est`, low-passed forward and backward; true where they exceed
+/// [`Params::offline_mag_outlier_rad`].
+fn mag_outliers(
+    params: Params,
+    samples: &[AhrsSample],
+    est: &[AhrsEstimate],
+) -> Result<Vec<bool>, AhrsError> {
+    let ahrs = Ahrs::new(params)?;
+    let residual: Vec<Option<(f64, f64)>> = samples
+        .iter()
+        .zip(est)
+        .map(|(s, e)| {
+            let m = s.mag_ut.filter(|_| e.status.mag_used)?;
+            Some((s.dt_s, ahrs.heading_residual(&e.q_nb, &m)?))
+        })
+        .collect();
+    // First-order low-pass (gain Δt/(τ + Δt)) run forwards, then backwards over the forward
+    // output: zero phase. Samples without a residual are passed over.
+    let tau = params.offline_mag_outlier_tau_s;
+    let gain = |dt: f64| if tau > 0.0 { dt / (tau + dt) } else { 1.0 };
+    let mut forward_lp = vec![None; samples.len()];
+    let mut state: Option<f64> = None;
+    for (lp, r) in forward_lp.iter_mut().zip(&residual) {
+        if let Some((dt, r)) = *r {
+            let y = state.map_or(r, |y| y + gain(dt) * (r - y));
+            state = Some(y);
+            *lp = Some(y);
+        }
+    }
+    let mut out = vec![false; samples.len()];
+    let mut state: Option<f64> = None;
+    for k in (0..samples.len()).rev() {
+        if let Some(r) = forward_lp[k] {
+            let dt = samples.get(k + 1).map_or(0.0, |s| s.dt_s);
+            let y = state.map_or(r, |y| y + gain(dt) * (r - y));
+            state = Some(y);
+            out[k] = abs(y) > params.offline_mag_outlier_rad;
+        }
+    }
+    Ok(out)
+}
+
+/// The forward filter (offline densities, one Kalman step per sample) and the RTS pass; the
+/// samples marked in `mag_mask` are given to the filter without magnetometer.
+fn forward_backward(
     params: Params,
     use_mag: bool,
     samples: &[AhrsSample],
+    mag_mask: Option<&[bool]>,
 ) -> Result<Vec<AhrsEstimate>, AhrsError> {
     let mut ahrs = new_filter(params, use_mag)?;
     ahrs.offline = true;
@@ -108,11 +144,14 @@ pub fn smooth(
     let mut out = Vec::with_capacity(samples.len());
     let mut preds = Vec::with_capacity(samples.len());
     let mut covs = Vec::with_capacity(samples.len());
-    for s in samples {
+    for (k, s) in samples.iter().enumerate() {
         if let Some(p) = &mut ahrs.prediction {
             p.valid = false;
         }
-        let status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
+        let masked = mag_mask.is_some_and(|m| m[k]);
+        let mag = if masked { None } else { s.mag_ut.as_ref() };
+        let mut status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), mag, s.dt_s);
+        status.mag_disturbed |= masked;
         let mut estimate = AhrsEstimate::of(&ahrs, status);
         estimate.q_nb = ahrs.q_nb();
         out.push(estimate);
@@ -144,6 +183,42 @@ pub fn smooth(
         next = smoothed.unwrap_or((q_f, b_f));
         out[k].q_nb = next.0;
         out[k].gyr_bias_rad_s = next.1;
+    }
+    Ok(out)
+}
+
+/// Offline smoothing: the real-time filter forward, then a Rauch–Tung–Striebel pass backwards
+/// over its stored filtered and predicted states (error-state form): with
+/// C_k = P_k Φ_{k+1}ᵀ (P⁻_{k+1})⁻¹ and the smoothed-minus-predicted error
+/// e_{k+1} = (log(q^s_{k+1} ⊗ (q⁻_{k+1})⁻¹), b^s_{k+1} − b⁻_{k+1}), the smoothed state is
+/// q^s_k = exp(δθ) ⊗ q_k, b^s_k = b_k + δb with (δθ, δb) = C_k e_{k+1}.
+///
+/// With [`Params::offline_mag_outlier_rad`] > 0, the magnetometer heading residuals against
+/// this first solution are low-passed without phase shift (first-order, forward and back,
+/// [`Params::offline_mag_outlier_tau_s`]); the samples where they exceed the threshold are
+/// left out (flagged `mag_disturbed`) and both passes run again.
+///
+/// The mean recursion does not need the smoothed covariance, so it is not computed: the
+/// `attitude_cov` and `gyr_bias_sigma_rad_s` of the result are the forward filter's (an upper
+/// bound of the smoothed ones).
+///
+/// Samples the forward filter skipped, initializations and time jumps break the chain: the
+/// smoother restarts from the filtered state there.
+pub fn smooth(
+    params: Params,
+    use_mag: bool,
+    samples: &[AhrsSample],
+) -> Result<Vec<AhrsEstimate>, AhrsError> {
+    let mut out = forward_backward(params, use_mag, samples, None)?;
+    let n = samples.len();
+    if n == 0 {
+        return Ok(out);
+    }
+    if use_mag && params.offline_mag_outlier_rad > 0.0 {
+        let outliers = mag_outliers(params, samples, &out)?;
+        if outliers.iter().any(|&o| o) {
+            out = forward_backward(params, use_mag, samples, Some(&outliers))?;
+        }
     }
     // Latency compensation with the rate that follows each sample (the next sample's gyro,
     // which integrates the interval after this timestamp).

@@ -63,6 +63,12 @@ pub struct Params {
     pub mag_noise_rad_sqrt_s: f64,
     /// `mag_noise_rad_sqrt_s` for the forward pass of the offline smoother, rad·√s.
     pub offline_mag_noise_rad_sqrt_s: f64,
+    /// Offline smoother: magnetometer samples whose heading residual against the first
+    /// smoothed solution, low-passed over [`Params::offline_mag_outlier_tau_s`], exceeds this
+    /// are left out of a second pass, rad (0: one pass only).
+    pub offline_mag_outlier_rad: f64,
+    /// Time constant of the zero-phase low-pass of the offline heading residuals, s.
+    pub offline_mag_outlier_tau_s: f64,
     /// Relative deviation of the field norm from the learned reference that marks a magnetic
     /// disturbance.
     pub mag_norm_threshold: f64,
@@ -132,6 +138,8 @@ impl Default for Params {
             acc_reject_timeout_s: 5.0,
             mag_noise_rad_sqrt_s: 0.04,
             offline_mag_noise_rad_sqrt_s: 3.5 * deg,
+            offline_mag_outlier_rad: 12.0 * deg,
+            offline_mag_outlier_tau_s: 0.5,
             mag_norm_threshold: 0.1,
             mag_dip_threshold_rad: 10.0 * deg,
             mag_ref_tau_s: 20.0,
@@ -218,6 +226,8 @@ impl Params {
             ),
             ("update_period_s", self.update_period_s),
             ("sensor_latency_s", self.sensor_latency_s),
+            ("offline_mag_outlier_rad", self.offline_mag_outlier_rad),
+            ("offline_mag_outlier_tau_s", self.offline_mag_outlier_tau_s),
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
