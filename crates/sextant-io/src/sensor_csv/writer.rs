@@ -49,9 +49,12 @@ impl NumericCsvWriter<BufWriter<File>> {
         let path = path.as_ref();
         let name = path.display().to_string();
         let file = File::create(path).map_err(|e| io_error(&name, 0, e))?;
-        Self::new(BufWriter::new(file), name, columns)
+        Self::new(BufWriter::with_capacity(WRITE_BUFFER_BYTES, file), name, columns)
     }
 }
+
+/// Buffer of the file writers: large writes keep the system-call count of a long log low.
+const WRITE_BUFFER_BYTES: usize = 256 * 1024;
 
 /// 10^k for k = 0..=19 as u128.
 const POW10_U128: [u128; 20] = {

@@ -196,7 +196,7 @@ impl NavWriter {
     /// Creates `path`.
     pub fn create(path: &Path, point: OutputPoint) -> anyhow::Result<Self> {
         let mut csv = NumericCsvWriter::create(path, &COLUMNS)?.with_decimals(&DECIMALS)?;
-        let (to_writer, rows) = std::sync::mpsc::sync_channel::<Vec<Row>>(4);
+        let (to_writer, rows) = std::sync::mpsc::sync_channel::<Vec<Row>>(16);
         let (give_back, recycled) = std::sync::mpsc::channel::<Vec<Row>>();
         let thread = std::thread::spawn(move || -> anyhow::Result<()> {
             for mut batch in rows {

@@ -77,7 +77,7 @@ impl ThreadedImu {
     where
         F: FnOnce() -> Result<Stream<ImuRecord>, NavInputError> + Send + 'static,
     {
-        let (tx, rx) = std::sync::mpsc::sync_channel(4);
+        let (tx, rx) = std::sync::mpsc::sync_channel(16);
         let (give_back, recycled) = std::sync::mpsc::channel::<Vec<ImuRecord>>();
         std::thread::spawn(move || {
             let mut source = match open() {
