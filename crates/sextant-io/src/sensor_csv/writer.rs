@@ -49,7 +49,11 @@ impl NumericCsvWriter<BufWriter<File>> {
         let path = path.as_ref();
         let name = path.display().to_string();
         let file = File::create(path).map_err(|e| io_error(&name, 0, e))?;
-        Self::new(BufWriter::with_capacity(WRITE_BUFFER_BYTES, file), name, columns)
+        Self::new(
+            BufWriter::with_capacity(WRITE_BUFFER_BYTES, file),
+            name,
+            columns,
+        )
     }
 }
 
