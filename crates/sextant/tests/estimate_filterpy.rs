@@ -9,6 +9,9 @@
 //! redraws sigma points from (x⁻, P⁻) after predicting, as ours does. Tolerance: 1e-9 relative,
 //! measured against the largest element of each vector/matrix.
 
+mod filterpy_support;
+
+use filterpy_support::{close, m, v, TOL};
 use nalgebra::{SMatrix, SVector};
 use serde::Deserialize;
 use sextant::estimate::{
@@ -59,31 +62,6 @@ struct Run {
     wm: Vec<f64>,
 }
 
-fn m<const R: usize, const C: usize>(rows: &[Vec<f64>]) -> SMatrix<f64, R, C> {
-    assert_eq!((rows.len(), rows[0].len()), (R, C));
-    SMatrix::from_fn(|i, j| rows[i][j])
-}
-
-fn v<const R: usize>(values: &[f64]) -> SVector<f64, R> {
-    SVector::from_row_slice(values)
-}
-
-const TOL: f64 = 1e-9;
-
-#[track_caller]
-fn close<const R: usize, const C: usize>(
-    what: &str,
-    step: usize,
-    ours: &SMatrix<f64, R, C>,
-    theirs: &SMatrix<f64, R, C>,
-) {
-    let err = (ours - theirs).amax() / theirs.amax().max(f64::MIN_POSITIVE);
-    assert!(
-        err < TOL,
-        "step {step} {what}: relative error {err:e}\nours {ours}\ntheirs {theirs}"
-    );
-}
-
 fn check_step<const N: usize, const M: usize>(
     k: usize,
     s: &Step,
@@ -91,12 +69,12 @@ fn check_step<const N: usize, const M: usize>(
     inn: &Innovation<M>,
     post: (&SVector<f64, N>, &SMatrix<f64, N, N>),
 ) {
-    close("x⁻", k, prior.0, &v(&s.x_prior));
-    close("P⁻", k, prior.1, &m(&s.p_prior));
-    close("ν", k, &inn.nu, &v(&s.y));
-    close("S", k, &inn.s, &m(&s.s));
-    close("x⁺", k, post.0, &v(&s.x));
-    close("P⁺", k, post.1, &m(&s.p));
+    close("x⁻", &format!("step {k}"), prior.0, &v(&s.x_prior));
+    close("P⁻", &format!("step {k}"), prior.1, &m(&s.p_prior));
+    close("ν", &format!("step {k}"), &inn.nu, &v(&s.y));
+    close("S", &format!("step {k}"), &inn.s, &m(&s.s));
+    close("x⁺", &format!("step {k}"), post.0, &v(&s.x));
+    close("P⁺", &format!("step {k}"), post.1, &m(&s.p));
     if let Some(nis) = s.nis {
         assert!(
             (inn.nis - nis).abs() < TOL * nis.max(1.0),

@@ -9,6 +9,9 @@
 //! the largest element of each vector/matrix (filterpy inverts P⁻ explicitly, we solve with
 //! Cholesky).
 
+mod filterpy_support;
+
+use filterpy_support::{close, m, v};
 use nalgebra::{SMatrix, SVector};
 use serde::Deserialize;
 use sextant::estimate::rts::{
@@ -37,31 +40,6 @@ struct Reference {
     p_smoothed: Vec<Vec<Vec<f64>>>,
 }
 
-fn m<const R: usize, const C: usize>(rows: &[Vec<f64>]) -> SMatrix<f64, R, C> {
-    assert_eq!((rows.len(), rows[0].len()), (R, C));
-    SMatrix::from_fn(|i, j| rows[i][j])
-}
-
-fn v<const R: usize>(values: &[f64]) -> SVector<f64, R> {
-    SVector::from_row_slice(values)
-}
-
-const TOL: f64 = 1e-9;
-
-#[track_caller]
-fn close<const R: usize, const C: usize>(
-    what: &str,
-    k: usize,
-    ours: &SMatrix<f64, R, C>,
-    theirs: &SMatrix<f64, R, C>,
-) {
-    let err = (ours - theirs).amax() / theirs.amax().max(f64::MIN_POSITIVE);
-    assert!(
-        err < TOL,
-        "node {k} {what}: relative error {err:e}\nours {ours}\ntheirs {theirs}"
-    );
-}
-
 /// The forward run: nodes for the smoother and the filter's x⁻, x⁺ per node.
 struct Forward {
     nodes: Vec<RtsNode<4>>,
@@ -81,13 +59,33 @@ fn forward(reference: &Reference) -> Forward {
     for (k, z) in reference.z.iter().enumerate() {
         kf.predict(&f, &q).unwrap();
         let (x_prior, p_prior) = (*kf.x(), *kf.p());
-        close("x⁻", k, &x_prior, &v(&reference.x_prior[k]));
-        close("P⁻", k, &p_prior, &m(&reference.p_prior[k]));
+        close(
+            "x⁻",
+            &format!("node {k}"),
+            &x_prior,
+            &v(&reference.x_prior[k]),
+        );
+        close(
+            "P⁻",
+            &format!("node {k}"),
+            &p_prior,
+            &m(&reference.p_prior[k]),
+        );
         if let Some(z) = z {
             kf.update(&v::<2>(z), &h, &r).unwrap();
         }
-        close("x⁺", k, kf.x(), &v(&reference.x_filtered[k]));
-        close("P⁺", k, kf.p(), &m(&reference.p_filtered[k]));
+        close(
+            "x⁺",
+            &format!("node {k}"),
+            kf.x(),
+            &v(&reference.x_filtered[k]),
+        );
+        close(
+            "P⁺",
+            &format!("node {k}"),
+            kf.p(),
+            &m(&reference.p_filtered[k]),
+        );
         out.nodes.push(RtsNode {
             t_s: reference.dt * (k + 1) as f64,
             phi_from_prev: f,
@@ -129,11 +127,16 @@ fn linear_kf_smoothing_matches_filterpy_rts_smoother() {
         assert_eq!(s.t_s, run.nodes[k].t_s);
         close(
             "x_s",
-            k,
+            &format!("node {k}"),
             &(run.x_post[k] + s.dx_smoothed),
             &v(&reference.x_smoothed[k]),
         );
-        close("P_s", k, &s.p_smoothed, &m(&reference.p_smoothed[k]));
+        close(
+            "P_s",
+            &format!("node {k}"),
+            &s.p_smoothed,
+            &m(&reference.p_smoothed[k]),
+        );
     }
     // The last node is not changed by smoothing; inside the gap the smoother moved the
     // filter's estimate by much more than the tolerance (the comparison is not vacuous).

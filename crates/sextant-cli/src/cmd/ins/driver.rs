@@ -34,6 +34,23 @@ use super::output::{output_position, NavWriter, RowFlags, RowSigmas, TrackCollec
 use super::sources::{self, ImpliedSigmas, Stream};
 use super::{Args, Window};
 
+/// What became of one kind of measurement.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct Counts {
+    /// Read from the input.
+    pub read: u64,
+    /// Used by the filter (including down-weighted ones).
+    pub used: u64,
+    /// Used with an inflated noise (robust down-weighting).
+    pub down_weighted: u64,
+    /// Rejected by the filter's gate or checks.
+    pub rejected: u64,
+    /// Dropped by a `--drop-gnss` window.
+    pub dropped: u64,
+    /// Skipped for their quality (`use_float_fixes = false`).
+    pub skipped: u64,
+}
+
 /// What a run did.
 #[derive(Debug, Default)]
 pub struct Report {
@@ -41,11 +58,10 @@ pub struct Report {
     pub name: String,
     /// IMU samples read.
     pub imu_samples: u64,
-    /// GNSS fixes read / accepted / down-weighted / rejected / dropped by a window / skipped
-    /// for their quality.
-    pub gnss: [u64; 6],
-    /// Headings read / accepted / rejected.
-    pub heading: [u64; 3],
+    /// What became of the GNSS fixes.
+    pub gnss: Counts,
+    /// What became of the dual-antenna headings (`dropped`, `skipped` unused).
+    pub heading: Counts,
     /// Time alignment completed, s, and how heading was found.
     pub aligned: Option<(f64, String)>,
     /// Wall-clock time of the whole run, s.
@@ -66,17 +82,18 @@ impl Report {
             self.imu_samples,
             self.run_time_s,
             self.imu_samples as f64 / self.run_time_s.max(1e-9) / 1e6,
-            g[0],
-            g[1],
-            g[2],
-            g[3],
-            g[4],
-            g[5],
+            g.read,
+            g.used,
+            g.down_weighted,
+            g.rejected,
+            g.dropped,
+            g.skipped,
         );
-        if self.heading[0] > 0 {
+        let h = &self.heading;
+        if h.read > 0 {
             s += &format!(
                 "heading: {} read, {} used, {} rejected\n",
-                self.heading[0], self.heading[1], self.heading[2]
+                h.read, h.used, h.rejected
             );
         }
         match &self.aligned {
@@ -108,14 +125,9 @@ pub fn run(args: &Args, cfg: &Config) -> anyhow::Result<Report> {
         }
     }
     let layout = StateLayout::from_params(&params);
-    let mut report = match layout.n {
-        15 => Pass::<15>::new(args, cfg, params, inputs)?.run()?,
-        18 => Pass::<18>::new(args, cfg, params, inputs)?.run()?,
-        21 => Pass::<21>::new(args, cfg, params, inputs)?.run()?,
-        24 => Pass::<24>::new(args, cfg, params, inputs)?.run()?,
-        27 => Pass::<27>::new(args, cfg, params, inputs)?.run()?,
-        n => bail!("internal: unsupported state dimension {n}"),
-    };
+    let mut report = super::with_state_dimension!(layout.n, N => {
+        run_n::<N>(args, &cfg.settings, params, inputs)?
+    });
     report.run_time_s = start.elapsed().as_secs_f64();
     if !report.tables.is_empty() {
         let rows: Vec<(&str, ErrorTable)> =
@@ -230,7 +242,7 @@ impl TruthCursor {
 struct StoredSample {
     t_s: f64,
     state: NominalState,
-    flags: u8,
+    flags: RowFlags,
 }
 
 /// The smoothed correction between two nodes, compact.
@@ -257,13 +269,12 @@ impl<const N: usize> NodeStore<N> {
     }
 }
 
-/// The forward pass and, with `--smooth`, the smoother's passes, for `N` error states.
-struct Pass<'a, const N: usize> {
-    args: &'a Args,
-    settings: &'a Settings,
-    params: InsParams,
-    inputs: sources::Inputs,
-    report: Report,
+/// The next record of an optional input (`None` without one or at its end).
+fn next_of<T>(stream: &mut Option<Stream<T>>) -> anyhow::Result<Option<T>> {
+    Ok(match stream.as_mut() {
+        Some(s) => s.next_record()?,
+        None => None,
+    })
 }
 
 fn in_windows(t: f64, windows: &[Window]) -> bool {
@@ -367,315 +378,298 @@ impl Decimator {
     }
 }
 
-impl<'a, const N: usize> Pass<'a, N> {
-    fn new(
-        args: &'a Args,
-        cfg: &'a Config,
-        params: InsParams,
-        inputs: sources::Inputs,
-    ) -> anyhow::Result<Self> {
-        let name = inputs.name.clone();
-        Ok(Self {
-            args,
-            settings: &cfg.settings,
-            params,
-            inputs,
-            report: Report {
-                name,
-                ..Report::default()
-            },
+/// The forward pass and, with `--smooth`, the smoother's passes, for `N` error states.
+fn run_n<const N: usize>(
+    args: &Args,
+    settings: &Settings,
+    params: InsParams,
+    inputs: sources::Inputs,
+) -> anyhow::Result<Report> {
+    let sources::Inputs {
+        mut imu,
+        mut gnss,
+        mut heading,
+        implied_sigmas,
+        name,
+        gnss_name,
+        kf_gins: _,
+    } = inputs;
+    let mut report = Report {
+        name,
+        ..Report::default()
+    };
+    let point = settings.output_point;
+    let mut ekf = GnssIns::<N>::new(params).context("filter parameters")?;
+    let forward_path = if args.smooth {
+        args.filter_output.as_deref()
+    } else {
+        Some(args.output.as_path())
+    };
+    let mut nav = forward_path
+        .map(|p| NavWriter::create(p, point))
+        .transpose()?;
+    let mut truth = sources::open_truth(args)?.map(TruthCursor::new);
+    let mut forward_errors = TrajectoryErrors::new();
+    let mut track = args.kml.as_ref().map(|_| TrackCollector::default());
+    let mut decimate = Decimator::new(args.rate_hz);
+    let mut store = if args.smooth {
+        Some(match settings.smoother_store {
+            SmootherStore::Memory => NodeStore::Memory(MemoryStore::<N>::new()),
+            SmootherStore::File => NodeStore::File(TempFileStore::<N>::new()?),
         })
-    }
+    } else {
+        None
+    };
+    let mut samples: Vec<StoredSample> = Vec::new();
+    let latency = params.gnss_latency_s;
+    let mut next_gnss: Option<GnssRecord> = None;
+    let mut next_heading: Option<HeadingRecord> = None;
+    let mut prev_t: Option<f64> = None;
+    let mut pending = RowFlags::default();
+    let mag_on = params.magnetometer != MagnetometerUse::Off;
+    let baseline = settings.heading_baseline_b_m;
 
-    fn run(mut self) -> anyhow::Result<Report> {
-        let args = self.args;
-        let point = self.settings.output_point;
-        let mut ekf = GnssIns::<N>::new(self.params).context("filter parameters")?;
-        let forward_path = if args.smooth {
-            args.filter_output.as_deref()
-        } else {
-            Some(args.output.as_path())
-        };
-        let mut nav = forward_path
-            .map(|p| NavWriter::create(p, point))
-            .transpose()?;
-        let mut truth = sources::open_truth(args)?.map(TruthCursor::new);
-        let mut forward_errors = TrajectoryErrors::new();
-        let mut track = args.kml.as_ref().map(|_| TrackCollector::default());
-        let mut decimate = Decimator::new(args.rate_hz);
-        let mut store = if args.smooth {
-            Some(match self.settings.smoother_store {
-                SmootherStore::Memory => NodeStore::Memory(MemoryStore::<N>::new()),
-                SmootherStore::File => NodeStore::File(TempFileStore::<N>::new()?),
-            })
-        } else {
-            None
-        };
-        let mut samples: Vec<StoredSample> = Vec::new();
-        let latency = self.params.gnss_latency_s;
-        let mut gnss = self.inputs.gnss.take();
-        let mut heading = self.inputs.heading.take();
-        let mut next_gnss: Option<GnssRecord> = None;
-        let mut next_heading: Option<HeadingRecord> = None;
-        let mut prev_t: Option<f64> = None;
-        let mut first_imu: Option<ImuRecord> = None;
-        let mut pending = RowFlags::default();
-        let mag_on = self.params.magnetometer != MagnetometerUse::Off;
-        let baseline = self.settings.heading_baseline_b_m;
-        let mut imu = std::mem::replace(&mut self.inputs.imu, Box::new(Empty));
-
-        while let Some(rec) = imu.next_record()? {
-            self.report.imu_samples += 1;
-            let Some(t0) = prev_t else {
-                prev_t = Some(rec.t_s);
-                first_imu = Some(rec);
-                if let Some(g) = gnss.as_mut() {
-                    next_gnss = g.next_record()?;
-                    if let Some(first) = &next_gnss {
-                        check_same_epoch(first, &rec, &self.inputs.gnss_name, &self.report.name)?;
-                    }
-                }
-                if let Some(h) = heading.as_mut() {
-                    next_heading = h.next_record()?;
-                }
-                // The first sample only starts the clock: its row is unaligned.
-                if store.is_some() {
-                    samples.push(StoredSample {
-                        t_s: rec.t_s,
-                        state: ekf.solution().state,
-                        flags: 0,
-                    });
-                }
-                if decimate.due(rec.t_s) {
-                    if let Some(w) = nav.as_mut() {
-                        w.write(rec.t_s, None, &RowSigmas::unknown(), RowFlags::default())?;
-                    }
-                }
-                continue;
-            };
-            let dt = rec.t_s - t0;
+    while let Some(rec) = imu.next_record()? {
+        report.imu_samples += 1;
+        let Some(t0) = prev_t else {
             prev_t = Some(rec.t_s);
-            let inc = match rec.data {
-                ImuData::Rates {
-                    gyr_rad_s,
-                    acc_m_s2,
-                } => ImuIncrement::from_rates(&gyr_rad_s, &acc_m_s2, dt),
-                ImuData::Increments { dtheta_rad, dv_m_s } => ImuIncrement {
-                    dt_s: dt,
-                    delta_theta_b_rad: dtheta_rad,
-                    delta_v_b_m_s: dv_m_s,
-                },
-            };
-            let status = ekf.imu(rec.t_s, &inc).with_context(|| {
-                format!(
-                    "{}: IMU sample at line {} (t = {} s)",
-                    self.report.name, rec.line, rec.t_s
-                )
-            })?;
-            if status.zupt.is_some_and(|z| z.used()) {
-                pending.zupt = true;
+            next_gnss = next_of(&mut gnss)?;
+            if let Some(first) = &next_gnss {
+                check_same_epoch(first, &rec, &gnss_name, &report.name)?;
             }
-            if mag_on {
-                if let Some(m) = rec.mag_ut {
-                    ekf.magnetometer(rec.t_s, &m);
-                }
-            }
-            while let Some(g) = next_gnss {
-                if g.t_s + latency > rec.t_s {
-                    break;
-                }
-                self.report.gnss[0] += 1;
-                if in_windows(g.t_s, &args.drop_gnss) {
-                    self.report.gnss[4] += 1;
-                } else if !self.settings.use_float_fixes
-                    && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown)
-                {
-                    self.report.gnss[5] += 1;
-                } else {
-                    let o = ekf.gnss(&gnss_measurement(
-                        &g,
-                        g.t_s + latency,
-                        &self.inputs.implied_sigmas,
-                        self.settings,
-                    ));
-                    if o.used() {
-                        self.report.gnss[1] += 1;
-                        pending.gnss_used = true;
-                        if o.main.r_scale > 1.0 {
-                            self.report.gnss[2] += 1;
-                        }
-                    } else if o.rejected() {
-                        self.report.gnss[3] += 1;
-                        pending.gnss_rejected = true;
-                    }
-                }
-                next_gnss = match gnss.as_mut() {
-                    Some(s) => s.next_record()?,
-                    None => None,
-                };
-            }
-            while let Some(h) = next_heading {
-                if h.t_s > rec.t_s {
-                    break;
-                }
-                self.report.heading[0] += 1;
-                let o = ekf.heading(&heading_measurement(&h, baseline));
-                if o.used() {
-                    self.report.heading[1] += 1;
-                } else if o.rejected() {
-                    self.report.heading[2] += 1;
-                }
-                next_heading = match heading.as_mut() {
-                    Some(s) => s.next_record()?,
-                    None => None,
-                };
-            }
-            let sol = ekf.solution();
-            if sol.flags.aligned && self.report.aligned.is_none() {
-                let how = sol
-                    .heading_source
-                    .map_or("unknown".to_string(), |h| format!("{h:?}"));
-                self.report.aligned = Some((rec.t_s, how));
-            }
-            let mut flags = pending;
-            flags.aligned = sol.flags.aligned;
-            flags.gnss_outage = sol.flags.gnss_outage;
-            flags.is_static = sol.flags.static_detected;
-            flags.heading_observable = sol.flags.heading_observable;
-            if let Some(st) = store.as_mut() {
-                while let Some((node, _)) = ekf.take_node_with_state() {
-                    st.push(&node)?;
-                }
+            next_heading = next_of(&mut heading)?;
+            // The first sample only starts the clock: its row is unaligned.
+            if store.is_some() {
                 samples.push(StoredSample {
                     t_s: rec.t_s,
-                    state: sol.state,
-                    flags: flags.pack(),
+                    state: ekf.solution().state,
+                    flags: RowFlags::default(),
                 });
-            }
-            if sol.flags.aligned {
-                if let Some(tc) = truth.as_mut() {
-                    if let Some(r) = tc.at(rec.t_s)? {
-                        forward_errors.push(
-                            &pose_from(&sol.state, &sol.euler, point, rec.t_s),
-                            &r,
-                            sol.flags.gnss_outage,
-                        );
-                    }
-                }
-                if !args.smooth {
-                    if let Some(tr) = track.as_mut() {
-                        let (la, lo, al) = output_position(&sol.state, point);
-                        tr.push(rec.t_s, la, lo, al, rec.t_s > 1e8);
-                    }
-                }
             }
             if decimate.due(rec.t_s) {
                 if let Some(w) = nav.as_mut() {
-                    let state = sol.flags.aligned.then_some((&sol.state, &sol.euler));
-                    let sig = if sol.flags.aligned {
-                        sigmas_of(&sol)
-                    } else {
-                        RowSigmas::unknown()
-                    };
-                    w.write(rec.t_s, state, &sig, flags)?;
+                    w.write(rec.t_s, None, &RowSigmas::unknown(), RowFlags::default())?;
                 }
-                pending = RowFlags::default();
+            }
+            continue;
+        };
+        let dt = rec.t_s - t0;
+        prev_t = Some(rec.t_s);
+        let inc = match rec.data {
+            ImuData::Rates {
+                gyr_rad_s,
+                acc_m_s2,
+            } => ImuIncrement::from_rates(&gyr_rad_s, &acc_m_s2, dt),
+            ImuData::Increments { dtheta_rad, dv_m_s } => ImuIncrement {
+                dt_s: dt,
+                delta_theta_b_rad: dtheta_rad,
+                delta_v_b_m_s: dv_m_s,
+            },
+        };
+        let status = ekf.imu(rec.t_s, &inc).with_context(|| {
+            format!(
+                "{}: IMU sample at line {} (t = {} s)",
+                report.name, rec.line, rec.t_s
+            )
+        })?;
+        if status.zupt.is_some_and(|z| z.used()) {
+            pending.zupt = true;
+        }
+        if mag_on {
+            if let Some(m) = rec.mag_ut {
+                ekf.magnetometer(rec.t_s, &m);
             }
         }
-        if first_imu.is_none() {
-            bail!("{}: no IMU samples", self.report.name);
+        while let Some(g) = next_gnss {
+            if g.t_s + latency > rec.t_s {
+                break;
+            }
+            report.gnss.read += 1;
+            if in_windows(g.t_s, &args.drop_gnss) {
+                report.gnss.dropped += 1;
+            } else if !settings.use_float_fixes
+                && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown)
+            {
+                report.gnss.skipped += 1;
+            } else {
+                let o = ekf.gnss(&gnss_measurement(
+                    &g,
+                    g.t_s + latency,
+                    &implied_sigmas,
+                    settings,
+                ));
+                if o.used() {
+                    report.gnss.used += 1;
+                    pending.gnss_used = true;
+                    if o.main.r_scale > 1.0 {
+                        report.gnss.down_weighted += 1;
+                    }
+                } else if o.rejected() {
+                    report.gnss.rejected += 1;
+                    pending.gnss_rejected = true;
+                }
+            }
+            next_gnss = next_of(&mut gnss)?;
         }
-        if let Some(w) = nav {
-            w.finish()?;
+        while let Some(h) = next_heading {
+            if h.t_s > rec.t_s {
+                break;
+            }
+            report.heading.read += 1;
+            let o = ekf.heading(&heading_measurement(&h, baseline));
+            if o.used() {
+                report.heading.used += 1;
+            } else if o.rejected() {
+                report.heading.rejected += 1;
+            }
+            next_heading = next_of(&mut heading)?;
         }
-        if truth.is_some() {
-            self.report.tables.push(("filter", forward_errors.table()));
+        let sol = ekf.solution();
+        if sol.flags.aligned && report.aligned.is_none() {
+            let how = sol
+                .heading_source
+                .map_or("unknown".to_string(), |h| format!("{h:?}"));
+            report.aligned = Some((rec.t_s, how));
         }
-        if let Some(mut st) = store {
-            if let Some((node, _)) = ekf.finish_node() {
+        let mut flags = pending;
+        flags.aligned = sol.flags.aligned;
+        flags.gnss_outage = sol.flags.gnss_outage;
+        flags.is_static = sol.flags.static_detected;
+        flags.heading_observable = sol.flags.heading_observable;
+        if let Some(st) = store.as_mut() {
+            while let Some((node, _)) = ekf.take_node_with_state() {
                 st.push(&node)?;
             }
-            let spans = backward(&mut st)?;
-            let reopened = sources::open_truth(args)?.map(TruthCursor::new);
-            let table = self.smoothed_output(&samples, &spans, reopened, track.as_mut())?;
-            if let Some(t) = table {
-                self.report.tables.push(("smoother", t));
+            samples.push(StoredSample {
+                t_s: rec.t_s,
+                state: sol.state,
+                flags,
+            });
+        }
+        if sol.flags.aligned {
+            if let Some(tc) = truth.as_mut() {
+                if let Some(r) = tc.at(rec.t_s)? {
+                    forward_errors.push(
+                        &pose_from(&sol.state, &sol.euler, point, rec.t_s),
+                        &r,
+                        sol.flags.gnss_outage,
+                    );
+                }
+            }
+            if !args.smooth {
+                if let Some(tr) = track.as_mut() {
+                    let (la, lo, al) = output_position(&sol.state, point);
+                    tr.push(rec.t_s, la, lo, al, rec.t_s > 1e8);
+                }
             }
         }
-        if let (Some(tr), Some(path)) = (&track, &args.kml) {
-            tr.write(path, &self.report.name)?;
+        if decimate.due(rec.t_s) {
+            if let Some(w) = nav.as_mut() {
+                let state = sol.flags.aligned.then_some((&sol.state, &sol.euler));
+                let sig = if sol.flags.aligned {
+                    sigmas_of(&sol)
+                } else {
+                    RowSigmas::unknown()
+                };
+                w.write(rec.t_s, state, &sig, flags)?;
+            }
+            pending = RowFlags::default();
         }
-        Ok(self.report)
     }
+    if report.imu_samples == 0 {
+        bail!("{}: no IMU samples", report.name);
+    }
+    if let Some(w) = nav {
+        w.finish()?;
+    }
+    if truth.is_some() {
+        report.tables.push(("filter", forward_errors.table()));
+    }
+    if let Some(mut st) = store {
+        if let Some((node, _)) = ekf.finish_node() {
+            st.push(&node)?;
+        }
+        let spans = backward(&mut st)?;
+        let reopened = sources::open_truth(args)?.map(TruthCursor::new);
+        let table = smoothed_output(args, settings, &samples, &spans, reopened, track.as_mut())?;
+        if let Some(t) = table {
+            report.tables.push(("smoother", t));
+        }
+    }
+    if let (Some(tr), Some(path)) = (&track, &args.kml) {
+        tr.write(path, &report.name)?;
+    }
+    Ok(report)
+}
 
-    /// The last pass: smoothed corrections applied to the stored samples, written out.
-    fn smoothed_output(
-        &self,
-        samples: &[StoredSample],
-        spans: &[SmoothedSpan<N>],
-        mut truth: Option<TruthCursor>,
-        mut track: Option<&mut TrackCollector>,
-    ) -> anyhow::Result<Option<ErrorTable>> {
-        let point = self.settings.output_point;
-        let mut nav = NavWriter::create(&self.args.output, point)?;
-        let mut errors = TrajectoryErrors::new();
-        let mut decimate = Decimator::new(self.args.rate_hz);
-        let mut k = 0usize;
-        for s in samples {
-            let t = s.t_s;
-            let flags = RowFlags::unpack(s.flags);
-            while k + 1 < spans.len() && spans[k + 1].t_s <= t {
-                k += 1;
+/// The last pass: smoothed corrections applied to the stored samples, written out.
+fn smoothed_output<const N: usize>(
+    args: &Args,
+    settings: &Settings,
+    samples: &[StoredSample],
+    spans: &[SmoothedSpan<N>],
+    mut truth: Option<TruthCursor>,
+    mut track: Option<&mut TrackCollector>,
+) -> anyhow::Result<Option<ErrorTable>> {
+    let point = settings.output_point;
+    let mut nav = NavWriter::create(&args.output, point)?;
+    let mut errors = TrajectoryErrors::new();
+    let mut decimate = Decimator::new(args.rate_hz);
+    let mut k = 0usize;
+    for s in samples {
+        let t = s.t_s;
+        let flags = s.flags;
+        while k + 1 < spans.len() && spans[k + 1].t_s <= t {
+            k += 1;
+        }
+        let smoothed = match spans.get(k) {
+            Some(sp) if flags.aligned && t >= sp.t_s => {
+                let w = if sp.t_next_s > sp.t_s {
+                    ((t - sp.t_s) / (sp.t_next_s - sp.t_s)).min(1.0)
+                } else {
+                    0.0
+                };
+                let dx = sp.dx + (sp.e_next - sp.dx) * w;
+                let next_sigma = spans.get(k + 1).map_or(sp.sigma, |n| n.sigma);
+                let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w)
+                    + next_sigma.component_mul(&next_sigma) * w;
+                Some((GnssIns::<N>::inject(&s.state, &dx), var.map(f64::sqrt)))
             }
-            let smoothed = match spans.get(k) {
-                Some(sp) if flags.aligned && t >= sp.t_s => {
-                    let w = if sp.t_next_s > sp.t_s {
-                        ((t - sp.t_s) / (sp.t_next_s - sp.t_s)).min(1.0)
-                    } else {
-                        0.0
-                    };
-                    let dx = sp.dx + (sp.e_next - sp.dx) * w;
-                    let next_sigma = spans.get(k + 1).map_or(sp.sigma, |n| n.sigma);
-                    let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w)
-                        + next_sigma.component_mul(&next_sigma) * w;
-                    Some((GnssIns::<N>::inject(&s.state, &dx), var.map(f64::sqrt)))
-                }
-                _ => None,
-            };
-            let euler = smoothed
-                .as_ref()
-                .map(|(st, _)| Euler321::from_quat(&st.q_nb));
-            if let (Some((st, _)), Some(e)) = (&smoothed, &euler) {
-                if let Some(tc) = truth.as_mut() {
-                    if let Some(r) = tc.at(t)? {
-                        errors.push(&pose_from(st, e, point, t), &r, flags.gnss_outage);
-                    }
-                }
-                if let Some(tr) = track.as_deref_mut() {
-                    let (la, lo, al) = output_position(st, point);
-                    tr.push(t, la, lo, al, t > 1e8);
+            _ => None,
+        };
+        let euler = smoothed
+            .as_ref()
+            .map(|(st, _)| Euler321::from_quat(&st.q_nb));
+        if let (Some((st, _)), Some(e)) = (&smoothed, &euler) {
+            if let Some(tc) = truth.as_mut() {
+                if let Some(r) = tc.at(t)? {
+                    errors.push(&pose_from(st, e, point, t), &r, flags.gnss_outage);
                 }
             }
-            if decimate.due(t) {
-                match (&smoothed, &euler) {
-                    (Some((st, sig)), Some(e)) => {
-                        let block = |i: usize| Vector3::new(sig[i], sig[i + 1], sig[i + 2]);
-                        let sigmas = RowSigmas {
-                            pos_ned_m: block(POS),
-                            vel_ned_m_s: block(VEL),
-                            att_ned_rad: block(ATT),
-                            gyro_bias_rad_s: block(BG),
-                            accel_bias_m_s2: block(BA),
-                        };
-                        nav.write(t, Some((st, e)), &sigmas, flags)?
-                    }
-                    _ => nav.write(t, None, &RowSigmas::unknown(), flags)?,
-                }
+            if let Some(tr) = track.as_deref_mut() {
+                let (la, lo, al) = output_position(st, point);
+                tr.push(t, la, lo, al, t > 1e8);
             }
         }
-        nav.finish()?;
-        Ok(truth.map(|_| errors.table()))
+        if decimate.due(t) {
+            match (&smoothed, &euler) {
+                (Some((st, sig)), Some(e)) => {
+                    let block = |i: usize| Vector3::new(sig[i], sig[i + 1], sig[i + 2]);
+                    let sigmas = RowSigmas {
+                        pos_ned_m: block(POS),
+                        vel_ned_m_s: block(VEL),
+                        att_ned_rad: block(ATT),
+                        gyro_bias_rad_s: block(BG),
+                        accel_bias_m_s2: block(BA),
+                    };
+                    nav.write(t, Some((st, e)), &sigmas, flags)?
+                }
+                _ => nav.write(t, None, &RowSigmas::unknown(), flags)?,
+            }
+        }
     }
+    nav.finish()?;
+    Ok(truth.map(|_| errors.table()))
 }
 
 /// The backward RTS pass over the stored nodes, as compact spans in forward order.
@@ -718,13 +712,4 @@ fn check_same_epoch(
         );
     }
     Ok(())
-}
-
-struct Empty;
-
-impl sextant_io::nav_input::RecordSource for Empty {
-    type Item = ImuRecord;
-    fn next_record(&mut self) -> Result<Option<ImuRecord>, sextant_io::nav_input::NavInputError> {
-        Ok(None)
-    }
 }

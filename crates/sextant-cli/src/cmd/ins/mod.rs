@@ -9,6 +9,38 @@
 //! - [`output`]: the navigation CSV columns and the KML track.
 //! - [`errors`]: the `--truth` error table.
 
+/// Evaluates `$body` with the const `$n` bound to the filter's error-state dimension `$dim`
+/// (15, plus 3 per enabled optional block: [`sextant::fusion::ins::StateLayout`]), so that
+/// `GnssIns::<$n>` can be named; an unknown dimension is an error.
+macro_rules! with_state_dimension {
+    ($dim:expr, $n:ident => $body:expr) => {
+        match $dim {
+            15 => {
+                const $n: usize = 15;
+                $body
+            }
+            18 => {
+                const $n: usize = 18;
+                $body
+            }
+            21 => {
+                const $n: usize = 21;
+                $body
+            }
+            24 => {
+                const $n: usize = 24;
+                $body
+            }
+            27 => {
+                const $n: usize = 27;
+                $body
+            }
+            other => anyhow::bail!("internal: unsupported error-state dimension {other}"),
+        }
+    };
+}
+pub(crate) use with_state_dimension;
+
 pub mod config;
 pub mod driver;
 pub mod errors;

@@ -98,8 +98,8 @@ pub struct RowFlags {
 }
 
 impl RowFlags {
-    /// Packs into one byte (for the smoother's stored pass).
-    pub fn pack(self) -> u8 {
+    /// The flag columns, in [`COLUMNS`] order (`aligned` … `heading_observable`).
+    fn columns(self) -> [bool; 7] {
         [
             self.aligned,
             self.gnss_used,
@@ -109,23 +109,6 @@ impl RowFlags {
             self.is_static,
             self.heading_observable,
         ]
-        .iter()
-        .enumerate()
-        .fold(0, |acc, (i, &b)| acc | (u8::from(b) << i))
-    }
-
-    /// Inverse of [`RowFlags::pack`].
-    pub fn unpack(b: u8) -> Self {
-        let bit = |i: u32| b & (1 << i) != 0;
-        Self {
-            aligned: bit(0),
-            gnss_used: bit(1),
-            gnss_rejected: bit(2),
-            gnss_outage: bit(3),
-            zupt: bit(4),
-            is_static: bit(5),
-            heading_observable: bit(6),
-        }
     }
 }
 
@@ -254,17 +237,8 @@ impl NavWriter {
                 r[28 + i] = sigmas.accel_bias_m_s2[i] * M_S2_TO_MG;
             }
         }
-        let f = [
-            flags.aligned,
-            flags.gnss_used,
-            flags.gnss_rejected,
-            flags.gnss_outage,
-            flags.zupt,
-            flags.is_static,
-            flags.heading_observable,
-        ];
-        for (i, b) in f.iter().enumerate() {
-            r[31 + i] = f64::from(u8::from(*b));
+        for (i, b) in flags.columns().into_iter().enumerate() {
+            r[31 + i] = f64::from(u8::from(b));
         }
         self.batch.push(r);
         if self.batch.len() == BATCH_ROWS {

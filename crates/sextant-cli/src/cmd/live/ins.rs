@@ -29,7 +29,6 @@
 
 use std::collections::VecDeque;
 
-use anyhow::bail;
 use nalgebra::Vector3;
 use sextant::fusion::ins::{GnssIns, MagnetometerUse, StateLayout};
 use sextant::ins::ImuIncrement;
@@ -81,14 +80,11 @@ pub fn make_ins(cfg: &Config) -> anyhow::Result<Box<dyn Filter>> {
     if let Some(init) = &cfg.initial_state {
         params.initial_state = Some(initial_state(init, &params)?);
     }
-    Ok(match StateLayout::from_params(&params).n {
-        15 => Box::new(InsFilter::<15>::new(cfg, params)?),
-        18 => Box::new(InsFilter::<18>::new(cfg, params)?),
-        21 => Box::new(InsFilter::<21>::new(cfg, params)?),
-        24 => Box::new(InsFilter::<24>::new(cfg, params)?),
-        27 => Box::new(InsFilter::<27>::new(cfg, params)?),
-        n => bail!("internal: unsupported state dimension {n}"),
-    })
+    Ok(
+        crate::cmd::ins::with_state_dimension!(StateLayout::from_params(&params).n, N => {
+            Box::new(InsFilter::<N>::new(cfg, params)?)
+        }),
+    )
 }
 
 /// A fix waiting for the IMU time to reach its arrival.
