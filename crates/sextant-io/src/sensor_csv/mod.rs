@@ -37,6 +37,7 @@
 //! columns (e.g. navigation results).
 
 mod error;
+mod number_text;
 mod reader;
 mod schema;
 mod writer;

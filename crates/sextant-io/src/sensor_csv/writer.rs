@@ -8,6 +8,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use super::error::{CsvError, CsvErrorKind};
+use super::number_text::NumberText;
 use super::schema::{
     triad_names, AccelUnit, GyroUnit, MagUnit, SensorSchema, SensorUnit, TimeUnit,
 };
@@ -26,6 +27,25 @@ pub struct NumericCsvWriter<W: Write> {
     buf: Vec<u8>,
     /// Per-column formats; empty means all [`ColumnFormat::Shortest`].
     formats: Vec<ColumnFormat>,
+    /// Per column, the last value written and its text (see [`ColumnMemo`]).
+    memos: Vec<ColumnMemo>,
+}
+
+/// The last value of a column and its text. Navigation logs repeat many values bit for bit
+/// from row to row (biases and σ change only at a filter update, flags rarely), and copying
+/// the stored text costs a fraction of formatting it again.
+#[derive(Debug, Clone, Copy)]
+struct ColumnMemo {
+    /// Bits of the value, `None` before the first row.
+    bits: Option<u64>,
+    text: NumberText,
+}
+
+impl ColumnMemo {
+    const EMPTY: Self = Self {
+        bits: None,
+        text: NumberText::EMPTY,
+    };
 }
 
 /// How a [`NumericCsvWriter`] column writes its values.
@@ -60,183 +80,59 @@ impl NumericCsvWriter<BufWriter<File>> {
 /// Buffer of the file writers: large writes keep the system-call count of a long log low.
 const WRITE_BUFFER_BYTES: usize = 256 * 1024;
 
-/// 10^k for k = 0..=19 as u128.
-const POW10_U128: [u128; 20] = {
-    let mut p = [1u128; 20];
-    let mut k = 1;
-    while k < 20 {
-        p[k] = p[k - 1] * 10;
-        k += 1;
-    }
-    p
-};
-
-/// Appends finite `v` with `decimals` decimals, correctly rounded (ties to even) by integer
-/// arithmetic on the exact binary value: v = m·2^e, so v·10^d = m·10^d·2^e, one 128-bit
-/// product and a shift with the remainder compared to one half. Values whose scaled magnitude
-/// exceeds u64 fall back to the standard formatter (same text).
-fn write_fixed(buf: &mut Vec<u8>, v: f64, decimals: u8) {
-    let d = usize::from(decimals);
-    let bits = v.to_bits();
-    let negative = bits >> 63 == 1;
-    let biased = ((bits >> 52) & 0x7ff) as i32;
-    let fraction = bits & ((1 << 52) - 1);
-    let (m, e) = if biased == 0 {
-        (fraction, -1074)
+/// Sets `text` to `v` in `format` (`NaN`, `inf`, `-inf` for the non-finite values). False
+/// for a fixed-decimal value too large for [`NumberText::set_fixed`].
+#[inline]
+fn set_value_text(
+    text: &mut NumberText,
+    v: f64,
+    ryu: &mut ryu::Buffer,
+    format: ColumnFormat,
+) -> bool {
+    if v.is_nan() {
+        text.set_ascii(b"NaN");
+    } else if v.is_infinite() {
+        text.set_ascii(if v > 0.0 { b"inf" } else { b"-inf" });
     } else {
-        (fraction | (1 << 52), biased - 1075)
-    };
-    let product = u128::from(m) * POW10_U128[d];
-    let scaled = if e >= 0 {
-        // Exact integers: at most 64 bits fit the digit writer.
-        (e < 64 && product.leading_zeros() as i32 > e).then(|| product << e)
-    } else {
-        let s = e.unsigned_abs();
-        Some(if s >= 128 {
-            0
-        } else {
-            let q = product >> s;
-            let r = product & ((1u128 << s) - 1);
-            let half = 1u128 << (s - 1);
-            if r > half || (r == half && q & 1 == 1) {
-                q + 1
-            } else {
-                q
-            }
-        })
-    };
-    let Some(q) = scaled.and_then(|q| u64::try_from(q).ok()) else {
-        // Writing into a Vec cannot fail.
-        let _ = write!(buf, "{v:.d$}");
-        return;
-    };
-    // Right to left into a small stage ending at TEXT_END, two digits at a time: the d
-    // decimals (zero-padded), the point, the integer digits (at least one), the sign. Then one
-    // copy of a constant 32 bytes (inlined, no memcpy call) and a truncation to the text.
-    const TEXT_END: usize = 32;
-    let mut stage = [0u8; 2 * TEXT_END];
-    let mut pos = TEXT_END;
-    let mut n = q;
-    let mut left = d;
-    while left >= 2 {
-        pos -= 2;
-        stage[pos..pos + 2].copy_from_slice(pair((n % 100) as usize));
-        n /= 100;
-        left -= 2;
+        match format {
+            ColumnFormat::Fixed(d) => return text.set_fixed(v, d),
+            ColumnFormat::Shortest => text.set_ascii(ryu.format_finite(v).as_bytes()),
+        }
     }
-    if left == 1 {
-        pos -= 1;
-        stage[pos] = b'0' + (n % 10) as u8;
-        n /= 10;
-    }
-    if d > 0 {
-        pos -= 1;
-        stage[pos] = b'.';
-    }
-    while n >= 100 {
-        pos -= 2;
-        stage[pos..pos + 2].copy_from_slice(pair((n % 100) as usize));
-        n /= 100;
-    }
-    if n >= 10 {
-        pos -= 2;
-        stage[pos..pos + 2].copy_from_slice(pair(n as usize));
-    } else {
-        pos -= 1;
-        stage[pos] = b'0' + n as u8;
-    }
-    if negative {
-        pos -= 1;
-        stage[pos] = b'-';
-    }
-    let len = TEXT_END - pos;
-    let start = buf.len();
-    let mut window = [0u8; TEXT_END];
-    window.copy_from_slice(&stage[pos..pos + TEXT_END]);
-    buf.extend_from_slice(&window);
-    buf.truncate(start + len);
-}
-
-/// "00", "01", …, "99".
-const DIGIT_PAIRS: [u8; 200] = {
-    let mut t = [0u8; 200];
-    let mut i = 0;
-    while i < 100 {
-        t[2 * i] = b'0' + (i / 10) as u8;
-        t[2 * i + 1] = b'0' + (i % 10) as u8;
-        i += 1;
-    }
-    t
-};
-
-/// The two digits of `n` < 100.
-#[inline(always)]
-fn pair(n: usize) -> &'static [u8] {
-    &DIGIT_PAIRS[2 * n..2 * n + 2]
+    true
 }
 
 #[cfg(test)]
 mod tests {
-    use super::write_fixed;
-
-    fn fixed(v: f64, d: u8) -> String {
-        let mut buf = Vec::new();
-        write_fixed(&mut buf, v, d);
-        String::from_utf8(buf).unwrap()
-    }
+    use super::{ColumnFormat, NumericCsvWriter};
 
     #[test]
-    fn fixed_decimals_match_std_formatting() {
-        let cases = [
-            0.0,
-            -0.0,
-            0.5,
-            1.5,
-            2.5,
-            0.125,
-            0.375,
-            -0.001,
-            0.045,
-            1e-300,
-            5e-324,
-            47.3769,
-            -105.1471665,
-            1756402239.749,
-            9.80665,
-            123456789.98765432,
-            1e17,
-            1.8e19,
-            3e20,
-            f64::MAX,
-            -f64::MAX,
-            0.1,
-            0.7,
-            99.995,
-            -99.995,
+    fn repeated_values_write_the_same_text_as_fresh_ones() {
+        let mut w = NumericCsvWriter::new(Vec::new(), "memo", &["a", "b", "c"])
+            .unwrap()
+            .with_formats(&[
+                ColumnFormat::Fixed(3),
+                ColumnFormat::Shortest,
+                ColumnFormat::Fixed(0),
+            ])
+            .unwrap();
+        let rows = [
+            [1.5, 0.1, f64::NAN],
+            [1.5, 0.1, f64::NAN],
+            [0.0, 0.1, 1.0],
+            [-0.0, f64::INFINITY, 1.0],
+            [-0.0, f64::INFINITY, 1.0],
+            [1.5, 1e-7, 0.0],
         ];
-        for v in cases {
-            for d in 0..=19u8 {
-                assert_eq!(fixed(v, d), format!("{v:.*}", usize::from(d)), "{v} {d}");
-            }
+        for r in &rows {
+            w.write_row(r).unwrap();
         }
-        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
-        for _ in 0..50_000 {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            let v = f64::from_bits(x);
-            if !v.is_finite() {
-                continue;
-            }
-            let d = (x % 20) as u8;
-            assert_eq!(fixed(v, d), format!("{v:.*}", usize::from(d)), "{v:e} {d}");
-            let small = (x >> 11) as f64 / (1u64 << 53) as f64 * 2e4 - 1e4;
-            assert_eq!(
-                fixed(small, d),
-                format!("{small:.*}", usize::from(d)),
-                "{small} {d}"
-            );
-        }
+        let text = String::from_utf8(w.into_inner().unwrap()).unwrap();
+        assert_eq!(
+            text,
+            "a,b,c\n1.500,0.1,NaN\n1.500,0.1,NaN\n0.000,0.1,1\n-0.000,inf,1\n\
+             -0.000,inf,1\n1.500,1e-7,0\n"
+        );
     }
 }
 
@@ -287,7 +183,9 @@ impl<W: Write> NumericCsvWriter<W> {
             line_no: 0,
             buf: Vec::with_capacity(256),
             formats: Vec::new(),
+            memos: Vec::new(),
         };
+        writer.memos = vec![ColumnMemo::EMPTY; writer.columns.len()];
         let header = writer.columns.join(",");
         writer.buf.extend_from_slice(header.as_bytes());
         writer.end_line()?;
@@ -330,6 +228,7 @@ impl<W: Write> NumericCsvWriter<W> {
             }
         }
         self.formats = formats.to_vec();
+        self.memos.fill(ColumnMemo::EMPTY);
         Ok(self)
     }
 
@@ -388,21 +287,24 @@ impl<W: Write> NumericCsvWriter<W> {
                 continue;
             }
             let Some(&v) = numbers.next() else { break };
-            let text = if v.is_nan() {
-                "NaN"
-            } else if v.is_infinite() {
-                if v > 0.0 {
-                    "inf"
-                } else {
-                    "-inf"
+            let memo = &mut self.memos[i];
+            let bits = v.to_bits();
+            if memo.bits != Some(bits) {
+                let format = self.formats.get(i).copied().unwrap_or_default();
+                if !set_value_text(&mut memo.text, v, &mut ryu, format) {
+                    memo.bits = None;
+                    // Writing into a Vec cannot fail.
+                    let d = if let ColumnFormat::Fixed(d) = format {
+                        d
+                    } else {
+                        0
+                    };
+                    let _ = write!(self.buf, "{v:.*}", usize::from(d));
+                    continue;
                 }
-            } else if let Some(&ColumnFormat::Fixed(d)) = self.formats.get(i) {
-                write_fixed(&mut self.buf, v, d);
-                continue;
-            } else {
-                ryu.format_finite(v)
-            };
-            self.buf.extend_from_slice(text.as_bytes());
+                memo.bits = Some(bits);
+            }
+            memo.text.append_to(&mut self.buf);
         }
         self.end_line()
     }

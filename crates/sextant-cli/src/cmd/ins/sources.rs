@@ -67,7 +67,9 @@ const IMU_BATCH: usize = 4096;
 struct ThreadedImu {
     rx: std::sync::mpsc::Receiver<Result<Vec<ImuRecord>, NavInputError>>,
     give_back: std::sync::mpsc::Sender<Vec<ImuRecord>>,
-    batch: std::vec::IntoIter<ImuRecord>,
+    /// The batch being handed out, from `next` on.
+    batch: Vec<ImuRecord>,
+    next: usize,
     done: bool,
 }
 
@@ -120,7 +122,8 @@ impl ThreadedImu {
         Self {
             rx,
             give_back,
-            batch: Vec::new().into_iter(),
+            batch: Vec::new(),
+            next: 0,
             done: false,
         }
     }
@@ -131,7 +134,8 @@ impl RecordSource for ThreadedImu {
 
     fn next_record(&mut self) -> Result<Option<ImuRecord>, NavInputError> {
         loop {
-            if let Some(r) = self.batch.next() {
+            if let Some(&r) = self.batch.get(self.next) {
+                self.next += 1;
                 return Ok(Some(r));
             }
             if self.done {
@@ -139,9 +143,11 @@ impl RecordSource for ThreadedImu {
             }
             match self.rx.recv() {
                 Ok(Ok(b)) => {
-                    let old = std::mem::replace(&mut self.batch, b.into_iter());
-                    // Hand the emptied allocation back to the reader thread.
-                    let _ = self.give_back.send(old.collect());
+                    let old = std::mem::replace(&mut self.batch, b);
+                    self.next = 0;
+                    // Hand the allocation back to the reader thread (which clears it), so
+                    // that the run reuses a few batches instead of allocating one per batch.
+                    let _ = self.give_back.send(old);
                 }
                 Ok(Err(e)) => {
                     self.done = true;

@@ -213,20 +213,36 @@ pub(crate) fn process_noise_diag<const N: usize>(
     q
 }
 
-/// `A B`, skipping the zero entries of `B` (column-major: each nonzero `B_kj` adds a column
-/// of `A` to column `j`). `F` and `Φ` are block-sparse: about a third of `F`'s entries and
-/// half of `Φ`'s are nonzero for 15 states, and the optional blocks are sparser still.
-fn mul_sparse_right<const N: usize>(
+/// Rows of the navigation errors δr, δv, ψ. They are the only rows of `F`, and so of `Φ`,
+/// with off-diagonal entries: every other state (biases and scale factors, first-order
+/// Gauss–Markov; lever arm and mounting, constant) has a diagonal row.
+const NAV_ROWS: usize = 9;
+
+/// `A B` for an `A` shaped like `F` or `Φ` (rows from [`NAV_ROWS`] on diagonal): the
+/// navigation rows as dense 9-row column sums, the rest as a diagonal scaling. No branch on
+/// the data, so the work is the same for every interval.
+fn mul_nav_structured<const N: usize>(
     a: &SMatrix<f64, N, N>,
     b: &SMatrix<f64, N, N>,
 ) -> SMatrix<f64, N, N> {
+    debug_assert!((NAV_ROWS..N).all(|i| (0..N).all(|k| k == i || a[(i, k)] == 0.0)));
     let mut out = SMatrix::<f64, N, N>::zeros();
-    for j in 0..N {
-        for k in 0..N {
-            let bkj = b[(k, j)];
-            if bkj != 0.0 {
-                out.column_mut(j).axpy(bkj, &a.column(k), 1.0);
+    // Column-major: entry (i, k) of an N×N matrix is element k·N + i of its slice.
+    let a_s = a.as_slice();
+    for (out_col, b_col) in out
+        .as_mut_slice()
+        .chunks_exact_mut(N)
+        .zip(b.as_slice().chunks_exact(N))
+    {
+        let mut nav = [0.0; NAV_ROWS];
+        for (a_col, &b_kj) in a_s.chunks_exact(N).zip(b_col) {
+            for (acc, &a_ik) in nav.iter_mut().zip(&a_col[..NAV_ROWS]) {
+                *acc += a_ik * b_kj;
             }
+        }
+        out_col[..NAV_ROWS].copy_from_slice(&nav);
+        for i in NAV_ROWS..N {
+            out_col[i] = a_s[i * N + i] * b_col[i];
         }
     }
     out
@@ -235,15 +251,16 @@ fn mul_sparse_right<const N: usize>(
 /// `Φ = I + FT + ½(FT)²`.
 pub(crate) fn transition<const N: usize>(f: &SMatrix<f64, N, N>, t: f64) -> SMatrix<f64, N, N> {
     let ft = f * t;
-    let mut phi = mul_sparse_right(&ft, &ft) * 0.5 + ft;
+    let mut phi = mul_nav_structured(&ft, &ft) * 0.5 + ft;
     for i in 0..N {
         phi[(i, i)] += 1.0;
     }
     phi
 }
 
-/// `P ← Φ (P + ½ Q_c T) Φᵀ + ½ Q_c T` (trapezoidal discrete noise), symmetrized, with the
-/// products skipping the zeros of `Φ`: `M = P Φᵀ`, `Φ P Φᵀ = Mᵀ Φᵀ`.
+/// `P ← Φ (P + ½ Q_c T) Φᵀ + ½ Q_c T` (trapezoidal discrete noise), symmetrized. With `P`
+/// symmetric, `P Φᵀ = (Φ P)ᵀ`, so `Φ P Φᵀ = Φ (Φ P)ᵀ`: two products with `Φ` on the left,
+/// where its structure is known ([`mul_nav_structured`]).
 pub(crate) fn propagate_covariance<const N: usize>(
     p: &mut SMatrix<f64, N, N>,
     phi: &SMatrix<f64, N, N>,
@@ -253,9 +270,8 @@ pub(crate) fn propagate_covariance<const N: usize>(
     for i in 0..N {
         p[(i, i)] += 0.5 * q_diag[i] * t;
     }
-    let phi_t = phi.transpose();
-    let m = mul_sparse_right(p, &phi_t);
-    let mut np = mul_sparse_right(&m.transpose(), &phi_t);
+    let phi_p = mul_nav_structured(phi, p);
+    let mut np = mul_nav_structured(phi, &phi_p.transpose());
     for i in 0..N {
         np[(i, i)] += 0.5 * q_diag[i] * t;
     }
@@ -267,4 +283,62 @@ pub(crate) fn propagate_covariance<const N: usize>(
         }
     }
     *p = np;
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::SMatrix;
+
+    /// A matrix shaped like `F` (dense navigation rows, diagonal below) and a symmetric
+    /// positive-definite `P`, from a fixed pseudo-random sequence.
+    fn structured_and_covariance<const N: usize>() -> (SMatrix<f64, N, N>, SMatrix<f64, N, N>) {
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        };
+        let mut f = SMatrix::<f64, N, N>::zeros();
+        for i in 0..N {
+            for k in 0..N {
+                if i < NAV_ROWS || i == k {
+                    f[(i, k)] = next();
+                }
+            }
+        }
+        let mut l = SMatrix::<f64, N, N>::zeros();
+        for v in l.iter_mut() {
+            *v = next();
+        }
+        (f, l * l.transpose() + SMatrix::<f64, N, N>::identity())
+    }
+
+    fn check_against_dense<const N: usize>() {
+        let (f, p0) = structured_and_covariance::<N>();
+        let t = 0.1;
+        let ft = f * t;
+        let phi_dense = SMatrix::<f64, N, N>::identity() + ft + ft * ft * 0.5;
+        let phi = transition(&f, t);
+        assert!((phi - phi_dense).abs().max() < 1e-15, "Φ, N = {N}");
+
+        let q = SVector::<f64, N>::from_fn(|i, _| 0.01 * (i + 1) as f64);
+        let half_q = SMatrix::<f64, N, N>::from_diagonal(&(q * (0.5 * t)));
+        let expected = phi * (p0 + half_q) * phi.transpose() + half_q;
+        let mut p = p0;
+        propagate_covariance(&mut p, &phi, &q, t);
+        let scale = expected.abs().max();
+        assert!((p - expected).abs().max() < 1e-13 * scale, "P, N = {N}");
+        assert_eq!(p, p.transpose(), "symmetric, N = {N}");
+    }
+
+    #[test]
+    fn structured_products_equal_the_dense_ones_for_every_layout() {
+        check_against_dense::<15>();
+        check_against_dense::<18>();
+        check_against_dense::<21>();
+        check_against_dense::<24>();
+        check_against_dense::<27>();
+    }
 }

@@ -1,0 +1,290 @@
+//! The text of one number for the CSV writers, built in a fixed-size stage so that every copy
+//! into a row buffer has a constant length (inlined moves, no `memcpy` call per field).
+//!
+//! Fixed decimals are correctly rounded from the exact binary value (ties to even), the same
+//! text as Rust's `format!("{:.N}", v)`; the digits are produced eight at a time with
+//! SIMD-within-a-register arithmetic on one `u64` instead of a division per digit pair.
+
+/// Bytes of a [`NumberText`] stage: the longest text kept (a sign, 20 integer digits, the
+/// point and 19 decimals: 41 bytes) plus the slack of the fixed-size window copies.
+const STAGE: usize = 64;
+
+/// A number's text, `bytes[..len]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) struct NumberText {
+    bytes: [u8; STAGE],
+    len: u8,
+}
+
+impl NumberText {
+    /// No text.
+    pub(super) const EMPTY: Self = Self {
+        bytes: [0; STAGE],
+        len: 0,
+    };
+
+    /// Sets the text to `s` (at most 64 bytes: the non-finite names and `ryu`'s output, at
+    /// most 24 bytes).
+    pub(super) fn set_ascii(&mut self, s: &[u8]) {
+        self.bytes[..s.len()].copy_from_slice(s);
+        self.len = s.len() as u8;
+    }
+
+    /// Sets the text to finite `v` with `decimals` (≤ 19) decimals. Returns false, leaving
+    /// the text unchanged, when `v · 10^decimals` does not fit a `u64` (the caller then uses
+    /// the standard formatter, whose text is the same).
+    ///
+    /// `v = m · 2^e` exactly, so `v · 10^d = m · 10^d · 2^e`: one 128-bit product and a
+    /// shift, the remainder compared with one half for the rounding.
+    #[inline]
+    pub(super) fn set_fixed(&mut self, v: f64, decimals: u8) -> bool {
+        let d = usize::from(decimals).min(19);
+        let bits = v.to_bits();
+        let negative = bits >> 63 == 1;
+        let biased = ((bits >> 52) & 0x7ff) as i32;
+        let fraction = bits & ((1 << 52) - 1);
+        let (m, e) = if biased == 0 {
+            (fraction, -1074)
+        } else {
+            (fraction | (1 << 52), biased - 1075)
+        };
+        let product = u128::from(m) * u128::from(POW10_U64[d]);
+        let scaled = if e >= 0 {
+            if e >= 64 || product.leading_zeros() as i32 <= e {
+                return false;
+            }
+            product << e
+        } else {
+            let s = e.unsigned_abs();
+            if s >= 128 {
+                0
+            } else {
+                let q = product >> s;
+                let r = product & ((1u128 << s) - 1);
+                let half = 1u128 << (s - 1);
+                q + u128::from(r > half || (r == half && q & 1 == 1))
+            }
+        };
+        let Ok(q) = u64::try_from(scaled) else {
+            return false;
+        };
+        // Stores only, left to right; each may spill zeros or digits past its end, which the
+        // next store or the length cuts off.
+        let (int_part, frac_part) = (q / POW10_U64[d], q % POW10_U64[d]);
+        self.bytes[0] = b'-';
+        let mut pos = self.put_digits(usize::from(negative), int_part);
+        if d > 0 {
+            self.bytes[pos] = b'.';
+            pos = self.put_padded(pos + 1, frac_part, d);
+        }
+        self.len = pos as u8;
+        true
+    }
+
+    /// Writes the digits of `n` (at least one) at `pos`; returns the end.
+    #[inline(always)]
+    fn put_digits(&mut self, pos: usize, n: u64) -> usize {
+        let lead = |n: u64| {
+            let k = digit_count(n).max(1);
+            (eight_digits(n as u32) >> (8 * (8 - k)), k)
+        };
+        if n < 100_000_000 {
+            let (w, k) = lead(n);
+            self.put8(pos, w);
+            pos + k
+        } else if n < 10u64.pow(16) {
+            let (w, k) = lead(n / 100_000_000);
+            self.put8(pos, w);
+            self.put8(pos + k, eight_digits((n % 100_000_000) as u32));
+            pos + k + 8
+        } else {
+            let (w, k) = lead(n / 10u64.pow(16));
+            let low = n % 10u64.pow(16);
+            self.put8(pos, w);
+            self.put8(pos + k, eight_digits((low / 100_000_000) as u32));
+            self.put8(pos + k + 8, eight_digits((low % 100_000_000) as u32));
+            pos + k + 16
+        }
+    }
+
+    /// Writes exactly `d` (1..=19) digits of `n` < 10^d, zero-padded, at `pos`; returns the end.
+    #[inline(always)]
+    fn put_padded(&mut self, pos: usize, n: u64, d: usize) -> usize {
+        if d <= 8 {
+            self.put8(pos, eight_digits(n as u32) >> (8 * (8 - d)));
+        } else if d <= 16 {
+            self.put8(
+                pos,
+                eight_digits((n / 100_000_000) as u32) >> (8 * (16 - d)),
+            );
+            self.put8(pos + d - 8, eight_digits((n % 100_000_000) as u32));
+        } else {
+            let low = n % 10u64.pow(16);
+            self.put8(
+                pos,
+                eight_digits((n / 10u64.pow(16)) as u32) >> (8 * (24 - d)),
+            );
+            self.put8(pos + d - 16, eight_digits((low / 100_000_000) as u32));
+            self.put8(pos + d - 8, eight_digits((low % 100_000_000) as u32));
+        }
+        pos + d
+    }
+
+    /// Stores the eight bytes of `w` (little-endian: its low byte first) at `pos`.
+    #[inline(always)]
+    fn put8(&mut self, pos: usize, w: u64) {
+        self.bytes[pos..pos + 8].copy_from_slice(&w.to_le_bytes());
+    }
+
+    /// The text.
+    #[cfg(test)]
+    fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..usize::from(self.len)]
+    }
+
+    /// Appends the text to `buf`: one constant-size copy, then a truncation.
+    #[inline(always)]
+    pub(super) fn append_to(&self, buf: &mut Vec<u8>) {
+        let end = buf.len() + usize::from(self.len);
+        buf.extend_from_slice(&self.bytes);
+        buf.truncate(end);
+    }
+}
+
+/// 10^k for k = 0..=19.
+const POW10_U64: [u64; 20] = {
+    let mut p = [1u64; 20];
+    let mut k = 1;
+    while k < 20 {
+        p[k] = p[k - 1] * 10;
+        k += 1;
+    }
+    p
+};
+
+/// Number of decimal digits of `q` (0 for 0): the estimate ⌊bits · log10 2⌋ from the bit
+/// length (1233 / 4096 ≈ log10 2), corrected by one comparison.
+#[inline(always)]
+fn digit_count(q: u64) -> usize {
+    let bits = 64 - q.leading_zeros();
+    let t = ((bits * 1233) >> 12) as usize;
+    t + usize::from(q >= POW10_U64[t])
+}
+
+/// The eight decimal digits of `v` < 10^8 as ASCII, zero-padded, most significant in the low
+/// byte (first in memory when stored little-endian). Two 32-bit
+/// lanes of one `u64` hold the two halves of four digits; each lane is split into pairs with
+/// `x / 100 = (x · 10486) >> 20` (exact for x < 10^4), then each 16-bit pair lane into digits
+/// with `x / 10 = (x · 103) >> 10` (exact for x < 100). No product crosses a lane.
+#[inline(always)]
+fn eight_digits(v: u32) -> u64 {
+    let v = u64::from(v);
+    // Little-endian: the low lane is written first, so it holds the leading four digits.
+    let x = (v / 10_000) | ((v % 10_000) << 32);
+    let hundreds = ((x * 10_486) >> 20) & 0x0000_007F_0000_007F;
+    let x = ((x - hundreds * 100) << 16) | hundreds;
+    let tens = ((x * 103) >> 10) & 0x000F_000F_000F_000F;
+    let x = ((x - tens * 10) << 8) | tens;
+    x | 0x3030_3030_3030_3030
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{digit_count, eight_digits, NumberText};
+
+    fn text(v: f64, d: u8) -> String {
+        let mut t = NumberText::EMPTY;
+        if t.set_fixed(v, d) {
+            String::from_utf8(t.as_bytes().to_vec()).unwrap()
+        } else {
+            format!("{v:.*}", usize::from(d))
+        }
+    }
+
+    #[test]
+    fn eight_digits_match_std_formatting() {
+        let mut x: u32 = 0x9E37_79B9;
+        let values = (0..20_000)
+            .chain((0..8).map(|k| 10u32.pow(k)))
+            .chain((1..9).map(|k| 10u32.pow(k) - 1))
+            .chain((0..200_000).map(|_| {
+                x ^= x << 13;
+                x ^= x >> 17;
+                x ^= x << 5;
+                x % 100_000_000
+            }));
+        for v in values {
+            let got = eight_digits(v).to_le_bytes();
+            assert_eq!(std::str::from_utf8(&got).unwrap(), format!("{v:08}"));
+        }
+    }
+
+    #[test]
+    fn digit_count_at_every_power_of_ten() {
+        assert_eq!(digit_count(0), 0);
+        for k in 0..20u32 {
+            let p = 10u64.pow(k);
+            assert_eq!(digit_count(p), k as usize + 1, "10^{k}");
+            if p > 1 {
+                assert_eq!(digit_count(p - 1), k as usize, "10^{k} − 1");
+            }
+        }
+        assert_eq!(digit_count(u64::MAX), 20);
+    }
+
+    #[test]
+    fn fixed_decimals_match_std_formatting() {
+        let cases = [
+            0.0,
+            -0.0,
+            0.5,
+            1.5,
+            2.5,
+            0.125,
+            0.375,
+            -0.001,
+            0.045,
+            1e-300,
+            5e-324,
+            47.3769,
+            -105.1471665,
+            1756402239.749,
+            9.80665,
+            123456789.98765432,
+            1e17,
+            1.8e19,
+            3e20,
+            f64::MAX,
+            -f64::MAX,
+            0.1,
+            0.7,
+            99.995,
+            -99.995,
+            18446744073709551615.0,
+            9999999999999999.5,
+        ];
+        for v in cases {
+            for d in 0..=19u8 {
+                assert_eq!(text(v, d), format!("{v:.*}", usize::from(d)), "{v} {d}");
+            }
+        }
+        let mut x: u64 = 0x2545_F491_4F6C_DD1D;
+        for _ in 0..50_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if !v.is_finite() {
+                continue;
+            }
+            let d = (x % 20) as u8;
+            assert_eq!(text(v, d), format!("{v:.*}", usize::from(d)), "{v:e} {d}");
+            let small = (x >> 11) as f64 / (1u64 << 53) as f64 * 2e4 - 1e4;
+            assert_eq!(
+                text(small, d),
+                format!("{small:.*}", usize::from(d)),
+                "{small} {d}"
+            );
+        }
+    }
+}
