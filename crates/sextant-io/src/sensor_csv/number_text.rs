@@ -68,9 +68,17 @@ impl NumberText {
         let Ok(q) = u64::try_from(scaled) else {
             return false;
         };
+        // q = ⌊|v|⌋·10^d + decimals, where the decimals can reach 10^d when rounding carries
+        // into the integer part (and ⌊|v|⌋ < 2^64 because q is): no division needed.
+        let unit = POW10_U64[d];
+        let mut int_part = v.abs().trunc() as u64;
+        let mut frac_part = q - int_part * unit;
+        if frac_part >= unit {
+            int_part += 1;
+            frac_part -= unit;
+        }
         // Stores only, left to right; each may spill zeros or digits past its end, which the
         // next store or the length cuts off.
-        let (int_part, frac_part) = (q / POW10_U64[d], q % POW10_U64[d]);
         self.bytes[0] = b'-';
         let mut pos = self.put_digits(usize::from(negative), int_part);
         if d > 0 {
@@ -141,13 +149,64 @@ impl NumberText {
     fn as_bytes(&self) -> &[u8] {
         &self.bytes[..usize::from(self.len)]
     }
+}
 
-    /// Appends the text to `buf`: one constant-size copy, then a truncation.
+/// One CSV line being assembled. The zero-filled buffer is kept at least a stage longer than
+/// the text, so that a [`NumberText`] goes in by one constant-size copy.
+#[derive(Debug)]
+pub(super) struct LineBuffer {
+    bytes: Vec<u8>,
+    len: usize,
+}
+
+impl LineBuffer {
+    pub(super) fn new() -> Self {
+        Self {
+            bytes: vec![0; 1024],
+            len: 0,
+        }
+    }
+
+    /// Makes room for `n` more bytes.
     #[inline(always)]
-    pub(super) fn append_to(&self, buf: &mut Vec<u8>) {
-        let end = buf.len() + usize::from(self.len);
-        buf.extend_from_slice(&self.bytes);
-        buf.truncate(end);
+    fn room(&mut self, n: usize) {
+        if self.len + n > self.bytes.len() {
+            let grown = (self.len + n).max(2 * self.bytes.len());
+            self.bytes.resize(grown, 0);
+        }
+    }
+
+    /// Appends `t`.
+    #[inline(always)]
+    pub(super) fn push_text(&mut self, t: &NumberText) {
+        self.room(STAGE);
+        self.bytes[self.len..self.len + STAGE].copy_from_slice(&t.bytes);
+        self.len += usize::from(t.len);
+    }
+
+    /// Appends one byte.
+    #[inline(always)]
+    pub(super) fn push_byte(&mut self, b: u8) {
+        self.room(1);
+        self.bytes[self.len] = b;
+        self.len += 1;
+    }
+
+    /// Appends `b` (any length).
+    pub(super) fn push_bytes(&mut self, b: &[u8]) {
+        self.room(b.len());
+        self.bytes[self.len..self.len + b.len()].copy_from_slice(b);
+        self.len += b.len();
+    }
+
+    /// The line so far.
+    pub(super) fn as_bytes(&self) -> &[u8] {
+        &self.bytes[..self.len]
+    }
+
+    /// Empties the line (the buffer is kept).
+    pub(super) fn clear(&mut self) {
+        self.len = 0;
     }
 }
 

@@ -8,7 +8,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use super::error::{CsvError, CsvErrorKind};
-use super::number_text::NumberText;
+use super::number_text::{LineBuffer, NumberText};
 use super::schema::{
     triad_names, AccelUnit, GyroUnit, MagUnit, SensorSchema, SensorUnit, TimeUnit,
 };
@@ -24,7 +24,7 @@ pub struct NumericCsvWriter<W: Write> {
     file: String,
     columns: Vec<String>,
     line_no: u64,
-    buf: Vec<u8>,
+    buf: LineBuffer,
     /// Per-column formats; empty means all [`ColumnFormat::Shortest`].
     formats: Vec<ColumnFormat>,
     /// Per column, the last value written and its text (see [`ColumnMemo`]).
@@ -181,13 +181,13 @@ impl<W: Write> NumericCsvWriter<W> {
             file,
             columns,
             line_no: 0,
-            buf: Vec::with_capacity(256),
+            buf: LineBuffer::new(),
             formats: Vec::new(),
             memos: Vec::new(),
         };
         writer.memos = vec![ColumnMemo::EMPTY; writer.columns.len()];
         let header = writer.columns.join(",");
-        writer.buf.extend_from_slice(header.as_bytes());
+        writer.buf.push_bytes(header.as_bytes());
         writer.end_line()?;
         Ok(writer)
     }
@@ -280,10 +280,10 @@ impl<W: Write> NumericCsvWriter<W> {
         let mut numbers = values.iter();
         for i in 0..self.columns.len() {
             if i > 0 {
-                self.buf.push(b',');
+                self.buf.push_byte(b',');
             }
             if let Some((_, t)) = text.iter().find(|(c, _)| *c == i) {
-                self.buf.extend_from_slice(t.as_bytes());
+                self.buf.push_bytes(t.as_bytes());
                 continue;
             }
             let Some(&v) = numbers.next() else { break };
@@ -293,26 +293,26 @@ impl<W: Write> NumericCsvWriter<W> {
                 let format = self.formats.get(i).copied().unwrap_or_default();
                 if !set_value_text(&mut memo.text, v, &mut ryu, format) {
                     memo.bits = None;
-                    // Writing into a Vec cannot fail.
                     let d = if let ColumnFormat::Fixed(d) = format {
                         d
                     } else {
                         0
                     };
-                    let _ = write!(self.buf, "{v:.*}", usize::from(d));
+                    self.buf
+                        .push_bytes(format!("{v:.*}", usize::from(d)).as_bytes());
                     continue;
                 }
                 memo.bits = Some(bits);
             }
-            memo.text.append_to(&mut self.buf);
+            self.buf.push_text(&memo.text);
         }
         self.end_line()
     }
 
     fn end_line(&mut self) -> Result<(), CsvError> {
-        self.buf.push(b'\n');
+        self.buf.push_byte(b'\n');
         self.line_no += 1;
-        let result = self.out.write_all(&self.buf);
+        let result = self.out.write_all(self.buf.as_bytes());
         self.buf.clear();
         result.map_err(|e| io_error(&self.file, self.line_no, e))
     }

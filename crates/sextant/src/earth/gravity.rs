@@ -119,13 +119,22 @@ pub fn plumb_bob_gravity_ecef(p: &Ecef) -> Result<Ecef, EarthError> {
 }
 
 fn somigliana(lat_rad: f64) -> f64 {
-    let s2 = sin(lat_rad) * sin(lat_rad);
+    somigliana_from_sin_sq(sin(lat_rad) * sin(lat_rad))
+}
+
+fn somigliana_from_sin_sq(s2: f64) -> f64 {
     GAMMA_EQUATOR_M_S2 * (1.0 + SOMIGLIANA_K * s2) / sqrt(1.0 - ECCENTRICITY_SQ * s2)
 }
 
 fn normal_gravity_valid(lat_rad: f64, alt_m: f64) -> f64 {
-    let s = sin(lat_rad);
+    normal_gravity_from_sin_lat(sin(lat_rad), alt_m)
+}
+
+/// [`normal_gravity`] from the sine of a valid latitude and a finite height.
+#[inline]
+pub(crate) fn normal_gravity_from_sin_lat(s: f64, alt_m: f64) -> f64 {
+    let s2 = s * s;
     let a = SEMI_MAJOR_AXIS_M;
-    let linear = 2.0 / a * (1.0 + FLATTENING + GRAVITY_RATIO_M - 2.0 * FLATTENING * s * s);
-    somigliana(lat_rad) * (1.0 - linear * alt_m + 3.0 * alt_m * alt_m / (a * a))
+    let linear = 2.0 / a * (1.0 + FLATTENING + GRAVITY_RATIO_M - 2.0 * FLATTENING * s2);
+    somigliana_from_sin_sq(s2) * (1.0 - linear * alt_m + 3.0 * alt_m * alt_m / (a * a))
 }

@@ -47,4 +47,6 @@ pub use gravity::{
 };
 pub use local::{c_enu_e, c_ne, LocalTangentPlane};
 pub use radii::Radii;
-pub use rates::{earth_rate_ned, position_rate, transport_rate_ned, PositionRate, OMEGA_IE_E};
+pub use rates::{
+    earth_rate_ned, position_rate, transport_rate_ned, LocalEarth, PositionRate, OMEGA_IE_E,
+};

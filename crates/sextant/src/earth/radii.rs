@@ -38,7 +38,12 @@ impl Radii {
     /// Radii at a latitude already known to be valid.
     #[inline]
     pub(crate) fn at_valid_latitude(lat_rad: f64) -> Self {
-        let s = sin(lat_rad);
+        Self::from_sin_lat(sin(lat_rad))
+    }
+
+    /// Radii from the sine of the geodetic latitude.
+    #[inline]
+    pub(crate) fn from_sin_lat(s: f64) -> Self {
         let w2 = 1.0 - ECCENTRICITY_SQ * s * s;
         let transverse_m = SEMI_MAJOR_AXIS_M / sqrt(w2);
         Self {

@@ -12,9 +12,10 @@
 
 use super::frames::{Ecef, Ned};
 use super::geodetic::Lla;
+use super::gravity::normal_gravity_from_sin_lat;
 use super::radii::Radii;
 use super::wgs84::OMEGA_IE_RAD_S;
-use crate::math::{sin_cos, tan};
+use crate::math::sin_cos;
 
 /// Earth's rotation rate `ω_ie^e` resolved in ECEF, rad/s.
 pub const OMEGA_IE_E: Ecef = Ecef::new(0.0, 0.0, OMEGA_IE_RAD_S);
@@ -22,19 +23,12 @@ pub const OMEGA_IE_E: Ecef = Ecef::new(0.0, 0.0, OMEGA_IE_RAD_S);
 /// Earth's rotation rate `ω_ie^n` resolved in the NED frame at `at`, rad/s.
 pub fn earth_rate_ned(at: &Lla) -> Ned {
     let (s, c) = sin_cos(at.lat_rad());
-    Ned::new(OMEGA_IE_RAD_S * c, 0.0, -OMEGA_IE_RAD_S * s)
+    earth_rate_from(s, c)
 }
 
 /// Transport rate `ω_en^n` (rad/s, NED) for NED velocity `v_ned` (m/s) at `at`.
 pub fn transport_rate_ned(at: &Lla, v_ned: &Ned) -> Ned {
-    let radii = Radii::at(at);
-    let r_n = radii.transverse_m + at.alt_m();
-    let r_m = radii.meridian_m + at.alt_m();
-    Ned::new(
-        v_ned.east() / r_n,
-        -v_ned.north() / r_m,
-        -v_ned.east() * tan(at.lat_rad()) / r_n,
-    )
+    LocalEarth::at(at).transport_rate_ned(v_ned)
 }
 
 /// Rates of change of geodetic latitude, longitude and height.
@@ -50,11 +44,70 @@ pub struct PositionRate {
 
 /// Geodetic position rate for NED velocity `v_ned` (m/s) at `at`.
 pub fn position_rate(at: &Lla, v_ned: &Ned) -> PositionRate {
-    let radii = Radii::at(at);
-    let (_, cos_lat) = sin_cos(at.lat_rad());
-    PositionRate {
-        lat_rad_s: v_ned.north() / (radii.meridian_m + at.alt_m()),
-        lon_rad_s: v_ned.east() / ((radii.transverse_m + at.alt_m()) * cos_lat),
-        alt_m_s: -v_ned.down(),
+    LocalEarth::at(at).position_rate(v_ned)
+}
+
+fn earth_rate_from(sin_lat: f64, cos_lat: f64) -> Ned {
+    Ned::new(OMEGA_IE_RAD_S * cos_lat, 0.0, -OMEGA_IE_RAD_S * sin_lat)
+}
+
+/// The Earth terms a strapdown step needs at one geodetic position — the radii of curvature
+/// plus height, Earth rate, transport and position rates, normal gravity — from a single
+/// `sin_cos` of the latitude (tan φ as sin φ / cos φ), instead of one evaluation per term.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LocalEarth {
+    /// sin φ.
+    pub sin_lat: f64,
+    /// cos φ.
+    pub cos_lat: f64,
+    /// `R_M + h`, m.
+    pub meridian_plus_h_m: f64,
+    /// `R_N + h`, m.
+    pub transverse_plus_h_m: f64,
+    /// Normal gravity `γ(φ, h)`, m/s² (as [`crate::earth::normal_gravity`]).
+    pub gravity_m_s2: f64,
+}
+
+impl LocalEarth {
+    /// The terms at `at`.
+    #[inline]
+    pub fn at(at: &Lla) -> Self {
+        let (s, c) = sin_cos(at.lat_rad());
+        let h = at.alt_m();
+        let radii = Radii::from_sin_lat(s);
+        Self {
+            sin_lat: s,
+            cos_lat: c,
+            meridian_plus_h_m: radii.meridian_m + h,
+            transverse_plus_h_m: radii.transverse_m + h,
+            gravity_m_s2: normal_gravity_from_sin_lat(s, h),
+        }
+    }
+
+    /// Earth rate `ω_ie^n`, rad/s.
+    #[inline]
+    pub fn earth_rate_ned(&self) -> Ned {
+        earth_rate_from(self.sin_lat, self.cos_lat)
+    }
+
+    /// Transport rate `ω_en^n` for NED velocity `v_ned`, rad/s.
+    #[inline]
+    pub fn transport_rate_ned(&self, v_ned: &Ned) -> Ned {
+        let r_n = self.transverse_plus_h_m;
+        Ned::new(
+            v_ned.east() / r_n,
+            -v_ned.north() / self.meridian_plus_h_m,
+            -v_ned.east() * self.sin_lat / (self.cos_lat * r_n),
+        )
+    }
+
+    /// Geodetic position rate for NED velocity `v_ned`.
+    #[inline]
+    pub fn position_rate(&self, v_ned: &Ned) -> PositionRate {
+        PositionRate {
+            lat_rad_s: v_ned.north() / self.meridian_plus_h_m,
+            lon_rad_s: v_ned.east() / (self.transverse_plus_h_m * self.cos_lat),
+            alt_m_s: -v_ned.down(),
+        }
     }
 }

@@ -9,15 +9,15 @@
 //!
 //! 0. **Mid-interval extrapolation.** Latitude, height and velocity at t_{k−½} are
 //!    extrapolated from the last two states, `x_{k−½} = x_{k−1} + (x_{k−1} − x_{k−2}) · dt_k /
-//!    (2 dt_{k−1})` (the first step after a reset uses `x_{k−1}`), and `ω_ie^n`
-//!    ([`earth_rate_ned`]), `ω_en^n` ([`transport_rate_ned`]) and normal gravity `γ`
-//!    ([`normal_gravity`], WGS84) are evaluated there once. `ζ = (ω_ie^n + ω_en^n) dt`.
+//!    (2 dt_{k−1})` (the first step after a reset uses `x_{k−1}`), and `ω_ie^n`, `ω_en^n`,
+//!    normal gravity `γ` (WGS84) and the radii of curvature are evaluated there once
+//!    ([`LocalEarth`], one `sin_cos` of the latitude). `ζ = (ω_ie^n + ω_en^n) dt`.
 //! 1. **Velocity** (eq. 2.25–2.26 in full NED form), with the compensated body increment
 //!    `Δv_k'` resolved in the body frame at t_{k−1}:
 //!    `v_k = v_{k−1} + [I − ½ ζ×] C_nb,k−1 Δv_k' + [γ^n − (2 ω_ie^n + ω_en^n) × v_{k−½}] dt`.
 //! 2. **Position** (eq. 2.27) with the trapezoidal velocity `v̄ = (v_{k−1} + v_k)/2` and the
 //!    curvature at the mid-interval: `(φ, λ, h)_k = (φ, λ, h)_{k−1} + ṗ(v̄) dt`
-//!    ([`position_rate`]).
+//!    ([`LocalEarth::position_rate`]).
 //! 3. **Attitude** (eq. 2.23–2.24): `q_nb,k = exp(−ζ) ⊗ q_nb,k−1 ⊗ exp(φ_k)`, the body
 //!    rotation vector `φ_k` applied by [`crate::attitude::integrate_delta_theta`], then the
 //!    rotation of the navigation frame itself (Earth rate plus transport rate).
@@ -33,7 +33,7 @@ use super::coning_sculling::{coning_correction, rotation_compensation, sculling_
 use super::error::{check_finite3, InsError};
 use super::{Compensation, ImuIncrement, InsState};
 use crate::attitude::integrate_delta_theta;
-use crate::earth::{earth_rate_ned, normal_gravity, position_rate, transport_rate_ned, Lla, Ned};
+use crate::earth::{Lla, LocalEarth, Ned};
 use nalgebra::Quaternion;
 
 /// The part of the previous step the next one needs: its increment (for the two-sample
@@ -120,10 +120,10 @@ impl Mechanization {
             }
             None => (lat0, h0, v0),
         };
-        let mid = Lla::new(lat_x, lon0, h_x)?;
-        let w_ie = earth_rate_ned(&mid).0;
-        let w_en = transport_rate_ned(&mid, &Ned(v_x)).0;
-        let gamma = normal_gravity(lat_x, h_x)?;
+        let earth = LocalEarth::at(&Lla::new(lat_x, lon0, h_x)?);
+        let w_ie = earth.earth_rate_ned().0;
+        let w_en = earth.transport_rate_ned(&Ned(v_x)).0;
+        let gamma = earth.gravity_m_s2;
         let zeta = (w_ie + w_en) * dt;
         let dv_f = state.q_nb * dv_b;
         let dv_f = dv_f - 0.5 * zeta.cross(&dv_f);
@@ -133,7 +133,7 @@ impl Mechanization {
 
         // 2. Position (eq. 2.27): trapezoidal velocity, curvature at the mid-interval.
         let v_bar = 0.5 * (v0 + v1);
-        let rate = position_rate(&mid, &Ned(v_bar));
+        let rate = earth.position_rate(&Ned(v_bar));
         let lla1 = Lla::new(
             lat0 + rate.lat_rad_s * dt,
             lon0 + rate.lon_rad_s * dt,

@@ -550,7 +550,7 @@ fn run_n<const N: usize>(
             if let Some(tc) = truth.as_mut() {
                 if let Some(r) = tc.at(rec.t_s)? {
                     forward_errors.push(
-                        &pose_from(&sol.state, &sol.euler, point, rec.t_s),
+                        &pose_from(&sol.state, &sol.euler(), point, rec.t_s),
                         &r,
                         sol.flags.gnss_outage,
                     );
@@ -565,7 +565,7 @@ fn run_n<const N: usize>(
         }
         if decimate.due(rec.t_s) {
             if let Some(w) = nav.as_mut() {
-                let state = sol.flags.aligned.then_some((&sol.state, &sol.euler));
+                let state = sol.flags.aligned.then_some(&sol.state);
                 let sig = if sol.flags.aligned {
                     sigmas_of(&sol)
                 } else {
@@ -637,13 +637,11 @@ fn smoothed_output<const N: usize>(
             }
             _ => None,
         };
-        let euler = smoothed
-            .as_ref()
-            .map(|(st, _)| Euler321::from_quat(&st.q_nb));
-        if let (Some((st, _)), Some(e)) = (&smoothed, &euler) {
+        if let Some((st, _)) = &smoothed {
             if let Some(tc) = truth.as_mut() {
                 if let Some(r) = tc.at(t)? {
-                    errors.push(&pose_from(st, e, point, t), &r, flags.gnss_outage);
+                    let e = Euler321::from_quat(&st.q_nb);
+                    errors.push(&pose_from(st, &e, point, t), &r, flags.gnss_outage);
                 }
             }
             if let Some(tr) = track.as_deref_mut() {
@@ -652,8 +650,8 @@ fn smoothed_output<const N: usize>(
             }
         }
         if decimate.due(t) {
-            match (&smoothed, &euler) {
-                (Some((st, sig)), Some(e)) => {
+            match &smoothed {
+                Some((st, sig)) => {
                     let block = |i: usize| Vector3::new(sig[i], sig[i + 1], sig[i + 2]);
                     let sigmas = RowSigmas {
                         pos_ned_m: block(POS),
@@ -662,9 +660,9 @@ fn smoothed_output<const N: usize>(
                         gyro_bias_rad_s: block(BG),
                         accel_bias_m_s2: block(BA),
                     };
-                    nav.write(t, Some((st, e)), &sigmas, flags)?
+                    nav.write(t, Some(st), &sigmas, flags)?
                 }
-                _ => nav.write(t, None, &RowSigmas::unknown(), flags)?,
+                None => nav.write(t, None, &RowSigmas::unknown(), flags)?,
             }
         }
     }

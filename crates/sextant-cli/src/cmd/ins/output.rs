@@ -16,7 +16,7 @@
 
 use std::path::Path;
 
-use nalgebra::Vector3;
+use nalgebra::{UnitQuaternion, Vector3};
 use sextant::attitude::Euler321;
 use sextant::fusion::ins::NominalState;
 use sextant_io::export::TrackPoint;
@@ -162,16 +162,76 @@ pub fn output_position(state: &NominalState, point: OutputPoint) -> (f64, f64, f
 /// Rows per batch handed to the formatting thread.
 const BATCH_ROWS: usize = 2048;
 
-type Row = [f64; 38];
+/// One output epoch as the filter hands it over. The writer thread turns it into the
+/// columns, so the attitude's inverse trigonometry and the unit conversions run there, off
+/// the filter's path.
+#[derive(Debug, Clone, Copy)]
+struct NavSample {
+    t_s: f64,
+    /// `None` before alignment.
+    nav: Option<NavFields>,
+    sigmas: RowSigmas,
+    flags: RowFlags,
+}
 
-/// Writes rows of the navigation CSV. Formatting the numbers costs more than the filter, so a
-/// second thread formats and writes while the filter runs: rows go over in batches of
-/// [`BATCH_ROWS`], and the emptied batches come back for reuse (no allocation per row).
+/// The navigation fields of a [`NavSample`].
+#[derive(Debug, Clone, Copy)]
+struct NavFields {
+    /// Output position: latitude, longitude (rad), height (m).
+    lla: (f64, f64, f64),
+    v_ned_m_s: Vector3<f64>,
+    q_nb: UnitQuaternion<f64>,
+    gyro_bias_rad_s: Vector3<f64>,
+    accel_bias_m_s2: Vector3<f64>,
+}
+
+impl NavSample {
+    /// The row in [`COLUMNS`] order and units.
+    fn columns(&self) -> [f64; 38] {
+        let mut r = [f64::NAN; 38];
+        r[0] = self.t_s;
+        if let Some(n) = &self.nav {
+            let e = Euler321::from_quat(&n.q_nb);
+            let sigmas = &self.sigmas;
+            r[1] = n.lla.0.to_degrees();
+            r[2] = n.lla.1.to_degrees();
+            r[3] = n.lla.2;
+            r[4..7].copy_from_slice(n.v_ned_m_s.as_slice());
+            r[7] = e.roll_rad().to_degrees();
+            r[8] = e.pitch_rad().to_degrees();
+            r[9] = e.yaw_rad().to_degrees();
+            let (sy, cy) = e.yaw_rad().sin_cos();
+            let a = &sigmas.att_ned_rad;
+            let roll = ((cy * a.x).powi(2) + (sy * a.y).powi(2)).sqrt();
+            let pitch = ((sy * a.x).powi(2) + (cy * a.y).powi(2)).sqrt();
+            r[10..13].copy_from_slice(sigmas.pos_ned_m.as_slice());
+            r[13..16].copy_from_slice(sigmas.vel_ned_m_s.as_slice());
+            r[16] = roll.to_degrees();
+            r[17] = pitch.to_degrees();
+            r[18] = a.z.to_degrees();
+            for i in 0..3 {
+                r[19 + i] = n.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
+                r[22 + i] = n.accel_bias_m_s2[i] * M_S2_TO_MG;
+                r[25 + i] = sigmas.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
+                r[28 + i] = sigmas.accel_bias_m_s2[i] * M_S2_TO_MG;
+            }
+        }
+        for (i, b) in self.flags.columns().into_iter().enumerate() {
+            r[31 + i] = f64::from(u8::from(b));
+        }
+        r
+    }
+}
+
+/// Writes rows of the navigation CSV. Formatting the numbers costs about as much as the
+/// filter, so a second thread formats and writes while the filter runs: samples go over in
+/// batches of [`BATCH_ROWS`], and the emptied batches come back for reuse (no allocation per
+/// row).
 pub struct NavWriter {
     point: OutputPoint,
-    batch: Vec<Row>,
-    to_writer: Option<std::sync::mpsc::SyncSender<Vec<Row>>>,
-    recycled: std::sync::mpsc::Receiver<Vec<Row>>,
+    batch: Vec<NavSample>,
+    to_writer: Option<std::sync::mpsc::SyncSender<Vec<NavSample>>>,
+    recycled: std::sync::mpsc::Receiver<Vec<NavSample>>,
     thread: Option<std::thread::JoinHandle<anyhow::Result<()>>>,
 }
 
@@ -179,12 +239,12 @@ impl NavWriter {
     /// Creates `path`.
     pub fn create(path: &Path, point: OutputPoint) -> anyhow::Result<Self> {
         let mut csv = NumericCsvWriter::create(path, &COLUMNS)?.with_decimals(&DECIMALS)?;
-        let (to_writer, rows) = std::sync::mpsc::sync_channel::<Vec<Row>>(16);
-        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<Row>>();
+        let (to_writer, samples) = std::sync::mpsc::sync_channel::<Vec<NavSample>>(16);
+        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<NavSample>>();
         let thread = std::thread::spawn(move || -> anyhow::Result<()> {
-            for mut batch in rows {
-                for r in &batch {
-                    csv.write_row(r)?;
+            for mut batch in samples {
+                for s in &batch {
+                    csv.write_row(&s.columns())?;
                 }
                 batch.clear();
                 // The receiver is gone only when the writer is being dropped.
@@ -202,45 +262,27 @@ impl NavWriter {
         })
     }
 
-    /// Writes one row; `state` (with the vehicle attitude `e`) is `None` before alignment.
+    /// Writes one row; `state` is `None` before alignment.
     pub fn write(
         &mut self,
         t_s: f64,
-        state: Option<(&NominalState, &Euler321)>,
+        state: Option<&NominalState>,
         sigmas: &RowSigmas,
         flags: RowFlags,
     ) -> anyhow::Result<()> {
-        let mut r = [f64::NAN; 38];
-        r[0] = t_s;
-        if let Some((s, e)) = state {
-            let (lat, lon, alt) = output_position(s, self.point);
-            r[1] = lat.to_degrees();
-            r[2] = lon.to_degrees();
-            r[3] = alt;
-            r[4..7].copy_from_slice(s.v_ned_m_s.as_slice());
-            r[7] = e.roll_rad().to_degrees();
-            r[8] = e.pitch_rad().to_degrees();
-            r[9] = e.yaw_rad().to_degrees();
-            let (sy, cy) = e.yaw_rad().sin_cos();
-            let a = &sigmas.att_ned_rad;
-            let roll = ((cy * a.x).powi(2) + (sy * a.y).powi(2)).sqrt();
-            let pitch = ((sy * a.x).powi(2) + (cy * a.y).powi(2)).sqrt();
-            r[10..13].copy_from_slice(sigmas.pos_ned_m.as_slice());
-            r[13..16].copy_from_slice(sigmas.vel_ned_m_s.as_slice());
-            r[16] = roll.to_degrees();
-            r[17] = pitch.to_degrees();
-            r[18] = a.z.to_degrees();
-            for i in 0..3 {
-                r[19 + i] = s.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
-                r[22 + i] = s.accel_bias_m_s2[i] * M_S2_TO_MG;
-                r[25 + i] = sigmas.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
-                r[28 + i] = sigmas.accel_bias_m_s2[i] * M_S2_TO_MG;
-            }
-        }
-        for (i, b) in flags.columns().into_iter().enumerate() {
-            r[31 + i] = f64::from(u8::from(b));
-        }
-        self.batch.push(r);
+        let nav = state.map(|s| NavFields {
+            lla: output_position(s, self.point),
+            v_ned_m_s: s.v_ned_m_s,
+            q_nb: s.q_nb,
+            gyro_bias_rad_s: s.gyro_bias_rad_s,
+            accel_bias_m_s2: s.accel_bias_m_s2,
+        });
+        self.batch.push(NavSample {
+            t_s,
+            nav,
+            sigmas: *sigmas,
+            flags,
+        });
         if self.batch.len() == BATCH_ROWS {
             self.send()?;
         }

@@ -206,7 +206,7 @@ impl<const N: usize> InsFilter<N> {
     fn solution(&self, t_imu_s: f64) -> NavPoint {
         let sol = self.ekf.solution();
         let (lat, lon, alt) = output_position(&sol.state, self.settings.output_point);
-        let e = &sol.euler;
+        let e = sol.euler();
         let v = sol.state.v_ned_m_s;
         NavPoint {
             t_s: t_imu_s + self.gpst_minus_imu_s.unwrap_or(0.0),

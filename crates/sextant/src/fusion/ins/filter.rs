@@ -69,8 +69,6 @@ pub struct Solution {
     pub t_s: f64,
     /// Nominal state (meaningful only when `flags.aligned`).
     pub state: NominalState,
-    /// Yaw, pitch, roll of the body (vehicle) frame.
-    pub euler: Euler321,
     /// 1-σ of the position, north, east, down, m.
     pub sigma_pos_ned_m: Vector3<f64>,
     /// 1-σ of the velocity, m/s.
@@ -86,6 +84,14 @@ pub struct Solution {
     pub flags: SolutionFlags,
     /// How the heading was initialized (`None` before alignment).
     pub heading_source: Option<HeadingSource>,
+}
+
+impl Solution {
+    /// Yaw, pitch, roll of the body (vehicle) frame (computed on request: the per-sample
+    /// loop of a post-processing run need not pay for the inverse trigonometry).
+    pub fn euler(&self) -> Euler321 {
+        Euler321::from_quat(&self.state.q_nb)
+    }
 }
 
 /// Consecutive-rejection counters, one per measurement kind.
@@ -951,7 +957,6 @@ impl<const N: usize> GnssIns<N> {
         Solution {
             t_s: t,
             state: self.state,
-            euler: Euler321::from_quat(&self.state.q_nb),
             sigma_pos_ned_m: diag3(&self.p, POS),
             sigma_v_ned_m_s: diag3(&self.p, VEL),
             sigma_att_ned_rad: diag3(&self.p, ATT),

@@ -18,8 +18,8 @@
 
 use super::params::{SiParams, StateLayout, ATT, BA, BG, POS, VEL};
 use crate::earth::wgs84::OMEGA_IE_RAD_S;
-use crate::earth::{earth_rate_ned, transport_rate_ned, Lla, Ned, Radii};
-use crate::math::{cos, sin, sqrt, tan};
+use crate::earth::{Lla, LocalEarth, Ned};
+use crate::math::sqrt;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 /// `[v×]`: the cross-product matrix.
@@ -97,15 +97,14 @@ pub(crate) fn system_matrix<const N: usize>(
     let inv_t = if t > 0.0 { 1.0 / t } else { 0.0 };
     let c = sums.c_dt * inv_t;
     let f_n = sums.dv_n * inv_t;
-    let lat = lla.lat_rad();
     let h = lla.alt_m();
-    let r = Radii::at(lla);
-    let rm = r.meridian_m + h;
-    let rn = r.transverse_m + h;
-    let (sl, cl) = (sin(lat), cos(lat));
-    let tl = tan(lat);
-    let w_ie = earth_rate_ned(lla).0;
-    let w_en = transport_rate_ned(lla, &Ned(*v)).0;
+    let earth = LocalEarth::at(lla);
+    let rm = earth.meridian_plus_h_m;
+    let rn = earth.transverse_plus_h_m;
+    let (sl, cl) = (earth.sin_lat, earth.cos_lat);
+    let tl = sl / cl;
+    let w_ie = earth.earth_rate_ned().0;
+    let w_en = earth.transport_rate_ned(&Ned(*v)).0;
     let w_in = w_ie + w_en;
     let (vn, ve, vd) = (v.x, v.y, v.z);
 
@@ -151,8 +150,8 @@ pub(crate) fn system_matrix<const N: usize>(
 
     // Velocity rows.
     let vx = skew(v);
-    let g = crate::earth::normal_gravity(lat, h).unwrap_or(9.80665);
-    let r_geo = sqrt(r.meridian_m * r.transverse_m) + h;
+    let g = earth.gravity_m_s2;
+    let r_geo = sqrt((rm - h) * (rn - h)) + h;
     let mut fvr = vx * (2.0 * die_dr + den_dr);
     fvr[(2, 2)] += 2.0 * g / r_geo;
     put(&mut f, VEL, POS, &fvr);
