@@ -5,6 +5,8 @@
 //! text as Rust's `format!("{:.N}", v)`; the digits are produced eight at a time with
 //! SIMD-within-a-register arithmetic on one `u64` instead of a division per digit pair.
 
+use super::ColumnFormat;
+
 /// Bytes of a [`NumberText`] stage: the longest text kept (a sign, 20 integer digits, the
 /// point and 19 decimals: 41 bytes) plus the slack of the fixed-size window copies.
 const STAGE: usize = 64;
@@ -30,48 +32,14 @@ impl NumberText {
         self.len = s.len() as u8;
     }
 
-    /// Sets the text to finite `v` with `decimals` (≤ 19) decimals. Returns false, leaving
-    /// the text unchanged, when `v · 10^decimals` does not fit a `u64` (the caller then uses
-    /// the standard formatter, whose text is the same).
-    ///
-    /// `v = m · 2^e` exactly, so `v · 10^d = m · 10^d · 2^e`: one 128-bit product and a
-    /// shift, the remainder compared with one half for the rounding.
+    /// Sets the text to a fixed-decimal value from its parts: `|v|`, `q = round(|v| · 10^d)`
+    /// ([`scaled`]) and the sign.
     #[inline]
-    pub(super) fn set_fixed(&mut self, v: f64, decimals: u8) -> bool {
-        let d = usize::from(decimals).min(19);
-        let bits = v.to_bits();
-        let negative = bits >> 63 == 1;
-        let biased = ((bits >> 52) & 0x7ff) as i32;
-        let fraction = bits & ((1 << 52) - 1);
-        let (m, e) = if biased == 0 {
-            (fraction, -1074)
-        } else {
-            (fraction | (1 << 52), biased - 1075)
-        };
-        let product = u128::from(m) * u128::from(POW10_U64[d]);
-        let scaled = if e >= 0 {
-            if e >= 64 || product.leading_zeros() as i32 <= e {
-                return false;
-            }
-            product << e
-        } else {
-            let s = e.unsigned_abs();
-            if s >= 128 {
-                0
-            } else {
-                let q = product >> s;
-                let r = product & ((1u128 << s) - 1);
-                let half = 1u128 << (s - 1);
-                q + u128::from(r > half || (r == half && q & 1 == 1))
-            }
-        };
-        let Ok(q) = u64::try_from(scaled) else {
-            return false;
-        };
+    fn set_scaled(&mut self, v_abs: f64, q: u64, d: usize, negative: bool) {
         // q = ⌊|v|⌋·10^d + decimals, where the decimals can reach 10^d when rounding carries
         // into the integer part (and ⌊|v|⌋ < 2^64 because q is): no division needed.
         let unit = POW10_U64[d];
-        let mut int_part = v.abs().trunc() as u64;
+        let mut int_part = whole_part(v_abs);
         let mut frac_part = q - int_part * unit;
         if frac_part >= unit {
             int_part += 1;
@@ -86,7 +54,6 @@ impl NumberText {
             pos = self.put_padded(pos + 1, frac_part, d);
         }
         self.len = pos as u8;
-        true
     }
 
     /// Writes the digits of `n` (at least one) at `pos`; returns the end.
@@ -148,6 +115,72 @@ impl NumberText {
     #[cfg(test)]
     fn as_bytes(&self) -> &[u8] {
         &self.bytes[..usize::from(self.len)]
+    }
+}
+
+/// A column's last text and what it was made from: the value's bits and, for fixed
+/// decimals, the rounded scaled value and sign. A navigation log repeats most fields from row
+/// to row — bit for bit (biases, σ between filter updates, flags) or at the printed
+/// resolution (height, velocity, σ rotated by the heading) — and such a field is copied, not
+/// formatted again.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct ColumnText {
+    bits: Option<u64>,
+    scaled: Option<(u64, bool)>,
+    text: NumberText,
+}
+
+impl ColumnText {
+    /// Nothing written yet.
+    pub(super) const EMPTY: Self = Self {
+        bits: None,
+        scaled: None,
+        text: NumberText::EMPTY,
+    };
+
+    /// Makes the text that of `v` in `format` (`NaN`, `inf`, `-inf` for the non-finite
+    /// values). False, with the column forgotten, for a fixed-decimal value too large for a
+    /// `u64` scaling, which the caller formats with the standard formatter (same text).
+    #[inline(always)]
+    pub(super) fn update(&mut self, v: f64, format: ColumnFormat, ryu: &mut ryu::Buffer) -> bool {
+        self.bits == Some(v.to_bits()) || self.update_changed(v, format, ryu)
+    }
+
+    /// [`ColumnText::update`] for a value whose bits differ from the last one.
+    #[inline(never)]
+    fn update_changed(&mut self, v: f64, format: ColumnFormat, ryu: &mut ryu::Buffer) -> bool {
+        let bits = v.to_bits();
+        match format {
+            ColumnFormat::Fixed(d) if v.is_finite() => {
+                let d = usize::from(d).min(19);
+                let Some(q) = scaled(v, d) else {
+                    *self = Self::EMPTY;
+                    return false;
+                };
+                let key = (q, v.is_sign_negative());
+                if self.scaled != Some(key) {
+                    self.text.set_scaled(v.abs(), q, d, key.1);
+                    self.scaled = Some(key);
+                }
+            }
+            _ => {
+                if v.is_nan() {
+                    self.text.set_ascii(b"NaN");
+                } else if v.is_infinite() {
+                    self.text.set_ascii(if v > 0.0 { b"inf" } else { b"-inf" });
+                } else {
+                    self.text.set_ascii(ryu.format_finite(v).as_bytes());
+                }
+                self.scaled = None;
+            }
+        }
+        self.bits = Some(bits);
+        true
+    }
+
+    /// The current text.
+    pub(super) fn text(&self) -> &NumberText {
+        &self.text
     }
 }
 
@@ -221,6 +254,88 @@ const POW10_U64: [u64; 20] = {
     p
 };
 
+/// `|v| · 10^d` rounded to the nearest integer (ties to even), for finite `v` and d ≤ 19;
+/// `None` when it does not fit a `u64`.
+#[inline]
+fn scaled(v: f64, d: usize) -> Option<u64> {
+    scaled_quick(v, d).or_else(|| scaled_exact(v, d))
+}
+
+/// `|v| · 10^d` rounded to the nearest integer (ties to even) from the exact binary value:
+/// `v = m · 2^e`, so `|v| · 10^d = m · 10^d · 2^e`, one 128-bit product and a shift, the
+/// remainder compared with one half. `None` when the result does not fit a `u64`.
+#[inline]
+fn scaled_exact(v: f64, d: usize) -> Option<u64> {
+    let bits = v.to_bits();
+    let biased = ((bits >> 52) & 0x7ff) as i32;
+    let fraction = bits & ((1 << 52) - 1);
+    let (m, e) = if biased == 0 {
+        (fraction, -1074)
+    } else {
+        (fraction | (1 << 52), biased - 1075)
+    };
+    let product = u128::from(m) * u128::from(POW10_U64[d]);
+    let scaled = if e >= 0 {
+        if e >= 64 || product.leading_zeros() as i32 <= e {
+            return None;
+        }
+        product << e
+    } else {
+        let s = e.unsigned_abs();
+        if s >= 128 {
+            0
+        } else {
+            let q = product >> s;
+            let r = product & ((1u128 << s) - 1);
+            let half = 1u128 << (s - 1);
+            q + u128::from(r > half || (r == half && q & 1 == 1))
+        }
+    };
+    u64::try_from(scaled).ok()
+}
+
+/// [`scaled_exact`]'s result from the floating-point product `y = fl(|v| · 10^d)` when that
+/// is certain: below 2^40 the product is within 2^-13 of the exact value, so a `y` farther
+/// than 2^-12 from the nearest half-integer rounds like the exact value (the ties and
+/// near-ties, and larger values, return `None` and take the exact path).
+#[inline(always)]
+fn scaled_quick(v: f64, d: usize) -> Option<u64> {
+    let y = v.abs() * POW10_F64[d];
+    if y.is_nan() || y >= 1_099_511_627_776.0 {
+        return None;
+    }
+    // Both conversions through i64 (one instruction each on x86-64; y < 2^40).
+    let whole = y as i64;
+    let frac = y - whole as f64;
+    let whole = whole as u64;
+    let off_half = frac - 0.5;
+    if off_half.abs() <= 1.0 / 4096.0 {
+        return None;
+    }
+    Some(whole + u64::from(off_half > 0.0))
+}
+
+/// ⌊a⌋ for 0 ≤ a < 2^64, through the one-instruction i64 conversion when it fits.
+#[inline(always)]
+fn whole_part(a: f64) -> u64 {
+    if a < 9.0e18 {
+        a as i64 as u64
+    } else {
+        a as u64
+    }
+}
+
+/// 10^k for k = 0..=19 as f64 (exact up to 10^22).
+const POW10_F64: [f64; 20] = {
+    let mut p = [1.0; 20];
+    let mut k = 1;
+    while k < 20 {
+        p[k] = p[k - 1] * 10.0;
+        k += 1;
+    }
+    p
+};
+
 /// Number of decimal digits of `q` (0 for 0): the estimate ⌊bits · log10 2⌋ from the bit
 /// length (1233 / 4096 ≈ log10 2), corrected by one comparison.
 #[inline(always)]
@@ -249,12 +364,12 @@ fn eight_digits(v: u32) -> u64 {
 
 #[cfg(test)]
 mod tests {
-    use super::{digit_count, eight_digits, NumberText};
+    use super::{digit_count, eight_digits, ColumnFormat, ColumnText};
 
     fn text(v: f64, d: u8) -> String {
-        let mut t = NumberText::EMPTY;
-        if t.set_fixed(v, d) {
-            String::from_utf8(t.as_bytes().to_vec()).unwrap()
+        let mut t = ColumnText::EMPTY;
+        if t.update(v, ColumnFormat::Fixed(d), &mut ryu::Buffer::new()) {
+            String::from_utf8(t.text().as_bytes().to_vec()).unwrap()
         } else {
             format!("{v:.*}", usize::from(d))
         }

@@ -8,7 +8,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use super::error::{CsvError, CsvErrorKind};
-use super::number_text::{LineBuffer, NumberText};
+use super::number_text::{ColumnText, LineBuffer};
 use super::schema::{
     triad_names, AccelUnit, GyroUnit, MagUnit, SensorSchema, SensorUnit, TimeUnit,
 };
@@ -27,25 +27,8 @@ pub struct NumericCsvWriter<W: Write> {
     buf: LineBuffer,
     /// Per-column formats; empty means all [`ColumnFormat::Shortest`].
     formats: Vec<ColumnFormat>,
-    /// Per column, the last value written and its text (see [`ColumnMemo`]).
-    memos: Vec<ColumnMemo>,
-}
-
-/// The last value of a column and its text. Navigation logs repeat many values bit for bit
-/// from row to row (biases and σ change only at a filter update, flags rarely), and copying
-/// the stored text costs a fraction of formatting it again.
-#[derive(Debug, Clone, Copy)]
-struct ColumnMemo {
-    /// Bits of the value, `None` before the first row.
-    bits: Option<u64>,
-    text: NumberText,
-}
-
-impl ColumnMemo {
-    const EMPTY: Self = Self {
-        bits: None,
-        text: NumberText::EMPTY,
-    };
+    /// Per column, the last value written and its text.
+    memos: Vec<ColumnText>,
 }
 
 /// How a [`NumericCsvWriter`] column writes its values.
@@ -79,28 +62,6 @@ impl NumericCsvWriter<BufWriter<File>> {
 
 /// Buffer of the file writers: large writes keep the system-call count of a long log low.
 const WRITE_BUFFER_BYTES: usize = 256 * 1024;
-
-/// Sets `text` to `v` in `format` (`NaN`, `inf`, `-inf` for the non-finite values). False
-/// for a fixed-decimal value too large for [`NumberText::set_fixed`].
-#[inline]
-fn set_value_text(
-    text: &mut NumberText,
-    v: f64,
-    ryu: &mut ryu::Buffer,
-    format: ColumnFormat,
-) -> bool {
-    if v.is_nan() {
-        text.set_ascii(b"NaN");
-    } else if v.is_infinite() {
-        text.set_ascii(if v > 0.0 { b"inf" } else { b"-inf" });
-    } else {
-        match format {
-            ColumnFormat::Fixed(d) => return text.set_fixed(v, d),
-            ColumnFormat::Shortest => text.set_ascii(ryu.format_finite(v).as_bytes()),
-        }
-    }
-    true
-}
 
 #[cfg(test)]
 mod tests {
@@ -185,7 +146,7 @@ impl<W: Write> NumericCsvWriter<W> {
             formats: Vec::new(),
             memos: Vec::new(),
         };
-        writer.memos = vec![ColumnMemo::EMPTY; writer.columns.len()];
+        writer.memos = vec![ColumnText::EMPTY; writer.columns.len()];
         let header = writer.columns.join(",");
         writer.buf.push_bytes(header.as_bytes());
         writer.end_line()?;
@@ -228,7 +189,7 @@ impl<W: Write> NumericCsvWriter<W> {
             }
         }
         self.formats = formats.to_vec();
-        self.memos.fill(ColumnMemo::EMPTY);
+        self.memos.fill(ColumnText::EMPTY);
         Ok(self)
     }
 
@@ -287,24 +248,19 @@ impl<W: Write> NumericCsvWriter<W> {
                 continue;
             }
             let Some(&v) = numbers.next() else { break };
-            let memo = &mut self.memos[i];
-            let bits = v.to_bits();
-            if memo.bits != Some(bits) {
-                let format = self.formats.get(i).copied().unwrap_or_default();
-                if !set_value_text(&mut memo.text, v, &mut ryu, format) {
-                    memo.bits = None;
-                    let d = if let ColumnFormat::Fixed(d) = format {
-                        d
-                    } else {
-                        0
-                    };
-                    self.buf
-                        .push_bytes(format!("{v:.*}", usize::from(d)).as_bytes());
-                    continue;
-                }
-                memo.bits = Some(bits);
+            let format = self.formats.get(i).copied().unwrap_or_default();
+            let column = &mut self.memos[i];
+            if column.update(v, format, &mut ryu) {
+                self.buf.push_text(column.text());
+            } else {
+                let d = if let ColumnFormat::Fixed(d) = format {
+                    d
+                } else {
+                    0
+                };
+                self.buf
+                    .push_bytes(format!("{v:.*}", usize::from(d)).as_bytes());
             }
-            self.buf.push_text(&memo.text);
         }
         self.end_line()
     }
