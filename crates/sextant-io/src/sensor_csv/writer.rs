@@ -84,6 +84,12 @@ mod tests {
             [-0.0, f64::INFINITY, 1.0],
             [-0.0, f64::INFINITY, 1.0],
             [1.5, 1e-7, 0.0],
+            // Same printed value from other bits, then a changed one, then the sign alone.
+            [1.0001, 1e-7, 0.4],
+            [1.0002, 1e-7, 0.2],
+            [1.0006, 1e-7, 0.6],
+            [-0.0001, 1e-7, -0.4],
+            [0.0001, 1e-7, 0.4],
         ];
         for r in &rows {
             w.write_row(r).unwrap();
@@ -92,7 +98,8 @@ mod tests {
         assert_eq!(
             text,
             "a,b,c\n1.500,0.1,NaN\n1.500,0.1,NaN\n0.000,0.1,1\n-0.000,inf,1\n\
-             -0.000,inf,1\n1.500,1e-7,0\n"
+             -0.000,inf,1\n1.500,1e-7,0\n1.000,1e-7,0\n1.000,1e-7,0\n1.001,1e-7,1\n\
+             -0.000,1e-7,-0\n0.000,1e-7,0\n"
         );
     }
 }
