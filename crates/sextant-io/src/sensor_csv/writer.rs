@@ -202,7 +202,17 @@ impl<W: Write> NumericCsvWriter<W> {
 
     /// Writes one row; `values` must have one value per column.
     pub fn write_row(&mut self, values: &[f64]) -> Result<(), CsvError> {
-        self.write_row_with_text(values, &[])
+        if values.len() != self.columns.len() {
+            return self.write_row_with_text(values, &[]);
+        }
+        let mut ryu = ryu::Buffer::new();
+        for (i, &v) in values.iter().enumerate() {
+            if i > 0 {
+                self.buf.push_byte(b',');
+            }
+            self.push_value(i, v, &mut ryu);
+        }
+        self.end_line()
     }
 
     /// Writes one row in which the columns listed in `text` (column index, text) hold text
@@ -255,21 +265,27 @@ impl<W: Write> NumericCsvWriter<W> {
                 continue;
             }
             let Some(&v) = numbers.next() else { break };
-            let format = self.formats.get(i).copied().unwrap_or_default();
-            let column = &mut self.memos[i];
-            if column.update(v, format, &mut ryu) {
-                self.buf.push_text(column.text());
-            } else {
-                let d = if let ColumnFormat::Fixed(d) = format {
-                    d
-                } else {
-                    0
-                };
-                self.buf
-                    .push_bytes(format!("{v:.*}", usize::from(d)).as_bytes());
-            }
+            self.push_value(i, v, &mut ryu);
         }
         self.end_line()
+    }
+
+    /// Appends value `v` of column `i`.
+    #[inline(always)]
+    fn push_value(&mut self, i: usize, v: f64, ryu: &mut ryu::Buffer) {
+        let format = self.formats.get(i).copied().unwrap_or_default();
+        let column = &mut self.memos[i];
+        if column.update(v, format, ryu) {
+            self.buf.push_text(column.text());
+        } else {
+            let d = if let ColumnFormat::Fixed(d) = format {
+                d
+            } else {
+                0
+            };
+            self.buf
+                .push_bytes(format!("{v:.*}", usize::from(d)).as_bytes());
+        }
     }
 
     fn end_line(&mut self) -> Result<(), CsvError> {
