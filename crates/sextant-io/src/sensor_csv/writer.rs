@@ -52,6 +52,19 @@ impl NumericCsvWriter<BufWriter<File>> {
         let path = path.as_ref();
         let name = path.display().to_string();
         let file = File::create(path).map_err(|e| io_error(&name, 0, e))?;
+        Self::on_file(file, name, columns)
+    }
+
+    /// Truncates the open `file` (named `name` in errors) and writes the header. Opening a
+    /// file without truncating it and handing it here on another thread keeps the
+    /// truncation of a large old output (milliseconds of kernel work) off the caller's path.
+    pub fn on_file<S: AsRef<str>>(
+        file: File,
+        name: impl Into<String>,
+        columns: &[S],
+    ) -> Result<Self, CsvError> {
+        let name = name.into();
+        file.set_len(0).map_err(|e| io_error(&name, 0, e))?;
         Self::new(
             BufWriter::with_capacity(WRITE_BUFFER_BYTES, file),
             name,

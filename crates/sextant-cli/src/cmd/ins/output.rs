@@ -237,11 +237,21 @@ pub struct NavWriter {
 
 impl NavWriter {
     /// Creates `path`.
+    /// Creates `path`; a file already there is truncated on the writer thread, while the
+    /// filter starts.
     pub fn create(path: &Path, point: OutputPoint) -> anyhow::Result<Self> {
-        let mut csv = NumericCsvWriter::create(path, &COLUMNS)?.with_decimals(&DECIMALS)?;
+        let name = path.display().to_string();
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(|e| anyhow::anyhow!("creating {name}: {e}"))?;
         let (to_writer, samples) = std::sync::mpsc::sync_channel::<Vec<NavSample>>(16);
         let (give_back, recycled) = std::sync::mpsc::channel::<Vec<NavSample>>();
         let thread = std::thread::spawn(move || -> anyhow::Result<()> {
+            let mut csv =
+                NumericCsvWriter::on_file(file, name, &COLUMNS)?.with_decimals(&DECIMALS)?;
             for mut batch in samples {
                 for s in &batch {
                     csv.write_row(&s.columns())?;

@@ -62,6 +62,10 @@ fn boxed<T, R: RecordSource<Item = T> + 'static>(r: R) -> Stream<T> {
 /// Records per batch sent from the reading thread.
 const IMU_BATCH: usize = 4096;
 
+/// Records in the first batch: small, so that the filter starts within a fraction of a
+/// millisecond instead of waiting for a whole batch to be parsed.
+const FIRST_IMU_BATCH: usize = 256;
+
 /// The IMU stream read and parsed on its own thread (parsing costs about as much as the filter
 /// step), handed over in batches; an error ends the stream after the records before it.
 struct ThreadedImu {
@@ -89,13 +93,14 @@ impl ThreadedImu {
                     return;
                 }
             };
+            let mut size = FIRST_IMU_BATCH;
             loop {
                 let mut batch = recycled
                     .try_recv()
                     .unwrap_or_else(|_| Vec::with_capacity(IMU_BATCH));
                 batch.clear();
                 let mut failed = None;
-                while batch.len() < IMU_BATCH {
+                while batch.len() < size {
                     match source.next_record() {
                         Ok(Some(r)) => batch.push(r),
                         Ok(None) => break,
@@ -105,7 +110,8 @@ impl ThreadedImu {
                         }
                     }
                 }
-                let last = batch.len() < IMU_BATCH;
+                let last = batch.len() < size;
+                size = IMU_BATCH;
                 // A closed receiver means the run stopped: nothing left to do.
                 if !batch.is_empty() && tx.send(Ok(batch)).is_err() {
                     return;
