@@ -67,7 +67,7 @@ def main():
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
     ap.add_argument("--config", default=os.path.join(here, "gnss-ins-sim.toml"),
                     help="ins.toml passed to both runs (default: bench/gnss-ins/gnss-ins-sim.toml)")
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=7, help="runs per measurement; the fastest counts (default 7)")
     ap.add_argument("--json", help="write all metrics here")
     args = ap.parse_args()
     if not os.path.exists(args.sextant):
