@@ -209,12 +209,23 @@ impl LineBuffer {
         }
     }
 
-    /// Appends `t`.
+    /// Appends `t` and then `separator` (within the same constant-size copy's room).
     #[inline(always)]
-    pub(super) fn push_text(&mut self, t: &NumberText) {
+    pub(super) fn push_text_then(&mut self, t: &NumberText, separator: u8) {
         self.room(STAGE);
+        let end = self.len + usize::from(t.len);
         self.bytes[self.len..self.len + STAGE].copy_from_slice(&t.bytes);
-        self.len += usize::from(t.len);
+        self.bytes[end] = separator;
+        self.len = end + 1;
+    }
+
+    /// Ends a line of fields each followed by a separator: the last separator becomes LF
+    /// (a line without fields gets one).
+    pub(super) fn end_fields(&mut self) {
+        match self.len.checked_sub(1) {
+            Some(last) => self.bytes[last] = b'\n',
+            None => self.push_byte(b'\n'),
+        }
     }
 
     /// Appends one byte.

@@ -169,7 +169,8 @@ impl<W: Write> NumericCsvWriter<W> {
         writer.memos = vec![ColumnText::EMPTY; writer.columns.len()];
         let header = writer.columns.join(",");
         writer.buf.push_bytes(header.as_bytes());
-        writer.end_line()?;
+        writer.buf.push_byte(b'\n');
+        writer.finish_line()?;
         Ok(writer)
     }
 
@@ -220,12 +221,10 @@ impl<W: Write> NumericCsvWriter<W> {
         }
         let mut ryu = ryu::Buffer::new();
         for (i, &v) in values.iter().enumerate() {
-            if i > 0 {
-                self.buf.push_byte(b',');
-            }
-            self.push_value(i, v, &mut ryu);
+            self.push_value_then(i, v, &mut ryu, b',');
         }
-        self.end_line()
+        self.buf.end_fields();
+        self.finish_line()
     }
 
     /// Writes one row in which the columns listed in `text` (column index, text) hold text
@@ -270,26 +269,25 @@ impl<W: Write> NumericCsvWriter<W> {
         let mut ryu = ryu::Buffer::new();
         let mut numbers = values.iter();
         for i in 0..self.columns.len() {
-            if i > 0 {
-                self.buf.push_byte(b',');
-            }
             if let Some((_, t)) = text.iter().find(|(c, _)| *c == i) {
                 self.buf.push_bytes(t.as_bytes());
+                self.buf.push_byte(b',');
                 continue;
             }
             let Some(&v) = numbers.next() else { break };
-            self.push_value(i, v, &mut ryu);
+            self.push_value_then(i, v, &mut ryu, b',');
         }
-        self.end_line()
+        self.buf.end_fields();
+        self.finish_line()
     }
 
-    /// Appends value `v` of column `i`.
+    /// Appends value `v` of column `i`, then `separator`.
     #[inline(always)]
-    fn push_value(&mut self, i: usize, v: f64, ryu: &mut ryu::Buffer) {
+    fn push_value_then(&mut self, i: usize, v: f64, ryu: &mut ryu::Buffer, separator: u8) {
         let format = self.formats.get(i).copied().unwrap_or_default();
         let column = &mut self.memos[i];
         if column.update(v, format, ryu) {
-            self.buf.push_text(column.text());
+            self.buf.push_text_then(column.text(), separator);
         } else {
             let d = if let ColumnFormat::Fixed(d) = format {
                 d
@@ -298,11 +296,12 @@ impl<W: Write> NumericCsvWriter<W> {
             };
             self.buf
                 .push_bytes(format!("{v:.*}", usize::from(d)).as_bytes());
+            self.buf.push_byte(separator);
         }
     }
 
-    fn end_line(&mut self) -> Result<(), CsvError> {
-        self.buf.push_byte(b'\n');
+    /// Writes the finished line (ending in LF) and starts the next.
+    fn finish_line(&mut self) -> Result<(), CsvError> {
         self.line_no += 1;
         let result = self.out.write_all(self.buf.as_bytes());
         self.buf.clear();
