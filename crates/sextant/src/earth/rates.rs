@@ -111,3 +111,34 @@ impl LocalEarth {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::earth::normal_gravity;
+
+    /// The fused terms against each term evaluated on its own from the latitude.
+    #[test]
+    fn local_earth_matches_the_separate_evaluations() {
+        for (lat_deg, alt_m) in [(0.0, 0.0), (32.0, 25.0), (-47.5, 1500.0), (89.9, -30.0)] {
+            let at = Lla::from_degrees(lat_deg, 8.0, alt_m).unwrap();
+            let e = LocalEarth::at(&at);
+            let lat = at.lat_rad();
+            let radii = Radii::at(&at);
+            let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * b.abs().max(1e-300);
+            assert!(close(e.meridian_plus_h_m, radii.meridian_m + alt_m));
+            assert!(close(e.transverse_plus_h_m, radii.transverse_m + alt_m));
+            assert!(close(e.gravity_m_s2, normal_gravity(lat, alt_m).unwrap()));
+            let v = Ned::new(12.0, -7.0, 0.5);
+            let w_en = e.transport_rate_ned(&v);
+            let r_n = radii.transverse_m + alt_m;
+            assert!(close(w_en.north(), -7.0 / r_n));
+            assert!(close(w_en.east(), -12.0 / (radii.meridian_m + alt_m)));
+            assert!(close(w_en.down(), 7.0 * lat.tan() / r_n));
+            let rate = e.position_rate(&v);
+            assert!(close(rate.lon_rad_s, -7.0 / (r_n * lat.cos())));
+            let w_ie = e.earth_rate_ned();
+            assert!(close(w_ie.north(), OMEGA_IE_RAD_S * lat.cos()));
+        }
+    }
+}
