@@ -51,7 +51,13 @@ impl NumericCsvWriter<BufWriter<File>> {
     pub fn create<S: AsRef<str>>(path: impl AsRef<Path>, columns: &[S]) -> Result<Self, CsvError> {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let file = File::create(path).map_err(|e| io_error(&name, 0, e))?;
+        // `on_file` truncates.
+        let file = std::fs::OpenOptions::new()
+            .write(true)
+            .create(true)
+            .truncate(false)
+            .open(path)
+            .map_err(|e| io_error(&name, 0, e))?;
         Self::on_file(file, name, columns)
     }
 

@@ -257,15 +257,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         let ev = match rx.recv_timeout(Duration::from_millis(100)) {
             Ok(ev) => ev,
             Err(mpsc::RecvTimeoutError::Timeout) => {
-                if last_status.elapsed() >= Duration::from_secs(1) {
-                    status(
-                        args,
-                        &mut last_status,
-                        &mut sources,
-                        filter.as_ref(),
-                        &last_solution,
-                    );
-                }
+                status_if_due(
+                    args,
+                    &mut last_status,
+                    &mut sources,
+                    filter.as_ref(),
+                    &last_solution,
+                );
                 continue;
             }
             Err(mpsc::RecvTimeoutError::Disconnected) => break,
@@ -344,15 +342,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             latency.max = latency.max.max(l);
             latency.n += 1;
         }
-        if last_status.elapsed() >= Duration::from_secs(1) {
-            status(
-                args,
-                &mut last_status,
-                &mut sources,
-                filter.as_ref(),
-                &last_solution,
-            );
-        }
+        status_if_due(
+            args,
+            &mut last_status,
+            &mut sources,
+            filter.as_ref(),
+            &last_solution,
+        );
     }
     for out in &mut outputs {
         out.flush()?;
@@ -390,13 +386,17 @@ fn summary(sources: &[SourceState], outputs: &[Output], latency: &Latency, filte
     );
 }
 
-fn status(
+/// Prints the status line (rates since the last one) when a second has passed since it.
+fn status_if_due(
     args: &Args,
     last: &mut Instant,
     sources: &mut [SourceState],
     filter: &dyn Filter,
     sol: &Option<Solution>,
 ) {
+    if last.elapsed() < Duration::from_secs(1) {
+        return;
+    }
     let dt = last.elapsed().as_secs_f64().max(1e-3);
     *last = Instant::now();
     let mut line = String::new();
