@@ -23,7 +23,7 @@ cargo build -q -p sextant-cli
 S=target/debug/sextant
 # A UBX log (pyubx2-generated NAV-PVT among others, with garbage) and the real receiver log.
 inputs=(crates/sextant-io/tests/data/protocols/ubx_pyubx2.ubx)
-for real in ../shared/data/real/rtklibexplorer-walk_0827/gnss_1730.ubx /work/shared/data/real/rtklibexplorer-walk_0827/gnss_1730.ubx; do
+for real in ../shared/data/real/rtklibexplorer-walk_0827/gnss_1730.ubx; do
   [[ -f "$real" ]] && { inputs+=("$real"); break; }
 done
 for in in "${inputs[@]}"; do

@@ -7,7 +7,7 @@ IS-GPS-200 user algorithm (Table 20-IV, relativistic clock term F·e·√A·sin 
 transmission time t = 518400 + k·600 s (GPS week 1316) minus 0.07 s, for every record whose
 |t − toe| ≤ 2 h. Output: crates/sextant-io/tests/data/gnss_sat_positions.json.
 
-Usage: python3 tools/gen_gnss_vectors.py /work/shared/data/gnss/gsi-0759-3040-2005/07590920.05n
+Usage: python3 tools/gen_gnss_vectors.py ../shared/data/gnss/gsi-0759-3040-2005/07590920.05n
 """
 import json
 import sys

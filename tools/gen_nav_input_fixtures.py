@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 import pymap3d
 
-SHARED = Path("/work/shared/data")
+SHARED = Path(__file__).resolve().parent.parent.parent / "shared/data"
 OUT = Path(__file__).resolve().parent.parent / "crates/sextant-io/tests/data/nav_input"
 
 

@@ -23,8 +23,6 @@ from pyubx2 import UBXMessage, UBXReader
 
 OUT = "crates/sextant-io/tests/data/protocols"
 REAL = "../shared/data/real/rtklibexplorer-walk_0827/gnss_1730.ubx"
-if not os.path.exists(REAL):
-    REAL = "/work/shared/data/real/rtklibexplorer-walk_0827/gnss_1730.ubx"
 
 
 def frame(cls, mid, payload):

@@ -7,7 +7,7 @@ columns t_s, lat_deg, lon_deg, alt_m, vn_m_s, ve_m_s, vd_m_s, yaw_deg, pitch_deg
 import os, shutil
 import numpy as np
 
-SRC = "/work/shared/data/gnss-ins-sim"
+SRC = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data", "gnss-ins-sim")
 DST = os.path.join(os.path.dirname(__file__), "..", "crates", "sextant", "tests", "data", "gnss-ins-sim")
 
 for scen in ("dev_city_outage", "dev_climb_turns"):

@@ -94,7 +94,7 @@ def main():
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.normpath(os.path.join(here, "..", ".."))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--data", default="/work/shared/data/broad")
+    ap.add_argument("--data", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data", "broad"))
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
     ap.add_argument("--per-trial", action="store_true")
     ap.add_argument("overrides", nargs="*")

@@ -47,7 +47,7 @@ def calibration_config(exe, path, window, workdir):
 def main():
     root = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--data", default="/work/shared/data/broad")
+    ap.add_argument("--data", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "..", "shared", "data", "broad"))
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
     args = ap.parse_args()
     print("trial | calibration | total / heading / inclination RMSE (deg), real time AHRS")

@@ -7,7 +7,6 @@ cd "$(dirname "$0")/../.."
 BIN=${1:-target/release/sextant}
 [ -x "$BIN" ] || cargo build --release -p sextant-cli
 D=${GNSS_DATA:-../shared/data/gnss/gsi-0759-3040-2005}
-[ -d "$D" ] || D=/work/shared/data/gnss/gsi-0759-3040-2005
 R=$D/rtklib
 REF0759=-3976219.1880,3382371.6059,3652511.1427
 REF3040=-3978241.958,3382840.234,3649900.853

@@ -12,7 +12,7 @@ const FILE: &str = "01_undisturbed_slow_rotation_A.csv";
 
 fn broad_file() -> Option<PathBuf> {
     let beside_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/broad");
-    [beside_repo, PathBuf::from("/work/shared/data/broad")]
+    [beside_repo]
         .into_iter()
         .map(|d| d.join(FILE))
         .find(|p| p.is_file())

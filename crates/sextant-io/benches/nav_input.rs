@@ -13,7 +13,7 @@ use sextant_io::sensor_csv::NumericCsvWriter;
 fn scenario() -> Option<PathBuf> {
     let beside_repo =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/gnss-ins-sim");
-    [beside_repo, PathBuf::from("/work/shared/data/gnss-ins-sim")]
+    [beside_repo]
         .into_iter()
         .map(|d| d.join("dev_city_outage"))
         .find(|p| p.join("time.csv").is_file())
@@ -96,7 +96,8 @@ fn readers(c: &mut Criterion) {
         b.iter(|| drain(KfGinsImuReader::open(&imu_txt).expect("opens")))
     });
     // The walk's IMU in the sensor CSV schema (g and deg/s), through `sensor_csv`.
-    let walk = Path::new("/work/shared/data/real/rtklibexplorer-walk_0827/sextant-csv/imu.csv");
+    let walk = &Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/real/rtklibexplorer-walk_0827/sextant-csv/imu.csv");
     if walk.is_file() {
         let n = drain(ImuCsvReader::open(walk).expect("opens"));
         group.throughput(Throughput::Elements(n));

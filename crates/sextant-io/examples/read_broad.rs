@@ -1,5 +1,5 @@
 //! Times reading every BROAD trial from disk: `cargo run --release -p sextant-io --example
-//! read_broad [DIR]` (default: the shared data beside the repository, or /work/shared).
+//! read_broad [DIR]` (default: the shared data beside the repository, `../shared`).
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -9,9 +9,7 @@ use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let dir = std::env::args_os().nth(1).map(PathBuf::from).or_else(|| {
         let beside = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/broad");
-        [beside, PathBuf::from("/work/shared/data/broad")]
-            .into_iter()
-            .find(|p| p.is_dir())
+        [beside].into_iter().find(|p| p.is_dir())
     });
     let Some(dir) = dir else {
         eprintln!("BROAD data not found; pass its directory as the first argument");

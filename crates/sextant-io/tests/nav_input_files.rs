@@ -7,8 +7,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::Vector3;
 use sextant_io::nav_input::{
-    GnssCsvReader, GnssQuality, GnssRecord, ImuCsvReader, ImuData, PosFormat, PosTimeScale,
-    RecordSource, RtklibPosReader, TruthCsvReader,
+    GeoidSeparation, GnssCsvReader, GnssQuality, GnssRecord, ImuCsvReader, ImuData, PosFormat,
+    PosHeight, PosTimeScale, RecordSource, RtklibPosReader, TruthCsvReader,
 };
 
 fn data(name: &str) -> PathBuf {
@@ -50,8 +50,22 @@ fn close(a: &Vector3<f64>, b: &Vector3<f64>, tol: f64) -> bool {
     (a - b).amax() <= tol
 }
 
+/// The walk's geoid separation N: its `.pos` heights are the receiver's sea-level heights
+/// (NAV-PVT hMSL), its `gnss.csv` heights ellipsoidal, h = H + N with N from the data README.
+const WALK_GEOID_SEPARATION_M: f64 = -21.387;
+
+/// The walk's `.pos`, read with its heights above sea level.
+fn open_walk_pos(path: impl AsRef<Path>) -> RtklibPosReader {
+    RtklibPosReader::open(path)
+        .unwrap()
+        .heights(PosHeight::AboveSeaLevel(GeoidSeparation::ConstantM(
+            WALK_GEOID_SEPARATION_M,
+        )))
+}
+
 /// `.pos` and its CSV conversion agree: time bit for bit (both are the correctly rounded
-/// decimal), position to the .pos's 7 decimals, velocity (ENU → NED) to 1e-4 m/s (the CSV's
+/// decimal), position to the .pos's 7 decimals, height to 1 µm once the geoid separation is
+/// added, velocity (ENU → NED) to 1e-4 m/s (the CSV's
 /// 4 decimals), σ to 1e-4, quality and satellites exactly.
 fn assert_agree(pos: &[GnssRecord], csv: &[GnssRecord]) {
     assert_eq!(pos.len(), csv.len());
@@ -80,7 +94,7 @@ fn assert_agree(pos: &[GnssRecord], csv: &[GnssRecord]) {
 
 #[test]
 fn rtklib_pos_agrees_with_the_walk_csv_row_by_row() {
-    let reader = RtklibPosReader::open(data("walk.pos")).unwrap();
+    let reader = open_walk_pos(data("walk.pos"));
     assert_eq!(reader.time_scale(), PosTimeScale::Gpst);
     assert_eq!(reader.position_format(), PosFormat::LlhDegrees);
     assert!(reader.has_velocity());
@@ -103,9 +117,10 @@ fn rtklib_pos_agrees_with_the_walk_csv_row_by_row() {
     );
     assert_agree(&pos, &csv);
 
-    let shared = Path::new("/work/shared/data/real/rtklibexplorer-walk_0827");
+    let shared = &Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../../shared/data/real/rtklibexplorer-walk_0827");
     if shared.join("gnss_1730_sf.pos").is_file() {
-        let pos = drain(RtklibPosReader::open(shared.join("gnss_1730_sf.pos")).unwrap());
+        let pos = drain(open_walk_pos(shared.join("gnss_1730_sf.pos")));
         let csv = drain(GnssCsvReader::open(shared.join("sextant-csv/gnss.csv")).unwrap());
         assert_eq!(pos.len(), 536);
         assert_agree(&pos, &csv);
@@ -116,6 +131,35 @@ fn rtklib_pos_agrees_with_the_walk_csv_row_by_row() {
             shared.display()
         );
     }
+}
+
+/// Sea-level heights with EGM96: each fix gets N at its own position (the library's NGA-spline
+/// geoid, itself tested against NGA's INTPT values); about −16.19 m at the walk, 5.2 m from the
+/// receiver's coarser model.
+#[test]
+fn rtklib_sea_level_heights_take_the_egm96_separation() {
+    let msl = drain(RtklibPosReader::open(data("walk.pos")).unwrap());
+    let h = drain(
+        RtklibPosReader::open(data("walk.pos"))
+            .unwrap()
+            .heights(PosHeight::AboveSeaLevel(GeoidSeparation::Egm96)),
+    );
+    for (a, b) in msl.iter().zip(&h) {
+        let n = sextant::earth::geoid::undulation(a.lat_deg.to_radians(), a.lon_deg.to_radians())
+            .unwrap();
+        assert_eq!(b.alt_m, a.alt_m + n);
+        assert!((n + 16.19).abs() < 0.01, "{n}");
+    }
+    assert_eq!(
+        RtklibPosReader::open(data("walk.pos"))
+            .unwrap()
+            .heights(PosHeight::Ellipsoidal)
+            .next_record()
+            .unwrap()
+            .unwrap()
+            .alt_m,
+        msl[0].alt_m
+    );
 }
 
 #[test]

@@ -309,7 +309,7 @@ fn kf_gins_errors_name_file_line_and_key() {
 /// outage match the README.
 #[test]
 fn shared_scenarios_read_completely() {
-    let root = Path::new("/work/shared/data/gnss-ins-sim");
+    let root = &Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/gnss-ins-sim");
     if !root.join("dev_city_outage/time.csv").is_file() {
         eprintln!(
             "note: {} not found; shared-scenario test skipped",

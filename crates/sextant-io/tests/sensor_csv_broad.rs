@@ -7,9 +7,7 @@ use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
 
 fn broad_dir() -> Option<PathBuf> {
     let beside_repo = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/broad");
-    [beside_repo, PathBuf::from("/work/shared/data/broad")]
-        .into_iter()
-        .find(|p| p.is_dir())
+    [beside_repo].into_iter().find(|p| p.is_dir())
 }
 
 #[test]

@@ -44,5 +44,5 @@ pub use kf_gins::{
 };
 pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
-pub use rtklib_pos::{PosFormat, PosTimeScale, RtklibPosReader};
+pub use rtklib_pos::{GeoidSeparation, PosFormat, PosHeight, PosTimeScale, RtklibPosReader};
 pub use truth::TruthCsvReader;

@@ -13,6 +13,12 @@
 //! - optional velocity `vn ve vu` (turned into north, east, down) or `vx vy vz` (ECEF, rotated
 //!   into NED) with their σ.
 //!
+//! Heights are ellipsoidal (WGS84) unless the reader is told otherwise: RTKPOST writes
+//! ellipsoidal heights by default, but a receiver's own solution (NAV-PVT's `hMSL`, written by
+//! RTKLIB's converters) is above mean sea level. [`RtklibPosReader::heights`] with
+//! [`PosHeight::AboveSeaLevel`] adds the geoid separation N (h = H + N): the receiver's own N
+//! when the file's source states it, or EGM96 at each fix.
+//!
 //! Record time `t_s` is GPST in seconds since 1970-01-01 counted as calendar days of 86 400 s
 //! (no leap seconds), i.e. Unix-like seconds on the GPS time scale, correctly rounded from the
 //! decimal text: `2025/08/28 17:30:39.749` GPST is `1756402239.749`.
@@ -20,6 +26,7 @@
 use std::path::Path;
 
 use nalgebra::{Matrix3, Vector3};
+use sextant::earth::geoid::ellipsoidal_height;
 use sextant::earth::{c_ne, Ecef};
 use sextant::gnss::time::{leap_seconds_at_utc, CalendarTime};
 
@@ -27,6 +34,25 @@ use super::error::{quote, NavInputError, NavInputErrorKind};
 use super::records::{GnssQuality, GnssRecord, RecordSource};
 use super::text::{blank_fields, check_time, count_u32, finite_f64, scan_decimal, LineReader};
 use crate::export::time::{days_from_civil, GPS_EPOCH_UNIX_S, WEEK_S};
+
+/// What the height column of an LLH `.pos` file is measured from.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub enum PosHeight {
+    /// WGS84 ellipsoidal height h (RTKPOST's default).
+    #[default]
+    Ellipsoidal,
+    /// Height above mean sea level H; the reader adds the geoid separation N to give h = H + N.
+    AboveSeaLevel(GeoidSeparation),
+}
+
+/// The geoid separation N (ellipsoid → geoid, metres) of a sea-level height.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum GeoidSeparation {
+    /// EGM96 at each fix's latitude and longitude ([`sextant::earth::geoid`]).
+    Egm96,
+    /// One value for the whole file, e.g. the receiver's own model as its documentation states.
+    ConstantM(f64),
+}
 
 /// The time scale of a `.pos` file.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -76,6 +102,7 @@ pub struct RtklibPosReader {
     previous_t: Option<f64>,
     /// The first data line, read while looking for the header.
     pending: bool,
+    height: PosHeight,
 }
 
 impl RtklibPosReader {
@@ -120,7 +147,15 @@ impl RtklibPosReader {
             layout,
             previous_t: None,
             pending,
+            height: PosHeight::Ellipsoidal,
         })
+    }
+
+    /// Tells the reader what its LLH heights are measured from (ECEF files are always
+    /// ellipsoidal and ignore this).
+    pub fn heights(mut self, height: PosHeight) -> Self {
+        self.height = height;
+        self
     }
 
     /// The time scale named in the header.
@@ -202,10 +237,28 @@ impl RtklibPosReader {
                     (dms(l.pos[0])?, dms(l.pos[1])?)
                 };
                 let enu_to_ned = |v: Vector3<f64>| Vector3::new(v.x, v.y, -v.z);
+                let height_m = num(l.pos[2])?;
+                let alt_m = match self.height {
+                    PosHeight::Ellipsoidal => height_m,
+                    PosHeight::AboveSeaLevel(GeoidSeparation::ConstantM(n_m)) => height_m + n_m,
+                    PosHeight::AboveSeaLevel(GeoidSeparation::Egm96) => {
+                        ellipsoidal_height(lat.to_radians(), lon.to_radians(), height_m).map_err(
+                            |e| {
+                                err(
+                                    l.pos[0],
+                                    NavInputErrorKind::BadValue {
+                                        text: quote(tokens[l.pos[0]]),
+                                        expected: e.to_string(),
+                                    },
+                                )
+                            },
+                        )?
+                    }
+                };
                 (
                     lat,
                     lon,
-                    num(l.pos[2])?,
+                    alt_m,
                     vel.map(enu_to_ned),
                     sd.map(|s| Vector3::new(s[0], s[1], s[2])),
                     sdv.map(|s| Vector3::new(s[0], s[1], s[2])),
