@@ -1,0 +1,1 @@
+//! Allan-variance runs over sensor columns and noise identification.

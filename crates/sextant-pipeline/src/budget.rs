@@ -1,0 +1,1 @@
+//! Error budgets and design calculators as result tables.

@@ -1,0 +1,1 @@
+//! One-shot calculators: attitude conversions, geodesy, world models, noise units, file inspection.

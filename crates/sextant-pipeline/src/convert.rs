@@ -1,0 +1,1 @@
+//! Conversions between device logs, sensor CSV, navigation CSV and export formats.

@@ -1,0 +1,1 @@
+//! Simulation runs: scenarios, truth and sensor outputs, Monte Carlo runs.

@@ -1,0 +1,1 @@
+//! Single-point positioning and DGPS runs over RINEX observation and navigation files.
