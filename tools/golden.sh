@@ -7,8 +7,8 @@
 #
 # --update rewrites the manifest from BIN. Lines that report wall-clock timing or throughput
 # are dropped before hashing (they differ from run to run, not from build to build); every
-# other byte counts. Each command runs in its own empty scratch folder; REPO and SHARED are the
-# repository root and ../shared. Exits 1 listing every difference, 0 when all match.
+# other byte counts. Each command runs in its own empty scratch folder, which links `shared`
+# (../shared) and `repo` (the checkout). Exits 1 listing every difference, 0 when all match.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 REPO=$PWD
@@ -21,11 +21,15 @@ MANIFEST=$REPO/tools/golden/manifest.txt
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 
-B=$SHARED/data/broad/01_undisturbed_slow_rotation_A.csv
-SIM=$SHARED/data/gnss-ins-sim
-WALK=$SHARED/data/real/rtklibexplorer-walk_0827
-GSI=$SHARED/data/gnss/gsi-0759-3040-2005
+# Inputs are named through the links `shared` and `repo` in each scratch folder, so that file
+# names written into outputs (a KML track's name, for one) do not depend on where the checkout is.
+B=shared/data/broad/01_undisturbed_slow_rotation_A.csv
+SIM=shared/data/gnss-ins-sim
+WALK=shared/data/real/rtklibexplorer-walk_0827
+GSI=shared/data/gnss/gsi-0759-3040-2005
 KFG=$SIM/dev_city_outage/kf-gins
+SHARED_DATA=shared/data
+REPO_DIR=repo
 
 # name | command line (run with bash in the scratch folder; S is the binary)
 cases=(
@@ -48,20 +52,20 @@ cases=(
   "ahrs|\$S ahrs $B -o att.csv --frame enu"
   "ahrs_offline|\$S ahrs $B -o att.csv --offline"
   "ahrs_nomag|\$S ahrs $B -o att.csv --no-mag --lat-deg 52.3 --lon-deg 10.5 --year 2026"
-  "ahrs_bench_config|\$S ahrs $B -o att.csv --config $REPO/bench/broad/broad.toml"
+  "ahrs_bench_config|\$S ahrs $B -o att.csv --config $REPO_DIR/bench/broad/broad.toml"
   "ins_walk_csv|\$S ins --imu $WALK/sextant-csv/imu.csv --gnss $WALK/sextant-csv/gnss.csv -o nav.csv --smooth --kml track.kml"
   "ins_walk_pos|\$S ins --imu $WALK/sextant-csv/imu.csv --gnss $WALK/gnss_1730_sf.pos -o nav.csv"
-  "ins_city_smooth|\$S ins --gnss-ins-sim $SIM/dev_city_outage -o nav.csv --smooth --config $REPO/bench/gnss-ins/gnss-ins-sim.toml --truth gnss-ins-sim"
-  "ins_climb|\$S ins --gnss-ins-sim $SIM/dev_climb_turns -o nav.csv --config $REPO/bench/gnss-ins/gnss-ins-sim.toml --truth gnss-ins-sim --drop-gnss 100:130"
+  "ins_city_smooth|\$S ins --gnss-ins-sim $SIM/dev_city_outage -o nav.csv --smooth --config $REPO_DIR/bench/gnss-ins/gnss-ins-sim.toml --truth gnss-ins-sim"
+  "ins_climb|\$S ins --gnss-ins-sim $SIM/dev_climb_turns -o nav.csv --config $REPO_DIR/bench/gnss-ins/gnss-ins-sim.toml --truth gnss-ins-sim --drop-gnss 100:130"
   "ins_kf_gins|\$S ins --kf-gins $KFG/kf-gins.yaml -o nav.csv"
-  "simulate_car|\$S simulate $REPO/examples/car_tunnel.toml -o car --seed 1 && \$S ins --imu car/imu.csv --gnss car/gnss.csv --config $REPO/examples/ins_car_tunnel.toml --smooth -o car/nav.csv --truth car/truth.csv"
-  "simulate_drone|\$S simulate $REPO/examples/drone_survey.toml -o drone --seed 2"
+  "simulate_car|\$S simulate $REPO_DIR/examples/car_tunnel.toml -o car --seed 1 && \$S ins --imu car/imu.csv --gnss car/gnss.csv --config $REPO_DIR/examples/ins_car_tunnel.toml --smooth -o car/nav.csv --truth car/truth.csv"
+  "simulate_drone|\$S simulate $REPO_DIR/examples/drone_survey.toml -o drone --seed 2"
   "simulate_motion_def|\$S simulate --motion-def $SIM/dev_climb_turns/motion_def.csv --imu-grade industrial -o climb"
-  "simulate_gnss_raw|\$S simulate $REPO/examples/gnss_raw.toml -o raw --seed 3"
-  "simulate_runs|\$S simulate $REPO/examples/car_tunnel.toml -o mc --seed 5 --runs 3"
-  "allan|\$S simulate $REPO/examples/static_2h.toml -o static && \$S allan static/imu.csv -o allan.csv --report --noise-toml noise.toml && \$S allan static/imu.csv --columns gyr_z_rad_s --json && \$S allan static/imu.csv --kind hdev -o hdev.csv"
-  "calibrate_mag|\$S calibrate mag $SHARED/data/real/hmc5883l-full-sphere/mag.csv -o mag-cal.toml"
-  "calibrate_mag_2d|\$S simulate $REPO/examples/mag_calibration.toml -o magsim --seed 4 && \$S calibrate mag magsim/mag.csv -o cal.toml && \$S calibrate mag magsim/mag.csv --2d -o cal2d.toml"
+  "simulate_gnss_raw|\$S simulate $REPO_DIR/examples/gnss_raw.toml -o raw --seed 3"
+  "simulate_runs|\$S simulate $REPO_DIR/examples/car_tunnel.toml -o mc --seed 5 --runs 3"
+  "allan|\$S simulate $REPO_DIR/examples/static_2h.toml -o static && \$S allan static/imu.csv -o allan.csv --report --noise-toml noise.toml && \$S allan static/imu.csv --columns gyr_z_rad_s --json && \$S allan static/imu.csv --kind hdev -o hdev.csv"
+  "calibrate_mag|\$S calibrate mag $SHARED_DATA/real/hmc5883l-full-sphere/mag.csv -o mag-cal.toml"
+  "calibrate_mag_2d|\$S simulate $REPO_DIR/examples/mag_calibration.toml -o magsim --seed 4 && \$S calibrate mag magsim/mag.csv -o cal.toml && \$S calibrate mag magsim/mag.csv --2d -o cal2d.toml"
   "budget_ins|\$S budget ins --grade tactical --times 1,10,60,600,3600"
   "budget_ins_json|\$S budget ins --grade consumer --times 1,60 --json"
   "budget_serial|\$S budget serial --baud 115200 --framing 8N1 --messages VNINS@50,VNIMU@200"
@@ -71,12 +75,22 @@ cases=(
   "spp|\$S spp --obs $GSI/07590920.05o --nav $GSI/07590920.05n -o pos.csv --nmea pos.nmea"
   "dgps|\$S spp --obs $GSI/07590920.05o --nav $GSI/30400920.05n --base $GSI/30400920.05o --base-pos -3978241.958,3382840.234,3649900.853 -o dgps.csv"
   "convert_ubx|\$S convert $WALK/gnss_1730.ubx -o walk.gpx && \$S convert $WALK/gnss_1730.ubx -o walk.csv && \$S convert $WALK/gnss_1730.ubx -o walk.kml"
-  "convert_nav|\$S simulate $REPO/examples/car_tunnel.toml -o car --seed 1 && \$S convert car/truth.csv -o nav.nmea --talker GN --epoch 2024-08-27T17:30:00Z && \$S convert car/truth.csv -o nav.geojson && \$S convert car/truth.csv -o nav.mcap && \$S convert car/imu.csv -o imu.vnb --to vn-binary"
+  "convert_nav|\$S simulate $REPO_DIR/examples/car_tunnel.toml -o car --seed 1 && \$S convert car/truth.csv -o nav.nmea --talker GN --epoch 2024-08-27T17:30:00Z && \$S convert car/truth.csv -o nav.geojson && \$S convert car/truth.csv -o nav.mcap && \$S convert car/imu.csv -o imu.vnb --to vn-binary"
   "live_replay|\$S live -i file:$WALK/gnss_1730.ubx -o nmea=live.nmea"
   "demo|\$S demo"
 )
 
 # Drops the lines that report timing or throughput.
+# The digest of one output file. An MCAP file's summary section lists its schemas and channels
+# in hash-map order (the mcap crate's writer), which changes from run to run: only its data
+# section (everything before the summary, located by the footer) is compared.
+digest() {
+  case $1 in
+    *.mcap) python3 -c 'import hashlib,struct,sys; b=open(sys.argv[1],"rb").read(); s=struct.unpack_from("<Q",b,len(b)-28)[0]; print(hashlib.sha256(b[:s]).hexdigest()[:16])' "$1" ;;
+    *) sha256sum <"$1" | cut -c1-16 ;;
+  esac
+}
+
 untimed() { sed -E 's#/tmp/sextant-[a-z]+-[0-9]+#TMP#g' | grep -Eiv 'latency|_rate_hz|([0-9.]+ ?(ms|µs|us|ns|s) (wall|elapsed|run)|samples/s|rows/s|MB/s|MiB/s|elapsed|took [0-9]|throughput|in [0-9.]+ ?(ms|s)\b)' || true; }
 
 out=$work/manifest.txt
@@ -86,6 +100,8 @@ for c in "${cases[@]}"; do
   cmd=${c#*|}
   dir=$work/run/$name
   mkdir -p "$dir"
+  ln -s "$SHARED" "$dir/shared"
+  ln -s "$REPO" "$dir/repo"
   set +e
   (cd "$dir" && S=$BIN bash -c "$cmd" >"$work/$name.stdout" 2>"$work/$name.stderr")
   rc=$?
@@ -95,7 +111,7 @@ for c in "${cases[@]}"; do
     echo "$name stdout $(sed "s#$work/run/$name#.#g; s#$SHARED#SHARED#g; s#$REPO#REPO#g" "$work/$name.stdout" | untimed | sha256sum | cut -c1-16)"
     echo "$name stderr $(sed "s#$work/run/$name#.#g; s#$SHARED#SHARED#g; s#$REPO#REPO#g" "$work/$name.stderr" | untimed | sha256sum | cut -c1-16)"
     (cd "$dir" && find . -type f | LC_ALL=C sort | while read -r f; do
-      echo "$name file $f $(sha256sum <"$f" | cut -c1-16)"
+      echo "$name file $f $(digest "$f")"
     done)
   } >>"$out"
 done
