@@ -1,1 +1,0 @@
-//! Simulation runs: scenarios, truth and sensor outputs, Monte Carlo runs.

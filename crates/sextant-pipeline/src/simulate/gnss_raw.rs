@@ -1,0 +1,263 @@
+//! Raw GNSS measurements (`[gnss_raw]`): the broadcast ephemeris and receiver parameters of
+//! the scenario, and `gnss_raw.csv` (pseudorange, carrier, Doppler and C/N0 per satellite and
+//! band, with every truth term beside them).
+
+use super::output::period;
+use super::scenario::{GnssRawToml, Located};
+use super::Plan;
+use anyhow::Context;
+use sextant::gnss::ephemeris::EphemerisStore;
+use sextant::gnss::{Constellation, GpsTime};
+use sextant::sim::gnss_raw::{ClockConfig, RawConfig, RawGnssSimulator};
+use sextant::sim::truth::TruthState;
+use sextant_io::sensor_csv::NumericCsvWriter;
+use std::path::Path;
+
+/// The resolved `[gnss_raw]` section.
+pub struct RawPlan {
+    /// The broadcast ephemerides the satellites follow.
+    pub eph: EphemerisStore,
+    /// Constellations, bands, receiver clock, atmosphere and error terms.
+    pub config: RawConfig,
+    /// Measurement epochs per second, Hz.
+    pub rate_hz: f64,
+    /// GPS time of scenario time 0.
+    pub start: GpsTime,
+}
+
+/// The built-in navigation file: GPS broadcast ephemerides of 2005-04-02 (toe from 2005-04-01
+/// 23:59:44 to 2005-04-03 00:00 GPST; GSI station 0759, RTKLIB test data, BSD-2;
+/// examples/data/07590920.05n).
+pub(super) const DEFAULT_NAV: &str = include_str!("../../../../examples/data/07590920.05n");
+
+/// The `[gnss_raw]` section resolved: the navigation file (relative to `scenario_dir`, or the
+/// built-in one), defaults from [`RawConfig::default`], parameters validated once here.
+pub(super) fn gnss_raw_plan(
+    t: &GnssRawToml,
+    scenario_dir: &Path,
+    at: &Located,
+) -> anyhow::Result<RawPlan> {
+    let nav = match &t.nav {
+        Some(p) => {
+            let p = scenario_dir.join(p);
+            sextant_io::rinex::read_nav(&p)
+                .map_err(|e| at.bad("nav", format!("{}: {e}", p.display())))?
+        }
+        None => sextant_io::rinex::read_nav_from(
+            std::io::Cursor::new(DEFAULT_NAV.as_bytes()),
+            "built-in 07590920.05n",
+        )?,
+    };
+    let mut eph = EphemerisStore::new();
+    nav.ephemerides.iter().for_each(|e| eph.insert(*e));
+    let Some((first_toe, _)) = eph.toe_span() else {
+        return Err(at.bad("nav", "the file holds no GPS/Galileo ephemeris"));
+    };
+    let dflt = RawConfig::default();
+    let constellations = match &t.constellations {
+        None => dflt.constellations.clone(),
+        Some(list) => list
+            .iter()
+            .map(|name| match name.to_ascii_lowercase().as_str() {
+                "gps" | "g" => Ok(Constellation::Gps),
+                "galileo" | "e" => Ok(Constellation::Galileo),
+                _ => Err(at.bad(
+                    "constellations",
+                    format!("`{name}`: expected \"GPS\" or \"Galileo\""),
+                )),
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?,
+    };
+    let ionosphere = t.ionosphere.unwrap_or(true);
+    let klobuchar = match (ionosphere, nav.klobuchar) {
+        (false, _) => None,
+        (true, Some(k)) if k.is_set() => Some(k),
+        (true, _) => {
+            return Err(at.bad(
+                "ionosphere",
+                "the navigation file has no Klobuchar coefficients (ION ALPHA/BETA); \
+                 set ionosphere = false or use a file with them",
+            ))
+        }
+    };
+    let nn = |key: &str, v: Option<f64>, d: f64| at.non_negative(key, Some(v.unwrap_or(d)));
+    // Allan power-law coefficients → random-walk intensities (Brown & Hwang §9.3):
+    // q₁ = h₀/2, q₂ = 2π²·h₋₂.
+    let h0 = nn("clock_h0_s", t.clock_h0_s, 2.0 * dflt.clock.q_bias_s2_per_s)?;
+    let hm2 = nn(
+        "clock_h_minus2_per_s",
+        t.clock_h_minus2_per_s,
+        dflt.clock.q_drift_s2_per_s3 / (2.0 * std::f64::consts::PI * std::f64::consts::PI),
+    )?;
+    let finite = |key: &str, v: Option<f64>, d: f64| {
+        let v = v.unwrap_or(d);
+        if v.is_finite() {
+            Ok(v)
+        } else {
+            Err(at.bad(key, format!("{v}: expected a finite value")))
+        }
+    };
+    let config = RawConfig {
+        constellations,
+        bands: t.bands.clone().unwrap_or(dflt.bands.clone()),
+        elevation_mask_rad: nn(
+            "elevation_mask_deg",
+            t.elevation_mask_deg,
+            dflt.elevation_mask_rad.to_degrees(),
+        )?
+        .to_radians(),
+        clock: ClockConfig {
+            bias_s: finite("clock_bias_s", t.clock_bias_s, dflt.clock.bias_s)?,
+            drift_s_s: finite("clock_drift_s_s", t.clock_drift_s_s, dflt.clock.drift_s_s)?,
+            q_bias_s2_per_s: h0 / 2.0,
+            q_drift_s2_per_s3: 2.0 * std::f64::consts::PI * std::f64::consts::PI * hm2,
+        },
+        klobuchar,
+        troposphere: t.troposphere.unwrap_or(true),
+        code_sigma_m: nn("code_sigma_m", t.code_sigma_m, dflt.code_sigma_m)?,
+        phase_sigma_m: nn("phase_sigma_m", t.phase_sigma_m, dflt.phase_sigma_m)?,
+        doppler_sigma_hz: nn(
+            "doppler_sigma_hz",
+            t.doppler_sigma_hz,
+            dflt.doppler_sigma_hz,
+        )?,
+        multipath_sigma_m: nn(
+            "multipath_sigma_m",
+            t.multipath_sigma_m,
+            dflt.multipath_sigma_m,
+        )?,
+        multipath_tau_s: nn("multipath_tau_s", t.multipath_tau_s, dflt.multipath_tau_s)?,
+        phase_multipath_ratio: nn(
+            "phase_multipath_ratio",
+            t.phase_multipath_ratio,
+            dflt.phase_multipath_ratio,
+        )?,
+        cn0_zenith_dbhz: finite("cn0_zenith_dbhz", t.cn0_zenith_dbhz, dflt.cn0_zenith_dbhz)?,
+        cn0_horizon_dbhz: finite(
+            "cn0_horizon_dbhz",
+            t.cn0_horizon_dbhz,
+            dflt.cn0_horizon_dbhz,
+        )?,
+    };
+    let start =
+        match (t.start_gps_week, t.start_gps_sow) {
+            (None, None) => first_toe,
+            (Some(w), Some(s)) => {
+                GpsTime::new(w, s).map_err(|e| at.bad("start_gps_sow", e.to_string()))?
+            }
+            _ => return Err(at.bad(
+                "start_gps_week",
+                "give both start_gps_week and start_gps_sow, or neither (start at the first toe)",
+            )),
+        };
+    // Validate the parameters now rather than in every run.
+    RawGnssSimulator::new(&eph, config.clone(), 0).map_err(|e| match &e {
+        sextant::sim::SimError::InvalidField { field, .. } if *field == "bands" => {
+            at.bad("bands", e)
+        }
+        _ => at.bad("nav", e),
+    })?;
+    Ok(RawPlan {
+        eph,
+        config,
+        rate_hz: at.positive("rate_hz", t.rate_hz, 1.0)?,
+        start,
+    })
+}
+
+/// `gnss_raw.csv` columns (docs/simulate.md); `sat` (index 3) is text.
+const RAW_COLUMNS: [&str; 25] = [
+    "t_gps_week",
+    "t_gps_s",
+    "t_s",
+    "sat",
+    "band",
+    "frequency_hz",
+    "pseudorange_m",
+    "carrier_cycles",
+    "doppler_hz",
+    "cn0_dbhz",
+    "elevation_deg",
+    "azimuth_deg",
+    "loss_of_lock",
+    "truth_t_gps_s",
+    "truth_range_m",
+    "truth_range_rate_m_s",
+    "truth_clock_bias_s",
+    "truth_clock_drift_s_s",
+    "truth_sat_clock_s",
+    "truth_sat_clock_drift_s_s",
+    "truth_group_delay_m",
+    "truth_iono_m",
+    "truth_tropo_m",
+    "truth_multipath_m",
+    "truth_ambiguity_cycles",
+];
+
+/// The raw-measurement generator of a run and its CSV writer.
+pub(super) struct RawOutput<'a> {
+    sim: RawGnssSimulator<'a>,
+    period: u64,
+    start: GpsTime,
+    pub(super) csv: NumericCsvWriter<std::io::BufWriter<std::fs::File>>,
+}
+
+impl<'a> RawOutput<'a> {
+    pub(super) fn new(plan: &'a Plan, seed: u64, dir: &Path) -> anyhow::Result<Option<Self>> {
+        let Some(r) = &plan.gnss_raw else {
+            return Ok(None);
+        };
+        Ok(Some(Self {
+            sim: RawGnssSimulator::new(&r.eph, r.config.clone(), seed)?,
+            period: period(plan.imu_rate_hz, r.rate_hz),
+            start: r.start,
+            csv: NumericCsvWriter::create(dir.join("gnss_raw.csv"), &RAW_COLUMNS)?,
+        }))
+    }
+
+    /// Writes the epoch of output interval `k` (every `period`-th one) at truth state `s`.
+    pub(super) fn write(&mut self, k: u64, s: &TruthState) -> anyhow::Result<()> {
+        if k % self.period != 0 {
+            return Ok(());
+        }
+        let t = self.start.add_seconds(s.t_s);
+        let v_ecef = sextant::earth::c_ne(&s.lla).transpose() * s.v_ned;
+        let e = self
+            .sim
+            .epoch(&t, &s.lla.to_ecef(), &v_ecef)
+            .with_context(|| format!("[gnss_raw] at scenario time {} s", s.t_s))?;
+        for o in &e.observations {
+            let name = o.sat.to_string();
+            self.csv.write_row_with_text(
+                &[
+                    f64::from(e.t_rx.week()),
+                    e.t_rx.sow(),
+                    s.t_s,
+                    f64::from(o.band),
+                    o.frequency_hz,
+                    o.pseudorange_m,
+                    o.carrier_cycles,
+                    o.doppler_hz,
+                    o.cn0_dbhz,
+                    o.elevation_rad.to_degrees(),
+                    o.azimuth_rad.to_degrees(),
+                    f64::from(u8::from(o.loss_of_lock)),
+                    t.sow(),
+                    o.truth_range_m,
+                    o.truth_range_rate_m_s,
+                    e.truth_clock_bias_s,
+                    e.truth_clock_drift_s_s,
+                    o.truth_sat_clock_s,
+                    o.truth_sat_clock_drift_s_s,
+                    o.truth_group_delay_m,
+                    o.truth_iono_m,
+                    o.truth_tropo_m,
+                    o.truth_multipath_m,
+                    o.truth_ambiguity_cycles,
+                ],
+                &[(3, &name)],
+            )?;
+        }
+        Ok(())
+    }
+}
