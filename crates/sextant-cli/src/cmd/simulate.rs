@@ -5,7 +5,7 @@
 use anyhow::bail;
 use indicatif::{ProgressBar, ProgressStyle};
 use sextant_pipeline::progress::Progress;
-use sextant_pipeline::simulate::{Config, Plan};
+use sextant_pipeline::simulate::{self, Config, Plan};
 use std::path::PathBuf;
 
 const EXAMPLES: &str = "Examples:
@@ -35,7 +35,7 @@ pub struct Args {
     #[arg(long)]
     pub seed: Option<u64>,
     /// Monte Carlo runs, written to DIR/run_000 … in parallel.
-    #[arg(long, default_value_t = 1)]
+    #[arg(long, default_value_t = simulate::DEFAULT_RUNS)]
     pub runs: usize,
     /// Output directory.
     #[arg(short, long)]

@@ -37,6 +37,8 @@ pub const DEFAULT_IMU_RATE_HZ: f64 = 200.0;
 pub const DEFAULT_GNSS_RATE_HZ: f64 = 10.0;
 /// IMU grade preset when neither the caller nor the scenario names one.
 pub const DEFAULT_IMU_GRADE: &str = "industrial";
+/// Runs of a simulation when the caller asks for no other number.
+pub const DEFAULT_RUNS: usize = 1;
 /// Random seed when neither the caller nor the scenario gives one.
 pub const DEFAULT_SEED: u64 = 1;
 
