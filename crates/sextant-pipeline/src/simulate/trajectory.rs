@@ -197,7 +197,7 @@ pub(super) fn segment_profile(
 }
 
 /// Reads a recorded truth CSV (`t_s, lat_deg, lon_deg, alt_m, roll_deg, pitch_deg, yaw_deg`,
-/// e.g. a `truth.csv` written by this command; other columns are ignored).
+/// e.g. a `truth.csv` written by a simulation run; other columns are ignored).
 pub(super) fn recorded_profile(path: &Path) -> anyhow::Result<RecordedProfile> {
     let mut reader = SensorCsvReader::open(path)?;
     let names = [
