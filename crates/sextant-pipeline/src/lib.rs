@@ -15,6 +15,7 @@ pub mod budget;
 pub mod calc;
 pub mod calibrate;
 pub mod convert;
+pub mod demo;
 pub mod ins;
 pub mod live;
 pub mod progress;

@@ -5,8 +5,9 @@
 //!    simulated, run through the GNSS/INS filter and the RTS smoother, and scored against the
 //!    simulator's truth next to GNSS alone.
 //!
-//! It exits non-zero if a primer value disagrees or if the navigation result is worse than its
-//! stated bounds.
+//! The computations are [`sextant_pipeline::demo`]'s; this module prints them. It exits
+//! non-zero if a primer value disagrees or if the navigation result is worse than its stated
+//! bounds.
 
 pub mod car;
 pub mod primer;

@@ -1,85 +1,33 @@
-//! `sextant ins`: the loosely coupled GNSS/INS ([`sextant::fusion::ins`]) over recorded data,
-//! with an optional Rauch–Tung–Striebel smoother pass (`--smooth`).
+//! `sextant ins`: the loosely coupled GNSS/INS over recorded data, with an optional
+//! Rauch–Tung–Striebel smoother pass (`--smooth`), run by [`sextant_pipeline::ins`].
 //!
-//! - [`sources`]: the inputs (project CSV, gnss-ins-sim folders, KF-GINS configurations,
-//!   RTKLIB `.pos`) as time-ordered record streams.
-//! - [`config`]: `--config ins.toml`, every filter tunable plus the command's own settings.
-//! - [`driver`]: the forward pass (one filter step per IMU sample, measurements at their time
-//!   of validity) and the smoother's backward and output passes.
-//! - [`output`]: the navigation CSV columns and the KML track.
-//! - [`errors`]: the `--truth` error table.
+//! The arguments become a [`Job`], the `--config` file a [`config::Config`]; the command
+//! prints the run's summary and the `--truth` error table ([`output`]).
 
-/// Evaluates `$body` with the const `$n` bound to the filter's error-state dimension `$dim`
-/// (15, plus 3 per enabled optional block: [`sextant::fusion::ins::StateLayout`]), so that
-/// `GnssIns::<$n>` can be named; an unknown dimension is an error.
-macro_rules! with_state_dimension {
-    ($dim:expr, $n:ident => $body:expr) => {
-        match $dim {
-            15 => {
-                const $n: usize = 15;
-                $body
-            }
-            18 => {
-                const $n: usize = 18;
-                $body
-            }
-            21 => {
-                const $n: usize = 21;
-                $body
-            }
-            24 => {
-                const $n: usize = 24;
-                $body
-            }
-            27 => {
-                const $n: usize = 27;
-                $body
-            }
-            other => anyhow::bail!("internal: unsupported error-state dimension {other}"),
-        }
-    };
-}
-pub(crate) use with_state_dimension;
-
-pub mod config;
-pub mod driver;
-pub mod errors;
 pub mod output;
-pub mod sources;
+
+/// The configuration file, loaded by the pipeline (`cmd::live` reads the same file).
+pub mod config {
+    pub use sextant_pipeline::ins::config::{load, Config, Settings};
+}
+
+/// The filter's initial state and GNSS measurements as the pipeline forms them (also used by
+/// `cmd::live`).
+pub mod driver {
+    pub use sextant_pipeline::ins::{gnss_measurement, initial_state};
+}
+
+/// The σ the pipeline gives GNSS records without their own (also used by `cmd::live`).
+pub mod sources {
+    pub use sextant_pipeline::ins::sources::GENERIC_SIGMAS;
+}
+
+pub(crate) use sextant_pipeline::with_state_dimension;
 
 use std::path::PathBuf;
 
-use anyhow::Context;
-
-/// A GNSS window to drop, `START:END` in the input's time scale, s.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Window {
-    /// First dropped time, s.
-    pub start_s: f64,
-    /// Last dropped time, s.
-    pub end_s: f64,
-}
-
-impl std::str::FromStr for Window {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        let (a, b) = s
-            .split_once(':')
-            .ok_or_else(|| format!("`{s}`: expected START:END in seconds"))?;
-        let parse = |x: &str| {
-            x.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|v| v.is_finite())
-                .ok_or_else(|| format!("`{x}` in `{s}` is not a finite number of seconds"))
-        };
-        let (start_s, end_s) = (parse(a)?, parse(b)?);
-        if end_s < start_s {
-            return Err(format!("`{s}`: END {end_s} is before START {start_s}"));
-        }
-        Ok(Self { start_s, end_s })
-    }
-}
+use anyhow::{bail, Context};
+use sextant_pipeline::ins::{Job, Source, Truth, Window};
 
 /// Arguments of `sextant ins`.
 #[derive(clap::Args, Debug, Clone)]
@@ -143,15 +91,58 @@ pub struct Args {
     pub verbose: bool,
 }
 
+impl Args {
+    /// The pipeline's job for these arguments.
+    fn job(&self) -> anyhow::Result<Job> {
+        let source = match (&self.gnss_ins_sim, &self.kf_gins, &self.imu) {
+            (Some(dir), _, _) => Source::GnssInsSim(dir.clone()),
+            (None, Some(yaml), _) => Source::KfGins {
+                config: yaml.clone(),
+                use_initial_state: self.kf_gins_initial_state,
+            },
+            (None, None, Some(imu)) => Source::Files {
+                imu: imu.clone(),
+                gnss: self.gnss.clone(),
+            },
+            (None, None, None) => bail!(
+                "no IMU input: give --imu FILE.csv, --gnss-ins-sim DIR or --kf-gins CONFIG.yaml"
+            ),
+        };
+        let truth = match (self.truth.as_deref(), &self.gnss_ins_sim) {
+            (None, _) => None,
+            (Some("gnss-ins-sim"), Some(dir)) => Some(Truth::GnssInsSim(dir.clone())),
+            (Some("gnss-ins-sim"), None) => bail!("--truth gnss-ins-sim needs --gnss-ins-sim DIR"),
+            (Some(t), _) => Some(Truth::Csv(t.into())),
+        };
+        if let Some(r) = self.rate_hz {
+            if !(r.is_finite() && r > 0.0) {
+                bail!("--rate-hz {r}: expected a finite positive rate");
+            }
+        }
+        Ok(Job {
+            source,
+            heading: self.heading.clone(),
+            output: self.output.clone(),
+            smooth: self.smooth,
+            filter_output: self.filter_output.clone(),
+            rate_hz: self.rate_hz,
+            kml: self.kml.clone(),
+            truth,
+            drop_gnss: self.drop_gnss.clone(),
+            no_mag: self.no_mag,
+        })
+    }
+}
+
 /// Runs `sextant ins`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let cfg = config::load(args.config.as_deref()).context("--config")?;
-    let report = driver::run(args, &cfg)?;
+    let report = sextant_pipeline::ins::run(&args.job()?, &cfg)?;
     if args.verbose || args.truth.is_some() {
-        eprint!("{}", report.summary());
+        eprint!("{}", output::summary(&report));
     }
-    if let Some(table) = &report.truth_table {
-        println!("{table}");
+    if !report.tables.is_empty() {
+        println!("{}", output::markdown(&report.tables));
     }
     Ok(())
 }

@@ -1,374 +1,69 @@
-//! The navigation CSV of `sextant ins` (one row per output epoch) and its KML track.
-//!
-//! Columns: time; position (°, °, m), NED velocity (m/s), 3-2-1 attitude (°); the 1-σ of each;
-//! the estimated gyroscope (°/h) and accelerometer (mg) biases with their 1-σ; flags (0/1):
-//! `aligned`, `gnss_used` and `gnss_rejected` (a GNSS fix accepted / rejected since the
-//! previous row), `gnss_outage`, `zupt` (a zero-velocity update since the previous row),
-//! `static`, `heading_observable`. Rows before the alignment completes carry NaN (empty)
-//! navigation fields and `aligned` = 0, so that there is one row per output epoch.
-//!
-//! Position is that of `output_point` (the IMU, or the GNSS antenna); velocity is the IMU's
-//! (the lever arm's rotation, C_nb (ω × l), adds centimetres per second at most in a car).
-//!
-//! Attitude σ: the filter's attitude error is a small rotation ψ in NED; yaw's σ is that of ψ_D,
-//! roll's and pitch's are ψ_N and ψ_E rotated into the heading frame (their correlation
-//! neglected).
+//! What `sextant ins` prints: the run summary and the `--truth` error table (Markdown), and the
+//! navigation CSV's columns for the commands that write the same schema.
 
-use std::path::Path;
+pub use sextant_pipeline::ins::output::{output_position, COLUMNS};
+use sextant_pipeline::ins::{ErrorTable, Report};
 
-use nalgebra::{UnitQuaternion, Vector3};
-use sextant::attitude::Euler321;
-use sextant::fusion::ins::NominalState;
-use sextant_io::export::TrackPoint;
-use sextant_io::sensor_csv::NumericCsvWriter;
-
-use super::config::OutputPoint;
-
-/// Output column names, in order.
-pub const COLUMNS: [&str; 38] = [
-    "t_s",
-    "lat_deg",
-    "lon_deg",
-    "alt_m",
-    "vn_m_s",
-    "ve_m_s",
-    "vd_m_s",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-    "sigma_n_m",
-    "sigma_e_m",
-    "sigma_d_m",
-    "sigma_vn_m_s",
-    "sigma_ve_m_s",
-    "sigma_vd_m_s",
-    "sigma_roll_deg",
-    "sigma_pitch_deg",
-    "sigma_yaw_deg",
-    "gyr_bias_x_deg_h",
-    "gyr_bias_y_deg_h",
-    "gyr_bias_z_deg_h",
-    "acc_bias_x_mg",
-    "acc_bias_y_mg",
-    "acc_bias_z_mg",
-    "sigma_gyr_bias_x_deg_h",
-    "sigma_gyr_bias_y_deg_h",
-    "sigma_gyr_bias_z_deg_h",
-    "sigma_acc_bias_x_mg",
-    "sigma_acc_bias_y_mg",
-    "sigma_acc_bias_z_mg",
-    "aligned",
-    "gnss_used",
-    "gnss_rejected",
-    "gnss_outage",
-    "zupt",
-    "static",
-    "heading_observable",
-];
-
-/// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-8° (about 1 mm), height to
-/// 1 mm, velocity to 1 mm/s, angles to 1e-4° (0.4″); σ to the same resolution, biases to
-/// 0.001 °/h and 1 µg. Enough for any navigation-grade solution, and each digit fewer is
-/// formatting time saved (the CSV is the largest cost of a run).
-const DECIMALS: [usize; 38] = [
-    4, 8, 8, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 0,
-    0, 0, 0, 0, 0, 0,
-];
-
-const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
-const M_S2_TO_MG: f64 = 1000.0 / sextant::sensors::units::G0_M_S2;
-
-/// Flags of one output row.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct RowFlags {
-    /// The filter is aligned (navigation fields are valid).
-    pub aligned: bool,
-    /// A GNSS fix was accepted since the previous row.
-    pub gnss_used: bool,
-    /// A GNSS fix was rejected since the previous row.
-    pub gnss_rejected: bool,
-    /// No GNSS has been accepted for longer than the outage threshold.
-    pub gnss_outage: bool,
-    /// A zero-velocity update was applied since the previous row.
-    pub zupt: bool,
-    /// The static detector fires.
-    pub is_static: bool,
-    /// Heading is observable.
-    pub heading_observable: bool,
-}
-
-impl RowFlags {
-    /// The flag columns, in [`COLUMNS`] order (`aligned` … `heading_observable`).
-    fn columns(self) -> [bool; 7] {
-        [
-            self.aligned,
-            self.gnss_used,
-            self.gnss_rejected,
-            self.gnss_outage,
-            self.zupt,
-            self.is_static,
-            self.heading_observable,
-        ]
-    }
-}
-
-/// One-σ values of a row, in SI units (m, m/s, rad, rad/s, m/s²).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RowSigmas {
-    /// Position N, E, D.
-    pub pos_ned_m: Vector3<f64>,
-    /// Velocity N, E, D.
-    pub vel_ned_m_s: Vector3<f64>,
-    /// Attitude error ψ N, E, D.
-    pub att_ned_rad: Vector3<f64>,
-    /// Gyroscope bias.
-    pub gyro_bias_rad_s: Vector3<f64>,
-    /// Accelerometer bias.
-    pub accel_bias_m_s2: Vector3<f64>,
-}
-
-impl RowSigmas {
-    /// All NaN (before alignment).
-    pub fn unknown() -> Self {
-        let n = Vector3::repeat(f64::NAN);
-        Self {
-            pos_ned_m: n,
-            vel_ned_m_s: n,
-            att_ned_rad: n,
-            gyro_bias_rad_s: n,
-            accel_bias_m_s2: n,
-        }
-    }
-}
-
-/// Position of the output reference point.
-pub fn output_position(state: &NominalState, point: OutputPoint) -> (f64, f64, f64) {
-    let lla = &state.lla;
-    match point {
-        OutputPoint::Imu => (lla.lat_rad(), lla.lon_rad(), lla.alt_m()),
-        OutputPoint::Antenna => {
-            let d_ned = state.q_nb * state.lever_arm_b_m;
-            let r = sextant::earth::Radii::at(lla);
-            let h = lla.alt_m();
-            (
-                lla.lat_rad() + d_ned.x / (r.meridian_m + h),
-                lla.lon_rad() + d_ned.y / ((r.transverse_m + h) * lla.lat_rad().cos()),
-                h - d_ned.z,
-            )
-        }
-    }
-}
-
-/// Rows per batch handed to the formatting thread.
-const BATCH_ROWS: usize = 2048;
-
-/// One output epoch as the filter hands it over. The writer thread turns it into the
-/// columns, so the attitude's inverse trigonometry and the unit conversions run there, off
-/// the filter's path.
-#[derive(Debug, Clone, Copy)]
-struct NavSample {
-    t_s: f64,
-    /// `None` before alignment.
-    nav: Option<NavFields>,
-    sigmas: RowSigmas,
-    flags: RowFlags,
-}
-
-/// The navigation fields of a [`NavSample`].
-#[derive(Debug, Clone, Copy)]
-struct NavFields {
-    /// Output position: latitude, longitude (rad), height (m).
-    lla: (f64, f64, f64),
-    v_ned_m_s: Vector3<f64>,
-    q_nb: UnitQuaternion<f64>,
-    gyro_bias_rad_s: Vector3<f64>,
-    accel_bias_m_s2: Vector3<f64>,
-}
-
-impl NavSample {
-    /// The row in [`COLUMNS`] order and units.
-    fn columns(&self) -> [f64; 38] {
-        let mut r = [f64::NAN; 38];
-        r[0] = self.t_s;
-        if let Some(n) = &self.nav {
-            let e = Euler321::from_quat(&n.q_nb);
-            let sigmas = &self.sigmas;
-            r[1] = n.lla.0.to_degrees();
-            r[2] = n.lla.1.to_degrees();
-            r[3] = n.lla.2;
-            r[4..7].copy_from_slice(n.v_ned_m_s.as_slice());
-            r[7] = e.roll_rad().to_degrees();
-            r[8] = e.pitch_rad().to_degrees();
-            r[9] = e.yaw_rad().to_degrees();
-            let (sy, cy) = e.yaw_rad().sin_cos();
-            let a = &sigmas.att_ned_rad;
-            let roll = ((cy * a.x).powi(2) + (sy * a.y).powi(2)).sqrt();
-            let pitch = ((sy * a.x).powi(2) + (cy * a.y).powi(2)).sqrt();
-            r[10..13].copy_from_slice(sigmas.pos_ned_m.as_slice());
-            r[13..16].copy_from_slice(sigmas.vel_ned_m_s.as_slice());
-            r[16] = roll.to_degrees();
-            r[17] = pitch.to_degrees();
-            r[18] = a.z.to_degrees();
-            for i in 0..3 {
-                r[19 + i] = n.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
-                r[22 + i] = n.accel_bias_m_s2[i] * M_S2_TO_MG;
-                r[25 + i] = sigmas.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
-                r[28 + i] = sigmas.accel_bias_m_s2[i] * M_S2_TO_MG;
-            }
-        }
-        for (i, b) in self.flags.columns().into_iter().enumerate() {
-            r[31 + i] = f64::from(u8::from(b));
-        }
-        r
-    }
-}
-
-/// Writes rows of the navigation CSV. Formatting the numbers costs about as much as the
-/// filter, so a second thread formats and writes while the filter runs: samples go over in
-/// batches of [`BATCH_ROWS`], and the emptied batches come back for reuse (no allocation per
-/// row).
-pub struct NavWriter {
-    point: OutputPoint,
-    batch: Vec<NavSample>,
-    to_writer: Option<std::sync::mpsc::SyncSender<Vec<NavSample>>>,
-    recycled: std::sync::mpsc::Receiver<Vec<NavSample>>,
-    thread: Option<std::thread::JoinHandle<anyhow::Result<()>>>,
-}
-
-impl NavWriter {
-    /// Creates `path`.
-    /// Creates `path`; a file already there is truncated on the writer thread, while the
-    /// filter starts.
-    pub fn create(path: &Path, point: OutputPoint) -> anyhow::Result<Self> {
-        let name = path.display().to_string();
-        let file = std::fs::OpenOptions::new()
-            .write(true)
-            .create(true)
-            .truncate(false)
-            .open(path)
-            .map_err(|e| anyhow::anyhow!("creating {name}: {e}"))?;
-        let (to_writer, samples) = std::sync::mpsc::sync_channel::<Vec<NavSample>>(16);
-        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<NavSample>>();
-        let thread = std::thread::spawn(move || -> anyhow::Result<()> {
-            let mut csv =
-                NumericCsvWriter::on_file(file, name, &COLUMNS)?.with_decimals(&DECIMALS)?;
-            for mut batch in samples {
-                for s in &batch {
-                    csv.write_row(&s.columns())?;
-                }
-                batch.clear();
-                // The receiver is gone only when the writer is being dropped.
-                let _ = give_back.send(batch);
-            }
-            csv.flush()?;
-            Ok(())
-        });
-        Ok(Self {
-            point,
-            batch: Vec::with_capacity(BATCH_ROWS),
-            to_writer: Some(to_writer),
-            recycled,
-            thread: Some(thread),
-        })
-    }
-
-    /// Writes one row; `state` is `None` before alignment.
-    pub fn write(
-        &mut self,
-        t_s: f64,
-        state: Option<&NominalState>,
-        sigmas: &RowSigmas,
-        flags: RowFlags,
-    ) -> anyhow::Result<()> {
-        let nav = state.map(|s| NavFields {
-            lla: output_position(s, self.point),
-            v_ned_m_s: s.v_ned_m_s,
-            q_nb: s.q_nb,
-            gyro_bias_rad_s: s.gyro_bias_rad_s,
-            accel_bias_m_s2: s.accel_bias_m_s2,
-        });
-        self.batch.push(NavSample {
-            t_s,
-            nav,
-            sigmas: *sigmas,
-            flags,
-        });
-        if self.batch.len() == BATCH_ROWS {
-            self.send()?;
-        }
-        Ok(())
-    }
-
-    /// Hands the current batch to the writer thread and takes an empty one back.
-    fn send(&mut self) -> anyhow::Result<()> {
-        let next = self
-            .recycled
-            .try_recv()
-            .unwrap_or_else(|_| Vec::with_capacity(BATCH_ROWS));
-        let full = std::mem::replace(&mut self.batch, next);
-        let sent = self
-            .to_writer
-            .as_ref()
-            .is_some_and(|tx| tx.send(full).is_ok());
-        if !sent {
-            // The thread stopped early: its error says why.
-            return Err(self
-                .join()
-                .err()
-                .unwrap_or_else(|| anyhow::anyhow!("the CSV writer thread stopped")));
-        }
-        Ok(())
-    }
-
-    fn join(&mut self) -> anyhow::Result<()> {
-        self.to_writer = None;
-        match self.thread.take() {
-            Some(t) => t
-                .join()
-                .map_err(|_| anyhow::anyhow!("the CSV writer thread panicked"))?,
-            None => Ok(()),
-        }
-    }
-
-    /// Writes what is left and closes the file.
-    pub fn finish(mut self) -> anyhow::Result<()> {
-        if !self.batch.is_empty() {
-            self.send()?;
-        }
-        self.join()
-    }
-}
-
-/// Collects a decimated track (at most 10 points per second) for the KML output.
-#[derive(Debug, Default)]
-pub struct TrackCollector {
-    points: Vec<TrackPoint>,
-    last_t: f64,
-}
-
-impl TrackCollector {
-    /// Adds a point if 0.1 s have passed since the last one.
-    pub fn push(&mut self, t_s: f64, lat_rad: f64, lon_rad: f64, alt_m: f64, absolute_time: bool) {
-        if !self.points.is_empty() && t_s - self.last_t < 0.1 {
-            return;
-        }
-        self.last_t = t_s;
-        self.points.push(TrackPoint {
-            t_gpst_s: absolute_time.then_some(t_s),
-            lat_deg: lat_rad.to_degrees(),
-            lon_deg: lon_rad.to_degrees(),
-            alt_m,
-        });
-    }
-
-    /// Writes the KML file.
-    pub fn write(&self, path: &Path, name: &str) -> anyhow::Result<()> {
-        let mut f = std::io::BufWriter::new(
-            std::fs::File::create(path)
-                .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?,
+/// A few lines for the terminal: counts, alignment, run time.
+pub fn summary(report: &Report) -> String {
+    let g = &report.gnss;
+    let mut s = format!(
+        "{}: {} IMU samples in {:.3} s ({:.2} M samples/s)\nGNSS: {} fixes, {} used ({} down-weighted), {} rejected, {} dropped (--drop-gnss), {} skipped (quality)\n",
+        report.name,
+        report.imu_samples,
+        report.run_time_s,
+        report.imu_samples as f64 / report.run_time_s.max(1e-9) / 1e6,
+        g.read,
+        g.used,
+        g.down_weighted,
+        g.rejected,
+        g.dropped,
+        g.skipped,
+    );
+    let h = &report.heading;
+    if h.read > 0 {
+        s += &format!(
+            "heading: {} read, {} used, {} rejected\n",
+            h.read, h.used, h.rejected
         );
-        sextant_io::export::kml::write_kml(&mut f, name, &self.points)?;
-        std::io::Write::flush(&mut f)?;
-        Ok(())
     }
+    match &report.aligned {
+        Some((t, how)) => s += &format!("aligned at t = {t:.3} s ({how})\n"),
+        None => s += "never aligned (not enough static time, speed or heading information)\n",
+    }
+    s
+}
+
+/// Formats error tables as a Markdown table, one row per named solution.
+pub fn markdown(rows: &[(&str, ErrorTable)]) -> String {
+    let mut s = String::from(
+        "| solution | horizontal RMS m | with GNSS m | 95 % m | max m | vertical RMS m | velocity RMS m/s | roll RMS ° | pitch RMS ° | yaw RMS ° | outage peak m | outage end m |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+    );
+    for (name, t) in rows {
+        let cells = [
+            t.horizontal_rms_m,
+            t.aided_horizontal_rms_m,
+            t.horizontal_p95_m,
+            t.horizontal_max_m,
+            t.vertical_rms_m,
+            t.velocity_rms_m_s,
+            t.rpy_rms_rad[0].to_degrees(),
+            t.rpy_rms_rad[1].to_degrees(),
+            t.rpy_rms_rad[2].to_degrees(),
+            t.outage_peak_m,
+            t.outage_end_m,
+        ];
+        let text: Vec<String> = cells
+            .iter()
+            .map(|x| {
+                if x.is_finite() {
+                    format!("{x:.3}")
+                } else {
+                    "–".to_string()
+                }
+            })
+            .collect();
+        s += &format!("| {name} | {} |\n", text.join(" | "));
+    }
+    s
 }

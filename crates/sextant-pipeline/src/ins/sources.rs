@@ -1,12 +1,45 @@
-//! The inputs of `sextant ins` as time-ordered record streams, whatever their format.
+//! The inputs of a GNSS/INS run as time-ordered record streams, whatever their format.
 
-use anyhow::bail;
+use std::path::{Path, PathBuf};
+
 use sextant_io::nav_input::{
     self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader,
     HeadingRecord, ImuRecord, KfGinsConfig, NavInputError, RecordSource, TruthRecord,
 };
 
-use super::Args;
+/// Where a run's IMU samples and GNSS fixes come from.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Source {
+    /// An IMU CSV in the sensor schema (gyroscope and accelerometer rates, or `dtheta_*_rad` /
+    /// `dv_*_m_s` increments; magnetometer columns used when present) and, optionally, the
+    /// project's GNSS CSV or an RTKLIB solution file (`.pos`).
+    Files {
+        /// The IMU CSV.
+        imu: PathBuf,
+        /// The GNSS CSV or `.pos` file.
+        gnss: Option<PathBuf>,
+    },
+    /// A gnss-ins-sim output folder (time.csv, gyro-0.csv, accel-0.csv, mag-0.csv, gps-0.csv,
+    /// gps_time.csv, gps_visibility.csv).
+    GnssInsSim(PathBuf),
+    /// A KF-GINS configuration (YAML) with its IMU and GNSS text files; its IMU noise and
+    /// antenna lever arm are used, its initial state only with `use_initial_state`.
+    KfGins {
+        /// The YAML configuration.
+        config: PathBuf,
+        /// Start from the configuration's initial state instead of self-aligning.
+        use_initial_state: bool,
+    },
+}
+
+/// A reference trajectory to score a run against.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Truth {
+    /// A truth CSV in the output schema (or a gnss-ins-sim folder).
+    Csv(PathBuf),
+    /// A gnss-ins-sim folder's own reference files (ref_*.csv).
+    GnssInsSim(PathBuf),
+}
 
 /// A boxed stream of records of one kind.
 pub type Stream<T> = Box<dyn RecordSource<Item = T>>;
@@ -165,65 +198,61 @@ impl RecordSource for ThreadedImu {
     }
 }
 
-/// Opens the `--truth` reference (again for each pass that needs it): a truth CSV, or the
-/// gnss-ins-sim folder's own reference files with `--truth gnss-ins-sim`.
-pub fn open_truth(args: &Args) -> anyhow::Result<Option<Stream<TruthRecord>>> {
-    match (args.truth.as_deref(), &args.gnss_ins_sim) {
-        (None, _) => Ok(None),
-        (Some("gnss-ins-sim"), Some(dir)) => Ok(Some(boxed(GnssInsSim::new(dir).truth()?))),
-        (Some("gnss-ins-sim"), None) => bail!("--truth gnss-ins-sim needs --gnss-ins-sim DIR"),
-        (Some(t), _) => Ok(Some(nav_input::open_truth(t)?)),
-    }
+/// Opens the reference trajectory (again for each pass that needs it).
+pub fn open_truth(truth: Option<&Truth>) -> anyhow::Result<Option<Stream<TruthRecord>>> {
+    Ok(match truth {
+        None => None,
+        Some(Truth::GnssInsSim(dir)) => Some(boxed(GnssInsSim::new(dir).truth()?)),
+        Some(Truth::Csv(path)) => Some(nav_input::open_truth(path)?),
+    })
 }
 
-/// Opens the inputs `args` names.
-pub fn open(args: &Args) -> anyhow::Result<Inputs> {
-    let heading = match &args.heading {
+/// Opens `source` and the dual-antenna `heading` CSV; the IMU is read on its own thread.
+pub fn open(source: &Source, heading: Option<&Path>) -> anyhow::Result<Inputs> {
+    let heading = match heading {
         Some(p) => Some(boxed(HeadingCsvReader::open(p)?)),
         None => None,
     };
-    if let Some(dir) = &args.gnss_ins_sim {
-        let sim = GnssInsSim::new(dir);
-        let reader = sim.clone();
-        return Ok(Inputs {
-            imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu()?)))),
-            gnss: Some(boxed(sim.gnss()?)),
-            heading,
-            implied_sigmas: GNSS_INS_SIM_SIGMAS,
-            kf_gins: None,
-            name: dir.display().to_string(),
-            gnss_name: dir.join("gps-0.csv").display().to_string(),
-        });
-    }
-    if let Some(yaml) = &args.kf_gins {
-        let cfg = KfGinsConfig::from_file(yaml)?;
-        let reader = cfg.clone();
-        return Ok(Inputs {
-            imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu_reader()?)))),
-            gnss: Some(boxed(cfg.gnss_reader()?)),
+    Ok(match source {
+        Source::GnssInsSim(dir) => {
+            let sim = GnssInsSim::new(dir);
+            let reader = sim.clone();
+            Inputs {
+                imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu()?)))),
+                gnss: Some(boxed(sim.gnss()?)),
+                heading,
+                implied_sigmas: GNSS_INS_SIM_SIGMAS,
+                kf_gins: None,
+                name: dir.display().to_string(),
+                gnss_name: dir.join("gps-0.csv").display().to_string(),
+            }
+        }
+        Source::KfGins { config, .. } => {
+            let cfg = KfGinsConfig::from_file(config)?;
+            let reader = cfg.clone();
+            Inputs {
+                imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu_reader()?)))),
+                gnss: Some(boxed(cfg.gnss_reader()?)),
+                heading,
+                implied_sigmas: GENERIC_SIGMAS,
+                name: config.display().to_string(),
+                gnss_name: cfg.gnss_path.display().to_string(),
+                kf_gins: Some(cfg),
+            }
+        }
+        Source::Files { imu, gnss } => Inputs {
+            imu: {
+                let path = imu.clone();
+                boxed(ThreadedImu::spawn(move || open_imu(path)))
+            },
+            gnss: gnss.as_deref().map(open_gnss).transpose()?,
             heading,
             implied_sigmas: GENERIC_SIGMAS,
-            name: yaml.display().to_string(),
-            gnss_name: cfg.gnss_path.display().to_string(),
-            kf_gins: Some(cfg),
-        });
-    }
-    let Some(imu) = &args.imu else {
-        bail!("no IMU input: give --imu FILE.csv, --gnss-ins-sim DIR or --kf-gins CONFIG.yaml");
-    };
-    Ok(Inputs {
-        imu: {
-            let path = imu.clone();
-            boxed(ThreadedImu::spawn(move || open_imu(path)))
+            kf_gins: None,
+            name: imu.display().to_string(),
+            gnss_name: gnss
+                .as_ref()
+                .map_or_else(String::new, |p| p.display().to_string()),
         },
-        gnss: args.gnss.as_deref().map(open_gnss).transpose()?,
-        heading,
-        implied_sigmas: GENERIC_SIGMAS,
-        kf_gins: None,
-        name: imu.display().to_string(),
-        gnss_name: args
-            .gnss
-            .as_ref()
-            .map_or_else(String::new, |p| p.display().to_string()),
     })
 }

@@ -1,6 +1,7 @@
-//! `sextant ins --config ins.toml`: every [`InsParams`] field under its own name (units in the
-//! name, angles in degrees) plus the command's own settings; a missing key keeps the library
-//! default. Unknown keys are errors naming the key, so a typo cannot pass silently.
+//! The configuration of a GNSS/INS run (`ins.toml`): every [`InsParams`] field under its own
+//! name (units in the name, angles in degrees) plus the run's own [`Settings`]; a missing key
+//! keeps the default. Unknown keys are errors naming the key, so a typo cannot pass silently.
+//! The keys and their defaults are listed in docs/ins.md.
 
 use std::path::Path;
 
@@ -31,7 +32,7 @@ pub enum SmootherStore {
     File,
 }
 
-/// The command's own settings (not filter parameters).
+/// The run's own settings (not filter parameters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
     /// Position reference of the output.
@@ -52,8 +53,25 @@ pub struct Settings {
     pub heading_baseline_b_m: nalgebra::Vector3<f64>,
 }
 
-/// Everything `--config` sets.
-#[derive(Debug, Clone)]
+impl Default for Settings {
+    /// The IMU as output point, σ from the source, GNSS velocity and float fixes used, nodes
+    /// in memory, the heading baseline along the body x axis (1 m).
+    fn default() -> Self {
+        Self {
+            output_point: OutputPoint::Imu,
+            gnss_sigma_ne_m: None,
+            gnss_sigma_d_m: None,
+            gnss_sigma_v_m_s: None,
+            use_gnss_velocity: true,
+            use_float_fixes: true,
+            smoother_store: SmootherStore::Memory,
+            heading_baseline_b_m: nalgebra::Vector3::x(),
+        }
+    }
+}
+
+/// Everything a configuration file sets; the default is the library's.
+#[derive(Debug, Clone, Default)]
 pub struct Config {
     /// Filter parameters.
     pub params: InsParams,
@@ -169,7 +187,7 @@ fn positive(key: &str, v: Option<f64>) -> anyhow::Result<Option<f64>> {
     }
 }
 
-/// Reads `path` (or the defaults when `None`).
+/// Reads the configuration file `path` (the defaults when `None`).
 pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
     let file: File = match path {
         Some(p) => {
@@ -211,17 +229,18 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
     if file.magnetic_declination_deg.is_some() {
         params.magnetic_declination_deg = file.magnetic_declination_deg;
     }
+    let defaults = Settings::default();
     let settings = Settings {
-        output_point: file.output_point.unwrap_or_default(),
+        output_point: file.output_point.unwrap_or(defaults.output_point),
         gnss_sigma_ne_m: positive("gnss_sigma_ne_m", file.gnss_sigma_ne_m).map_err(at)?,
         gnss_sigma_d_m: positive("gnss_sigma_d_m", file.gnss_sigma_d_m).map_err(at)?,
         gnss_sigma_v_m_s: positive("gnss_sigma_v_m_s", file.gnss_sigma_v_m_s).map_err(at)?,
-        use_gnss_velocity: file.use_gnss_velocity.unwrap_or(true),
-        use_float_fixes: file.use_float_fixes.unwrap_or(true),
-        smoother_store: file.smoother_store.unwrap_or_default(),
+        use_gnss_velocity: file.use_gnss_velocity.unwrap_or(defaults.use_gnss_velocity),
+        use_float_fixes: file.use_float_fixes.unwrap_or(defaults.use_float_fixes),
+        smoother_store: file.smoother_store.unwrap_or(defaults.smoother_store),
         heading_baseline_b_m: file
             .heading_baseline_b_m
-            .map_or(nalgebra::Vector3::x(), nalgebra::Vector3::from),
+            .map_or(defaults.heading_baseline_b_m, nalgebra::Vector3::from),
     };
     Ok(Config {
         params,

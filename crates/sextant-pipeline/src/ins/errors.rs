@@ -1,7 +1,7 @@
-//! Error statistics of a navigation solution against a reference trajectory (`--truth`, the
-//! demo): RMS, 95th percentile and maximum of the horizontal error, vertical RMS, roll/pitch/yaw
-//! RMS, and per GNSS outage (a run of epochs the caller marks as in an outage) the peak
-//! horizontal error and the error at its end (the drift).
+//! Error statistics of a navigation solution against a reference trajectory: RMS, 95th
+//! percentile and maximum of the horizontal error, vertical RMS, roll/pitch/yaw RMS, and per
+//! GNSS outage (a run of epochs the caller marks as in an outage) the peak horizontal error and
+//! the error at its end (the drift).
 //!
 //! Streaming: memory does not grow with the log. The 95th percentile comes from a
 //! log-spaced histogram (1.5 % wide bins from 0.1 mm to 100 km), so it is exact to 1.5 %.
@@ -240,40 +240,6 @@ fn nan_max(a: f64, b: f64) -> f64 {
     } else {
         a.max(b)
     }
-}
-
-/// Formats error tables as a Markdown table, one row per named solution.
-pub fn markdown(rows: &[(&str, ErrorTable)]) -> String {
-    let mut s = String::from(
-        "| solution | horizontal RMS m | with GNSS m | 95 % m | max m | vertical RMS m | velocity RMS m/s | roll RMS ° | pitch RMS ° | yaw RMS ° | outage peak m | outage end m |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-    );
-    for (name, t) in rows {
-        let cells = [
-            t.horizontal_rms_m,
-            t.aided_horizontal_rms_m,
-            t.horizontal_p95_m,
-            t.horizontal_max_m,
-            t.vertical_rms_m,
-            t.velocity_rms_m_s,
-            t.rpy_rms_rad[0].to_degrees(),
-            t.rpy_rms_rad[1].to_degrees(),
-            t.rpy_rms_rad[2].to_degrees(),
-            t.outage_peak_m,
-            t.outage_end_m,
-        ];
-        let text: Vec<String> = cells
-            .iter()
-            .map(|x| {
-                if x.is_finite() {
-                    format!("{x:.3}")
-                } else {
-                    "–".to_string()
-                }
-            })
-            .collect();
-        s += &format!("| {name} | {} |\n", text.join(" | "));
-    }
-    s
 }
 
 #[cfg(test)]

@@ -1,1 +1,0 @@
-//! GNSS/INS runs: configuration, inputs, the forward filter, the RTS smoother, the alignment report and the navigation rows.

@@ -1,0 +1,355 @@
+//! The forward pass of a GNSS/INS run.
+//!
+//! One filter step per IMU sample, in time order. After each step, every GNSS fix (and
+//! dual-antenna heading) whose arrival time — time of validity plus the configured receiver
+//! latency — has passed is handed to the filter, which applies it at its time of validity
+//! (primer section 2.10.2). Magnetometer samples ride with the IMU samples. One output row per
+//! IMU sample (or at the job's output rate).
+//!
+//! When smoothing, the pass also records every sample's nominal state and the filter's smoother
+//! nodes for the `smoother` module's passes.
+
+use anyhow::{bail, Context};
+use sextant::fusion::ins::{GnssIns, HeadingMeasurement, InsParams, MagnetometerUse, Solution};
+use sextant::ins::ImuIncrement;
+use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
+
+use super::config::Settings;
+use super::errors::TrajectoryErrors;
+use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
+use super::run::{gnss_measurement, Job, Report};
+use super::smoother::Recorder;
+use super::sources::{self, ImpliedSigmas, Inputs, Stream};
+use super::track::TrackCollector;
+use super::truth::{pose_from, TruthCursor};
+
+/// The next record of an optional input (`None` without one or at its end).
+fn next_of<T>(stream: &mut Option<Stream<T>>) -> anyhow::Result<Option<T>> {
+    Ok(match stream.as_mut() {
+        Some(s) => s.next_record()?,
+        None => None,
+    })
+}
+
+/// The 1-σ of a filter solution as the output row carries them.
+fn sigmas_of(sol: &Solution) -> RowSigmas {
+    RowSigmas {
+        pos_ned_m: sol.sigma_pos_ned_m,
+        vel_ned_m_s: sol.sigma_v_ned_m_s,
+        att_ned_rad: sol.sigma_att_ned_rad,
+        gyro_bias_rad_s: sol.sigma_gyro_bias_rad_s,
+        accel_bias_m_s2: sol.sigma_accel_bias_m_s2,
+    }
+}
+
+/// The state of the forward pass between two IMU samples.
+struct Forward<'a, const N: usize> {
+    job: &'a Job,
+    settings: &'a Settings,
+    ekf: GnssIns<N>,
+    gnss: Option<Stream<GnssRecord>>,
+    heading: Option<Stream<HeadingRecord>>,
+    implied_sigmas: ImpliedSigmas,
+    gnss_name: String,
+    report: Report,
+    nav: Option<NavWriter>,
+    truth: Option<TruthCursor>,
+    errors: TrajectoryErrors,
+    track: Option<TrackCollector>,
+    decimate: Decimator,
+    recorder: Option<Recorder<N>>,
+    latency_s: f64,
+    mag_on: bool,
+    next_gnss: Option<GnssRecord>,
+    next_heading: Option<HeadingRecord>,
+    prev_t: Option<f64>,
+    /// Flags raised since the last output row.
+    pending: RowFlags,
+}
+
+/// The forward pass and, when smoothing, the smoother's passes, for `N` error states.
+pub(super) fn run<const N: usize>(
+    job: &Job,
+    settings: &Settings,
+    params: InsParams,
+    inputs: Inputs,
+) -> anyhow::Result<Report> {
+    let Inputs {
+        mut imu,
+        gnss,
+        heading,
+        implied_sigmas,
+        name,
+        gnss_name,
+        kf_gins: _,
+    } = inputs;
+    let report = Report {
+        name,
+        ..Report::default()
+    };
+    let point = settings.output_point;
+    let ekf = GnssIns::<N>::new(params).context("filter parameters")?;
+    let forward_path = if job.smooth {
+        job.filter_output.as_deref()
+    } else {
+        Some(job.output.as_path())
+    };
+    let nav = forward_path
+        .map(|p| NavWriter::create(p, point))
+        .transpose()?;
+    let truth = sources::open_truth(job.truth.as_ref())?.map(TruthCursor::new);
+    let track = job.kml.as_ref().map(|_| TrackCollector::default());
+    let recorder = if job.smooth {
+        Some(Recorder::new(settings.smoother_store)?)
+    } else {
+        None
+    };
+    let mut pass = Forward {
+        job,
+        settings,
+        ekf,
+        gnss,
+        heading,
+        implied_sigmas,
+        gnss_name,
+        report,
+        nav,
+        truth,
+        errors: TrajectoryErrors::new(),
+        track,
+        decimate: Decimator::new(job.rate_hz),
+        recorder,
+        latency_s: params.gnss_latency_s,
+        mag_on: params.magnetometer != MagnetometerUse::Off,
+        next_gnss: None,
+        next_heading: None,
+        prev_t: None,
+        pending: RowFlags::default(),
+    };
+    while let Some(rec) = imu.next_record()? {
+        pass.report.imu_samples += 1;
+        match pass.prev_t {
+            Some(t0) => pass.step(&rec, t0)?,
+            None => pass.first(&rec)?,
+        }
+    }
+    pass.finish()
+}
+
+impl<const N: usize> Forward<'_, N> {
+    /// The first sample only starts the clock (and the measurement streams): its row is
+    /// unaligned.
+    fn first(&mut self, rec: &ImuRecord) -> anyhow::Result<()> {
+        self.prev_t = Some(rec.t_s);
+        self.next_gnss = next_of(&mut self.gnss)?;
+        if let Some(first) = &self.next_gnss {
+            check_same_epoch(first, rec, &self.gnss_name, &self.report.name)?;
+        }
+        self.next_heading = next_of(&mut self.heading)?;
+        if let Some(r) = self.recorder.as_mut() {
+            r.push_sample(rec.t_s, self.ekf.solution().state, RowFlags::default());
+        }
+        if self.decimate.due(rec.t_s) {
+            if let Some(w) = self.nav.as_mut() {
+                w.write(rec.t_s, None, &RowSigmas::unknown(), RowFlags::default())?;
+            }
+        }
+        Ok(())
+    }
+
+    /// One filter step to `rec` (the previous sample at `t0`), the measurements that have
+    /// arrived by then, and the sample's output.
+    fn step(&mut self, rec: &ImuRecord, t0: f64) -> anyhow::Result<()> {
+        let dt = rec.t_s - t0;
+        self.prev_t = Some(rec.t_s);
+        let inc = match rec.data {
+            ImuData::Rates {
+                gyr_rad_s,
+                acc_m_s2,
+            } => ImuIncrement::from_rates(&gyr_rad_s, &acc_m_s2, dt),
+            ImuData::Increments { dtheta_rad, dv_m_s } => ImuIncrement {
+                dt_s: dt,
+                delta_theta_b_rad: dtheta_rad,
+                delta_v_b_m_s: dv_m_s,
+            },
+        };
+        let status = self.ekf.imu(rec.t_s, &inc).with_context(|| {
+            format!(
+                "{}: IMU sample at line {} (t = {} s)",
+                self.report.name, rec.line, rec.t_s
+            )
+        })?;
+        if status.zupt.is_some_and(|z| z.used()) {
+            self.pending.zupt = true;
+        }
+        if self.mag_on {
+            if let Some(m) = rec.mag_ut {
+                self.ekf.magnetometer(rec.t_s, &m);
+            }
+        }
+        self.deliver_gnss(rec.t_s)?;
+        self.deliver_headings(rec.t_s)?;
+        self.output(rec.t_s)
+    }
+
+    /// Hands the filter every GNSS fix that has arrived by `t_s`.
+    fn deliver_gnss(&mut self, t_s: f64) -> anyhow::Result<()> {
+        let latency = self.latency_s;
+        while let Some(g) = self.next_gnss {
+            if g.t_s + latency > t_s {
+                break;
+            }
+            let counts = &mut self.report.gnss;
+            counts.read += 1;
+            if self.job.drop_gnss.iter().any(|w| w.contains(g.t_s)) {
+                counts.dropped += 1;
+            } else if !self.settings.use_float_fixes
+                && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown)
+            {
+                counts.skipped += 1;
+            } else {
+                let o = self.ekf.gnss(&gnss_measurement(
+                    &g,
+                    g.t_s + latency,
+                    &self.implied_sigmas,
+                    self.settings,
+                ));
+                if o.used() {
+                    counts.used += 1;
+                    self.pending.gnss_used = true;
+                    if o.main.r_scale > 1.0 {
+                        counts.down_weighted += 1;
+                    }
+                } else if o.rejected() {
+                    counts.rejected += 1;
+                    self.pending.gnss_rejected = true;
+                }
+            }
+            self.next_gnss = next_of(&mut self.gnss)?;
+        }
+        Ok(())
+    }
+
+    /// Hands the filter every dual-antenna heading valid by `t_s`.
+    fn deliver_headings(&mut self, t_s: f64) -> anyhow::Result<()> {
+        while let Some(h) = self.next_heading {
+            if h.t_s > t_s {
+                break;
+            }
+            self.report.heading.read += 1;
+            let o = self.ekf.heading(&HeadingMeasurement {
+                t_s: h.t_s,
+                heading_rad: h.heading_rad,
+                sigma_heading_rad: h.sigma_heading_rad,
+                pitch_rad: h.pitch_rad,
+                sigma_pitch_rad: h.sigma_pitch_rad,
+                baseline_b_m: self.settings.heading_baseline_b_m,
+            });
+            if o.used() {
+                self.report.heading.used += 1;
+            } else if o.rejected() {
+                self.report.heading.rejected += 1;
+            }
+            self.next_heading = next_of(&mut self.heading)?;
+        }
+        Ok(())
+    }
+
+    /// The solution at `t_s`: recorded for the smoother, compared with the reference, added
+    /// to the track, and written as a row when one is due.
+    fn output(&mut self, t_s: f64) -> anyhow::Result<()> {
+        let point = self.settings.output_point;
+        let sol = self.ekf.solution();
+        if sol.flags.aligned && self.report.aligned.is_none() {
+            let how = sol
+                .heading_source
+                .map_or("unknown".to_string(), |h| format!("{h:?}"));
+            self.report.aligned = Some((t_s, how));
+        }
+        let mut flags = self.pending;
+        flags.aligned = sol.flags.aligned;
+        flags.gnss_outage = sol.flags.gnss_outage;
+        flags.is_static = sol.flags.static_detected;
+        flags.heading_observable = sol.flags.heading_observable;
+        if let Some(r) = self.recorder.as_mut() {
+            r.take_nodes(&mut self.ekf)?;
+            r.push_sample(t_s, sol.state, flags);
+        }
+        if sol.flags.aligned {
+            if let Some(tc) = self.truth.as_mut() {
+                if let Some(r) = tc.at(t_s)? {
+                    self.errors.push(
+                        &pose_from(&sol.state, &sol.euler(), point, t_s),
+                        &r,
+                        sol.flags.gnss_outage,
+                    );
+                }
+            }
+            if !self.job.smooth {
+                if let Some(tr) = self.track.as_mut() {
+                    let (la, lo, al) = output_position(&sol.state, point);
+                    tr.push(t_s, la, lo, al, t_s > 1e8);
+                }
+            }
+        }
+        if self.decimate.due(t_s) {
+            if let Some(w) = self.nav.as_mut() {
+                let state = sol.flags.aligned.then_some(&sol.state);
+                let sig = if sol.flags.aligned {
+                    sigmas_of(&sol)
+                } else {
+                    RowSigmas::unknown()
+                };
+                w.write(t_s, state, &sig, flags)?;
+            }
+            self.pending = RowFlags::default();
+        }
+        Ok(())
+    }
+
+    /// Closes the output, runs the smoother's passes and writes the track.
+    fn finish(mut self) -> anyhow::Result<Report> {
+        let mut report = self.report;
+        if report.imu_samples == 0 {
+            bail!("{}: no IMU samples", report.name);
+        }
+        if let Some(w) = self.nav {
+            w.finish()?;
+        }
+        if self.truth.is_some() {
+            report.tables.push(("filter", self.errors.table()));
+        }
+        if let Some(r) = self.recorder {
+            let table = r.smooth(&mut self.ekf, self.job, self.settings, self.track.as_mut())?;
+            if let Some(t) = table {
+                report.tables.push(("smoother", t));
+            }
+        }
+        if let (Some(tr), Some(path)) = (&self.track, &self.job.kml) {
+            tr.write(path, &report.name)?;
+        }
+        Ok(report)
+    }
+}
+
+/// Refuses a GNSS file whose first epoch is far from the IMU's first sample (another day, or
+/// another time scale).
+fn check_same_epoch(
+    first_gnss: &GnssRecord,
+    first_imu: &ImuRecord,
+    gnss_name: &str,
+    imu_name: &str,
+) -> anyhow::Result<()> {
+    let gap = first_gnss.t_s - first_imu.t_s;
+    if !(-3600.0..=86_400.0).contains(&gap) {
+        bail!(
+            "{gnss_name}: GNSS line {}: t_s = {} is {:.0} s from the first IMU sample ({imu_name} line {}, t_s = {}): the files do not cover the same time (another day, or another time scale?)",
+            first_gnss.line,
+            first_gnss.t_s,
+            gap,
+            first_imu.line,
+            first_imu.t_s
+        );
+    }
+    Ok(())
+}

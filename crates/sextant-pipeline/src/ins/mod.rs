@@ -1,0 +1,61 @@
+//! GNSS/INS runs over recorded data: the loosely coupled filter ([`sextant::fusion::ins`]) with
+//! an optional Rauch–Tung–Striebel smoother pass.
+//!
+//! - [`config`]: the run configuration (every filter tunable as a TOML key, plus the run's own
+//!   settings), with its defaults.
+//! - [`sources`]: the inputs (project CSV, gnss-ins-sim folders, KF-GINS configurations,
+//!   RTKLIB `.pos`) as time-ordered record streams, the IMU parsed on its own thread.
+//! - [`run`]: what a run is asked to do ([`Job`]), the runner ([`run()`]) and what it did
+//!   ([`Report`]).
+//! - `forward`, `smoother`: the forward pass (one filter step per IMU sample, measurements at
+//!   their time of validity) and the smoother's backward and output passes.
+//! - [`output`]: the navigation CSV rows and the thread that formats and writes them;
+//!   [`track`]: the KML track.
+//! - [`errors`], [`truth`]: the error table against a reference trajectory.
+
+/// Evaluates `$body` with the const `$n` bound to the filter's error-state dimension `$dim`
+/// (15, plus 3 per enabled optional block: [`sextant::fusion::ins::StateLayout`]), so that
+/// `GnssIns::<$n>` can be named; an unknown dimension is an error (`anyhow`).
+#[macro_export]
+macro_rules! with_state_dimension {
+    ($dim:expr, $n:ident => $body:expr) => {
+        match $dim {
+            15 => {
+                const $n: usize = 15;
+                $body
+            }
+            18 => {
+                const $n: usize = 18;
+                $body
+            }
+            21 => {
+                const $n: usize = 21;
+                $body
+            }
+            24 => {
+                const $n: usize = 24;
+                $body
+            }
+            27 => {
+                const $n: usize = 27;
+                $body
+            }
+            other => anyhow::bail!("internal: unsupported error-state dimension {other}"),
+        }
+    };
+}
+
+pub mod config;
+pub mod errors;
+mod forward;
+pub mod output;
+pub mod run;
+mod smoother;
+pub mod sources;
+pub mod track;
+pub mod truth;
+
+pub use config::{Config, InitialState, OutputPoint, Settings, SmootherStore};
+pub use errors::{ErrorTable, Pose, TrajectoryErrors};
+pub use run::{gnss_measurement, initial_state, run, Counts, Job, Report, Window};
+pub use sources::{Source, Truth};

@@ -1,0 +1,259 @@
+//! A GNSS/INS run: what it is asked to do ([`Job`]), the runner ([`run`]) and what it did
+//! ([`Report`]).
+//!
+//! The run is the forward pass (`forward`) and, when smoothing, the smoother's backward and
+//! output passes (`smoother`); the filter parameters are the configuration's, adjusted by the
+//! job (a KF-GINS input's IMU noise and lever arm, the magnetometer switched off, smoothing).
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{bail, Context};
+use nalgebra::Vector3;
+use sextant::attitude::Euler321;
+use sextant::earth::Lla;
+use sextant::fusion::ins::{
+    GnssMeasurement, InsParams, MagnetometerUse, NominalState, StateLayout,
+};
+use sextant_io::nav_input::{GnssRecord, KfGinsConfig};
+
+use super::config::{Config, InitialState, Settings};
+use super::errors::ErrorTable;
+use super::sources::{self, ImpliedSigmas, Source, Truth};
+
+/// A GNSS window to drop, `START:END` in the input's time scale, s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Window {
+    /// First dropped time, s.
+    pub start_s: f64,
+    /// Last dropped time, s.
+    pub end_s: f64,
+}
+
+impl Window {
+    /// Whether `t_s` is inside the window (both ends included).
+    pub fn contains(&self, t_s: f64) -> bool {
+        t_s >= self.start_s && t_s <= self.end_s
+    }
+}
+
+impl std::str::FromStr for Window {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        let (a, b) = s
+            .split_once(':')
+            .ok_or_else(|| format!("`{s}`: expected START:END in seconds"))?;
+        let parse = |x: &str| {
+            x.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|v| v.is_finite())
+                .ok_or_else(|| format!("`{x}` in `{s}` is not a finite number of seconds"))
+        };
+        let (start_s, end_s) = (parse(a)?, parse(b)?);
+        if end_s < start_s {
+            return Err(format!("`{s}`: END {end_s} is before START {start_s}"));
+        }
+        Ok(Self { start_s, end_s })
+    }
+}
+
+/// What a run reads, computes and writes.
+#[derive(Debug, Clone)]
+pub struct Job {
+    /// The IMU and GNSS input.
+    pub source: Source,
+    /// Dual-antenna heading CSV (`t_s, heading_deg, sigma_heading_deg`, optional `valid`,
+    /// `pitch_deg`, `sigma_pitch_deg`).
+    pub heading: Option<PathBuf>,
+    /// The navigation CSV: the smoothed solution when smoothing, else the filter's.
+    pub output: PathBuf,
+    /// Post-process with the RTS smoother.
+    pub smooth: bool,
+    /// Also write the forward filter's solution here (when smoothing).
+    pub filter_output: Option<PathBuf>,
+    /// Output rate, Hz (`None`: every IMU sample).
+    pub rate_hz: Option<f64>,
+    /// Also write the track as KML 2.2 (at most 10 points per second).
+    pub kml: Option<PathBuf>,
+    /// Reference trajectory: the report then holds the error tables.
+    pub truth: Option<Truth>,
+    /// GNSS fixes valid inside these windows are dropped.
+    pub drop_gnss: Vec<Window>,
+    /// Ignore the magnetometer.
+    pub no_mag: bool,
+}
+
+impl Job {
+    /// A run of `source` writing the filter's solution to `output`, nothing else.
+    pub fn new(source: Source, output: impl Into<PathBuf>) -> Self {
+        Self {
+            source,
+            heading: None,
+            output: output.into(),
+            smooth: false,
+            filter_output: None,
+            rate_hz: None,
+            kml: None,
+            truth: None,
+            drop_gnss: Vec::new(),
+            no_mag: false,
+        }
+    }
+}
+
+/// What became of one kind of measurement.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct Counts {
+    /// Read from the input.
+    pub read: u64,
+    /// Used by the filter (including down-weighted ones).
+    pub used: u64,
+    /// Used with an inflated noise (robust down-weighting).
+    pub down_weighted: u64,
+    /// Rejected by the filter's gate or checks.
+    pub rejected: u64,
+    /// Dropped by a [`Job::drop_gnss`] window.
+    pub dropped: u64,
+    /// Skipped for their quality (`use_float_fixes = false`).
+    pub skipped: u64,
+}
+
+/// What a run did.
+#[derive(Debug, Default)]
+pub struct Report {
+    /// Data set name.
+    pub name: String,
+    /// IMU samples read.
+    pub imu_samples: u64,
+    /// What became of the GNSS fixes.
+    pub gnss: Counts,
+    /// What became of the dual-antenna headings (`dropped`, `skipped` unused).
+    pub heading: Counts,
+    /// Time alignment completed, s, and how heading was found.
+    pub aligned: Option<(f64, String)>,
+    /// Wall-clock time of the whole run, s.
+    pub run_time_s: f64,
+    /// Error tables against [`Job::truth`]: `"filter"`, then `"smoother"` when smoothing.
+    pub tables: Vec<(&'static str, ErrorTable)>,
+}
+
+impl Report {
+    /// The error table of the solution `name` (`"filter"` or `"smoother"`).
+    pub fn table(&self, name: &str) -> Option<&ErrorTable> {
+        self.tables.iter().find(|(n, _)| *n == name).map(|(_, t)| t)
+    }
+}
+
+/// Runs `job` with the configuration `cfg`.
+pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
+    let start = Instant::now();
+    let inputs = sources::open(&job.source, job.heading.as_deref())?;
+    let mut params = cfg.params;
+    if let Some(k) = &inputs.kf_gins {
+        let use_initial_state = matches!(
+            job.source,
+            Source::KfGins {
+                use_initial_state: true,
+                ..
+            }
+        );
+        apply_kf_gins(&mut params, k, use_initial_state);
+    }
+    if job.no_mag {
+        params.magnetometer = MagnetometerUse::Off;
+    }
+    params.smoothing = job.smooth;
+    if let Some(init) = &cfg.initial_state {
+        params.initial_state = Some(initial_state(init, &params)?);
+    }
+    if let Some(r) = job.rate_hz {
+        if !(r.is_finite() && r > 0.0) {
+            bail!("output rate {r} Hz: expected a finite positive rate");
+        }
+    }
+    let layout = StateLayout::from_params(&params);
+    let mut report = crate::with_state_dimension!(layout.n, N => {
+        super::forward::run::<N>(job, &cfg.settings, params, inputs)?
+    });
+    report.run_time_s = start.elapsed().as_secs_f64();
+    Ok(report)
+}
+
+/// KF-GINS's IMU noise and lever arm (and, if asked, its initial state) as filter parameters.
+fn apply_kf_gins(p: &mut InsParams, k: &KfGinsConfig, use_initial_state: bool) {
+    let n = &k.imu_noise;
+    let mean = |v: &Vector3<f64>| (v.x + v.y + v.z) / 3.0;
+    let rad_to_deg = 180.0 / std::f64::consts::PI;
+    p.gyro_arw_deg_per_sqrt_hr = mean(&n.arw_rad_per_sqrt_s) * rad_to_deg * 60.0;
+    p.accel_vrw_m_s_per_sqrt_hr = mean(&n.vrw_m_s_per_sqrt_s) * 60.0;
+    p.gyro_bias_instability_deg_per_hr = mean(&n.gyr_bias_std_rad_s) * rad_to_deg * 3600.0;
+    p.accel_bias_instability_mg =
+        mean(&n.acc_bias_std_m_s2) / sextant::sensors::units::G0_M_S2 * 1000.0;
+    p.gyro_bias_corr_time_s = n.corr_time_s;
+    p.accel_bias_corr_time_s = n.corr_time_s;
+    p.gnss_lever_arm_b_m = k.antenna_lever_arm_b_m;
+    if use_initial_state {
+        let layout = StateLayout::from_params(p);
+        let rpy = k.init_rpy_rad;
+        if let Ok(e) = Euler321::new(rpy.z, rpy.y, rpy.x) {
+            let mut s = NominalState::new(
+                k.start_time_s,
+                k.init_position,
+                k.init_v_ned_m_s,
+                e.to_quat(),
+                layout,
+            );
+            s.gyro_bias_rad_s = k.init_gyr_bias_rad_s;
+            s.accel_bias_m_s2 = k.init_acc_bias_m_s2;
+            p.initial_state = Some(s);
+            p.initial_pos_sigma_m = k.init_pos_std_ned_m.amax();
+            p.initial_vel_sigma_m_s = k.init_vel_std_ned_m_s.amax();
+            p.initial_tilt_sigma_deg = k.init_att_std_rad.x.max(k.init_att_std_rad.y).to_degrees();
+            p.initial_yaw_sigma_deg = k.init_att_std_rad.z.to_degrees();
+        }
+    }
+}
+
+/// The filter's initial state for the configuration's `[initial_state]` (time unset: the filter
+/// starts it at its first IMU sample).
+pub fn initial_state(i: &InitialState, p: &InsParams) -> anyhow::Result<NominalState> {
+    let lla = Lla::from_degrees(i.lat_deg, i.lon_deg, i.alt_m).context("[initial_state]")?;
+    let e = Euler321::from_deg(i.rpy_deg[2], i.rpy_deg[1], i.rpy_deg[0])
+        .context("[initial_state] rpy_deg")?;
+    Ok(NominalState::new(
+        f64::NAN,
+        lla,
+        Vector3::from(i.v_ned_m_s),
+        e.to_quat(),
+        StateLayout::from_params(p),
+    ))
+}
+
+/// The filter's GNSS measurement for record `g` (valid at `g.t_s`), delivered at
+/// `arrival_s` = `g.t_s` + the configured latency: the filter takes `t_s` as the receiver's
+/// time tag and applies the fix at `t_s − gnss_latency_s`, its time of validity. Record σ
+/// first, then the configuration's, then those the source implies.
+pub fn gnss_measurement(
+    g: &GnssRecord,
+    arrival_s: f64,
+    implied: &ImpliedSigmas,
+    s: &Settings,
+) -> GnssMeasurement {
+    let ne = s.gnss_sigma_ne_m.unwrap_or(implied.ne_m);
+    let d = s.gnss_sigma_d_m.unwrap_or(implied.d_m);
+    let v = s.gnss_sigma_v_m_s.unwrap_or(implied.v_m_s);
+    GnssMeasurement {
+        t_s: arrival_s,
+        lat_rad: g.lat_deg.to_radians(),
+        lon_rad: g.lon_deg.to_radians(),
+        alt_m: g.alt_m,
+        sigma_ned_m: g.sigma_ned_m.unwrap_or(Vector3::new(ne, ne, d)),
+        v_ned_m_s: if s.use_gnss_velocity {
+            g.v_ned_m_s
+        } else {
+            None
+        },
+        sigma_v_ned_m_s: g.sigma_v_ned_m_s.unwrap_or(Vector3::repeat(v)),
+    }
+}

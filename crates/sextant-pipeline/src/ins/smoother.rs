@@ -1,0 +1,189 @@
+//! The smoother's passes of a GNSS/INS run.
+//!
+//! The forward pass stores every sample's nominal state (about 300 bytes per sample: 108 MB per
+//! hour at 100 Hz) and the filter's smoother nodes (in memory or a temporary file, see
+//! docs/smoother.md for their size). The backward Rauch–Tung–Striebel pass turns the nodes into
+//! smoothed corrections; a last pass applies them to the stored samples — between two nodes the
+//! correction is blended linearly in time — and writes the output.
+
+use nalgebra::{SVector, Vector3};
+use sextant::attitude::Euler321;
+use sextant::estimate::rts::{smooth, MemoryStore, RtsStore, SmoothedNode, TempFileStore};
+use sextant::estimate::RtsNode;
+use sextant::fusion::ins::{GnssIns, NominalState, ATT, BA, BG, POS, VEL};
+
+use super::config::{Settings, SmootherStore};
+use super::errors::{ErrorTable, TrajectoryErrors};
+use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
+use super::run::Job;
+use super::sources;
+use super::track::TrackCollector;
+use super::truth::{pose_from, TruthCursor};
+
+/// One stored sample of the forward pass, for the smoother's output pass.
+struct StoredSample {
+    t_s: f64,
+    state: NominalState,
+    flags: RowFlags,
+}
+
+/// The smoothed correction between two nodes, compact.
+struct SmoothedSpan<const N: usize> {
+    t_s: f64,
+    t_next_s: f64,
+    dx: SVector<f64, N>,
+    e_next: SVector<f64, N>,
+    sigma: SVector<f64, N>,
+}
+
+enum NodeStore<const N: usize> {
+    Memory(MemoryStore<N>),
+    File(TempFileStore<N>),
+}
+
+impl<const N: usize> NodeStore<N> {
+    fn push(&mut self, node: &RtsNode<N>) -> anyhow::Result<()> {
+        match self {
+            Self::Memory(s) => s.push(node)?,
+            Self::File(s) => s.push(node)?,
+        }
+        Ok(())
+    }
+}
+
+/// What the forward pass keeps for the smoother: the filter's nodes and every sample.
+pub(super) struct Recorder<const N: usize> {
+    nodes: NodeStore<N>,
+    samples: Vec<StoredSample>,
+}
+
+impl<const N: usize> Recorder<N> {
+    /// An empty recorder keeping its nodes in `store`.
+    pub(super) fn new(store: SmootherStore) -> anyhow::Result<Self> {
+        Ok(Self {
+            nodes: match store {
+                SmootherStore::Memory => NodeStore::Memory(MemoryStore::<N>::new()),
+                SmootherStore::File => NodeStore::File(TempFileStore::<N>::new()?),
+            },
+            samples: Vec::new(),
+        })
+    }
+
+    /// Keeps the sample at `t_s`.
+    pub(super) fn push_sample(&mut self, t_s: f64, state: NominalState, flags: RowFlags) {
+        self.samples.push(StoredSample { t_s, state, flags });
+    }
+
+    /// Keeps the nodes the filter has finished.
+    pub(super) fn take_nodes(&mut self, ekf: &mut GnssIns<N>) -> anyhow::Result<()> {
+        while let Some((node, _)) = ekf.take_node_with_state() {
+            self.nodes.push(&node)?;
+        }
+        Ok(())
+    }
+
+    /// The backward pass and the output pass (to `job.output`, with the smoothed track added to
+    /// `track`); the error table when the job has a reference.
+    pub(super) fn smooth(
+        mut self,
+        ekf: &mut GnssIns<N>,
+        job: &Job,
+        settings: &Settings,
+        track: Option<&mut TrackCollector>,
+    ) -> anyhow::Result<Option<ErrorTable>> {
+        if let Some((node, _)) = ekf.finish_node() {
+            self.nodes.push(&node)?;
+        }
+        let spans = backward(&mut self.nodes)?;
+        let truth = sources::open_truth(job.truth.as_ref())?.map(TruthCursor::new);
+        smoothed_output(job, settings, &self.samples, &spans, truth, track)
+    }
+}
+
+/// The last pass: smoothed corrections applied to the stored samples, written out.
+fn smoothed_output<const N: usize>(
+    job: &Job,
+    settings: &Settings,
+    samples: &[StoredSample],
+    spans: &[SmoothedSpan<N>],
+    mut truth: Option<TruthCursor>,
+    mut track: Option<&mut TrackCollector>,
+) -> anyhow::Result<Option<ErrorTable>> {
+    let point = settings.output_point;
+    let mut nav = NavWriter::create(&job.output, point)?;
+    let mut errors = TrajectoryErrors::new();
+    let mut decimate = Decimator::new(job.rate_hz);
+    let mut k = 0usize;
+    for s in samples {
+        let t = s.t_s;
+        let flags = s.flags;
+        while k + 1 < spans.len() && spans[k + 1].t_s <= t {
+            k += 1;
+        }
+        let smoothed = match spans.get(k) {
+            Some(sp) if flags.aligned && t >= sp.t_s => {
+                let w = if sp.t_next_s > sp.t_s {
+                    ((t - sp.t_s) / (sp.t_next_s - sp.t_s)).min(1.0)
+                } else {
+                    0.0
+                };
+                let dx = sp.dx + (sp.e_next - sp.dx) * w;
+                let next_sigma = spans.get(k + 1).map_or(sp.sigma, |n| n.sigma);
+                let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w)
+                    + next_sigma.component_mul(&next_sigma) * w;
+                Some((GnssIns::<N>::inject(&s.state, &dx), var.map(f64::sqrt)))
+            }
+            _ => None,
+        };
+        if let Some((st, _)) = &smoothed {
+            if let Some(tc) = truth.as_mut() {
+                if let Some(r) = tc.at(t)? {
+                    let e = Euler321::from_quat(&st.q_nb);
+                    errors.push(&pose_from(st, &e, point, t), &r, flags.gnss_outage);
+                }
+            }
+            if let Some(tr) = track.as_deref_mut() {
+                let (la, lo, al) = output_position(st, point);
+                tr.push(t, la, lo, al, t > 1e8);
+            }
+        }
+        if decimate.due(t) {
+            match &smoothed {
+                Some((st, sig)) => {
+                    let block = |i: usize| Vector3::new(sig[i], sig[i + 1], sig[i + 2]);
+                    let sigmas = RowSigmas {
+                        pos_ned_m: block(POS),
+                        vel_ned_m_s: block(VEL),
+                        att_ned_rad: block(ATT),
+                        gyro_bias_rad_s: block(BG),
+                        accel_bias_m_s2: block(BA),
+                    };
+                    nav.write(t, Some(st), &sigmas, flags)?
+                }
+                None => nav.write(t, None, &RowSigmas::unknown(), flags)?,
+            }
+        }
+    }
+    nav.finish()?;
+    Ok(truth.map(|_| errors.table()))
+}
+
+/// The backward RTS pass over the stored nodes, as compact spans in forward order.
+fn backward<const N: usize>(store: &mut NodeStore<N>) -> anyhow::Result<Vec<SmoothedSpan<N>>> {
+    let mut spans = Vec::new();
+    let mut collect = |_: usize, s: &SmoothedNode<N>| {
+        spans.push(SmoothedSpan {
+            t_s: s.t_s,
+            t_next_s: s.t_next_s,
+            dx: s.dx_smoothed,
+            e_next: s.e_next,
+            sigma: s.p_smoothed.diagonal().map(|v| v.max(0.0).sqrt()),
+        })
+    };
+    match store {
+        NodeStore::Memory(s) => smooth(s, &mut collect)?,
+        NodeStore::File(s) => smooth(s, &mut collect)?,
+    }
+    spans.reverse();
+    Ok(spans)
+}
