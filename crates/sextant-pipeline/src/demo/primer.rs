@@ -159,3 +159,17 @@ fn least_squares_example() -> anyhow::Result<Example> {
         )),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_value_agrees_with_the_primer() {
+        let examples = examples().unwrap();
+        assert_eq!(examples.iter().map(|e| e.checks.len()).sum::<usize>(), 21);
+        for check in examples.iter().flat_map(|e| &e.checks) {
+            assert!(check.passes(), "{check:?}");
+        }
+    }
+}

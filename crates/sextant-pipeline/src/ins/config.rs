@@ -267,6 +267,14 @@ mod tests {
     }
 
     #[test]
+    fn no_file_is_the_default_configuration() {
+        let c = load(None).unwrap();
+        assert_eq!(c.params, InsParams::default());
+        assert_eq!(c.settings, Settings::default());
+        assert!(c.initial_state.is_none());
+    }
+
+    #[test]
     fn keys_override_defaults_and_typos_are_named() {
         let c = load_text("gyro_arw_deg_per_sqrt_hr = 0.7\nimu_mounting_rpy_deg = [180.0, 0.0, -90.0]\nmagnetometer = \"off\"\noutput_point = \"antenna\"\ncompensation = \"precompensated\"\n").unwrap();
         assert_eq!(c.params.compensation, Compensation::Precompensated);

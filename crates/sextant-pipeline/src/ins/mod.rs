@@ -5,7 +5,7 @@
 //!   settings), with its defaults.
 //! - [`sources`]: the inputs (project CSV, gnss-ins-sim folders, KF-GINS configurations,
 //!   RTKLIB `.pos`) as time-ordered record streams, the IMU parsed on its own thread.
-//! - [`run`]: what a run is asked to do ([`Job`]), the runner ([`run()`]) and what it did
+//! - [`mod@run`]: what a run is asked to do ([`Job`]), the runner ([`run()`]) and what it did
 //!   ([`Report`]).
 //! - `forward`, `smoother`: the forward pass (one filter step per IMU sample, measurements at
 //!   their time of validity) and the smoother's backward and output passes.

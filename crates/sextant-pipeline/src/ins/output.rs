@@ -260,7 +260,7 @@ impl NavSample {
 
 /// Writes rows of the navigation CSV. Formatting the numbers costs about as much as the
 /// filter, so a second thread formats and writes while the filter runs: samples go over in
-/// batches of [`BATCH_ROWS`], and the emptied batches come back for reuse (no allocation per
+/// batches of 2048 rows, and the emptied batches come back for reuse (no allocation per
 /// row).
 pub struct NavWriter {
     point: OutputPoint,
@@ -370,5 +370,26 @@ impl NavWriter {
             self.send()?;
         }
         self.join()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_the_rate_through_jitter_and_gaps() {
+        let mut every = Decimator::new(None);
+        assert!((0..5).all(|k| every.due(k as f64 * 0.01)));
+        // 10 Hz from 100 Hz samples with a little jitter, then a 1 s gap.
+        let mut d = Decimator::new(Some(10.0));
+        let times: Vec<f64> = (0..40)
+            .map(|k| k as f64 * 0.01 + if k % 2 == 0 { 1e-4 } else { -1e-4 })
+            .chain([1.5, 1.51, 1.6])
+            .collect();
+        let due: Vec<f64> = times.iter().copied().filter(|&t| d.due(t)).collect();
+        assert_eq!(due.len(), 4 + 2, "{due:?}");
+        assert_eq!(due[4], 1.5);
+        assert_eq!(due[5], 1.6);
     }
 }

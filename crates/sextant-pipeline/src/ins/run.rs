@@ -257,3 +257,27 @@ pub fn gnss_measurement(
         sigma_v_ned_m_s: g.sigma_v_ned_m_s.unwrap_or(Vector3::repeat(v)),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn windows_parse_and_contain_their_ends() {
+        let w: Window = "-5:12.5".parse().unwrap();
+        assert_eq!(
+            w,
+            Window {
+                start_s: -5.0,
+                end_s: 12.5
+            }
+        );
+        assert!(w.contains(-5.0) && w.contains(12.5) && !w.contains(12.6));
+        assert!("3".parse::<Window>().unwrap_err().contains("START:END"));
+        assert!("4:3"
+            .parse::<Window>()
+            .unwrap_err()
+            .contains("before START"));
+        assert!("0:inf".parse::<Window>().unwrap_err().contains("`inf`"));
+    }
+}
