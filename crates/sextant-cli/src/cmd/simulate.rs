@@ -77,10 +77,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed_precise} ETA {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    // The truth file has the navigation schema of `sextant ins` (its first ten columns).
-    let truth_columns = &crate::cmd::ins::output::COLUMNS[..10];
-    let summary =
-        sextant_pipeline::simulate::run(&plan, args.runs, &args.output, truth_columns, &Bar(bar))?;
+    let summary = sextant_pipeline::simulate::run(&plan, args.runs, &args.output, &Bar(bar))?;
     eprintln!(
         "simulated {:.1} s × {} run(s): IMU {} Hz{} → {}",
         summary.duration_s,

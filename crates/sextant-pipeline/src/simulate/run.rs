@@ -29,14 +29,13 @@ pub struct Summary {
 }
 
 /// Runs `runs` simulations of `plan` into `dir` (one run: `dir` itself; more: `dir/run_000`,
-/// `dir/run_001`, … in parallel, run k with seed `plan.seed + k`). `truth_columns` names the
-/// ten columns of `truth.csv` (the first ten of the navigation output schema). Progress counts
-/// IMU samples over all runs.
+/// `dir/run_001`, … in parallel, run k with seed `plan.seed + k`). `truth.csv` has the
+/// first ten columns of the navigation output schema ([`crate::ins::output::COLUMNS`]), so that
+/// `sextant ins --truth` reads it. Progress counts IMU samples over all runs.
 pub fn run(
     plan: &Plan,
     runs: usize,
     dir: &Path,
-    truth_columns: &[&str],
     progress: &dyn Progress,
 ) -> anyhow::Result<Summary> {
     if runs == 0 {
@@ -44,14 +43,13 @@ pub fn run(
     }
     progress.start("IMU samples", plan.steps() * runs as u64);
     if runs == 1 {
-        run_one(plan, plan.seed, dir, truth_columns, progress)?;
+        run_one(plan, plan.seed, dir, progress)?;
     } else {
         (0..runs).into_par_iter().try_for_each(|k| {
             run_one(
                 plan,
                 plan.seed.wrapping_add(k as u64),
                 &dir.join(format!("run_{k:03}")),
-                truth_columns,
                 progress,
             )
         })?;
@@ -70,13 +68,7 @@ const PROGRESS_CHUNK: u64 = 1000;
 
 /// Runs one simulation of `plan` with `seed` into `dir` (created if missing); `progress`
 /// advances by the IMU samples written, without [`Progress::start`] or [`Progress::finish`].
-pub fn run_one(
-    plan: &Plan,
-    seed: u64,
-    dir: &Path,
-    truth_columns: &[&str],
-    progress: &dyn Progress,
-) -> anyhow::Result<()> {
+pub fn run_one(plan: &Plan, seed: u64, dir: &Path, progress: &dyn Progress) -> anyhow::Result<()> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let config = TruthConfig {
         lever_arm_b: plan.lever_arm_b,
@@ -98,7 +90,8 @@ pub fn run_one(
             }),
             None => g,
         });
-    let mut truth_csv = NumericCsvWriter::create(dir.join("truth.csv"), truth_columns)?;
+    let mut truth_csv =
+        NumericCsvWriter::create(dir.join("truth.csv"), &crate::ins::output::COLUMNS[..10])?;
     let mut imu_rates = if plan.increments {
         None
     } else {

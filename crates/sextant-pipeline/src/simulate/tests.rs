@@ -8,23 +8,9 @@ use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::GpsTime;
 use std::path::{Path, PathBuf};
 
-/// `truth.csv` columns: the navigation schema's first ten.
-const TRUTH_COLUMNS: [&str; 10] = [
-    "t_s",
-    "lat_deg",
-    "lon_deg",
-    "alt_m",
-    "vn_m_s",
-    "ve_m_s",
-    "vd_m_s",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-];
-
 /// Plans `config` and runs it `runs` times into `out`.
 fn simulate(config: &Config, runs: usize, out: &Path) -> anyhow::Result<()> {
-    run(&Plan::load(config)?, runs, out, &TRUTH_COLUMNS, &Silent).map(|_| ())
+    run(&Plan::load(config)?, runs, out, &Silent).map(|_| ())
 }
 
 fn run_text(name: &str, toml_text: &str, out: &Path) -> anyhow::Result<()> {
