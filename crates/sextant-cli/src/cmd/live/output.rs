@@ -256,7 +256,7 @@ impl Output {
                 })?
             }
             (Solution::Attitude(a), CsvRows::Attitude) => {
-                w.write_row(&estimate_row(a.t_s, &a.estimate, Frame::Ned))?
+                w.write_row(&estimate_row(a.t_s, &a.estimate, Frame::Ned.into()))?
             }
             _ => return Ok(()),
         }
