@@ -1,1 +1,0 @@
-//! Conversions between device logs, sensor CSV, navigation CSV and export formats.

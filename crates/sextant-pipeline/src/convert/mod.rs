@@ -1,0 +1,129 @@
+//! Conversions between raw device logs (VectorNav ASCII/binary, UBX, NMEA, mixed on one
+//! stream), the sensor CSV schema, a navigation CSV, and track formats (NMEA, VectorNav ASCII,
+//! GPX 1.1, KML 2.2 `gx:Track`, GeoJSON, MCAP and ROS 2 bag directories with
+//! `sensor_msgs/Imu` and `nav_msgs/Odometry`).
+//!
+//! Formats come from the extensions ([`infer_input`], [`infer_output`]: `.csv`, `.nmea`,
+//! `.vna`, `.vnb`, `.ubx`, `.gpx`, `.kml`, `.geojson`, `.mcap`, a path ending in `/` for a
+//! ROS 2 bag directory; anything else is read as a raw log) or are given.
+//!
+//! **Navigation CSV**: `t_s` (or `t_ns`), `lat_deg`, `lon_deg`, `alt_m` (ellipsoidal), optional
+//! `vel_n_m_s, vel_e_m_s, vel_d_m_s`, `yaw_deg, pitch_deg, roll_deg`, and optional `t_utc_s`.
+//! A `t_s` ≥ 10⁸ is absolute: seconds since 1970-01-01 in GPS time; a `t_utc_s` column gives
+//! UTC instead; otherwise an epoch (UTC Unix seconds of t_s = 0) is added to `t_s`.
+//!
+//! **From raw logs** ([`Extractor`]): IMU samples (VectorNav YMR/QMR/MAR/IMU/ACC/GYR/MAG,
+//! binary common and IMU groups, UBX ESF-MEAS) become sensor samples (rad/s, m/s², µT; times
+//! from the sensor clock — VectorNav `TimeStartup`, UBX `timeTag` — or a given rate for
+//! untimed ASCII messages). Positions (VectorNav INS/GPS/ISL, binary INS/GNSS/common, NMEA GGA
+//! (RMC if no GGA), UBX NAV-PVT) become navigation points ([`NavPoint`]) with GPS time.
+
+mod extract;
+mod read;
+mod ros;
+mod write;
+
+use std::path::{Path, PathBuf};
+
+use nalgebra::Vector3;
+use sextant_io::sensor_csv::SensorSample;
+use sextant_io::stream::Counters;
+
+pub use extract::{read_raw, Extractor, RawContent};
+pub use read::{infer_input, infer_output, read_input};
+pub use write::{point_utc, vn_ins_line, write_nmea_point, write_output, Output, WriteReport};
+
+/// Gauss → µT.
+pub(crate) const UT_PER_GAUSS: f64 = 100.0;
+/// Times at or above this many seconds are absolute (since 1970).
+pub const ABSOLUTE_T_S: f64 = 1e8;
+
+/// Input formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum InputFormat {
+    /// Raw device log (VectorNav, UBX, NMEA, mixed).
+    Raw,
+    /// Sensor CSV schema.
+    SensorCsv,
+    /// Navigation CSV.
+    NavCsv,
+}
+
+/// Output formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum OutputFormat {
+    /// Sensor CSV schema.
+    SensorCsv,
+    /// Navigation CSV.
+    NavCsv,
+    /// NMEA 0183 (GGA, RMC, HDT).
+    Nmea,
+    /// VectorNav ASCII ($VNINS for navigation, $VNMAR for sensors).
+    VnAscii,
+    /// VectorNav binary (common group: time, rates, acceleration; IMU group: magnetic).
+    VnBinary,
+    /// GPX 1.1.
+    Gpx,
+    /// KML 2.2 with gx:Track.
+    Kml,
+    /// GeoJSON.
+    Geojson,
+    /// MCAP with ROS 2 sensor_msgs/Imu (/imu) and nav_msgs/Odometry (/odom).
+    Mcap,
+    /// ROS 2 bag directory (metadata.yaml + DIR_0.mcap, the MCAP of `mcap`).
+    Ros2bag,
+}
+
+/// A navigation point: GPS time since 1970 (absolute) or relative seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct NavPoint {
+    /// Time, s (absolute GPST since 1970 when ≥ [`ABSOLUTE_T_S`]).
+    pub t_s: f64,
+    /// Latitude, deg.
+    pub lat_deg: f64,
+    /// Longitude, deg.
+    pub lon_deg: f64,
+    /// Ellipsoidal height, m.
+    pub alt_m: f64,
+    /// Velocity NED, m/s.
+    pub vel_ned_m_s: Option<[f64; 3]>,
+    /// Yaw, pitch, roll, deg.
+    pub ypr_deg: Option<[f64; 3]>,
+}
+
+/// Decoding statistics of a raw log.
+#[derive(Debug, Default, Clone, Copy)]
+pub struct RawStats {
+    /// Splitter counters.
+    pub counters: Counters,
+    /// Frames with a valid checksum that could not be decoded.
+    pub undecoded: u64,
+    /// Untimed IMU messages dropped for lack of a rate.
+    pub untimed_dropped: u64,
+}
+
+/// What an input file yields.
+#[derive(Debug, Default)]
+pub struct Input {
+    /// The file read.
+    pub path: PathBuf,
+    /// IMU samples.
+    pub samples: Vec<SensorSample>,
+    /// Navigation points.
+    pub points: Vec<NavPoint>,
+    /// Decoding statistics, for a raw log.
+    pub raw: Option<RawStats>,
+}
+
+/// `[x, y, z]` as a vector.
+pub(crate) fn v3(a: [f64; 3]) -> Vector3<f64> {
+    Vector3::new(a[0], a[1], a[2])
+}
+
+/// The lower-case extension of `p` ("" without one).
+pub(crate) fn ext(p: &Path) -> String {
+    p.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
+}

@@ -1,0 +1,333 @@
+//! The writers of `convert`: each output format through `sextant_io`, and the NMEA and
+//! VectorNav lines of a navigation point (also written by the live pipeline).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{bail, Context};
+use nalgebra::Vector3;
+use sextant_io::export::mcap::McapWriter;
+use sextant_io::export::ros2bag::Ros2BagWriter;
+use sextant_io::export::time::{gpst_to_utc, utc_to_gpst, week_tow_from_gpst};
+use sextant_io::export::{geojson, gpx, kml, TrackPoint};
+use sextant_io::nmea;
+use sextant_io::sensor_csv::{NumericCsvWriter, SensorCsvWriter, SensorLayout, SensorSample};
+use sextant_io::vectornav::ascii::{Ins, Mar};
+use sextant_io::vectornav::binary::{CommonGroup, ImuGroup};
+use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket, Checksum};
+
+use super::ros::write_ros_messages;
+use super::{Input, NavPoint, OutputFormat, ABSOLUTE_T_S, UT_PER_GAUSS};
+
+/// Where and how `convert` writes.
+#[derive(Debug, Clone)]
+pub struct Output {
+    /// Output file (a directory for a ROS 2 bag).
+    pub path: PathBuf,
+    /// Output format.
+    pub format: OutputFormat,
+    /// UTC Unix seconds of t_s = 0 for relative times.
+    pub epoch_utc: Option<f64>,
+    /// NMEA talker of written sentences.
+    pub talker: String,
+    /// Track name in GPX/KML/GeoJSON.
+    pub name: String,
+}
+
+impl Output {
+    /// The default NMEA talker (gpsd drops `HE`).
+    pub const DEFAULT_TALKER: &'static str = "GN";
+    /// The default track name.
+    pub const DEFAULT_NAME: &'static str = "sextant";
+}
+
+/// What writing did besides the file.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct WriteReport {
+    /// Samples not written to a sensor CSV (other sensors than the first, or going back in
+    /// time).
+    pub skipped: u64,
+    /// Messages on `/imu` and `/odom` of a ROS 2 bag.
+    pub ros2bag: Option<(u64, u64)>,
+}
+
+/// UTC Unix seconds of a point, using `epoch` for relative times.
+pub fn point_utc(p: &NavPoint, epoch_utc: Option<f64>) -> anyhow::Result<f64> {
+    if p.t_s >= ABSOLUTE_T_S {
+        Ok(gpst_to_utc(p.t_s))
+    } else if let Some(e) = epoch_utc {
+        Ok(e + p.t_s)
+    } else {
+        bail!(
+            "time {} s is relative: pass --epoch (UTC of t = 0) to write absolute times",
+            p.t_s
+        )
+    }
+}
+
+/// Writes a point as NMEA GGA + RMC (+ HDT with a yaw).
+pub fn write_nmea_point(
+    out: &mut String,
+    talker: &str,
+    p: &NavPoint,
+    utc: f64,
+) -> anyhow::Result<()> {
+    let c = sextant_io::export::time::civil_from_unix(utc);
+    let time = Some(nmea::UtcTime {
+        hour: c.hour as u8,
+        minute: c.minute as u8,
+        second: c.second,
+    });
+    let n = sextant::earth::geoid::undulation(p.lat_deg.to_radians(), p.lon_deg.to_radians())
+        .map_err(|e| anyhow::anyhow!("geoid at {} {}: {e}", p.lat_deg, p.lon_deg))?;
+    let gga = nmea::Gga {
+        time,
+        lat_deg: Some(p.lat_deg),
+        lon_deg: Some(p.lon_deg),
+        quality: 1,
+        num_sats: Some(12),
+        hdop: Some(1.0),
+        alt_msl_m: Some(p.alt_m - n),
+        geoid_sep_m: Some(n),
+        ..Default::default()
+    };
+    nmea::write_gga(out, talker, &gga)?;
+    let (speed, course) = match p.vel_ned_m_s {
+        Some([vn, ve, _]) => {
+            let c = ve.atan2(vn).to_degrees();
+            (
+                Some(vn.hypot(ve)),
+                Some(if c < 0.0 { c + 360.0 } else { c }),
+            )
+        }
+        None => (None, None),
+    };
+    let rmc = nmea::Rmc {
+        time,
+        valid: true,
+        lat_deg: Some(p.lat_deg),
+        lon_deg: Some(p.lon_deg),
+        speed_m_s: speed,
+        course_deg: course,
+        date: Some(nmea::Date {
+            year: c.year as u16,
+            month: c.month as u8,
+            day: c.day as u8,
+        }),
+        mag_var_deg: None,
+        mode: Some('A'),
+    };
+    nmea::write_rmc(out, talker, &rmc)?;
+    if let Some(ypr) = p.ypr_deg {
+        let h = ypr[0].rem_euclid(360.0);
+        nmea::write_hdt(
+            out,
+            talker,
+            &nmea::Hdt {
+                heading_deg: Some(h),
+            },
+        )?;
+    }
+    Ok(())
+}
+
+/// A point as a `$VNINS` line (status 0x0002 = INS tracking, uncertainties 0).
+pub fn vn_ins_line(p: &NavPoint) -> String {
+    let (week, tow_s) = week_tow_from_gpst(p.t_s);
+    AsciiMessage::Async(AsyncMessage::Ins(Ins {
+        tow_s,
+        week,
+        status: 0x0002,
+        ypr_deg: p.ypr_deg.unwrap_or([0.0; 3]),
+        lat_deg: p.lat_deg,
+        lon_deg: p.lon_deg,
+        alt_m: p.alt_m,
+        vel_ned_m_s: p.vel_ned_m_s.unwrap_or([0.0; 3]),
+        att_u_deg: 0.0,
+        pos_u_m: 0.0,
+        vel_u_m_s: 0.0,
+    }))
+    .to_line(Checksum::Xor8)
+}
+
+fn create(path: &Path) -> anyhow::Result<BufWriter<File>> {
+    Ok(BufWriter::new(
+        File::create(path).with_context(|| format!("creating {}", path.display()))?,
+    ))
+}
+
+fn track(points: &[NavPoint], epoch: Option<f64>) -> anyhow::Result<Vec<TrackPoint>> {
+    points
+        .iter()
+        .map(|p| {
+            let t = if p.t_s >= ABSOLUTE_T_S || epoch.is_some() {
+                Some(utc_to_gpst(point_utc(p, epoch)?))
+            } else {
+                None
+            };
+            Ok(TrackPoint {
+                t_gpst_s: t,
+                lat_deg: p.lat_deg,
+                lon_deg: p.lon_deg,
+                alt_m: p.alt_m,
+            })
+        })
+        .collect()
+}
+
+/// Writes `input` as `to` says.
+pub fn write_output(input: &Input, to: &Output) -> anyhow::Result<WriteReport> {
+    let mut report = WriteReport::default();
+    let need_points = || -> anyhow::Result<()> {
+        if input.points.is_empty() {
+            bail!(
+                "{}: no navigation positions to write as {:?}",
+                input.path.display(),
+                to.format
+            );
+        }
+        Ok(())
+    };
+    match to.format {
+        OutputFormat::SensorCsv => report.skipped = write_sensor_csv(&to.path, &input.samples)?,
+        OutputFormat::NavCsv => {
+            need_points()?;
+            let cols = [
+                "t_s",
+                "lat_deg",
+                "lon_deg",
+                "alt_m",
+                "vel_n_m_s",
+                "vel_e_m_s",
+                "vel_d_m_s",
+                "yaw_deg",
+                "pitch_deg",
+                "roll_deg",
+            ];
+            let mut w = NumericCsvWriter::create(&to.path, &cols)?;
+            for p in &input.points {
+                let v = p.vel_ned_m_s.unwrap_or([f64::NAN; 3]);
+                let a = p.ypr_deg.unwrap_or([f64::NAN; 3]);
+                w.write_row(&[
+                    p.t_s, p.lat_deg, p.lon_deg, p.alt_m, v[0], v[1], v[2], a[0], a[1], a[2],
+                ])?;
+            }
+            w.flush()?;
+        }
+        OutputFormat::Nmea => {
+            need_points()?;
+            let mut out = create(&to.path)?;
+            let mut s = String::new();
+            for p in &input.points {
+                s.clear();
+                write_nmea_point(&mut s, &to.talker, p, point_utc(p, to.epoch_utc)?)?;
+                out.write_all(s.as_bytes())?;
+            }
+            out.flush()?;
+        }
+        OutputFormat::VnAscii => {
+            let mut out = create(&to.path)?;
+            if input.points.is_empty() {
+                for s in &input.samples {
+                    let line = AsciiMessage::Async(AsyncMessage::Mar(Mar {
+                        mag_gauss: s.mag_ut.map_or([0.0; 3], |m| (m / UT_PER_GAUSS).into()),
+                        accel_m_s2: s.acc_m_s2.map_or([0.0; 3], Into::into),
+                        gyro_rad_s: s.gyr_rad_s.map_or([0.0; 3], Into::into),
+                    }))
+                    .to_line(Checksum::Xor8);
+                    out.write_all(line.as_bytes())?;
+                }
+            } else {
+                for p in &input.points {
+                    let t = utc_to_gpst(point_utc(p, to.epoch_utc)?);
+                    out.write_all(vn_ins_line(&NavPoint { t_s: t, ..*p }).as_bytes())?;
+                }
+            }
+            out.flush()?;
+        }
+        OutputFormat::VnBinary => {
+            let mut out = create(&to.path)?;
+            let mut buf = vec![];
+            for s in &input.samples {
+                if !(s.t_s.is_finite() && s.t_s >= 0.0) {
+                    bail!(
+                        "time {} s cannot be a VectorNav TimeStartup (needs t ≥ 0)",
+                        s.t_s
+                    );
+                }
+                let to32 = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
+                let p = BinaryPacket {
+                    common: CommonGroup {
+                        time_startup_ns: Some((s.t_s * 1e9).round() as u64),
+                        angular_rate_rad_s: s.gyr_rad_s.map(to32),
+                        accel_m_s2: s.acc_m_s2.map(to32),
+                        ..Default::default()
+                    },
+                    imu: ImuGroup {
+                        mag_gauss: s.mag_ut.map(|m| to32(m / UT_PER_GAUSS)),
+                        ..Default::default()
+                    },
+                    ..Default::default()
+                };
+                buf.clear();
+                p.write(&mut buf)?;
+                out.write_all(&buf)?;
+            }
+            out.flush()?;
+        }
+        OutputFormat::Mcap => {
+            let mut w = McapWriter::new(create(&to.path)?)?;
+            write_ros_messages(&mut w, &input.samples, &input.points, to.epoch_utc)?;
+            w.finish()?;
+        }
+        OutputFormat::Ros2bag => {
+            let mut bag = Ros2BagWriter::create(&to.path)?;
+            write_ros_messages(bag.mcap(), &input.samples, &input.points, to.epoch_utc)?;
+            let stats = bag.finish()?;
+            report.ros2bag = Some((stats.imu.count, stats.odom.count));
+        }
+        OutputFormat::Gpx | OutputFormat::Kml | OutputFormat::Geojson => {
+            need_points()?;
+            let t = track(&input.points, to.epoch_utc)?;
+            let mut out = create(&to.path)?;
+            match to.format {
+                OutputFormat::Gpx => gpx::write_gpx(&mut out, &to.name, &t)?,
+                OutputFormat::Kml => kml::write_kml(&mut out, &to.name, &t)?,
+                _ => geojson::write_geojson(&mut out, &to.name, &t)?,
+            }
+            out.flush()?;
+        }
+    }
+    Ok(report)
+}
+
+/// Writes the samples with the sensors of the first one, in time order; returns how many
+/// were skipped (other sensors than the first, or going back in time).
+fn write_sensor_csv(path: &Path, samples: &[SensorSample]) -> anyhow::Result<u64> {
+    let Some(first) = samples.first() else {
+        bail!("no IMU samples to write as sensor CSV (try --to nav-csv)");
+    };
+    let layout = SensorLayout {
+        gyr: first.gyr_rad_s.map(|_| Default::default()),
+        acc: first.acc_m_s2.map(|_| Default::default()),
+        mag: first.mag_ut.map(|_| Default::default()),
+        extras: vec![],
+    };
+    let mut w = SensorCsvWriter::create(path, layout)?;
+    let mut skipped = 0u64;
+    let mut last_t = f64::NEG_INFINITY;
+    for s in samples {
+        let same_sensors = s.gyr_rad_s.is_some() == first.gyr_rad_s.is_some()
+            && s.acc_m_s2.is_some() == first.acc_m_s2.is_some()
+            && s.mag_ut.is_some() == first.mag_ut.is_some();
+        if !same_sensors || s.t_s < last_t {
+            skipped += 1;
+            continue;
+        }
+        last_t = s.t_s;
+        w.write_sample(s)?;
+    }
+    w.flush()?;
+    Ok(skipped)
+}
