@@ -5,8 +5,8 @@
 
 use std::path::PathBuf;
 
+pub use sextant_pipeline::ahrs::load_params;
 use sextant_pipeline::ahrs::{self as pipeline, Mode, WmmSite};
-pub use sextant_pipeline::ahrs::{estimate_row, load_params, to_input, COLUMNS};
 
 /// Output navigation frame.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]

@@ -11,9 +11,8 @@ use std::path::PathBuf;
 use anyhow::Context;
 use sextant_io::export::time::parse_utc;
 use sextant_pipeline::convert::{self as pipeline, InputFormat, OutputFormat};
-pub use sextant_pipeline::convert::{
-    point_utc, vn_ins_line, write_nmea_point, Extractor, NavPoint, RawContent, ABSOLUTE_T_S,
-};
+/// Used by the GNSS/INS hook of `sextant live`.
+pub use sextant_pipeline::convert::{NavPoint, ABSOLUTE_T_S};
 
 /// Input formats.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]

@@ -93,3 +93,41 @@ pub fn to_input(s: &SensorSample, previous_t: Option<f64>) -> anyhow::Result<Ahr
         dt_s: previous_t.map_or(0.0, |p| s.t_s - p),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn to_input_time_step_from_previous_sample() {
+        let s = SensorSample {
+            t_s: 1.25,
+            gyr_rad_s: Some(Vector3::new(0.1, 0.0, 0.0)),
+            ..Default::default()
+        };
+        assert_eq!(to_input(&s, None).unwrap().dt_s, 0.0);
+        assert_eq!(to_input(&s, Some(1.0)).unwrap().dt_s, 0.25);
+        let no_gyro = SensorSample::default();
+        assert!(to_input(&no_gyro, None).is_err());
+    }
+
+    #[test]
+    fn enu_quaternion_of_the_level_north_attitude() {
+        let e = AhrsEstimate {
+            q_nb: UnitQuaternion::identity(),
+            gyr_bias_rad_s: Vector3::zeros(),
+            gyr_bias_sigma_rad_s: Vector3::zeros(),
+            attitude_cov: nalgebra::Matrix3::zeros(),
+            status: Status::default(),
+        };
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        let ned = estimate_row(2.0, &e, Frame::Ned);
+        assert_eq!(&ned[..5], &[2.0, 1.0, 0.0, 0.0, 0.0]);
+        let enu = estimate_row(2.0, &e, Frame::Enu);
+        assert_eq!(&enu[1..5], &[0.0, h, h, 0.0]);
+        // Euler angles stay NED whatever the quaternion's frame.
+        assert_eq!(&enu[5..8], &[0.0, 0.0, 0.0]);
+        assert_eq!(ned.len(), COLUMNS.len());
+    }
+}

@@ -133,3 +133,28 @@ pub fn infer_output(path: &Path, has_samples: bool) -> anyhow::Result<OutputForm
         ),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn output_format_from_the_extension() {
+        let f = |p: &str, samples: bool| infer_output(Path::new(p), samples).unwrap();
+        assert_eq!(f("a.csv", true), OutputFormat::SensorCsv);
+        assert_eq!(f("a.csv", false), OutputFormat::NavCsv);
+        assert_eq!(f("a.GPX", false), OutputFormat::Gpx);
+        assert_eq!(f("a.json", false), OutputFormat::Geojson);
+        assert_eq!(f("a.vn", false), OutputFormat::VnAscii);
+        assert_eq!(f("bag/", false), OutputFormat::Ros2bag);
+        assert!(infer_output(Path::new("a.xyz"), false).is_err());
+    }
+
+    #[test]
+    fn non_csv_inputs_are_raw_logs() {
+        assert_eq!(
+            infer_input(Path::new("missing.ubx")).unwrap(),
+            InputFormat::Raw
+        );
+    }
+}

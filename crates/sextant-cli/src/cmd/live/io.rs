@@ -4,12 +4,12 @@
 use std::fs::File;
 use std::io::{BufWriter, Read, Write};
 use std::net::{TcpListener, TcpStream, UdpSocket};
-use std::path::PathBuf;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
 use sextant_io::serial::{RawReplay, SerialConfig, SerialSource};
+use sextant_pipeline::live::{Chunk, Event};
 
 /// Parses `PATH[:BAUD[:8N1]]`.
 pub fn serial_config(spec: &str) -> anyhow::Result<SerialConfig> {
@@ -123,26 +123,6 @@ impl Write for Sink {
             _ => Ok(()),
         }
     }
-}
-
-/// A chunk from input `source`.
-pub struct Chunk {
-    /// Input index.
-    pub source: usize,
-    /// The bytes.
-    pub bytes: Vec<u8>,
-    /// Host time from a replayed log (None: stamp on receipt).
-    pub host_s: Option<f64>,
-}
-
-/// What input threads send to the pipeline.
-pub enum Event {
-    /// Bytes.
-    Data(Chunk),
-    /// A status message from an input thread (gaps).
-    Note(String),
-    /// The input ended.
-    Done,
 }
 
 fn sender(source: usize, tx: mpsc::Sender<Event>) -> impl Fn(&[u8]) -> bool {
@@ -268,51 +248,4 @@ fn play_at_recorded_speed(
         }
     }
     let _ = tx.send(Event::Done);
-}
-
-/// Starts the thread replaying recorded logs as fast as possible, merged by their shared
-/// host stamps, each chunk carrying its recorded stamp.
-pub fn spawn_replay(paths: &[PathBuf], tx: mpsc::Sender<Event>) -> anyhow::Result<()> {
-    let mut logs = vec![];
-    for p in paths {
-        logs.push(RawReplay::new(
-            File::open(p).with_context(|| format!("opening {}", p.display()))?,
-        )?);
-    }
-    std::thread::spawn(move || {
-        let mut heads: Vec<Option<(f64, Vec<u8>)>> = logs
-            .iter_mut()
-            .map(|l| {
-                let mut b = vec![];
-                l.next_chunk(&mut b).ok().flatten().map(|t| (t, b))
-            })
-            .collect();
-        loop {
-            let next = heads
-                .iter()
-                .enumerate()
-                .filter_map(|(i, h)| h.as_ref().map(|(t, _)| (i, *t)))
-                .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
-            let Some((i, _)) = next else { break };
-            let Some((t, bytes)) = heads[i].take() else {
-                break;
-            };
-            if tx
-                .send(Event::Data(Chunk {
-                    source: i,
-                    bytes,
-                    host_s: Some(t),
-                }))
-                .is_err()
-            {
-                return;
-            }
-            let mut b = vec![];
-            heads[i] = logs[i].next_chunk(&mut b).ok().flatten().map(|t| (t, b));
-        }
-        for _ in 0..heads.len() {
-            let _ = tx.send(Event::Done);
-        }
-    });
-    Ok(())
 }

@@ -1,0 +1,336 @@
+//! The live pipeline over abstract byte sources: chunks of bytes from any number of inputs
+//! (serial ports, sockets, files: whatever a front end opens) arrive as [`Event`]s; each
+//! input's stream is split and decoded (VectorNav, NMEA, UBX, mixed), samples and fixes pass
+//! through a navigation [`Filter`] (the AHRS, a GNSS/INS, or a pass-through), and its
+//! solutions are written to every [`Output`]. The raw input can be recorded, and a recording
+//! replayed ([`spawn_replay`]) through the same pipeline with the same chunking and host
+//! times, so the output is the same bit for bit.
+//!
+//! Time: each source's sample and fix times (sensor/GPS time) are mapped to host time by a
+//! [`TimeMapper`] (drift + lower-envelope offset, primer 2.10.2); the position CSV carries the
+//! arrival stamp `host_s`, the sensor time `t_s` and the mapped time of validity
+//! `t_valid_host_s`.
+//!
+//! Determinism: every chunk is stamped on receipt (strictly increasing host time), recorded
+//! with that stamp, and only that stamp reaches the pipeline; the wall clock is used only for
+//! the run limits, the status cadence and the latency statistics.
+
+mod filter;
+mod output;
+mod replay;
+mod stats;
+
+use std::fs::File;
+use std::io::BufWriter;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc;
+use std::time::{Duration, Instant};
+
+use anyhow::Context;
+use sextant_io::serial::{host_time_s, ns_to_s, s_to_ns, RawRecorder};
+use sextant_io::stream::{decode, Splitter};
+use sextant_io::timing::TimeMapper;
+
+pub use filter::{AhrsFilter, AttitudeSolution, Filter, PassThrough, Solution};
+pub use output::{Format, Output, Sink, Stamp, NAV_COLUMNS};
+pub use replay::spawn_replay;
+pub use stats::{Latency, Rate, SourceStatus, SourceSummary};
+
+use crate::convert::{Extractor, RawContent};
+
+/// A chunk from input `source`.
+pub struct Chunk {
+    /// Input index.
+    pub source: usize,
+    /// The bytes.
+    pub bytes: Vec<u8>,
+    /// Host time from a replayed log (None: stamp on receipt).
+    pub host_s: Option<f64>,
+}
+
+/// What input threads send to the pipeline.
+pub enum Event {
+    /// Bytes.
+    Data(Chunk),
+    /// A status message from an input thread (gaps).
+    Note(String),
+    /// The input ended.
+    Done,
+}
+
+/// When a run stops besides the end of every input.
+#[derive(Debug, Default, Clone, Copy, PartialEq)]
+pub struct Limits {
+    /// Stop after this many seconds (wall clock).
+    pub duration_s: Option<f64>,
+    /// Stop when no input arrived for this many seconds after the first.
+    pub idle_timeout_s: Option<f64>,
+}
+
+/// What a front end sees of a running pipeline.
+pub trait Observer {
+    /// A message from an input thread.
+    fn note(&mut self, text: &str);
+    /// Called after each chunk and every 100 ms without one (for a status line).
+    fn tick(&mut self, live: &mut Live);
+}
+
+/// Per-source decoding state.
+struct SourceState {
+    splitter: Splitter,
+    extractor: Extractor,
+    /// Sensor time → host time of this source's fixes (section 2.10.2).
+    fix_clock: TimeMapper,
+    /// Sensor time → host time of this source's IMU samples.
+    imu_clock: TimeMapper,
+    /// Sum and count of (arrival − mapped time of validity) of IMU samples, s.
+    delay_sum: f64,
+    delay_n: u64,
+    samples: Rate,
+    fixes: Rate,
+    bytes_since: u64,
+}
+
+/// The path of the recording of input `k`: `base` for input 0, `base.k` for the others.
+pub fn record_path(base: &Path, k: usize) -> PathBuf {
+    if k == 0 {
+        base.to_path_buf()
+    } else {
+        PathBuf::from(format!("{}.{k}", base.display()))
+    }
+}
+
+/// A live run: its inputs' decoding state, the filter, the outputs and the recorders.
+pub struct Live {
+    sources: Vec<SourceState>,
+    filter: Box<dyn Filter>,
+    outputs: Vec<Output>,
+    recorders: Vec<RawRecorder<BufWriter<File>>>,
+    talker: String,
+    latency: Latency,
+    last_stamp_ns: u64,
+    last_solution: Option<Solution>,
+    solutions: Vec<(Solution, Option<f64>)>,
+}
+
+impl Live {
+    /// A pipeline for `n_sources` inputs (untimed VectorNav ASCII IMU messages timed at
+    /// `rate_hz`), recording input k to [`record_path`]`(record, k)` when `record` is given,
+    /// writing NMEA with `talker`.
+    pub fn new(
+        n_sources: usize,
+        rate_hz: Option<f64>,
+        filter: Box<dyn Filter>,
+        outputs: Vec<Output>,
+        record: Option<&Path>,
+        talker: &str,
+    ) -> anyhow::Result<Self> {
+        let recorders = match record {
+            Some(base) => (0..n_sources)
+                .map(|k| {
+                    let p = record_path(base, k);
+                    let f =
+                        File::create(&p).with_context(|| format!("creating {}", p.display()))?;
+                    Ok(RawRecorder::new(BufWriter::new(f))?)
+                })
+                .collect::<anyhow::Result<Vec<_>>>()?,
+            None => vec![],
+        };
+        let sources = (0..n_sources)
+            .map(|_| SourceState {
+                splitter: Splitter::new(),
+                extractor: Extractor::new(rate_hz),
+                fix_clock: TimeMapper::new(200),
+                imu_clock: TimeMapper::new(400),
+                delay_sum: 0.0,
+                delay_n: 0,
+                samples: Rate::default(),
+                fixes: Rate::default(),
+                bytes_since: 0,
+            })
+            .collect();
+        Ok(Live {
+            sources,
+            filter,
+            outputs,
+            recorders,
+            talker: talker.to_string(),
+            latency: Latency::default(),
+            last_stamp_ns: 0,
+            last_solution: None,
+            solutions: vec![],
+        })
+    }
+
+    /// Runs until every input is done (or the channel closes, or a limit is reached), then
+    /// flushes the outputs and the recordings.
+    pub fn run(
+        &mut self,
+        events: &mpsc::Receiver<Event>,
+        limits: Limits,
+        observer: &mut dyn Observer,
+    ) -> anyhow::Result<()> {
+        let start = Instant::now();
+        let mut last_data: Option<Instant> = None;
+        let mut done = 0;
+        while done < self.sources.len() {
+            if limits
+                .duration_s
+                .is_some_and(|d| start.elapsed().as_secs_f64() >= d)
+                || limits.idle_timeout_s.is_some_and(|idle| {
+                    last_data.is_some_and(|t| t.elapsed().as_secs_f64() >= idle)
+                })
+            {
+                break;
+            }
+            let ev = match events.recv_timeout(Duration::from_millis(100)) {
+                Ok(ev) => ev,
+                Err(mpsc::RecvTimeoutError::Timeout) => {
+                    observer.tick(self);
+                    continue;
+                }
+                Err(mpsc::RecvTimeoutError::Disconnected) => break,
+            };
+            match ev {
+                Event::Data(chunk) => {
+                    let received = Instant::now();
+                    last_data = Some(received);
+                    self.on_chunk(&chunk, received)?;
+                    observer.tick(self);
+                }
+                Event::Note(n) => observer.note(&n),
+                Event::Done => done += 1,
+            }
+        }
+        for out in &mut self.outputs {
+            out.flush()?;
+        }
+        for r in &mut self.recorders {
+            r.flush()?;
+        }
+        Ok(())
+    }
+
+    /// Processes one chunk received (wall clock) at `received`: stamps and records it, decodes
+    /// its frames, feeds the filter and writes the solutions.
+    pub fn on_chunk(&mut self, chunk: &Chunk, received: Instant) -> anyhow::Result<()> {
+        // Strictly increasing stamps shared by all sources (1 ns apart at least).
+        let stamp_ns = match chunk.host_s {
+            Some(t) => s_to_ns(t),
+            None => s_to_ns(host_time_s()).max(self.last_stamp_ns + 1),
+        };
+        self.last_stamp_ns = stamp_ns;
+        // The pipeline sees exactly what a replay of the recorded nanoseconds gives.
+        let stamp = match chunk.host_s {
+            Some(t) => t,
+            None => ns_to_s(stamp_ns),
+        };
+        if let Some(r) = self.recorders.get_mut(chunk.source) {
+            r.record_ns(stamp_ns, &chunk.bytes)?;
+        }
+        let st = &mut self.sources[chunk.source];
+        let filter = &mut self.filter;
+        st.bytes_since += chunk.bytes.len() as u64;
+        st.splitter.push(&chunk.bytes);
+        let mut content = RawContent::default();
+        while let Some(frame) = st.splitter.next_frame() {
+            if let Ok(msg) = decode(&frame) {
+                filter.on_message(&msg, chunk.source);
+                st.extractor.add(&msg, &mut content)?;
+            }
+        }
+        st.extractor.drain_live(&mut content);
+        let solutions = &mut self.solutions;
+        solutions.clear();
+        for s in &content.samples {
+            st.samples.add(stamp, s.t_s);
+            st.imu_clock.observe(s.t_s, stamp);
+            let tov = st.imu_clock.to_host(s.t_s);
+            if let Some(h) = tov {
+                st.delay_sum += stamp - h;
+                st.delay_n += 1;
+            }
+            if let Some(sol) = filter.on_sample(s, chunk.source, stamp) {
+                solutions.push((sol, tov));
+            }
+        }
+        for p in &content.points {
+            st.fixes.add(stamp, p.t_s);
+            st.fix_clock.observe(p.t_s, stamp);
+            if let Some(sol) = filter.on_fix(p, chunk.source, stamp) {
+                solutions.push((sol, st.fix_clock.to_host(p.t_s)));
+            }
+        }
+        for (sol, tov) in solutions.iter() {
+            let stamp = Stamp {
+                host_s: stamp,
+                t_valid_host_s: tov.unwrap_or(f64::NAN),
+            };
+            for out in &mut self.outputs {
+                out.write(sol, stamp, &self.talker)?;
+            }
+            self.last_solution = Some(*sol);
+        }
+        if !solutions.is_empty() {
+            self.latency.add(received.elapsed().as_secs_f64());
+        }
+        Ok(())
+    }
+
+    /// Each input's activity over the last `dt_s` seconds (since the previous call).
+    pub fn take_status(&mut self, dt_s: f64) -> Vec<SourceStatus> {
+        self.sources
+            .iter_mut()
+            .map(|s| {
+                let c = s.splitter.counters();
+                let status = SourceStatus {
+                    bytes_per_s: s.bytes_since as f64 / dt_s,
+                    imu_hz: s.samples.take_since_status() as f64 / dt_s,
+                    fix_hz: s.fixes.take_since_status() as f64 / dt_s,
+                    frames: c.accepted.iter().sum::<u64>(),
+                    rejected: c.rejected(),
+                };
+                s.bytes_since = 0;
+                status
+            })
+            .collect()
+    }
+
+    /// Each input's totals.
+    pub fn source_summaries(&self) -> Vec<SourceSummary> {
+        self.sources
+            .iter()
+            .map(|s| SourceSummary {
+                counters: *s.splitter.counters(),
+                imu: s.samples,
+                fixes: s.fixes,
+                imu_clock_drift_ppm: s.imu_clock.drift() * 1e6,
+                imu_arrival_delay_ms: if s.delay_n > 0 {
+                    s.delay_sum / s.delay_n as f64 * 1e3
+                } else {
+                    0.0
+                },
+            })
+            .collect()
+    }
+
+    /// Solutions written (the most of any output).
+    pub fn solutions_written(&self) -> u64 {
+        self.outputs.iter().map(|o| o.written).max().unwrap_or(0)
+    }
+
+    /// Chunk-to-output latency.
+    pub fn latency(&self) -> Latency {
+        self.latency
+    }
+
+    /// The filter.
+    pub fn filter(&self) -> &dyn Filter {
+        self.filter.as_ref()
+    }
+
+    /// The last solution written.
+    pub fn last_solution(&self) -> Option<&Solution> {
+        self.last_solution.as_ref()
+    }
+}
