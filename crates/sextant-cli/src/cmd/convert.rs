@@ -71,10 +71,10 @@ pub struct Args {
     #[arg(long)]
     pub rate_hz: Option<f64>,
     /// NMEA talker of written sentences (gpsd drops `HE`; use `GN`, `GP` or `IN`).
-    #[arg(long, default_value = pipeline::Output::DEFAULT_TALKER)]
+    #[arg(long, default_value = pipeline::DEFAULT_TALKER)]
     pub talker: String,
     /// Track name in GPX/KML/GeoJSON.
-    #[arg(long, default_value = pipeline::Output::DEFAULT_NAME)]
+    #[arg(long, default_value = pipeline::DEFAULT_TRACK_NAME)]
     pub name: String,
 }
 

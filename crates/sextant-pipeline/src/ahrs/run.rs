@@ -76,6 +76,21 @@ pub struct Run {
     pub timing: bool,
 }
 
+impl Run {
+    /// A real-time run with the magnetometer (when present), quaternion in NED, untimed.
+    pub fn new(input: impl Into<PathBuf>, output: impl Into<PathBuf>, params: Params) -> Self {
+        Run {
+            input: input.into(),
+            output: output.into(),
+            params,
+            frame: Frame::default(),
+            use_mag: true,
+            mode: Mode::default(),
+            timing: false,
+        }
+    }
+}
+
 /// The filter's compute time over the record, file I/O excluded.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Timing {

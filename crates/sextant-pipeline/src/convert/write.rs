@@ -18,7 +18,9 @@ use sextant_io::vectornav::binary::{CommonGroup, ImuGroup};
 use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket, Checksum};
 
 use super::ros::write_ros_messages;
-use super::{Input, NavPoint, OutputFormat, ABSOLUTE_T_S, UT_PER_GAUSS};
+use super::{
+    Input, NavPoint, OutputFormat, ABSOLUTE_T_S, DEFAULT_TALKER, DEFAULT_TRACK_NAME, UT_PER_GAUSS,
+};
 
 /// Where and how `convert` writes.
 #[derive(Debug, Clone)]
@@ -29,17 +31,23 @@ pub struct Output {
     pub format: OutputFormat,
     /// UTC Unix seconds of t_s = 0 for relative times.
     pub epoch_utc: Option<f64>,
-    /// NMEA talker of written sentences.
+    /// NMEA talker of written sentences ([`DEFAULT_TALKER`]).
     pub talker: String,
-    /// Track name in GPX/KML/GeoJSON.
+    /// Track name in GPX/KML/GeoJSON ([`DEFAULT_TRACK_NAME`]).
     pub name: String,
 }
 
 impl Output {
-    /// The default NMEA talker (gpsd drops `HE`).
-    pub const DEFAULT_TALKER: &'static str = "GN";
-    /// The default track name.
-    pub const DEFAULT_NAME: &'static str = "sextant";
+    /// Writing `format` to `path`, relative times left relative, default talker and name.
+    pub fn new(path: impl Into<PathBuf>, format: OutputFormat) -> Self {
+        Output {
+            path: path.into(),
+            format,
+            epoch_utc: None,
+            talker: DEFAULT_TALKER.to_string(),
+            name: DEFAULT_TRACK_NAME.to_string(),
+        }
+    }
 }
 
 /// What writing did besides the file.

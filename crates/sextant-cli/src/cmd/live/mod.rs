@@ -66,7 +66,7 @@ pub struct Args {
     #[arg(long, requires = "ahrs", allow_hyphen_values = true)]
     pub declination_deg: Option<f64>,
     /// NMEA talker.
-    #[arg(long, default_value = sextant_pipeline::convert::Output::DEFAULT_TALKER)]
+    #[arg(long, default_value = sextant_pipeline::convert::DEFAULT_TALKER)]
     pub talker: String,
     /// Rate of untimed VectorNav ASCII IMU messages, Hz.
     #[arg(long)]
