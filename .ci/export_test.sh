@@ -107,6 +107,7 @@ PY
 
 # ROS 2 bag directories: rosbags reads metadata.yaml and the MCAP inside, topics and values.
 python3 -c "import rosbags" 2>/dev/null || pip install -q rosbags >/dev/null
+python3 -c "import pymap3d" 2>/dev/null || pip install -q pymap3d >/dev/null
 "$S" convert crates/sextant-io/tests/data/protocols/ubx_pyubx2.ubx -o "$work/ubx_nav.csv" --to nav-csv 2>/dev/null
 "$S" convert "$work/ubx_nav.csv" -o "$work/nav_bag/" 2>/dev/null
 "$S" convert crates/sextant-io/tests/data/vectornav/mixed_stream.bin -o "$work/mixed_bag" --to ros2bag --rate-hz 100 2>/dev/null

@@ -11,8 +11,6 @@ use std::path::PathBuf;
 use anyhow::Context;
 use sextant_io::export::time::parse_utc;
 use sextant_pipeline::convert::{self as pipeline, InputFormat, OutputFormat};
-/// Used by the GNSS/INS hook of `sextant live`.
-pub use sextant_pipeline::convert::{NavPoint, ABSOLUTE_T_S};
 
 /// Input formats.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]

@@ -16,6 +16,7 @@
 //! the run limits, the status cadence and the latency statistics.
 
 mod filter;
+mod ins;
 mod output;
 mod replay;
 mod stats;
@@ -31,7 +32,9 @@ use sextant_io::serial::{host_time_s, ns_to_s, s_to_ns, RawRecorder};
 use sextant_io::stream::{decode, Splitter};
 use sextant_io::timing::TimeMapper;
 
-pub use filter::{AhrsFilter, AttitudeSolution, Filter, PassThrough, Solution};
+pub use filter::{
+    make_filter, AhrsFilter, AttitudeSolution, Filter, FilterKind, PassThrough, Solution,
+};
 pub use output::{Format, Output, Sink, Stamp, NAV_COLUMNS};
 pub use replay::spawn_replay;
 pub use stats::{Latency, Rate, SourceStatus, SourceSummary};

@@ -57,20 +57,23 @@ impl Format {
 /// Columns of a position CSV: the live times, then the first columns of the GNSS/INS CSV
 /// (`t_s`, position, NED velocity, roll/pitch/yaw: same names and units); the last six only
 /// when the first solution has velocity and attitude (an INS).
-pub const NAV_COLUMNS: [&str; 12] = [
-    "host_s",
-    "t_s",
-    "t_valid_host_s",
-    "lat_deg",
-    "lon_deg",
-    "alt_m",
-    "vn_m_s",
-    "ve_m_s",
-    "vd_m_s",
-    "roll_deg",
-    "pitch_deg",
-    "yaw_deg",
-];
+pub const NAV_COLUMNS: [&str; 12] = {
+    let ins = &crate::ins::output::COLUMNS;
+    [
+        "host_s",
+        ins[0],
+        "t_valid_host_s",
+        ins[1],
+        ins[2],
+        ins[3],
+        ins[4],
+        ins[5],
+        ins[6],
+        ins[7],
+        ins[8],
+        ins[9],
+    ]
+};
 
 /// Which rows a CSV output takes.
 #[derive(Clone, Copy, PartialEq, Eq)]

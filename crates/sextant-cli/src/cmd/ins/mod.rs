@@ -1,28 +1,10 @@
 //! `sextant ins`: the loosely coupled GNSS/INS over recorded data, with an optional
 //! Rauch–Tung–Striebel smoother pass (`--smooth`), run by [`sextant_pipeline::ins`].
 //!
-//! The arguments become a [`Job`], the `--config` file a [`config::Config`]; the command
+//! The arguments become a [`Job`], the `--config` file a [`sextant_pipeline::ins::Config`]; the command
 //! prints the run's summary and the `--truth` error table ([`output`]).
 
 pub mod output;
-
-/// The configuration file, loaded by the pipeline (`cmd::live` reads the same file).
-pub mod config {
-    pub use sextant_pipeline::ins::config::{load, Config, Settings};
-}
-
-/// The filter's initial state and GNSS measurements as the pipeline forms them (also used by
-/// `cmd::live`).
-pub mod driver {
-    pub use sextant_pipeline::ins::{gnss_measurement, initial_state};
-}
-
-/// The σ the pipeline gives GNSS records without their own (also used by `cmd::live`).
-pub mod sources {
-    pub use sextant_pipeline::ins::sources::GENERIC_SIGMAS;
-}
-
-pub(crate) use sextant_pipeline::with_state_dimension;
 
 use std::path::PathBuf;
 
@@ -136,7 +118,7 @@ impl Args {
 
 /// Runs `sextant ins`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let cfg = config::load(args.config.as_deref()).context("--config")?;
+    let cfg = sextant_pipeline::ins::config::load(args.config.as_deref()).context("--config")?;
     let report = sextant_pipeline::ins::run(&args.job()?, &cfg)?;
     if args.verbose || args.truth.is_some() {
         eprint!("{}", output::summary(&report));

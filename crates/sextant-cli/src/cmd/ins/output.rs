@@ -1,7 +1,5 @@
-//! What `sextant ins` prints: the run summary and the `--truth` error table (Markdown), and the
-//! navigation CSV's columns for the commands that write the same schema.
+//! What `sextant ins` prints: the run summary and the `--truth` error table (Markdown).
 
-pub use sextant_pipeline::ins::output::{output_position, COLUMNS};
 use sextant_pipeline::ins::{ErrorTable, Report};
 
 /// A few lines for the terminal: counts, alignment, run time.

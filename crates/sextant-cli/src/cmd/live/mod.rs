@@ -1,7 +1,7 @@
 //! `sextant live`: reads device streams in real time (serial ports, TCP, UDP, files, stdin;
 //! opened in [`io`]) and runs them through [`sextant_pipeline::live`]: split and decoded
 //! (VectorNav, NMEA, UBX, mixed), samples and fixes passed through a navigation
-//! [`Filter`](filter::Filter) (the AHRS with `--ahrs`, the GNSS/INS with `--ins`, else a
+//! [`Filter`](sextant_pipeline::live::Filter) (the AHRS with `--ahrs`, the GNSS/INS with `--ins`, else a
 //! pass-through), its solutions written (NMEA, VectorNav ASCII, CSV) to files, stdout, serial
 //! ports, TCP clients or UDP. The raw input is recorded (`--record LOG`) and `--replay LOG`
 //! feeds the recording through the same pipeline with the same chunking and host times, so
@@ -13,8 +13,6 @@
 //! drift, the mean arrival delay of samples above the time-mapping envelope, and the
 //! chunk-to-output latency (receipt of a chunk to its solutions written, mean and max).
 
-mod filter;
-mod ins;
 mod io;
 mod output;
 
@@ -23,9 +21,10 @@ use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::bail;
-use sextant_pipeline::live::{spawn_replay, Limits, Live, Observer};
+use sextant_pipeline::live::{
+    make_filter, spawn_replay, FilterKind, Limits, Live, Observer, Solution,
+};
 
-use self::filter::{make_filter, FilterKind, Solution};
 use self::io::spawn_input;
 
 /// Arguments of `sextant live`.
@@ -88,7 +87,7 @@ fn filter_kind(args: &Args) -> anyhow::Result<FilterKind> {
         bail!("--config needs --ahrs or --ins");
     }
     Ok(if args.ins {
-        FilterKind::Ins(Box::new(super::ins::config::load(args.config.as_deref())?))
+        FilterKind::Ins(Box::new(sextant_pipeline::ins::config::load(args.config.as_deref())?))
     } else if args.ahrs {
         FilterKind::Ahrs {
             params: Box::new(super::ahrs::load_params(

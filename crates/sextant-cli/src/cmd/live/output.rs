@@ -17,15 +17,3 @@ pub fn parse(spec: &str) -> anyhow::Result<Output> {
     };
     Ok(Output::new(format, Box::new(Sink::parse(target)?)))
 }
-
-#[cfg(test)]
-mod tests {
-    /// The position CSV of `sextant live` uses the names of the `sextant ins` CSV.
-    #[test]
-    fn nav_columns_are_the_ins_columns() {
-        let live = sextant_pipeline::live::NAV_COLUMNS;
-        let ins = &crate::cmd::ins::output::COLUMNS;
-        assert_eq!(live[1], ins[0]);
-        assert_eq!(&live[3..], &ins[1..10]);
-    }
-}

@@ -39,11 +39,11 @@ use sextant_io::stream::Message;
 use sextant_io::timing::TimeMapper;
 use sextant_io::ubx::UbxMessage;
 
-use super::super::convert::{NavPoint, ABSOLUTE_T_S};
-use super::super::ins::config::{Config, Settings};
-use super::super::ins::driver::{gnss_measurement, initial_state};
-use super::super::ins::output::output_position;
-use super::super::ins::sources::GENERIC_SIGMAS;
+use crate::convert::{NavPoint, ABSOLUTE_T_S};
+use crate::ins::config::{Config, Settings};
+use crate::ins::{gnss_measurement, initial_state};
+use crate::ins::output::output_position;
+use crate::ins::sources::GENERIC_SIGMAS;
 use super::filter::{Filter, Solution};
 
 /// σ of the down velocity of an NMEA RMC fix (RMC has none: effectively unobserved), m/s.
@@ -81,7 +81,7 @@ pub fn make_ins(cfg: &Config) -> anyhow::Result<Box<dyn Filter>> {
         params.initial_state = Some(initial_state(init, &params)?);
     }
     Ok(
-        crate::cmd::ins::with_state_dimension!(StateLayout::from_params(&params).n, N => {
+        crate::with_state_dimension!(StateLayout::from_params(&params).n, N => {
             Box::new(InsFilter::<N>::new(cfg, params)?)
         }),
     )
