@@ -1,1 +1,0 @@
-//! Single-point positioning and DGPS runs over RINEX observation and navigation files.
