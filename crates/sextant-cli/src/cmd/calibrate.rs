@@ -1,21 +1,19 @@
 //! `sextant calibrate mag|imu`: magnetometer hard/soft-iron calibration (primer §3.6) and IMU
-//! tumble calibration (primer eq. 3.1), written as TOML.
+//! tumble calibration (primer eq. 3.1), written as TOML. The fits are
+//! `sextant_pipeline::calibrate`; this module turns the arguments into its configuration,
+//! writes the TOML, prints the summary on standard error and draws the plots.
 
-use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Context, Result};
-use nalgebra::{Matrix3, Vector3};
 use plotters::prelude::*;
-use sextant::sensors::gyro_static::{fit_gyro_static, GyroStaticOptions};
-use sextant::sensors::imu_calibration::{
-    calibrate_accel_temperature, calibrate_tumble, AccelModel, ImuCalibration, StaticDetector,
+use sextant_pipeline::calibrate::{
+    self, ImuCalConfig, IntervalResidual, MagConfig, MagPlot, DEFAULT_GRAVITY_M_S2,
+    DEFAULT_MIN_DURATION_S, DEFAULT_THRESHOLD_FACTOR, DEFAULT_WINDOW_S,
 };
-use sextant::sensors::mag_calibration::{calibrate_2d, calibrate_3d, MagFit};
 
-use super::columns::{read_columns, read_schema, triad_column_names, Column, ColumnKind};
+use super::columns::{Bar, Unit};
 use super::plot::{font_available, plot_err, plot_kind, PlotKind};
-use sextant_io::sensor_csv::SensorUnit;
 
 /// Arguments of `sextant calibrate`.
 #[derive(clap::Args, Debug)]
@@ -68,20 +66,20 @@ pub struct ImuArgs {
     #[arg(short, long)]
     pub output: PathBuf,
     /// Local gravity magnitude, m/s².
-    #[arg(long, default_value_t = 9.806_65)]
+    #[arg(long, default_value_t = DEFAULT_GRAVITY_M_S2)]
     pub gravity_m_s2: f64,
     /// Fit scale factors and biases only (6 unknowns, ≥ 6 orientations) instead of the
     /// lower-triangular scale + misalignment model (9 unknowns, ≥ 9 orientations).
     #[arg(long)]
     pub no_misalignment: bool,
     /// Static detector window, s.
-    #[arg(long, default_value_t = 1.0)]
+    #[arg(long, default_value_t = DEFAULT_WINDOW_S)]
     pub window_s: f64,
     /// Static threshold: factor on the median rolling variance.
-    #[arg(long, default_value_t = 4.0)]
+    #[arg(long, default_value_t = DEFAULT_THRESHOLD_FACTOR)]
     pub threshold_factor: f64,
     /// Shortest static interval, s.
-    #[arg(long, default_value_t = 2.0)]
+    #[arg(long, default_value_t = DEFAULT_MIN_DURATION_S)]
     pub min_duration_s: f64,
     /// Also fit the gyro g-sensitivity (3×3, rad/s per m/s²) from the static intervals.
     #[arg(long)]
@@ -105,75 +103,25 @@ pub fn run(args: &Args) -> Result<()> {
     }
 }
 
-fn vectors(cols: &[Column]) -> Vec<Vector3<f64>> {
-    (0..cols[0].values.len())
-        .map(|i| Vector3::new(cols[0].values[i], cols[1].values[i], cols[2].values[i]))
-        .collect()
-}
-
-/// The magnetometer samples of a file in its own unit (the calibration's hard iron is reported
-/// in it): times (s), the three columns (given, or the file's `mag_*` triad), the unit's name.
-type MagRecord = (Vec<f64>, Vec<Vector3<f64>>, String);
-
-/// Reads [`MagRecord`] from `path` in one pass.
-fn mag_samples(path: &Path, given: &[String]) -> Result<MagRecord> {
-    let schema = read_schema(path)?;
-    let names: Vec<String> = if given.is_empty() {
-        match triad_column_names(&schema, &schema.mag) {
-            Some(names) => names.to_vec(),
-            None => bail!(
-                "{}: no magnetometer columns (mag_x_uT, …) in the header ({}); name them with \
-                 --columns",
-                path.display(),
-                schema.columns.join(", ")
-            ),
-        }
-    } else if given.len() == 3 {
-        given.to_vec()
-    } else {
-        bail!("--columns needs three names (x, y, z), got {}", given.len());
-    };
-    let mut refs: Vec<&str> = vec![schema.columns[schema.time.0].as_str()];
-    refs.extend(names.iter().map(String::as_str));
-    let mut columns = read_columns(path, &refs)?;
-    let t = columns.remove(0).values;
-    let mut samples = vectors(&columns);
-    let unit = match (&schema.mag, columns[0].kind) {
-        // Sensor columns arrive in µT: convert back to the file's unit.
-        (Some(triad), ColumnKind::Mag) => {
-            samples
-                .iter_mut()
-                .for_each(|m| *m = m.map(|c| triad.unit.to_file(c)));
-            triad.unit.suffix().to_string()
-        }
-        _ => names[0].rsplit('_').next().unwrap_or("").to_string(),
-    };
-    Ok((t, samples, unit))
-}
-
 fn run_mag(a: &MagArgs) -> Result<()> {
-    let (t, samples, unit) = mag_samples(&a.input, &a.columns)?;
-    let (start, end) = match a.t_range_s[..] {
-        [] => (f64::NEG_INFINITY, f64::INFINITY),
-        [start, end] if start < end => (start, end),
+    let record = calibrate::read_mag(&a.input, &a.columns, &Bar::new(Unit::Bytes))?;
+    let t_range_s = match a.t_range_s[..] {
+        [] => None,
+        [start, end] if start < end => Some((start, end)),
         _ => bail!(
             "--t-range-s {:?}: expected START,END with START < END",
             a.t_range_s
         ),
     };
-    let (t, samples): (Vec<f64>, Vec<Vector3<f64>>) = t
-        .into_iter()
-        .zip(samples)
-        .filter(|(t, m)| *t > start && *t < end && m.iter().all(|c| c.is_finite()))
-        .unzip();
-    let fit = if a.two_d {
-        calibrate_2d(&samples, a.field_norm)?
-    } else {
-        calibrate_3d(&samples, a.field_norm)?
+    let config = MagConfig {
+        two_d: a.two_d,
+        field_norm: a.field_norm,
+        t_range_s,
     };
-    let unit = unit.as_str();
-    std::fs::write(&a.output, mag_toml(&fit, unit, a.two_d))
+    let cal = calibrate::calibrate_mag(record, &config)?;
+    std::fs::write(&a.output, cal.toml())
         .with_context(|| format!("writing {}", a.output.display()))?;
+    let (fit, unit) = (&cal.fit, cal.unit.as_str());
     eprintln!(
         "norm std {:.4} → {:.4} {unit} (field {:.4}), coverage {:.0} %, heading error ≈ {:.2}°",
         fit.norm_std_before,
@@ -194,74 +142,21 @@ fn run_mag(a: &MagArgs) -> Result<()> {
         );
     }
     if let Some(path) = &a.plot {
-        plot_mag(path, &t, &samples, &fit, unit)?;
+        plot_mag(path, &cal.plot_data(), unit)?;
     }
     Ok(())
 }
 
-fn vec_toml(v: &Vector3<f64>) -> String {
-    format!("[{:?}, {:?}, {:?}]", v[0], v[1], v[2])
-}
-
-fn mat_toml(m: &Matrix3<f64>) -> String {
-    let rows: Vec<String> = (0..3).map(|i| vec_toml(&m.row(i).transpose())).collect();
-    format!("[{}]", rows.join(", "))
-}
-
-fn mag_toml(fit: &MagFit, unit: &str, two_d: bool) -> String {
-    let c = &fit.calibration;
-    let mut s = String::new();
-    let _ = write!(
-        s,
-        "# Magnetometer hard/soft-iron calibration (primer eq. 3.24):\n\
-         # m_c = soft_iron · (m − hard_iron), hard_iron in the input's unit ({unit})\n\
-         mode = \"{}\"\n\
-         unit = \"{unit}\"\n\
-         hard_iron = {}\n\
-         soft_iron = {}\n\
-         field_norm = {:?}\n\
-         \n\
-         [quality]\n\
-         norm_mean_before = {:?}\n\
-         norm_std_before = {:?}\n\
-         norm_std_after = {:?}\n\
-         coverage = {:?}\n\
-         low_coverage = {}\n\
-         heading_error_deg = {:?}\n",
-        if two_d { "2d" } else { "3d" },
-        vec_toml(&c.hard_iron),
-        mat_toml(&c.soft_iron),
-        fit.field_norm,
-        fit.norm_mean_before,
-        fit.norm_std_before,
-        fit.norm_std_after,
-        fit.coverage,
-        fit.low_coverage,
-        fit.heading_error_deg,
-    );
-    s
-}
-
-fn plot_mag(
-    path: &Path,
-    t: &[f64],
-    samples: &[Vector3<f64>],
-    fit: &MagFit,
-    unit: &str,
-) -> Result<()> {
+fn plot_mag(path: &Path, plot: &MagPlot, unit: &str) -> Result<()> {
     match plot_kind(path)? {
         PlotKind::Png => draw_mag(
             BitMapBackend::new(path, (1500, 900)).into_drawing_area(),
-            t,
-            samples,
-            fit,
+            plot,
             unit,
         ),
         PlotKind::Svg => draw_mag(
             SVGBackend::new(path, (1500, 900)).into_drawing_area(),
-            t,
-            samples,
-            fit,
+            plot,
             unit,
         ),
     }
@@ -271,9 +166,7 @@ fn plot_mag(
 /// circle (red); bottom row: the field norm over time before and after, and the reference.
 fn draw_mag<DB: DrawingBackend>(
     root: DrawingArea<DB, plotters::coord::Shift>,
-    t: &[f64],
-    samples: &[Vector3<f64>],
-    fit: &MagFit,
+    plot: &MagPlot,
     unit: &str,
 ) -> Result<()>
 where
@@ -281,15 +174,7 @@ where
 {
     let text = font_available();
     root.fill(&WHITE).map_err(plot_err)?;
-    let after: Vec<Vector3<f64>> = samples.iter().map(|m| fit.calibration.apply(m)).collect();
-    let lim = samples
-        .iter()
-        .chain(&after)
-        .flat_map(|v| v.iter().map(|c| c.abs()))
-        .fold(0.0f64, f64::max)
-        * 1.05;
-    // Thin out long records for drawing.
-    let step = (samples.len() / 4000).max(1);
+    let lim = plot.limit;
     let (top, bottom) = root.split_vertically(520);
     for (area, (i, j, label)) in
         top.split_evenly((1, 3))
@@ -316,21 +201,19 @@ where
         mesh.draw().map_err(plot_err)?;
         chart
             .draw_series(
-                samples
+                plot.raw
                     .iter()
-                    .step_by(step)
                     .map(|m| Circle::new((m[i], m[j]), 1, BLACK.mix(0.3).filled())),
             )
             .map_err(plot_err)?;
         chart
             .draw_series(
-                after
+                plot.calibrated
                     .iter()
-                    .step_by(step)
                     .map(|m| Circle::new((m[i], m[j]), 1, BLUE.mix(0.6).filled())),
             )
             .map_err(plot_err)?;
-        let r = fit.field_norm;
+        let r = plot.reference;
         chart
             .draw_series(LineSeries::new(
                 (0..=180).map(|k| {
@@ -341,7 +224,7 @@ where
             ))
             .map_err(plot_err)?;
     }
-    draw_norms(&bottom, t, samples, &after, fit.field_norm, unit, text)?;
+    draw_norms(&bottom, plot, unit, text)?;
     root.present().map_err(plot_err)?;
     Ok(())
 }
@@ -349,36 +232,16 @@ where
 /// The field norm over time before (grey) and after (blue) calibration, reference in red.
 fn draw_norms<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
-    t: &[f64],
-    before: &[Vector3<f64>],
-    after: &[Vector3<f64>],
-    reference: f64,
+    plot: &MagPlot,
     unit: &str,
     text: bool,
 ) -> Result<()>
 where
     DB::ErrorType: 'static,
 {
-    let step = (before.len() / 8000).max(1);
-    let norms = |v: &[Vector3<f64>]| -> Vec<(f64, f64)> {
-        t.iter()
-            .zip(v)
-            .step_by(step)
-            .map(|(&t, m)| (t, m.norm()))
-            .collect()
-    };
-    let (nb, na) = (norms(before), norms(after));
-    let (t0, t1) = (
-        t.first().copied().unwrap_or(0.0),
-        t.last().copied().unwrap_or(1.0),
-    );
-    let (lo, hi) = nb
-        .iter()
-        .chain(&na)
-        .fold((reference, reference), |(lo, hi), p| {
-            (lo.min(p.1), hi.max(p.1))
-        });
-    let pad = 0.05 * (hi - lo).max(1e-9);
+    let (t0, t1) = plot.t_range_s;
+    let (lo, hi) = plot.norm_range;
+    let reference = plot.reference;
     let mut b = ChartBuilder::on(area);
     b.margin(15);
     if text {
@@ -392,7 +255,7 @@ where
         .y_label_area_size(60);
     }
     let mut chart = b
-        .build_cartesian_2d(t0..t1.max(t0 + 1e-9), (lo - pad)..(hi + pad))
+        .build_cartesian_2d(t0..t1.max(t0 + 1e-9), lo..hi)
         .map_err(plot_err)?;
     let mut mesh = chart.configure_mesh();
     if text {
@@ -402,10 +265,16 @@ where
     }
     mesh.draw().map_err(plot_err)?;
     chart
-        .draw_series(LineSeries::new(nb, BLACK.mix(0.4).stroke_width(1)))
+        .draw_series(LineSeries::new(
+            plot.norms_raw.iter().copied(),
+            BLACK.mix(0.4).stroke_width(1),
+        ))
         .map_err(plot_err)?;
     chart
-        .draw_series(LineSeries::new(na, BLUE.stroke_width(1)))
+        .draw_series(LineSeries::new(
+            plot.norms_calibrated.iter().copied(),
+            BLUE.stroke_width(1),
+        ))
         .map_err(plot_err)?;
     chart
         .draw_series(LineSeries::new(
@@ -417,85 +286,20 @@ where
 }
 
 fn run_imu(a: &ImuArgs) -> Result<()> {
-    let schema = read_schema(&a.input)?;
-    let (Some(gyr), Some(acc)) = (
-        triad_column_names(&schema, &schema.gyr),
-        triad_column_names(&schema, &schema.acc),
-    ) else {
-        bail!(
-            "{}: needs gyroscope and accelerometer columns (gyr_x_rad_s, …, acc_x_m_s2, …); \
-             the header has {}",
-            a.input.display(),
-            schema.columns.join(", ")
-        );
-    };
-    let temp_name = ["temp_c", "temperature_c"]
-        .into_iter()
-        .find(|n| schema.extra_index(n).is_some());
-    let temp_order = match (a.temp_order, temp_name) {
-        (Some(order), Some(_)) => order,
-        (Some(order), None) if order > 0 => bail!(
-            "--temp-order {order}: {} has no temp_c or temperature_c column",
-            a.input.display()
-        ),
-        (Some(_), None) | (None, None) => 0,
-        (None, Some(_)) => 1,
-    };
-    let mut names: Vec<&str> = vec![schema.columns[schema.time.0].as_str()];
-    names.extend(gyr.iter().chain(&acc).map(String::as_str));
-    names.extend(temp_name);
-    let cols = read_columns(&a.input, &names)?;
-    let t = &cols[0].values;
-    if t.len() < 2 {
-        bail!("{}: fewer than two samples", a.input.display());
-    }
-    let dt = (t[t.len() - 1] - t[0]) / (t.len() - 1) as f64;
-    let gyro = vectors(&cols[1..4]);
-    let accel = vectors(&cols[4..7]);
-    let detector = StaticDetector {
+    let config = ImuCalConfig {
+        input: a.input.clone(),
+        gravity_m_s2: a.gravity_m_s2,
+        misalignment: !a.no_misalignment,
         window_s: a.window_s,
         threshold_factor: a.threshold_factor,
         min_duration_s: a.min_duration_s,
-        ..StaticDetector::default()
+        g_sensitivity: a.g_sensitivity,
+        temp_order: a.temp_order,
     };
-    let model = if a.no_misalignment {
-        AccelModel::ScaleBias
-    } else {
-        AccelModel::ScaleMisalignmentBias
-    };
-    let mut cal = calibrate_tumble(&gyro, &accel, dt, &detector, a.gravity_m_s2, model)
-        .with_context(|| format!("calibrating {}", a.input.display()))?;
-    let temps = temp_name.map(|_| cols[7].values.as_slice());
-    if let (Some(temps), true) = (temps, temp_order > 0) {
-        // The accelerometer polynomial only with a few intervals to spare over its unknowns.
-        let needed = if a.no_misalignment { 6 } else { 9 } + 3 * temp_order + 3;
-        if cal.intervals.len() >= needed {
-            cal.accel = calibrate_accel_temperature(
-                &cal.intervals,
-                temps,
-                a.gravity_m_s2,
-                model,
-                temp_order,
-            )
-            .with_context(|| format!("accelerometer temperature fit of {}", a.input.display()))?;
-        } else {
-            eprintln!(
-                "note: accelerometer bias temperature polynomial of order {temp_order} skipped: \
-                 {} static intervals, {needed} needed",
-                cal.intervals.len()
-            );
-        }
-    }
-    if a.g_sensitivity || temp_order > 0 {
-        let options = GyroStaticOptions {
-            g_sensitivity: a.g_sensitivity,
-            temperature_order: temp_order,
-        };
-        let model = fit_gyro_static(&cal.intervals, &cal.accel, temps, options)
-            .with_context(|| format!("gyro static model of {}", a.input.display()))?;
-        cal.gyro.bias_rad_s = model.bias_rad_s;
-        cal.gyro_static = Some(model);
-    }
+    let run = calibrate::calibrate_imu(&config, &Bar::new(Unit::Bytes), &mut |note| {
+        eprintln!("note: {note}");
+    })?;
+    let cal = &run.calibration;
     std::fs::write(&a.output, cal.to_toml())
         .with_context(|| format!("writing {}", a.output.display()))?;
     eprintln!(
@@ -520,69 +324,16 @@ fn run_imu(a: &ImuArgs) -> Result<()> {
         );
     }
     if let Some(path) = &a.plot {
-        let temps = temp_name.map(|_| cols[7].values.as_slice());
-        plot_imu(path, t, temps, &cal, a.gravity_m_s2)?;
+        let res = run.interval_residuals();
+        match plot_kind(path)? {
+            PlotKind::Png => draw_imu(
+                BitMapBackend::new(path, (1200, 800)).into_drawing_area(),
+                &res,
+            ),
+            PlotKind::Svg => draw_imu(SVGBackend::new(path, (1200, 800)).into_drawing_area(), &res),
+        }?;
     }
     Ok(())
-}
-
-/// Per static interval: (mid time s, accelerometer norm residual mm/s², gyro residual °/h).
-type IntervalResidual = (f64, f64, Vector3<f64>);
-
-fn imu_residuals(
-    t: &[f64],
-    temps: Option<&[f64]>,
-    cal: &ImuCalibration,
-    gravity_m_s2: f64,
-) -> Vec<IntervalResidual> {
-    let deg_h = 180.0 / std::f64::consts::PI * 3600.0;
-    // Mean temperature of an interval (NaN without a temperature column).
-    let temps_at = |iv: &sextant::sensors::imu_calibration::StaticInterval| {
-        temps.map_or(f64::NAN, |tc| {
-            let w: Vec<f64> = tc[iv.start..iv.end]
-                .iter()
-                .copied()
-                .filter(|x| x.is_finite())
-                .collect();
-            w.iter().sum::<f64>() / w.len().max(1) as f64
-        })
-    };
-    cal.intervals
-        .iter()
-        .map(|iv| {
-            let mid = t[(iv.start + iv.end) / 2];
-            let temp = temps_at(iv);
-            let f = if temp.is_finite() {
-                cal.accel.apply_at(&iv.mean_accel, temp)
-            } else {
-                cal.accel.apply(&iv.mean_accel)
-            };
-            let acc = (f.norm() - gravity_m_s2) * 1e3;
-            let model = match &cal.gyro_static {
-                Some(st) => st.bias_at(&cal.accel.apply(&iv.mean_accel), temp),
-                None => cal.gyro.bias_rad_s,
-            };
-            let gyr = (iv.mean_gyro - model) * deg_h;
-            (mid, acc, gyr)
-        })
-        .collect()
-}
-
-fn plot_imu(
-    path: &Path,
-    t: &[f64],
-    temps: Option<&[f64]>,
-    cal: &ImuCalibration,
-    gravity_m_s2: f64,
-) -> Result<()> {
-    let res = imu_residuals(t, temps, cal, gravity_m_s2);
-    match plot_kind(path)? {
-        PlotKind::Png => draw_imu(
-            BitMapBackend::new(path, (1200, 800)).into_drawing_area(),
-            &res,
-        ),
-        PlotKind::Svg => draw_imu(SVGBackend::new(path, (1200, 800)).into_drawing_area(), &res),
-    }
 }
 
 /// A panel title and its point series.
@@ -602,7 +353,7 @@ where
     let (t0, t1) = res
         .iter()
         .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), r| {
-            (a.min(r.0), b.max(r.0))
+            (a.min(r.t_mid_s), b.max(r.t_mid_s))
         });
     let (t0, t1) = if t1 > t0 {
         let pad = 0.03 * (t1 - t0);
@@ -614,12 +365,15 @@ where
     let series: [Panel; 2] = [
         (
             "accelerometer |T (ā − b)| − g per static interval [mm/s²]",
-            vec![res.iter().map(|r| (r.0, r.1)).collect()],
+            vec![res
+                .iter()
+                .map(|r| (r.t_mid_s, r.accel_norm_mm_s2))
+                .collect()],
         ),
         (
             "gyro mean − modelled bias per static interval [°/h]: x red, y green, z blue",
             (0..3)
-                .map(|k| res.iter().map(|r| (r.0, r.2[k])).collect())
+                .map(|k| res.iter().map(|r| (r.t_mid_s, r.gyro_deg_h[k])).collect())
                 .collect(),
         ),
     ];

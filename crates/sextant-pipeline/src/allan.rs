@@ -1,1 +1,0 @@
-//! Allan-variance runs over sensor columns and noise identification.

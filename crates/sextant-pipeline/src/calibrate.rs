@@ -1,1 +1,0 @@
-//! Magnetometer and IMU calibration runs.
