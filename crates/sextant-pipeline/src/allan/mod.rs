@@ -294,3 +294,83 @@ fn median_step(t: &[f64]) -> Option<f64> {
     d.sort_unstable_by(f64::total_cmp);
     Some(d[d.len() / 2])
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::sync::atomic::{AtomicU64, Ordering};
+
+    /// Counts what a run reports.
+    #[derive(Default)]
+    struct Count {
+        total: AtomicU64,
+        done: AtomicU64,
+    }
+
+    impl Progress for Count {
+        fn start(&self, _what: &str, total: u64) {
+            self.total.store(total, Ordering::Relaxed);
+            self.done.store(0, Ordering::Relaxed);
+        }
+        fn advance(&self, done: u64) {
+            self.done.fetch_add(done, Ordering::Relaxed);
+        }
+        fn finish(&self) {}
+    }
+
+    #[test]
+    fn white_noise_columns_give_slope_minus_half_and_a_gyro_noise_table() {
+        // 20 000 samples at 100 Hz of uniform white noise (xorshift), σ = a/√3 with a = 0.01.
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut uniform = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut text = String::from("t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,temp_c\n");
+        for k in 0..20_000 {
+            let (x, y, z) = (0.01 * uniform(), 0.01 * uniform(), 0.01 * uniform());
+            text.push_str(&format!("{},{x},{y},{z},20\n", k as f64 / 100.0));
+        }
+        let path = std::env::temp_dir().join(format!("sextant-allan-{}.csv", std::process::id()));
+        std::fs::write(&path, &text).unwrap();
+        let config = AllanConfig::new(&path);
+        let selection = select(&config).unwrap();
+        assert_eq!(
+            selection.columns,
+            ["gyr_x_rad_s", "gyr_y_rad_s", "gyr_z_rad_s"]
+        );
+        let (read, analysed) = (Count::default(), Count::default());
+        let result = run(&config, selection, &read, &analysed).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        // Every byte of the file and every column are reported.
+        assert_eq!(read.done.load(Ordering::Relaxed), text.len() as u64);
+        assert_eq!(read.total.load(Ordering::Relaxed), text.len() as u64);
+        assert_eq!(analysed.done.load(Ordering::Relaxed), 3);
+        let table = result.curve_table();
+        assert_eq!(
+            table.header[..4],
+            [
+                "tau_s",
+                "gyr_x_rad_s_adev",
+                "gyr_x_rad_s_adev_lo",
+                "gyr_x_rad_s_adev_hi"
+            ]
+        );
+        assert!(table.rows.iter().all(|r| r.cells.len() == 3));
+        for column in &result.columns {
+            assert_eq!(column.quantity, Quantity::Gyro);
+            let white = column.fitted_lines().into_iter().find(|l| l.0 == "white");
+            let (_, line) = white.expect("white noise identified");
+            assert!((line.slope + 0.5).abs() < 0.05, "{line:?}");
+            // Noise density σ/√rate = (0.01/√3)/√100.
+            let density = 0.01 / 3f64.sqrt() / 10.0;
+            assert!((line.value / density - 1.0).abs() < 0.1, "{line:?}");
+        }
+        assert!(result.noise_config().to_toml().contains("gyro"));
+        let plot = result.plot_data().unwrap();
+        assert_eq!(plot.series.len(), 3);
+        assert!(plot.series[0].band.len() > plot.series[0].curve.len());
+    }
+}

@@ -71,14 +71,10 @@ impl SppConfig {
         Self {
             obs: obs.into(),
             nav,
-            constellations: vec![
-                Constellation::Gps,
-                Constellation::Glonass,
-                Constellation::Galileo,
-                Constellation::Beidou,
-                Constellation::Qzss,
-                Constellation::Irnss,
-            ],
+            constellations: DEFAULT_CONSTELLATIONS
+                .chars()
+                .filter_map(Constellation::from_letter)
+                .collect(),
             base: None,
             elevation_mask_deg: DEFAULT_ELEVATION_MASK_DEG,
             iono: Iono::default(),
@@ -112,4 +108,31 @@ pub fn constellations_from_letters(
         systems.push(system);
     }
     Ok(systems)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_constellations_are_every_one_with_an_orbit_model() {
+        let config = SppConfig::new("rover.obs", Vec::new());
+        let expected: Vec<Constellation> = Constellation::ALL
+            .into_iter()
+            .filter(|c| *c != Constellation::Sbas)
+            .collect();
+        assert_eq!(config.constellations, expected);
+    }
+
+    #[test]
+    fn letters_name_constellations_and_sbas_is_left_out_with_a_note() {
+        let mut notes = Vec::new();
+        let systems = constellations_from_letters(&['g', 'S', 'E'], &mut |n| notes.push(n))
+            .expect("known letters");
+        assert_eq!(systems, [Constellation::Gps, Constellation::Galileo]);
+        assert_eq!(notes.len(), 1);
+        assert!(notes[0].contains("not supported"), "{notes:?}");
+        let err = constellations_from_letters(&['X'], &mut |_| {}).unwrap_err();
+        assert!(err.to_string().contains("'X'"), "{err}");
+    }
 }
