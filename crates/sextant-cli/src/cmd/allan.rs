@@ -12,7 +12,7 @@ use anyhow::{bail, Context, Result};
 use plotters::prelude::*;
 use sextant_pipeline::allan::{
     self, AllanColumn, AllanConfig, AllanPlot, CurveTable, DeviationKind, DEFAULT_CONFIDENCE,
-    DEFAULT_PER_DECADE,
+    DEFAULT_KIND, DEFAULT_PER_DECADE,
 };
 
 /// Arguments of `sextant allan`.
@@ -29,7 +29,7 @@ pub struct Args {
     pub output: Option<PathBuf>,
     /// Which deviation: overlapping Allan (adev), modified Allan (mdev) or overlapping Hadamard
     /// (hdev). Noise identification (--report, --json, --noise-toml, fitted lines) needs adev.
-    #[arg(long, value_enum, default_value_t = Kind::Adev)]
+    #[arg(long, value_enum, default_value_t = Kind::from(DEFAULT_KIND))]
     pub kind: Kind,
     /// Write a log-log plot (`.png` or `.svg`) with the confidence band and fitted slopes.
     #[arg(long)]
@@ -63,6 +63,16 @@ pub enum Kind {
     Mdev,
     /// Overlapping Hadamard deviation.
     Hdev,
+}
+
+impl From<DeviationKind> for Kind {
+    fn from(kind: DeviationKind) -> Self {
+        match kind {
+            DeviationKind::Overlapping => Kind::Adev,
+            DeviationKind::Modified => Kind::Mdev,
+            DeviationKind::Hadamard => Kind::Hdev,
+        }
+    }
 }
 
 impl Kind {

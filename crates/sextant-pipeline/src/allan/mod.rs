@@ -24,6 +24,8 @@ pub use sextant::sensors::allan::{
 };
 pub use table::{Band, CurveRow, CurveTable};
 
+/// The default deviation: overlapping Allan, the one noise terms are identified from.
+pub const DEFAULT_KIND: DeviationKind = DeviationKind::Overlapping;
 /// τ points per decade of the default grid.
 pub const DEFAULT_PER_DECADE: u32 = 10;
 /// Two-sided confidence level of the default band (1σ).
@@ -47,13 +49,13 @@ pub struct AllanConfig {
 }
 
 impl AllanConfig {
-    /// The overlapping Allan deviation of every gyroscope and accelerometer column of `input`,
+    /// The [`DEFAULT_KIND`] deviation of every gyroscope and accelerometer column of `input`,
     /// [`DEFAULT_PER_DECADE`] points per decade, [`DEFAULT_CONFIDENCE`] band, rate from `t_s`.
     pub fn new(input: impl Into<PathBuf>) -> Self {
         Self {
             input: input.into(),
             columns: Vec::new(),
-            kind: DeviationKind::Overlapping,
+            kind: DEFAULT_KIND,
             per_decade: DEFAULT_PER_DECADE,
             confidence: DEFAULT_CONFIDENCE,
             rate_hz: None,
