@@ -2,22 +2,7 @@
 //! quaternion q_nb (both component orders) and the principal axis/angle.
 
 use anyhow::{bail, Context};
-use nalgebra::{Matrix3, UnitQuaternion};
-use sextant::attitude::{
-    canonical, dcm_from_quat, from_scalar_first_with_tolerance, from_scalar_last_with_tolerance,
-    principal_rotation, quat_from_dcm, to_scalar_first, to_scalar_last, Dcm, Euler321,
-    PrincipalRotation,
-};
-
-/// Tolerance on |‖q‖ − 1| for `--quat`: loose enough for quaternions printed to four decimals
-/// (the primer's eq. A.4 has ‖q‖ ≈ 0.99999), tight enough to catch typos.
-const QUAT_NORM_TOLERANCE: f64 = 1e-3;
-
-/// Tolerance on ‖C·Cᵀ − I‖_F for `--dcm`, for the same reason (eq. A.2 deviates by ~1e-4).
-const DCM_ORTHONORMALITY_TOLERANCE: f64 = 1e-3;
-
-/// Below this cos(pitch) the text output warns that yaw and roll are (nearly) not separable.
-const GIMBAL_LOCK_NOTE_COS_PITCH: f64 = 1e-6;
+use sextant_pipeline::calc::attitude::{convert, AttitudeInput, AttitudeReport};
 
 /// Arguments of `sextant attitude`.
 ///
@@ -63,26 +48,6 @@ pub struct Args {
     json: bool,
 }
 
-/// One attitude in every representation.
-struct Attitude {
-    euler: Euler321,
-    dcm: Dcm,
-    q_nb: UnitQuaternion<f64>,
-    principal: PrincipalRotation,
-}
-
-impl Attitude {
-    fn new(dcm: Dcm, q_nb: UnitQuaternion<f64>) -> Self {
-        let q_nb = canonical(&q_nb);
-        Self {
-            euler: Euler321::from_dcm(&dcm),
-            dcm,
-            q_nb,
-            principal: principal_rotation(&q_nb),
-        }
-    }
-}
-
 /// Runs `sextant attitude`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     let attitude = parse_input(args)?;
@@ -94,32 +59,29 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn parse_input(args: &Args) -> anyhow::Result<Attitude> {
+fn parse_input(args: &Args) -> anyhow::Result<AttitudeReport> {
     if args.scalar_last && args.quat.is_none() {
         bail!("--scalar-last only applies to --quat");
     }
     if let Some(text) = &args.ypr_deg {
-        let [yaw, pitch, roll] = parse_numbers("--ypr-deg", "yaw,pitch,roll", text)?;
-        let euler = Euler321::from_deg(yaw, pitch, roll).context("invalid --ypr-deg")?;
-        return Ok(Attitude::new(euler.to_dcm(), euler.to_quat()));
+        let ypr = parse_numbers("--ypr-deg", "yaw,pitch,roll", text)?;
+        return convert(&AttitudeInput::YprDeg(ypr)).context("invalid --ypr-deg");
     }
     if let Some(text) = &args.quat {
-        let q_nb = if args.scalar_last {
-            let q = parse_numbers("--quat", "q1,q2,q3,q4, scalar last", text)?;
-            from_scalar_last_with_tolerance(q, QUAT_NORM_TOLERANCE)
+        let input = if args.scalar_last {
+            AttitudeInput::QuatScalarLast(parse_numbers(
+                "--quat",
+                "q1,q2,q3,q4, scalar last",
+                text,
+            )?)
         } else {
-            let q = parse_numbers("--quat", "w,x,y,z, scalar first", text)?;
-            from_scalar_first_with_tolerance(q, QUAT_NORM_TOLERANCE)
-        }
-        .context("invalid --quat")?;
-        return Ok(Attitude::new(dcm_from_quat(&q_nb), q_nb));
+            AttitudeInput::QuatScalarFirst(parse_numbers("--quat", "w,x,y,z, scalar first", text)?)
+        };
+        return convert(&input).context("invalid --quat");
     }
     if let Some(text) = &args.dcm {
-        let m = Matrix3::from_row_slice(&parse_numbers::<9>("--dcm", "r11,...,r33", text)?);
-        Dcm::try_from_matrix_with_tolerance(m, DCM_ORTHONORMALITY_TOLERANCE)
-            .context("invalid --dcm")?;
-        let dcm = Dcm::orthonormalize(&m).context("invalid --dcm")?;
-        return Ok(Attitude::new(dcm, quat_from_dcm(&dcm)));
+        let r = parse_numbers::<9>("--dcm", "r11,...,r33", text)?;
+        return convert(&AttitudeInput::DcmRowMajor(r)).context("invalid --dcm");
     }
     bail!("give one of --ypr-deg, --quat or --dcm")
 }
@@ -149,27 +111,22 @@ fn parse_numbers<const N: usize>(
     Ok(values)
 }
 
-fn to_text(a: &Attitude) -> String {
-    let [yaw, pitch, roll] = a.euler.to_deg();
-    let c = a.dcm.matrix();
-    let [w, x, y, z] = to_scalar_first(&a.q_nb);
-    let [q1, q2, q3, q4] = to_scalar_last(&a.q_nb);
-    let e = a.principal.axis;
+fn to_text(a: &AttitudeReport) -> String {
+    let (yaw, pitch, roll) = (a.yaw_deg, a.pitch_deg, a.roll_deg);
+    let c = &a.dcm_c_bn_row_major;
+    let [w, x, y, z] = a.quat_nb_scalar_first_wxyz;
+    let [q1, q2, q3, q4] = a.quat_nb_scalar_last_q1q2q3q4;
+    let e = a.principal_axis;
     let mut out = String::new();
     out += &format!("Euler 3-2-1 (deg):      yaw {yaw:.6}  pitch {pitch:.6}  roll {roll:.6}\n");
-    if a.euler.pitch_rad().cos() < GIMBAL_LOCK_NOTE_COS_PITCH {
+    if a.gimbal_lock {
         out += "  note: pitch is at (or within 1e-6 rad of) ±90°, gimbal lock: yaw and roll turn \
                 about the same axis and only their sum/difference is defined; roll = 0 is \
                 reported at lock\n";
     }
     out += "DCM C_BN (NED → body):\n";
-    for i in 0..3 {
-        out += &format!(
-            "  [ {:12.9}  {:12.9}  {:12.9} ]\n",
-            c[(i, 0)],
-            c[(i, 1)],
-            c[(i, 2)]
-        );
+    for row in c.chunks(3) {
+        out += &format!("  [ {:12.9}  {:12.9}  {:12.9} ]\n", row[0], row[1], row[2]);
     }
     out += "Quaternion q_nb (body → NED):\n";
     out += &format!(
@@ -180,27 +137,20 @@ fn to_text(a: &Attitude) -> String {
     );
     out += &format!(
         "Principal rotation:     axis ({:.9}, {:.9}, {:.9})  angle {:.6} deg\n",
-        e.x,
-        e.y,
-        e.z,
-        a.principal.angle_rad.to_degrees()
+        e[0], e[1], e[2], a.principal_angle_deg
     );
     out
 }
 
-fn to_json(a: &Attitude) -> serde_json::Value {
-    let [yaw, pitch, roll] = a.euler.to_deg();
-    let c = a.dcm.matrix();
-    let row_major: Vec<f64> = (0..9).map(|k| c[(k / 3, k % 3)]).collect();
-    let e = a.principal.axis;
+fn to_json(a: &AttitudeReport) -> serde_json::Value {
     serde_json::json!({
-        "euler_321_deg": { "yaw_deg": yaw, "pitch_deg": pitch, "roll_deg": roll },
-        "gimbal_lock": a.euler.pitch_rad().cos() < GIMBAL_LOCK_NOTE_COS_PITCH,
-        "dcm_c_bn_row_major": row_major,
-        "quat_nb_hamilton_scalar_first_wxyz": to_scalar_first(&a.q_nb),
-        "quat_nb_primer_scalar_last_q1q2q3q4": to_scalar_last(&a.q_nb),
-        "principal_axis": [e.x, e.y, e.z],
-        "principal_angle_deg": a.principal.angle_rad.to_degrees(),
+        "euler_321_deg": { "yaw_deg": a.yaw_deg, "pitch_deg": a.pitch_deg, "roll_deg": a.roll_deg },
+        "gimbal_lock": a.gimbal_lock,
+        "dcm_c_bn_row_major": a.dcm_c_bn_row_major,
+        "quat_nb_hamilton_scalar_first_wxyz": a.quat_nb_scalar_first_wxyz,
+        "quat_nb_primer_scalar_last_q1q2q3q4": a.quat_nb_scalar_last_q1q2q3q4,
+        "principal_axis": a.principal_axis,
+        "principal_angle_deg": a.principal_angle_deg,
     })
 }
 
@@ -215,13 +165,13 @@ mod tests {
         args: Args,
     }
 
-    fn parse(argv: &[&str]) -> anyhow::Result<Attitude> {
+    fn parse(argv: &[&str]) -> anyhow::Result<AttitudeReport> {
         let cli = Cli::try_parse_from(std::iter::once("attitude").chain(argv.iter().copied()))?;
         parse_input(&cli.args)
     }
 
-    fn assert_primer_a1(a: &Attitude) {
-        let q = to_scalar_last(&a.q_nb);
+    fn assert_primer_a1(a: &AttitudeReport) {
+        let q = a.quat_nb_scalar_last_q1q2q3q4;
         for (got, want) in q.iter().zip([-0.0584, 0.2017, 0.7463, 0.6316]) {
             assert!((got - want).abs() < 1e-4, "{q:?}");
         }
@@ -248,7 +198,7 @@ mod tests {
     #[test]
     fn negative_numbers_parse_and_json_is_complete() {
         let a = parse(&["--ypr-deg", "-30,-10,-5"]).unwrap();
-        let [yaw, pitch, roll] = a.euler.to_deg();
+        let (yaw, pitch, roll) = (a.yaw_deg, a.pitch_deg, a.roll_deg);
         assert!(
             (yaw + 30.0).abs() < 1e-9 && (pitch + 10.0).abs() < 1e-9 && (roll + 5.0).abs() < 1e-9
         );

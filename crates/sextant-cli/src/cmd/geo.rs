@@ -1,9 +1,8 @@
 //! `sextant geo`: geodetic calculators on WGS84 (LLA ↔ ECEF, local NED/ENU coordinates,
 //! radii of curvature, normal gravity) and the world models (magnetic field, geoid). Degrees at the command line, metres throughout.
 
-use anyhow::Context;
 use serde_json::json;
-use sextant::earth::{normal_gravity, Ecef, Lla, LocalTangentPlane, Radii};
+use sextant_pipeline::calc::geo::{self, EcefM, GeodeticDeg};
 
 /// Arguments of `sextant geo`.
 #[derive(clap::Args, Debug)]
@@ -30,8 +29,12 @@ struct LlaArgs {
 }
 
 impl LlaArgs {
-    fn lla(&self) -> anyhow::Result<Lla> {
-        Lla::from_degrees(self.lat_deg, self.lon_deg, self.alt_m).context("invalid position")
+    fn position(&self) -> GeodeticDeg {
+        GeodeticDeg {
+            lat_deg: self.lat_deg,
+            lon_deg: self.lon_deg,
+            alt_m: self.alt_m,
+        }
     }
 }
 
@@ -93,24 +96,24 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         GeoCommand::Mag(mag) => return super::geo_world::run_mag(mag, args.json),
         GeoCommand::Geoid(geoid) => return super::geo_world::run_geoid(geoid, args.json),
         GeoCommand::Lla2ecef(p) => {
-            let e = p.lla()?.to_ecef();
+            let e = geo::lla_to_ecef(&p.position())?;
             (
-                format!("x = {:.4} m\ny = {:.4} m\nz = {:.4} m", e.x(), e.y(), e.z()),
-                json!({"x_m": e.x(), "y_m": e.y(), "z_m": e.z()}),
+                format!("x = {:.4} m\ny = {:.4} m\nz = {:.4} m", e.x_m, e.y_m, e.z_m),
+                json!({"x_m": e.x_m, "y_m": e.y_m, "z_m": e.z_m}),
             )
         }
         GeoCommand::Ecef2lla { x_m, y_m, z_m } => {
-            let p = Ecef::new(*x_m, *y_m, *z_m)
-                .to_lla()
-                .context("invalid ECEF position")?;
+            let p = geo::ecef_to_lla(&EcefM {
+                x_m: *x_m,
+                y_m: *y_m,
+                z_m: *z_m,
+            })?;
             (
                 format!(
                     "lat = {:.10} deg\nlon = {:.10} deg\nalt = {:.4} m (above WGS84 ellipsoid)",
-                    p.lat_deg(),
-                    p.lon_deg(),
-                    p.alt_m()
+                    p.lat_deg, p.lon_deg, p.alt_m
                 ),
-                json!({"lat_deg": p.lat_deg(), "lon_deg": p.lon_deg(), "alt_m": p.alt_m()}),
+                json!({"lat_deg": p.lat_deg, "lon_deg": p.lon_deg, "alt_m": p.alt_m}),
             )
         }
         GeoCommand::Ned {
@@ -119,27 +122,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             ref_lon_deg,
             ref_alt_m,
         } => {
-            let origin = Lla::from_degrees(*ref_lat_deg, *ref_lon_deg, *ref_alt_m)
-                .context("invalid reference position")?;
-            let ned = LocalTangentPlane::new(origin).lla_to_ned(&point.lla()?);
-            let enu = ned.to_enu();
+            let reference = GeodeticDeg {
+                lat_deg: *ref_lat_deg,
+                lon_deg: *ref_lon_deg,
+                alt_m: *ref_alt_m,
+            };
+            let l = geo::local_coordinates(&point.position(), &reference)?;
             (
                 format!(
                     "north = {:.4} m\neast  = {:.4} m\ndown  = {:.4} m\nup    = {:.4} m\nrange = {:.4} m",
-                    ned.north(),
-                    ned.east(),
-                    ned.down(),
-                    enu.up(),
-                    ned.norm()
+                    l.north_m, l.east_m, l.down_m, l.enu_m[2], l.range_m
                 ),
                 json!({
-                    "north_m": ned.north(), "east_m": ned.east(), "down_m": ned.down(),
-                    "enu_m": [enu.east(), enu.north(), enu.up()], "range_m": ned.norm()
+                    "north_m": l.north_m, "east_m": l.east_m, "down_m": l.down_m,
+                    "enu_m": l.enu_m, "range_m": l.range_m
                 }),
             )
         }
         GeoCommand::Radii { lat_deg } => {
-            let r = Radii::at_latitude(lat_deg.to_radians()).context("invalid latitude")?;
+            let r = geo::radii(*lat_deg)?;
             (
                 format!(
                     "meridian R_M   = {:.4} m\ntransverse R_N = {:.4} m",
@@ -149,7 +150,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             )
         }
         GeoCommand::Gravity { lat_deg, alt_m } => {
-            let g = normal_gravity(lat_deg.to_radians(), *alt_m).context("invalid input")?;
+            let g = geo::gravity_m_s2(*lat_deg, *alt_m)?;
             (
                 format!("normal gravity = {g:.10} m/s^2"),
                 json!({"gravity_m_s2": g}),

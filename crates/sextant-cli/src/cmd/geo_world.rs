@@ -4,20 +4,19 @@
 //! Angles are degrees and heights metres at this edge (radians inside the library); the field
 //! is printed in nT, the unit of the model and of NOAA's tables.
 
-use std::io::{BufRead, BufReader, Write};
+use std::io::{BufReader, Write};
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
-use sextant::earth::geoid::{self, GeoidInterpolation};
-use sextant::earth::magnetic::{
-    decimal_year, DateRange, MagneticError, MagneticField, MagneticModel,
+use sextant_pipeline::calc::world::{
+    geoid_point, parse_date, GeoidBatch, GeoidInterpolation, MagBatch, MagConfig, MagField,
+    MagneticModel, DEFAULT_GEOID_INTERPOLATION, DEFAULT_MAGNETIC_MODEL,
 };
 
 /// Magnetic model chosen on the command line.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ModelArg {
     /// WMM2025, degree 12, valid 2025.0–2030.0.
-    #[default]
     Wmm2025,
     /// WMM2020, degree 12, valid 2020.0–2025.0.
     Wmm2020,
@@ -34,6 +33,17 @@ impl From<ModelArg> for MagneticModel {
             ModelArg::Wmm2020 => MagneticModel::Wmm2020,
             ModelArg::Wmmhr2025 => MagneticModel::Wmmhr2025,
             ModelArg::Igrf14 => MagneticModel::Igrf14,
+        }
+    }
+}
+
+impl From<MagneticModel> for ModelArg {
+    fn from(m: MagneticModel) -> Self {
+        match m {
+            MagneticModel::Wmm2025 => ModelArg::Wmm2025,
+            MagneticModel::Wmm2020 => ModelArg::Wmm2020,
+            MagneticModel::Wmmhr2025 => ModelArg::Wmmhr2025,
+            MagneticModel::Igrf14 => ModelArg::Igrf14,
         }
     }
 }
@@ -56,7 +66,7 @@ pub struct MagArgs {
     #[arg(long)]
     pub date: Option<String>,
     /// Magnetic model.
-    #[arg(long, value_enum, default_value_t = ModelArg::Wmm2025)]
+    #[arg(long, value_enum, default_value_t = ModelArg::from(DEFAULT_MAGNETIC_MODEL))]
     pub model: ModelArg,
     /// Allow dates outside the model's validity (extrapolates the secular variation).
     #[arg(long)]
@@ -68,10 +78,9 @@ pub struct MagArgs {
 }
 
 /// Interpolation chosen on the command line.
-#[derive(clap::ValueEnum, Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum InterpolationArg {
     /// NGA INTPT.F 4×4 natural-spline interpolation.
-    #[default]
     Spline,
     /// Bilinear, as PROJ does.
     Bilinear,
@@ -82,6 +91,15 @@ impl From<InterpolationArg> for GeoidInterpolation {
         match m {
             InterpolationArg::Spline => GeoidInterpolation::NgaSpline,
             InterpolationArg::Bilinear => GeoidInterpolation::Bilinear,
+        }
+    }
+}
+
+impl From<GeoidInterpolation> for InterpolationArg {
+    fn from(m: GeoidInterpolation) -> Self {
+        match m {
+            GeoidInterpolation::NgaSpline => InterpolationArg::Spline,
+            GeoidInterpolation::Bilinear => InterpolationArg::Bilinear,
         }
     }
 }
@@ -100,7 +118,7 @@ pub struct GeoidArgs {
     #[arg(long, allow_negative_numbers = true)]
     pub alt_m: Option<f64>,
     /// Interpolation between the 15' grid nodes.
-    #[arg(long, value_enum, default_value_t = InterpolationArg::Spline)]
+    #[arg(long, value_enum, default_value_t = InterpolationArg::from(DEFAULT_GEOID_INTERPOLATION))]
     pub interpolation: InterpolationArg,
     /// Batch mode: CSV file with a header naming columns lat_deg, lon_deg and optionally
     /// alt_m; results are written as CSV to stdout.
@@ -150,63 +168,13 @@ fn point_or_batch(
     }
 }
 
-/// Parses `YYYY-MM-DD` or a decimal year.
-fn parse_date(text: &str) -> Result<f64> {
-    let t = text.trim();
-    let parts: Vec<&str> = t.split('-').collect();
-    if parts.len() == 3 && !parts[0].is_empty() {
-        let num = |s: &str, what: &str| -> Result<i64> {
-            s.parse::<i64>()
-                .with_context(|| format!("date {t:?}: {what} {s:?} is not an integer"))
-        };
-        let (y, m, d) = (
-            num(parts[0], "year")?,
-            num(parts[1], "month")?,
-            num(parts[2], "day")?,
-        );
-        let (y, m, d) = (
-            i32::try_from(y).with_context(|| format!("date {t:?}: year out of range"))?,
-            u32::try_from(m).with_context(|| format!("date {t:?}: month out of range"))?,
-            u32::try_from(d).with_context(|| format!("date {t:?}: day out of range"))?,
-        );
-        return Ok(decimal_year(y, m, d)?);
+impl MagArgs {
+    fn config(&self) -> MagConfig {
+        MagConfig {
+            model: self.model.into(),
+            extrapolate: self.extrapolate,
+        }
     }
-    let year: f64 = t
-        .parse()
-        .with_context(|| format!("date {t:?} is neither YYYY-MM-DD nor a decimal year"))?;
-    Ok(year)
-}
-
-fn range(args: &MagArgs) -> DateRange {
-    if args.extrapolate {
-        DateRange::Extrapolate
-    } else {
-        DateRange::Strict
-    }
-}
-
-fn mag_at(
-    args: &MagArgs,
-    lat_deg: f64,
-    lon_deg: f64,
-    alt_m: f64,
-    year: f64,
-) -> Result<MagneticField> {
-    let model = MagneticModel::from(args.model);
-    model
-        .field_with(
-            lat_deg.to_radians(),
-            lon_deg.to_radians(),
-            alt_m,
-            year,
-            range(args),
-        )
-        .map_err(|e| match e {
-            MagneticError::DateOutsideModel { .. } => {
-                anyhow::anyhow!("{e} (pass --extrapolate to allow it)")
-            }
-            _ => e.into(),
-        })
 }
 
 fn mag_single(args: &MagArgs, json: bool, out: &mut impl Write) -> Result<()> {
@@ -217,8 +185,9 @@ fn mag_single(args: &MagArgs, json: bool, out: &mut impl Write) -> Result<()> {
         bail!("--date is required (YYYY-MM-DD or decimal year)");
     };
     let year = parse_date(date)?;
-    let f = mag_at(args, lat, lon, args.alt_m, year)?;
-    let model = MagneticModel::from(args.model);
+    let config = args.config();
+    let f = config.point(lat, lon, args.alt_m, year)?.field;
+    let model = config.model;
     if json {
         let mut v = mag_json(&f);
         v["model"] = model.name().into();
@@ -252,156 +221,72 @@ fn mag_single(args: &MagArgs, json: bool, out: &mut impl Write) -> Result<()> {
         writeln!(out, "{name:<12} {v:>12.1}   {rate:>+12.1}  {unit}")?;
     }
     for (name, v, rate) in [
-        ("declination", f.declination_rad, f.declination_rad_per_year),
-        ("inclination", f.inclination_rad, f.inclination_rad_per_year),
+        ("declination", f.declination_deg, f.declination_deg_per_year),
+        ("inclination", f.inclination_deg, f.inclination_deg_per_year),
     ] {
-        writeln!(
-            out,
-            "{name:<12} {:>12.2}   {:>+12.2}  deg",
-            v.to_degrees(),
-            rate.to_degrees()
-        )?;
+        writeln!(out, "{name:<12} {v:>12.2}   {rate:>+12.2}  deg")?;
     }
-    if let Some(gv) = f.grid_variation_rad {
+    if let Some(gv) = f.grid_variation_deg {
         writeln!(
             out,
-            "{:<12} {:>12.2}   {:>+12.2}  deg",
-            "grid var.",
-            gv.to_degrees(),
-            f.declination_rad_per_year.to_degrees()
+            "{:<12} {gv:>12.2}   {:>+12.2}  deg",
+            "grid var.", f.declination_deg_per_year
         )?;
     }
     Ok(())
 }
 
 /// The JSON object of one field: components, angles and their rates.
-fn mag_json(f: &MagneticField) -> serde_json::Value {
+fn mag_json(f: &MagField) -> serde_json::Value {
     serde_json::json!({
         "x_nt": f.x_nt, "y_nt": f.y_nt, "z_nt": f.z_nt, "h_nt": f.h_nt, "f_nt": f.f_nt,
-        "declination_deg": f.declination_rad.to_degrees(),
-        "inclination_deg": f.inclination_rad.to_degrees(),
-        "grid_variation_deg": f.grid_variation_rad.map(f64::to_degrees),
+        "declination_deg": f.declination_deg,
+        "inclination_deg": f.inclination_deg,
+        "grid_variation_deg": f.grid_variation_deg,
         "x_nt_per_year": f.x_nt_per_year, "y_nt_per_year": f.y_nt_per_year,
         "z_nt_per_year": f.z_nt_per_year, "h_nt_per_year": f.h_nt_per_year,
         "f_nt_per_year": f.f_nt_per_year,
-        "declination_deg_per_year": f.declination_rad_per_year.to_degrees(),
-        "inclination_deg_per_year": f.inclination_rad_per_year.to_degrees(),
+        "declination_deg_per_year": f.declination_deg_per_year,
+        "inclination_deg_per_year": f.inclination_deg_per_year,
     })
 }
 
-/// A CSV input: the header's column positions and the data rows with their line numbers.
-struct Table {
-    header: Vec<String>,
-    rows: Vec<(usize, Vec<String>)>,
-}
-
-impl Table {
-    fn read(input: impl BufRead) -> Result<Self> {
-        let mut lines = input
-            .lines()
-            .enumerate()
-            .filter(|(_, l)| l.as_ref().map_or(true, |l| !l.trim().is_empty()));
-        let Some((_, header)) = lines.next() else {
-            bail!("CSV input is empty; expected a header line");
-        };
-        let split = |l: &str| {
-            l.split(',')
-                .map(|c| c.trim().to_string())
-                .collect::<Vec<_>>()
-        };
-        let header = split(&header?);
-        let mut rows = Vec::new();
-        for (i, line) in lines {
-            rows.push((i + 1, split(&line?)));
-        }
-        Ok(Self { header, rows })
-    }
-
-    fn column(&self, name: &str) -> Option<usize> {
-        self.header.iter().position(|h| h == name)
-    }
-
-    fn require(&self, name: &str) -> Result<usize> {
-        self.column(name).with_context(|| {
-            format!(
-                "CSV header {:?} has no column {name:?}",
-                self.header.join(",")
-            )
-        })
-    }
-}
-
-fn cell<'a>(row: &'a [String], col: usize, name: &str, line: usize) -> Result<&'a str> {
-    row.get(col)
-        .map(String::as_str)
-        .with_context(|| format!("line {line}: missing column {name}"))
-}
-
-fn number(row: &[String], col: usize, name: &str, line: usize) -> Result<f64> {
-    let text = cell(row, col, name, line)?;
-    text.parse()
-        .with_context(|| format!("line {line}: {name} {text:?} is not a number"))
-}
-
-fn mag_csv(args: &MagArgs, input: impl BufRead, out: &mut impl Write) -> Result<()> {
-    let table = Table::read(input)?;
-    let (lat_c, lon_c) = (table.require("lat_deg")?, table.require("lon_deg")?);
-    let alt_c = table.column("alt_m");
-    let date_c = table.column("date");
-    let default_year = args.date.as_deref().map(parse_date).transpose()?;
-    if date_c.is_none() && default_year.is_none() {
-        bail!("the CSV has no date column; give --date");
-    }
+fn mag_csv(args: &MagArgs, input: impl std::io::BufRead, out: &mut impl Write) -> Result<()> {
+    let batch = MagBatch::new(args.config(), input, args.alt_m, args.date.as_deref())?;
     writeln!(
         out,
         "lat_deg,lon_deg,alt_m,decimal_year,x_nt,y_nt,z_nt,h_nt,f_nt,declination_deg,\
          inclination_deg,x_nt_per_year,y_nt_per_year,z_nt_per_year,h_nt_per_year,\
          f_nt_per_year,declination_deg_per_year,inclination_deg_per_year"
     )?;
-    for (line, row) in &table.rows {
-        let lat = number(row, lat_c, "lat_deg", *line)?;
-        let lon = number(row, lon_c, "lon_deg", *line)?;
-        let alt = match alt_c {
-            Some(c) => number(row, c, "alt_m", *line)?,
-            None => args.alt_m,
-        };
-        let year = match (date_c, default_year) {
-            (Some(c), _) => {
-                parse_date(cell(row, c, "date", *line)?).with_context(|| format!("line {line}"))?
-            }
-            (None, Some(y)) => y,
-            (None, None) => unreachable!("checked above"),
-        };
-        let f = mag_at(args, lat, lon, alt, year).with_context(|| format!("line {line}"))?;
+    for point in batch {
+        let p = point?;
+        let f = &p.field;
         writeln!(
             out,
-            "{lat},{lon},{alt},{year:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{:.4},{:.4},{:.4},\
+            "{},{},{},{:.6},{:.4},{:.4},{:.4},{:.4},{:.4},{:.6},{:.6},{:.4},{:.4},{:.4},\
              {:.4},{:.4},{:.6},{:.6}",
+            p.lat_deg,
+            p.lon_deg,
+            p.alt_m,
+            p.decimal_year,
             f.x_nt,
             f.y_nt,
             f.z_nt,
             f.h_nt,
             f.f_nt,
-            f.declination_rad.to_degrees(),
-            f.inclination_rad.to_degrees(),
+            f.declination_deg,
+            f.inclination_deg,
             f.x_nt_per_year,
             f.y_nt_per_year,
             f.z_nt_per_year,
             f.h_nt_per_year,
             f.f_nt_per_year,
-            f.declination_rad_per_year.to_degrees(),
-            f.inclination_rad_per_year.to_degrees()
+            f.declination_deg_per_year,
+            f.inclination_deg_per_year
         )?;
     }
     Ok(())
-}
-
-fn undulation_at(args: &GeoidArgs, lat_deg: f64, lon_deg: f64) -> Result<f64> {
-    Ok(geoid::undulation_with(
-        lat_deg.to_radians(),
-        lon_deg.to_radians(),
-        args.interpolation.into(),
-    )?)
 }
 
 fn geoid_single(args: &GeoidArgs, json: bool, out: &mut impl Write) -> Result<()> {
@@ -413,12 +298,13 @@ fn geoid_single(args: &GeoidArgs, json: bool, out: &mut impl Write) -> Result<()
             bail!("--alt-m is {h}; expected a finite height in metres");
         }
     }
-    let n = undulation_at(args, lat, lon)?;
+    let p = geoid_point(args.interpolation.into(), lat, lon, args.alt_m)?;
+    let n = p.undulation_m;
     if json {
         let mut v = serde_json::json!({ "lat_deg": lat, "lon_deg": lon, "undulation_m": n });
-        if let Some(h) = args.alt_m {
+        if let (Some(h), Some(msl)) = (p.alt_m, p.msl_height_m) {
             v["alt_m"] = h.into();
-            v["msl_height_m"] = (h - n).into();
+            v["msl_height_m"] = msl.into();
         }
         writeln!(out, "{}", serde_json::to_string_pretty(&v)?)?;
         return Ok(());
@@ -428,31 +314,29 @@ fn geoid_single(args: &GeoidArgs, json: bool, out: &mut impl Write) -> Result<()
         out,
         "undulation   {n:.3} m (EGM96 geoid above WGS84 ellipsoid)"
     )?;
-    if let Some(h) = args.alt_m {
+    if let (Some(h), Some(msl)) = (p.alt_m, p.msl_height_m) {
         writeln!(out, "ellipsoidal  {h:.3} m")?;
-        writeln!(out, "MSL height   {:.3} m (H = h - N)", h - n)?;
+        writeln!(out, "MSL height   {msl:.3} m (H = h - N)")?;
     }
     Ok(())
 }
 
-fn geoid_csv(args: &GeoidArgs, input: impl BufRead, out: &mut impl Write) -> Result<()> {
-    let table = Table::read(input)?;
-    let (lat_c, lon_c) = (table.require("lat_deg")?, table.require("lon_deg")?);
-    let alt_c = table.column("alt_m");
-    match alt_c {
-        Some(_) => writeln!(out, "lat_deg,lon_deg,alt_m,undulation_m,msl_height_m")?,
-        None => writeln!(out, "lat_deg,lon_deg,undulation_m")?,
+fn geoid_csv(args: &GeoidArgs, input: impl std::io::BufRead, out: &mut impl Write) -> Result<()> {
+    let batch = GeoidBatch::new(args.interpolation.into(), input)?;
+    if batch.has_alt_m() {
+        writeln!(out, "lat_deg,lon_deg,alt_m,undulation_m,msl_height_m")?;
+    } else {
+        writeln!(out, "lat_deg,lon_deg,undulation_m")?;
     }
-    for (line, row) in &table.rows {
-        let lat = number(row, lat_c, "lat_deg", *line)?;
-        let lon = number(row, lon_c, "lon_deg", *line)?;
-        let n = undulation_at(args, lat, lon).with_context(|| format!("line {line}"))?;
-        match alt_c {
-            Some(c) => {
-                let h = number(row, c, "alt_m", *line)?;
-                writeln!(out, "{lat},{lon},{h},{n:.4},{:.4}", h - n)?;
-            }
-            None => writeln!(out, "{lat},{lon},{n:.4}")?,
+    for point in batch {
+        let p = point?;
+        match (p.alt_m, p.msl_height_m) {
+            (Some(h), Some(msl)) => writeln!(
+                out,
+                "{},{},{h},{:.4},{msl:.4}",
+                p.lat_deg, p.lon_deg, p.undulation_m
+            )?,
+            _ => writeln!(out, "{},{},{:.4}", p.lat_deg, p.lon_deg, p.undulation_m)?,
         }
     }
     Ok(())
@@ -485,15 +369,6 @@ mod tests {
         Geoid::try_parse_from(std::iter::once("geoid").chain(argv.iter().copied()))
             .unwrap()
             .args
-    }
-
-    #[test]
-    fn dates_parse() {
-        assert_eq!(parse_date("2025-01-01").unwrap(), 2025.0);
-        assert!((parse_date("2026-12-13").unwrap() - (2026.0 + 346.0 / 365.0)).abs() < 1e-12);
-        assert_eq!(parse_date("2027.5").unwrap(), 2027.5);
-        assert!(parse_date("2025-02-30").is_err());
-        assert!(parse_date("soon").is_err());
     }
 
     /// NOAA WMM2025 test value (2025.0, 65 km, 43° N, 93° E) through the JSON path.

@@ -2,12 +2,7 @@
 //! PSD and σ at a sample rate, and gives the random-walk drift after a time (primer section
 //! 3.1.2, Appendix A.2).
 
-use anyhow::{anyhow, Context};
-use sextant::sensors::noise::{
-    Accel, AccelNoiseDensity, AccelSigma, Gyro, GyroNoiseDensity, GyroSigma, NoiseDensity,
-    RandomWalkDrift, Sensor, SigmaAtRate,
-};
-use sextant::sensors::quantity::{parse_quantity, Quantity, ACCEPTED_KINDS};
+use sextant_pipeline::calc::noise::{compute, NoiseQuery, NoiseReport};
 
 const EXAMPLES: &str = "Examples:
   sextant noise --density 0.01deg/s/rtHz --rate 100   σ at 100 Hz and the equivalent ARW
@@ -51,304 +46,27 @@ pub struct Args {
 
 /// Runs `sextant noise`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let report = compute(args)?;
+    let report = compute(&args.query())?;
     if args.json {
-        println!("{}", serde_json::to_string_pretty(&report.to_json())?);
+        println!("{}", serde_json::to_string_pretty(&to_json(&report))?);
     } else {
-        print!("{}", report.to_text());
+        print!("{}", to_text(&report));
     }
     Ok(())
 }
 
-/// One output value: JSON key (unit in the name), text label, value, display unit.
-#[derive(Debug, Clone, PartialEq)]
-struct Row {
-    key: &'static str,
-    label: &'static str,
-    value: f64,
-    unit: &'static str,
-}
-
-/// The computed conversions.
-#[derive(Debug, Clone, PartialEq)]
-struct Report {
-    sensor: &'static str,
-    input: String,
-    rate_hz: Option<f64>,
-    time_s: Option<f64>,
-    rows: Vec<Row>,
-}
-
-/// σ at `--rate` and drift after `--time`, when given.
-type SigmaAndDrift<S> = (Option<SigmaAtRate<S>>, Option<RandomWalkDrift<S>>);
-
-/// The density the input reduces to.
-enum Density {
-    Gyro(GyroNoiseDensity),
-    Accel(AccelNoiseDensity),
-}
-
-fn parse(flag: &str, text: &str) -> anyhow::Result<Quantity> {
-    parse_quantity(text).with_context(|| format!("--{flag} '{text}'"))
-}
-
-fn wrong_kind(flag: &str, text: &str, q: &Quantity, expected: &str) -> anyhow::Error {
-    anyhow!(
-        "--{flag} '{text}' is {} {}, expected {expected}; accepted kinds: {ACCEPTED_KINDS}",
-        article(q.kind_name()),
-        q.kind_name()
-    )
-}
-
-fn article(word: &str) -> &'static str {
-    if word.starts_with(['a', 'e', 'i', 'o', 'u']) {
-        "an"
-    } else {
-        "a"
-    }
-}
-
-/// A plain number in `unit_name`, or a quantity of the kind `pick` accepts.
-fn parse_scalar(
-    flag: &str,
-    text: &str,
-    pick: fn(&Quantity) -> Option<f64>,
-    expected: &str,
-) -> anyhow::Result<f64> {
-    if let Ok(v) = text.trim().parse::<f64>() {
-        return Ok(v);
-    }
-    let q = parse(flag, text)?;
-    pick(&q).ok_or_else(|| wrong_kind(flag, text, &q, expected))
-}
-
-fn compute(args: &Args) -> anyhow::Result<Report> {
-    let rate_hz = args
-        .rate
-        .as_deref()
-        .map(|t| {
-            parse_scalar(
-                "rate",
-                t,
-                |q| match q {
-                    Quantity::Frequency { hz } => Some(*hz),
-                    _ => None,
-                },
-                "a sample rate in Hz",
-            )
-        })
-        .transpose()?;
-    let time_s = args
-        .time
-        .as_deref()
-        .map(|t| {
-            parse_scalar(
-                "time",
-                t,
-                |q| match q {
-                    Quantity::Time { s } => Some(*s),
-                    _ => None,
-                },
-                "a time (plain seconds, or with s, min, h)",
-            )
-        })
-        .transpose()?;
-
-    let (flag, text) = [
-        ("density", &args.density),
-        ("arw", &args.arw),
-        ("vrw", &args.vrw),
-        ("sigma", &args.sigma),
-        ("psd", &args.psd),
-    ]
-    .into_iter()
-    .find_map(|(flag, v)| v.as_deref().map(|t| (flag, t)))
-    .ok_or_else(|| anyhow!("give one of --density, --arw, --vrw, --sigma or --psd"))?;
-
-    let q = parse(flag, text)?;
-    let density = match (flag, q) {
-        ("density" | "arw", Quantity::GyroDensity(d)) => Density::Gyro(d),
-        ("density" | "vrw", Quantity::AccelDensity(d)) => Density::Accel(d),
-        ("psd", Quantity::GyroPsd(p)) => Density::Gyro(p.density()),
-        ("psd", Quantity::AccelPsd(p)) => Density::Accel(p.density()),
-        ("sigma", Quantity::AngularRate { rad_s }) => {
-            let rate = rate_hz.ok_or_else(|| anyhow!("--sigma needs --rate"))?;
-            let sigma =
-                GyroSigma::from_rad_s(rad_s, rate).with_context(|| format!("--sigma '{text}'"))?;
-            Density::Gyro(sigma.density())
+impl Args {
+    fn query(&self) -> NoiseQuery {
+        NoiseQuery {
+            density: self.density.clone(),
+            arw: self.arw.clone(),
+            vrw: self.vrw.clone(),
+            sigma: self.sigma.clone(),
+            psd: self.psd.clone(),
+            rate: self.rate.clone(),
+            time: self.time.clone(),
         }
-        ("sigma", Quantity::Acceleration { m_s2 }) => {
-            let rate = rate_hz.ok_or_else(|| anyhow!("--sigma needs --rate"))?;
-            let sigma =
-                AccelSigma::from_m_s2(m_s2, rate).with_context(|| format!("--sigma '{text}'"))?;
-            Density::Accel(sigma.density())
-        }
-        (_, q) => {
-            let expected = match flag {
-                "density" => "a noise density (e.g. 0.01deg/s/rtHz or 80ug/rtHz)",
-                "arw" => "an angle random walk (e.g. 0.03deg/rthr)",
-                "vrw" => "a velocity random walk (e.g. 0.05m/s/rthr)",
-                "sigma" => "an angular rate or an acceleration (e.g. 0.1deg/s, 2mg)",
-                _ => "a PSD (e.g. 1e-4(deg/s)^2/Hz)",
-            };
-            return Err(wrong_kind(flag, text, &q, expected));
-        }
-    };
-
-    let rows = match density {
-        Density::Gyro(d) => gyro_rows(d, rate_hz, time_s)?,
-        Density::Accel(d) => accel_rows(d, rate_hz, time_s)?,
-    };
-    Ok(Report {
-        sensor: match density {
-            Density::Gyro(_) => Gyro::NAME,
-            Density::Accel(_) => Accel::NAME,
-        },
-        input: format!("--{flag} {text}"),
-        rate_hz,
-        time_s,
-        rows,
-    })
-}
-
-fn row(key: &'static str, label: &'static str, value: f64, unit: &'static str) -> Row {
-    Row {
-        key,
-        label,
-        value,
-        unit,
     }
-}
-
-fn sigma_and_drift<S: Sensor>(
-    d: NoiseDensity<S>,
-    rate_hz: Option<f64>,
-    time_s: Option<f64>,
-) -> anyhow::Result<SigmaAndDrift<S>> {
-    let sigma = rate_hz
-        .map(|r| d.sigma_at(r))
-        .transpose()
-        .context("--rate")?;
-    let drift = time_s
-        .map(|t| d.drift_after(t))
-        .transpose()
-        .context("--time")?;
-    Ok((sigma, drift))
-}
-
-fn gyro_rows(
-    d: GyroNoiseDensity,
-    rate_hz: Option<f64>,
-    time_s: Option<f64>,
-) -> anyhow::Result<Vec<Row>> {
-    let (sigma, drift) = sigma_and_drift(d, rate_hz, time_s)?;
-    let psd = d.psd();
-    let mut rows = vec![
-        row(
-            "arw_deg_per_sqrt_hr",
-            "angle random walk",
-            d.deg_per_sqrt_hr(),
-            "°/√h",
-        ),
-        row(
-            "arw_deg_per_sqrt_s",
-            "angle random walk",
-            d.deg_per_sqrt_s(),
-            "°/√s",
-        ),
-        row(
-            "arw_rad_per_sqrt_s",
-            "angle random walk",
-            d.rad_per_sqrt_s(),
-            "rad/√s",
-        ),
-        row(
-            "density_deg_per_s_per_sqrt_hz",
-            "noise density",
-            d.deg_per_s_per_sqrt_hz(),
-            "°/s/√Hz",
-        ),
-        row(
-            "density_deg_per_hr_per_sqrt_hz",
-            "noise density",
-            d.deg_per_hr_per_sqrt_hz(),
-            "°/h/√Hz",
-        ),
-        row(
-            "psd_deg2_s2_per_hz",
-            "PSD",
-            psd.deg2_s2_per_hz(),
-            "(°/s)²/Hz",
-        ),
-        row(
-            "psd_rad2_s2_per_hz",
-            "PSD",
-            psd.rad2_s2_per_hz(),
-            "(rad/s)²/Hz",
-        ),
-    ];
-    if let Some(s) = sigma {
-        rows.push(row("sigma_deg_s", "σ at rate", s.deg_s(), "°/s"));
-        rows.push(row("sigma_rad_s", "σ at rate", s.rad_s(), "rad/s"));
-        rows.push(row("sigma_deg_hr", "σ at rate", s.deg_hr(), "°/h"));
-    }
-    if let Some(t) = drift {
-        rows.push(row("drift_deg", "angle drift σ", t.deg(), "°"));
-        rows.push(row("drift_rad", "angle drift σ", t.rad(), "rad"));
-    }
-    Ok(rows)
-}
-
-fn accel_rows(
-    d: AccelNoiseDensity,
-    rate_hz: Option<f64>,
-    time_s: Option<f64>,
-) -> anyhow::Result<Vec<Row>> {
-    let (sigma, drift) = sigma_and_drift(d, rate_hz, time_s)?;
-    let psd = d.psd();
-    let mut rows = vec![
-        row(
-            "vrw_m_s_per_sqrt_hr",
-            "velocity random walk",
-            d.m_s_per_sqrt_hr(),
-            "m/s/√h",
-        ),
-        row(
-            "vrw_m_s_per_sqrt_s",
-            "velocity random walk",
-            d.m_s_per_sqrt_s(),
-            "m/s/√s",
-        ),
-        row(
-            "density_m_s2_per_sqrt_hz",
-            "noise density",
-            d.m_s2_per_sqrt_hz(),
-            "m/s²/√Hz",
-        ),
-        row(
-            "density_mg_per_sqrt_hz",
-            "noise density",
-            d.mg_per_sqrt_hz(),
-            "mg/√Hz",
-        ),
-        row(
-            "density_ug_per_sqrt_hz",
-            "noise density",
-            d.ug_per_sqrt_hz(),
-            "µg/√Hz",
-        ),
-        row("psd_ug2_per_hz", "PSD", psd.ug2_per_hz(), "µg²/Hz"),
-        row("psd_m2_s4_per_hz", "PSD", psd.m2_s4_per_hz(), "(m/s²)²/Hz"),
-    ];
-    if let Some(s) = sigma {
-        rows.push(row("sigma_m_s2", "σ at rate", s.m_s2(), "m/s²"));
-        rows.push(row("sigma_mg", "σ at rate", s.mg(), "mg"));
-        rows.push(row("sigma_ug", "σ at rate", s.ug(), "µg"));
-    }
-    if let Some(t) = drift {
-        rows.push(row("drift_m_s", "velocity drift σ", t.m_s(), "m/s"));
-    }
-    Ok(rows)
 }
 
 /// `x` rounded to 6 significant digits, printed without an exponent where short.
@@ -361,143 +79,78 @@ fn fmt_sig(x: f64) -> String {
     }
 }
 
-impl Report {
-    fn to_text(&self) -> String {
-        let mut out = format!("{} noise from {}", self.sensor, self.input);
-        if let Some(r) = self.rate_hz {
-            out.push_str(&format!(", rate {} Hz", fmt_sig(r)));
-        }
-        if let Some(t) = self.time_s {
-            out.push_str(&format!(", time {} s", fmt_sig(t)));
-        }
-        out.push('\n');
-        for r in &self.rows {
-            let label = match r.key {
-                k if k.starts_with("sigma") => {
-                    format!("σ at {} Hz", fmt_sig(self.rate_hz.unwrap_or(f64::NAN)))
-                }
-                k if k.starts_with("drift") => format!(
-                    "{} after {} s",
-                    r.label,
-                    fmt_sig(self.time_s.unwrap_or(f64::NAN))
-                ),
-                _ => r.label.to_string(),
-            };
-            out.push_str(&format!(
-                "  {label:<28} {:>14} {}\n",
-                fmt_sig(r.value),
-                r.unit
-            ));
-        }
-        out
+/// The report as text: a header line, then one aligned line per value.
+fn to_text(report: &NoiseReport) -> String {
+    let mut out = format!("{} noise from {}", report.sensor, report.input);
+    if let Some(r) = report.rate_hz {
+        out.push_str(&format!(", rate {} Hz", fmt_sig(r)));
     }
+    if let Some(t) = report.time_s {
+        out.push_str(&format!(", time {} s", fmt_sig(t)));
+    }
+    out.push('\n');
+    for r in &report.rows {
+        let label = match r.key {
+            k if k.starts_with("sigma") => {
+                format!("σ at {} Hz", fmt_sig(report.rate_hz.unwrap_or(f64::NAN)))
+            }
+            k if k.starts_with("drift") => format!(
+                "{} after {} s",
+                r.label,
+                fmt_sig(report.time_s.unwrap_or(f64::NAN))
+            ),
+            _ => r.label.to_string(),
+        };
+        out.push_str(&format!(
+            "  {label:<28} {:>14} {}\n",
+            fmt_sig(r.value),
+            r.unit
+        ));
+    }
+    out
+}
 
-    fn to_json(&self) -> serde_json::Value {
-        let mut map = serde_json::Map::new();
-        map.insert("sensor".into(), self.sensor.into());
-        map.insert("input".into(), self.input.clone().into());
-        map.insert("rate_hz".into(), self.rate_hz.into());
-        map.insert("time_s".into(), self.time_s.into());
-        for r in &self.rows {
-            map.insert(r.key.into(), r.value.into());
-        }
-        serde_json::Value::Object(map)
+/// The report as one JSON object, keyed by the rows' unit-bearing keys.
+fn to_json(report: &NoiseReport) -> serde_json::Value {
+    let mut map = serde_json::Map::new();
+    map.insert("sensor".into(), report.sensor.into());
+    map.insert("input".into(), report.input.clone().into());
+    map.insert("rate_hz".into(), report.rate_hz.into());
+    map.insert("time_s".into(), report.time_s.into());
+    for r in &report.rows {
+        map.insert(r.key.into(), r.value.into());
     }
+    serde_json::Value::Object(map)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    fn args(flag: &str, value: &str) -> Args {
+    fn report(flag: &str, value: &str, rate: Option<&str>, time: Option<&str>) -> NoiseReport {
         let mut a = Args::default();
         let v = Some(value.to_string());
         match flag {
             "density" => a.density = v,
             "arw" => a.arw = v,
-            "vrw" => a.vrw = v,
-            "sigma" => a.sigma = v,
-            "psd" => a.psd = v,
             _ => unreachable!(),
         }
-        a
-    }
-
-    fn value(report: &Report, key: &str) -> f64 {
-        report.rows.iter().find(|r| r.key == key).unwrap().value
+        a.rate = rate.map(str::to_string);
+        a.time = time.map(str::to_string);
+        compute(&a.query()).unwrap()
     }
 
     #[test]
-    fn appendix_a2_density_example() {
-        let mut a = args("density", "0.01deg/s/rtHz");
-        a.rate = Some("100".into());
-        let r = compute(&a).unwrap();
-        assert!((value(&r, "sigma_deg_s") - 0.1).abs() < 1e-12);
-        assert!((value(&r, "arw_deg_per_sqrt_s") - 0.01).abs() < 1e-12);
-        assert!((value(&r, "arw_deg_per_sqrt_hr") - 0.6).abs() < 1e-12);
-        let text = r.to_text();
+    fn text_and_json() {
+        let r = report("density", "0.01deg/s/rtHz", Some("100"), None);
+        let text = to_text(&r);
         assert!(text.contains("σ at 100 Hz"), "{text}");
         assert!(text.contains(" 0.1 °/s"), "{text}");
-        let json = r.to_json();
+        let json = to_json(&r);
         assert_eq!(json["sensor"], "gyroscope");
         assert!((json["sigma_deg_s"].as_f64().unwrap() - 0.1).abs() < 1e-12);
-    }
-
-    #[test]
-    fn appendix_a2_random_walk_example() {
-        let mut a = args("arw", "0.03deg/rthr");
-        a.time = Some("100".into());
-        let r = compute(&a).unwrap();
-        assert!((value(&r, "drift_deg") - 0.005).abs() < 1e-12);
-        a.time = Some("100s".into());
-        assert_eq!(compute(&a).unwrap(), r);
-    }
-
-    #[test]
-    fn sigma_to_density_and_accel_cases() {
-        let mut a = args("sigma", "0.1deg/s");
-        a.rate = Some("100Hz".into());
-        let r = compute(&a).unwrap();
-        assert!((value(&r, "density_deg_per_s_per_sqrt_hz") - 0.01).abs() < 1e-12);
-
-        let mut a = args("density", "80ug/rtHz");
-        a.rate = Some("200".into());
-        let r = compute(&a).unwrap();
-        assert_eq!(r.sensor, "accelerometer");
-        assert!((value(&r, "sigma_ug") - 80.0 * 200f64.sqrt()).abs() < 1e-9);
-
-        let mut a = args("vrw", "0.05m/s/rthr");
-        a.time = Some("1min".into());
-        let r = compute(&a).unwrap();
-        assert!((value(&r, "drift_m_s") - 0.05 / 60.0 * 60f64.sqrt()).abs() < 1e-12);
-        assert!(r.to_text().contains("velocity drift σ after 60 s"));
-    }
-
-    #[test]
-    fn bad_input_names_the_token() {
-        let msg = format!(
-            "{:#}",
-            compute(&args("density", "0.01deg/s/rtHzz")).unwrap_err()
-        );
-        assert!(msg.contains("--density '0.01deg/s/rtHzz'"), "{msg}");
-        assert!(msg.contains("unknown unit 'rthzz'"), "{msg}");
-        let msg = format!("{:#}", compute(&args("arw", "80ug/rtHz")).unwrap_err());
-        assert!(
-            msg.contains("--arw '80ug/rtHz' is an accel noise density"),
-            "{msg}"
-        );
-        let msg = format!("{:#}", compute(&args("sigma", "0.1deg/s")).unwrap_err());
-        assert!(msg.contains("--rate"), "{msg}");
-        let mut a = args("density", "0.01deg/s/rtHz");
-        a.rate = Some("0".into());
-        let msg = format!("{:#}", compute(&a).unwrap_err());
-        assert!(msg.contains("sample rate must be"), "{msg}");
-        a.rate = Some("fast".into());
-        let msg = format!("{:#}", compute(&a).unwrap_err());
-        assert!(msg.contains("--rate 'fast'"), "{msg}");
-        a.rate = Some("3deg".into());
-        let msg = format!("{:#}", compute(&a).unwrap_err());
-        assert!(msg.contains("--rate '3deg' is an angle"), "{msg}");
+        let r = report("arw", "0.03deg/rthr", None, Some("1min"));
+        assert!(to_text(&r).contains("angle drift σ after 60 s"));
     }
 
     #[test]

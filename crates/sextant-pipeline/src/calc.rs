@@ -1,1 +1,0 @@
-//! One-shot calculators: attitude conversions, geodesy, world models, noise units, file inspection.
