@@ -1,1 +1,0 @@
-//! Error budgets and design calculators as result tables.
