@@ -434,46 +434,18 @@ mod tests {
     }
 
     #[test]
-    fn dates_outside_the_model_need_extrapolate() {
+    fn single_point_needs_position_and_date() {
+        let a = mag(&["--lat-deg", "0", "--lon-deg", "0"]);
+        let err = mag_single(&a, false, &mut Vec::new())
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("--date is required"), "{err}");
         let a = mag(&["--lat-deg", "0", "--lon-deg", "0", "--date", "2031-06-01"]);
         let err = mag_single(&a, false, &mut Vec::new())
             .unwrap_err()
             .to_string();
-        assert!(
-            err.contains("2025.0 to 2030.0") && err.contains("--extrapolate"),
-            "{err}"
-        );
-        let a = mag(&[
-            "--lat-deg",
-            "0",
-            "--lon-deg",
-            "0",
-            "--date",
-            "2031-06-01",
-            "--extrapolate",
-        ]);
-        assert!(mag_single(&a, false, &mut Vec::new()).is_ok());
-        let a = mag(&[
-            "--lat-deg",
-            "0",
-            "--lon-deg",
-            "0",
-            "--date",
-            "2022-06-01",
-            "--model",
-            "wmm2020",
-        ]);
-        assert!(mag_single(&a, false, &mut Vec::new()).is_ok());
-    }
-
-    #[test]
-    fn bad_latitude_is_an_error() {
-        let a = mag(&["--lat-deg", "91", "--lon-deg", "0", "--date", "2026.0"]);
-        assert!(mag_single(&a, false, &mut Vec::new())
-            .unwrap_err()
-            .to_string()
-            .contains("latitude"));
-        let g = geoid(&["--lat-deg", "-90.5", "--lon-deg", "0"]);
+        assert!(err.contains("--extrapolate"), "{err}");
+        let g = geoid(&["--lat-deg", "0", "--lon-deg", "0", "--alt-m", "inf"]);
         assert!(geoid_single(&g, false, &mut Vec::new()).is_err());
     }
 

@@ -11,6 +11,7 @@
 
 pub mod gnss;
 pub mod heading;
+mod imu_toml;
 pub mod ins;
 pub mod rf;
 pub mod serial;
