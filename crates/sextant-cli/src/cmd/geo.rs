@@ -2,7 +2,7 @@
 //! radii of curvature, normal gravity) and the world models (magnetic field, geoid). Degrees at the command line, metres throughout.
 
 use serde_json::json;
-use sextant_pipeline::calc::geo::{self, EcefM, GeodeticDeg};
+use sextant_pipeline::calc::geo::{self, EcefM, GeodeticDeg, DEFAULT_ALT_M};
 
 /// Arguments of `sextant geo`.
 #[derive(clap::Args, Debug)]
@@ -24,7 +24,7 @@ struct LlaArgs {
     #[arg(long, allow_hyphen_values = true)]
     lon_deg: f64,
     /// Height above the WGS84 ellipsoid, m.
-    #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+    #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_ALT_M)]
     alt_m: f64,
 }
 
@@ -65,7 +65,7 @@ enum GeoCommand {
         #[arg(long, allow_hyphen_values = true)]
         ref_lon_deg: f64,
         /// Reference height above the ellipsoid, m.
-        #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+        #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_ALT_M)]
         ref_alt_m: f64,
     },
     /// Meridian and transverse radii of curvature at a latitude.
@@ -85,7 +85,7 @@ enum GeoCommand {
         #[arg(long, allow_hyphen_values = true)]
         lat_deg: f64,
         /// Height above the ellipsoid, m.
-        #[arg(long, allow_hyphen_values = true, default_value_t = 0.0)]
+        #[arg(long, allow_hyphen_values = true, default_value_t = DEFAULT_ALT_M)]
         alt_m: f64,
     },
 }

@@ -8,6 +8,7 @@ use std::io::{BufReader, Write};
 use std::path::PathBuf;
 
 use anyhow::{bail, Context, Result};
+use sextant_pipeline::calc::geo::DEFAULT_ALT_M;
 use sextant_pipeline::calc::world::{
     geoid_point, parse_date, GeoidBatch, GeoidInterpolation, MagBatch, MagConfig, MagField,
     MagneticModel, DEFAULT_GEOID_INTERPOLATION, DEFAULT_MAGNETIC_MODEL,
@@ -59,7 +60,7 @@ pub struct MagArgs {
     #[arg(long, allow_negative_numbers = true, required_unless_present = "csv")]
     pub lon_deg: Option<f64>,
     /// Height above the WGS84 ellipsoid in metres.
-    #[arg(long, allow_negative_numbers = true, default_value_t = 0.0)]
+    #[arg(long, allow_negative_numbers = true, default_value_t = DEFAULT_ALT_M)]
     pub alt_m: f64,
     /// Date as YYYY-MM-DD or a decimal year (2026.95); in CSV mode, used for rows without a
     /// `date` column.

@@ -13,6 +13,12 @@ pub use sextant::budget::gnss::{AzEl, Corrections, PositionError};
 /// Elevation mask used unless another is given, degrees.
 pub const DEFAULT_MASK_DEG: f64 = 5.0;
 
+/// Receiver height for the nominal sky unless another is given, m above the ellipsoid.
+pub const DEFAULT_ALT_M: f64 = 0.0;
+
+/// Time of the nominal sky unless another is given, s after the slot epoch.
+pub const DEFAULT_TIME_S: f64 = 0.0;
+
 /// The sky the DOP comes from.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum Sky {

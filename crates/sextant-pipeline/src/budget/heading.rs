@@ -10,6 +10,9 @@ use sextant::budget::heading::{
 use sextant::sensors::noise::{AngleRandomWalk, GyroBias};
 use sextant::sensors::units::{deg_to_rad, rad_to_deg};
 
+/// Baseline measurement error unless another is given, 1-σ, m.
+pub const DEFAULT_BASELINE_ERR_M: f64 = 0.0;
+
 /// A GNSS compass: two antennas on a known baseline.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GnssCompassInput {

@@ -18,6 +18,17 @@ pub use sextant::budget::ins::{BiasKnowledge, Grade, RandomWalkModel};
 /// Times since the start of free-inertial navigation evaluated unless others are given, s.
 pub const DEFAULT_TIMES_S: [f64; 5] = [1.0, 10.0, 60.0, 600.0, 3600.0];
 
+/// Constant turn rate unless another is given (static), °/s.
+pub const DEFAULT_TURN_RATE_DEG_S: f64 = 0.0;
+/// Constant acceleration unless another is given (static), m/s².
+pub const DEFAULT_ACCEL_M_S2: f64 = 0.0;
+/// Initial attitude error unless another is given, 1-σ, degrees.
+pub const DEFAULT_INIT_ATT_DEG: f64 = 0.0;
+/// Initial velocity error unless another is given, 1-σ, m/s.
+pub const DEFAULT_INIT_VEL_M_S: f64 = 0.0;
+/// Initial position error unless another is given, 1-σ, m.
+pub const DEFAULT_INIT_POS_M: f64 = 0.0;
+
 /// Bias knowledge assumed unless another is given: the in-run stability (Table 3.1).
 pub const DEFAULT_BIAS_KNOWLEDGE: BiasKnowledge = BiasKnowledge::InRun;
 
@@ -58,18 +69,18 @@ pub struct InsBudgetConfig {
 
 impl InsBudgetConfig {
     /// The defaults for `imu`: [`DEFAULT_TIMES_S`], [`DEFAULT_BIAS_KNOWLEDGE`],
-    /// [`DEFAULT_RANDOM_WALK_MODEL`], static, no initial errors.
+    /// [`DEFAULT_RANDOM_WALK_MODEL`], static, no initial errors (the `DEFAULT_*` constants).
     pub fn new(imu: ImuSource) -> Self {
         Self {
             imu,
             times_s: DEFAULT_TIMES_S.to_vec(),
             bias: DEFAULT_BIAS_KNOWLEDGE,
             random_walk_model: DEFAULT_RANDOM_WALK_MODEL,
-            turn_rate_deg_s: 0.0,
-            accel_m_s2: 0.0,
-            init_att_deg: 0.0,
-            init_vel_m_s: 0.0,
-            init_pos_m: 0.0,
+            turn_rate_deg_s: DEFAULT_TURN_RATE_DEG_S,
+            accel_m_s2: DEFAULT_ACCEL_M_S2,
+            init_att_deg: DEFAULT_INIT_ATT_DEG,
+            init_vel_m_s: DEFAULT_INIT_VEL_M_S,
+            init_pos_m: DEFAULT_INIT_POS_M,
         }
     }
 }

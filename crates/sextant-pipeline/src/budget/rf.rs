@@ -10,6 +10,9 @@ pub use sextant::budget::rf::GPS_L1_MHZ;
 /// Splitter outputs unless others are given (1 = no splitter).
 pub const DEFAULT_SPLITTER_OUTPUTS: u32 = 1;
 
+/// Net gain the receiver needs unless another is given, dB.
+pub const DEFAULT_MIN_NET_GAIN_DB: f64 = 0.0;
+
 /// An RF chain run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RfConfig {
@@ -37,7 +40,7 @@ impl RfConfig {
             connectors: Vec::new(),
             splitter_outputs: DEFAULT_SPLITTER_OUTPUTS,
             freq_mhz: GPS_L1_MHZ,
-            min_net_gain_db: 0.0,
+            min_net_gain_db: DEFAULT_MIN_NET_GAIN_DB,
         }
     }
 }

@@ -6,6 +6,9 @@
 use anyhow::{Context, Result};
 use sextant::earth::{normal_gravity, Ecef, Lla, LocalTangentPlane, Radii};
 
+/// Height of a position given without one: on the ellipsoid, m.
+pub const DEFAULT_ALT_M: f64 = 0.0;
+
 /// A geodetic position: latitude and longitude in degrees, height above the WGS84 ellipsoid.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GeodeticDeg {

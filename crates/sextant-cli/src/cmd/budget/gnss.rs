@@ -7,7 +7,7 @@ use anyhow::Result;
 use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::gnss::{
     gnss_budget, parse_sky, Corrections, GnssBudgetConfig, GnssBudgetReport, Sky, SkyReport,
-    DEFAULT_MASK_DEG,
+    DEFAULT_ALT_M, DEFAULT_MASK_DEG, DEFAULT_TIME_S,
 };
 
 use super::print_json;
@@ -42,10 +42,10 @@ pub struct GnssArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub lon_deg: Option<f64>,
     /// Receiver height above the ellipsoid, m.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_ALT_M, allow_hyphen_values = true)]
     pub alt_m: f64,
     /// Time after the slot epoch (1 July 1993 00:00 UTC; the sky repeats about daily), s.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_TIME_S, allow_hyphen_values = true)]
     pub time_s: f64,
     /// Elevation mask, degrees.
     #[arg(long, default_value_t = DEFAULT_MASK_DEG, allow_hyphen_values = true)]

@@ -4,7 +4,8 @@
 use anyhow::{bail, Result};
 use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::heading::{
-    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, HeadingReport, MagneticInput,
+    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, HeadingReport,
+    MagneticInput, DEFAULT_BASELINE_ERR_M,
 };
 
 use super::print_json;
@@ -19,7 +20,7 @@ pub struct HeadingArgs {
     #[arg(long, requires = "baseline_m")]
     pub rel_pos_err_m: Option<f64>,
     /// Error of the baseline's measurement in the body frame (perpendicular), 1-σ, m.
-    #[arg(long, default_value_t = 0.0)]
+    #[arg(long, default_value_t = DEFAULT_BASELINE_ERR_M)]
     pub baseline_err_m: f64,
     /// Gyro bias for gyrocompassing, °/h.
     #[arg(long, requires = "lat_deg")]

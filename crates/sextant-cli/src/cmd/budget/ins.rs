@@ -9,7 +9,9 @@ use plotters::prelude::*;
 use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::ins::{
     ins_budget, BiasKnowledge, Grade, ImuSource, InsBudgetConfig, InsBudgetReport, InsBudgetRow,
-    PositionGrowth, RandomWalkModel, DEFAULT_BIAS_KNOWLEDGE, DEFAULT_RANDOM_WALK_MODEL,
+    PositionGrowth, RandomWalkModel, DEFAULT_ACCEL_M_S2, DEFAULT_BIAS_KNOWLEDGE,
+    DEFAULT_INIT_ATT_DEG, DEFAULT_INIT_POS_M, DEFAULT_INIT_VEL_M_S, DEFAULT_RANDOM_WALK_MODEL,
+    DEFAULT_TURN_RATE_DEG_S,
 };
 
 use super::print_json;
@@ -46,19 +48,19 @@ pub struct InsArgs {
     #[arg(long, value_enum, default_value_t = CoefficientArg::from(DEFAULT_RANDOM_WALK_MODEL))]
     pub coefficients: CoefficientArg,
     /// Constant turn rate for the gyro scale-factor term, °/s.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_TURN_RATE_DEG_S, allow_hyphen_values = true)]
     pub turn_rate_deg_s: f64,
     /// Constant acceleration for the accelerometer scale-factor term, m/s².
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_ACCEL_M_S2, allow_hyphen_values = true)]
     pub accel_m_s2: f64,
     /// Initial attitude (tilt) error, 1-σ, degrees.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_INIT_ATT_DEG, allow_hyphen_values = true)]
     pub init_att_deg: f64,
     /// Initial velocity error, 1-σ, m/s.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_INIT_VEL_M_S, allow_hyphen_values = true)]
     pub init_vel_m_s: f64,
     /// Initial position error, 1-σ, m.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_INIT_POS_M, allow_hyphen_values = true)]
     pub init_pos_m: f64,
     /// Print JSON instead of tables.
     #[arg(long)]

@@ -4,7 +4,7 @@
 use anyhow::{bail, Result};
 use serde_json::{json, Value};
 use sextant_pipeline::budget::rf::{
-    rf_budget, RfConfig, RfReport, DEFAULT_SPLITTER_OUTPUTS, GPS_L1_MHZ,
+    rf_budget, RfConfig, RfReport, DEFAULT_MIN_NET_GAIN_DB, DEFAULT_SPLITTER_OUTPUTS, GPS_L1_MHZ,
 };
 
 use super::print_json;
@@ -28,7 +28,7 @@ pub struct RfArgs {
     #[arg(long, default_value_t = GPS_L1_MHZ)]
     pub freq_mhz: f64,
     /// Minimum net gain the receiver needs at its input, dB.
-    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    #[arg(long, default_value_t = DEFAULT_MIN_NET_GAIN_DB, allow_hyphen_values = true)]
     pub min_net_gain_db: f64,
     /// Print JSON instead of text.
     #[arg(long)]
