@@ -119,13 +119,22 @@ pub enum SkyReport {
     },
 }
 
+/// One error source's σ.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SourceSigma {
+    /// The source's name (`ephemeris`, `ionosphere`, ...).
+    pub source: &'static str,
+    /// Its 1-σ pseudorange error, m.
+    pub sigma_m: f64,
+}
+
 /// The evaluated GNSS budget.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GnssBudgetReport {
     /// Corrections applied.
     pub corrections: Corrections,
     /// Each error source's σ, m, in Table 3.3's order.
-    pub terms_m: Vec<(&'static str, f64)>,
+    pub terms: Vec<SourceSigma>,
     /// Root-sum-square of the terms (UERE), m.
     pub uere_m: f64,
     /// Plain sum of the terms (Table 3.3's "total"), m.
@@ -189,9 +198,12 @@ pub fn gnss_budget(config: &GnssBudgetConfig) -> Result<GnssBudgetReport> {
     };
     Ok(GnssBudgetReport {
         corrections: config.corrections,
-        terms_m: ErrorSource::ALL
+        terms: ErrorSource::ALL
             .iter()
-            .map(|s| (s.name(), b.term_m(*s)))
+            .map(|s| SourceSigma {
+                source: s.name(),
+                sigma_m: b.term_m(*s),
+            })
             .collect(),
         uere_m: uere,
         sum_m: b.sum_m(),

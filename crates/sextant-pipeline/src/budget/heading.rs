@@ -57,15 +57,31 @@ pub struct HeadingConfig {
     pub magnetic: Option<MagneticInput>,
 }
 
-/// Each evaluated budget with its input and the heading error, degrees.
+/// One evaluated heading budget: its input and the heading error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HeadingError<I> {
+    /// The input.
+    pub input: I,
+    /// The heading error, degrees.
+    pub heading_error_deg: f64,
+}
+
+/// Each evaluated budget.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct HeadingReport {
     /// GNSS compass heading error 1-σ.
-    pub gnss_compass: Option<(GnssCompassInput, f64)>,
+    pub gnss_compass: Option<HeadingError<GnssCompassInput>>,
     /// Gyrocompass heading error.
-    pub gyrocompass: Option<(GyrocompassInput, f64)>,
+    pub gyrocompass: Option<HeadingError<GyrocompassInput>>,
     /// Worst-case magnetic heading error.
-    pub magnetic: Option<(MagneticInput, f64)>,
+    pub magnetic: Option<HeadingError<MagneticInput>>,
+}
+
+fn result<I>(input: I, heading_error_rad: f64) -> Option<HeadingError<I>> {
+    Some(HeadingError {
+        input,
+        heading_error_deg: rad_to_deg(heading_error_rad),
+    })
 }
 
 impl HeadingReport {
@@ -81,7 +97,7 @@ pub fn heading_budget(config: &HeadingConfig) -> Result<HeadingReport> {
     if let Some(c) = config.gnss_compass {
         let th = gnss_compass_heading_error_rad(c.baseline_m, c.rel_pos_err_m, c.baseline_err_m)
             .context("GNSS compass")?;
-        report.gnss_compass = Some((c, rad_to_deg(th)));
+        report.gnss_compass = result(c, th);
     }
     if let Some(g) = config.gyrocompass {
         let bias = GyroBias::from_deg_hr(g.gyro_bias_deg_hr).context("--gyro-bias-deg-hr")?;
@@ -94,13 +110,13 @@ pub fn heading_budget(config: &HeadingConfig) -> Result<HeadingReport> {
         };
         let psi = gyrocompass_heading_error_rad(bias, deg_to_rad(g.lat_deg), noise)
             .context("gyrocompass")?;
-        report.gyrocompass = Some((g, rad_to_deg(psi)));
+        report.gyrocompass = result(g, psi);
     }
     if let Some(m) = config.magnetic {
         let psi =
             magnetic_heading_error_rad(deg_to_rad(m.tilt_err_deg), deg_to_rad(m.inclination_deg))
                 .context("magnetic heading")?;
-        report.magnetic = Some((m, rad_to_deg(psi)));
+        report.magnetic = result(m, psi);
     }
     Ok(report)
 }
@@ -126,9 +142,9 @@ mod tests {
             magnetic: None,
         })
         .unwrap();
-        let g = r.gnss_compass.unwrap().1;
+        let g = r.gnss_compass.unwrap().heading_error_deg;
         assert!((g - 0.005f64.atan().to_degrees()).abs() < 1e-12);
-        assert!((r.gyrocompass.unwrap().1 - 0.5387).abs() < 1e-3);
+        assert!((r.gyrocompass.unwrap().heading_error_deg - 0.5387).abs() < 1e-3);
         assert!(heading_budget(&HeadingConfig::default())
             .unwrap()
             .is_empty());

@@ -91,8 +91,8 @@ pub fn run_gnss(args: &GnssArgs) -> Result<()> {
         return print_json(&v);
     }
     let mut out = String::from("GNSS pseudorange error budget (primer Table 3.3)\n");
-    for (name, m) in &r.terms_m {
-        let _ = writeln!(out, "  {name:<16} {m:>6.2} m");
+    for t in &r.terms {
+        let _ = writeln!(out, "  {:<16} {:>6.2} m", t.source, t.sigma_m);
     }
     let _ = writeln!(
         out,
@@ -144,8 +144,8 @@ pub fn run_gnss(args: &GnssArgs) -> Result<()> {
 fn gnss_json(r: &GnssBudgetReport) -> Value {
     let c = &r.corrections;
     let mut terms = Map::new();
-    for (name, m) in &r.terms_m {
-        terms.insert((*name).into(), (*m).into());
+    for t in &r.terms {
+        terms.insert(t.source.into(), t.sigma_m.into());
     }
     let mut v = json!({
         "corrections": {"sbas": c.sbas, "dgnss": c.dgnss, "dual_frequency": c.dual_frequency},

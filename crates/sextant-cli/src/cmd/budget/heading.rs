@@ -4,7 +4,7 @@
 use anyhow::{bail, Result};
 use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::heading::{
-    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, HeadingReport,
+    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, HeadingError, HeadingReport,
     MagneticInput, DEFAULT_BASELINE_ERR_M,
 };
 
@@ -84,14 +84,22 @@ fn heading_json(r: &HeadingReport) -> Result<Value> {
         );
     }
     let mut v = Map::new();
-    if let Some((c, deg)) = r.gnss_compass {
+    if let Some(HeadingError {
+        input: c,
+        heading_error_deg: deg,
+    }) = r.gnss_compass
+    {
         v.insert(
             "gnss_compass".into(),
             json!({"baseline_m": c.baseline_m, "rel_pos_err_m": c.rel_pos_err_m,
                    "baseline_err_m": c.baseline_err_m, "heading_error_deg": deg}),
         );
     }
-    if let Some((g, deg)) = r.gyrocompass {
+    if let Some(HeadingError {
+        input: g,
+        heading_error_deg: deg,
+    }) = r.gyrocompass
+    {
         v.insert(
             "gyrocompass".into(),
             json!({"gyro_bias_deg_hr": g.gyro_bias_deg_hr, "lat_deg": g.lat_deg,
@@ -99,7 +107,11 @@ fn heading_json(r: &HeadingReport) -> Result<Value> {
                    "heading_error_deg": deg}),
         );
     }
-    if let Some((m, deg)) = r.magnetic {
+    if let Some(HeadingError {
+        input: m,
+        heading_error_deg: deg,
+    }) = r.magnetic
+    {
         v.insert(
             "magnetic".into(),
             json!({"tilt_err_deg": m.tilt_err_deg, "inclination_deg": m.inclination_deg,
