@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """AHRS heading error on the BROAD attached-magnet trials with and without a magnetometer
-calibration fitted on the trial's own motion (issue 7's last check).
+calibration fitted on the trial's own motion.
 
 For trials 32 and 34 the magnet is attached to the sensor during part of the motion only.
 `sextant calibrate mag --t-range-s` fits hard/soft iron on that window; the AHRS then runs with

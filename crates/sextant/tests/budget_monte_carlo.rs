@@ -2,7 +2,7 @@
 //! error model (eq. 3.2 and 3.9, integrated numerically, not in closed form) against the
 //! budget's 1-σ.
 //!
-//! The project's simulator and strapdown INS do not exist yet, so (as issue 9 allows) each run
+//! Independent of the project's simulator and strapdown INS, each run
 //! integrates eq. 3.9 itself: a gyro bias b_g ~ N(0, in-run stability²) and accel bias
 //! b_a ~ N(0, in-run stability²) are drawn once per run; white gyro and accel noise of the
 //! grade's ARW / VRW are drawn every step; the tilt error θ integrates the gyro error, the

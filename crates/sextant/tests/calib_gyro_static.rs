@@ -1,4 +1,4 @@
-//! Optional calibration terms (issue 7, 3c) on synthetic static intervals with known values:
+//! Optional calibration terms on synthetic static intervals with known values:
 //! gyro g-sensitivity, gyro and accelerometer bias temperature polynomials, plus the errors
 //! that name the missing motion.
 

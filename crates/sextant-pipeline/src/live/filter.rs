@@ -212,7 +212,7 @@ pub enum FilterKind {
         use_mag: bool,
     },
     /// The GNSS/INS (as `sextant ins`) with this configuration (`sextant ins --config` keys);
-    /// see [`super::ins`].
+    /// the real-time loop is in this module's `ins.rs`.
     Ins(Box<crate::ins::config::Config>),
 }
 

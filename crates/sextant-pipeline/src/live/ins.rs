@@ -39,12 +39,12 @@ use sextant_io::stream::Message;
 use sextant_io::timing::TimeMapper;
 use sextant_io::ubx::UbxMessage;
 
+use super::filter::{Filter, Solution};
 use crate::convert::{NavPoint, ABSOLUTE_T_S};
 use crate::ins::config::{Config, Settings};
-use crate::ins::{gnss_measurement, initial_state};
 use crate::ins::output::output_position;
 use crate::ins::sources::GENERIC_SIGMAS;
-use super::filter::{Filter, Solution};
+use crate::ins::{gnss_measurement, initial_state};
 
 /// σ of the down velocity of an NMEA RMC fix (RMC has none: effectively unobserved), m/s.
 const RMC_SIGMA_VD_M_S: f64 = 100.0;

@@ -1,4 +1,4 @@
-//! Optional gyro terms from the static intervals of a tumble (issue 7, 3c): g-sensitivity and a
+//! Optional gyro terms from the static intervals of a tumble: g-sensitivity and a
 //! temperature polynomial of the bias.
 //!
 //! **Model.** At rest the gyro's mean output over static interval `i` is

@@ -1,6 +1,6 @@
 //! GNSS raw measurements from broadcast ephemerides: per satellite and band, pseudorange,
 //! carrier phase, Doppler and C/N0 for a receiver on a truth trajectory, for single-point and
-//! tightly coupled positioning (issue 4 item 5).
+//! tightly coupled positioning.
 //!
 //! # Model
 //! The receiver clock is a two-state random walk (bias b, drift d): over a step Δt,

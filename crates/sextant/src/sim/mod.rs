@@ -1,4 +1,4 @@
-//! Simulation: trajectories, their exact truth kinematics and sensor error models (issue 4).
+//! Simulation: trajectories, their exact truth kinematics and sensor error models.
 //!
 //! Pipeline: a [`trajectory::MotionProfile`] (gnss-ins-sim motion definition, segment or
 //! waypoint scenario, recorded truth) → [`truth::TruthGenerator`] (position, velocity,

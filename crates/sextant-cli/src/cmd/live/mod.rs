@@ -87,7 +87,9 @@ fn filter_kind(args: &Args) -> anyhow::Result<FilterKind> {
         bail!("--config needs --ahrs or --ins");
     }
     Ok(if args.ins {
-        FilterKind::Ins(Box::new(sextant_pipeline::ins::config::load(args.config.as_deref())?))
+        FilterKind::Ins(Box::new(sextant_pipeline::ins::config::load(
+            args.config.as_deref(),
+        )?))
     } else if args.ahrs {
         FilterKind::Ahrs {
             params: Box::new(super::ahrs::load_params(
