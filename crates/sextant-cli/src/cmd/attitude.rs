@@ -157,17 +157,8 @@ fn to_json(a: &AttitudeReport) -> serde_json::Value {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct Cli {
-        #[command(flatten)]
-        args: Args,
-    }
-
     fn parse(argv: &[&str]) -> anyhow::Result<AttitudeReport> {
-        let cli = Cli::try_parse_from(std::iter::once("attitude").chain(argv.iter().copied()))?;
-        parse_input(&cli.args)
+        parse_input(&crate::cmd::try_parse_args::<Args>("attitude", argv)?)
     }
 
     fn assert_primer_a1(a: &AttitudeReport) {

@@ -168,18 +168,8 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct Cli {
-        #[command(flatten)]
-        args: Args,
-    }
-
     fn parse(argv: &[&str]) -> Args {
-        Cli::try_parse_from(std::iter::once("geo").chain(argv.iter().copied()))
-            .unwrap()
-            .args
+        crate::cmd::try_parse_args("geo", argv).unwrap()
     }
 
     #[test]

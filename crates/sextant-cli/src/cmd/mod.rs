@@ -17,3 +17,12 @@ pub mod noise;
 pub mod plot;
 pub mod simulate;
 pub mod spp;
+
+/// Parses `argv` as the arguments `A` of the subcommand `name`, as clap does for the binary.
+#[cfg(test)]
+pub fn try_parse_args<A: clap::Args>(name: &'static str, argv: &[&str]) -> Result<A, clap::Error> {
+    let command = A::augment_args(clap::Command::new(name));
+    let matches =
+        command.try_get_matches_from(std::iter::once(name).chain(argv.iter().copied()))?;
+    A::from_arg_matches(&matches)
+}

@@ -393,18 +393,8 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use clap::Parser;
-
-    #[derive(Parser)]
-    struct Cli {
-        #[command(flatten)]
-        args: InsArgs,
-    }
-
     fn args(argv: &[&str]) -> InsArgs {
-        Cli::try_parse_from(std::iter::once("ins").chain(argv.iter().copied()))
-            .unwrap()
-            .args
+        crate::cmd::try_parse_args("ins", argv).unwrap()
     }
 
     #[test]
