@@ -11,8 +11,12 @@ horizontal errors (RMS, max) of filter and smoother.
 The configuration (CONFIG below) gives a consumer IMU's noise, walking-speed in-motion
 alignment and the mounting; the antenna is at the IMU.
 
+With --datasheet the run has no configuration file at all: only `--profile pedestrian`, the
+README's datasheet noise (`--gyro-noise 0.0038deg/s/rtHz --accel-noise 70ug/rtHz`) and the lever
+arm (`--lever-arm-m=0,0,0`, antenna at the IMU); the mounting is found by the filter.
+
 Usage: python3 bench/gnss-ins/walk.py [--data DIR] [--sextant PATH] [--window 15] [--period 30]
-                                      [--lead 20] [--json OUT.json]
+                                      [--lead 20] [--datasheet] [--json OUT.json]
 """
 
 import argparse
@@ -56,6 +60,7 @@ def main():
     ap.add_argument("--window", type=float, default=15.0)
     ap.add_argument("--period", type=float, default=30.0)
     ap.add_argument("--lead", type=float, default=20.0)
+    ap.add_argument("--datasheet", action="store_true", help="no configuration: profile, datasheet noise and lever arm only")
     ap.add_argument("--json")
     args = ap.parse_args()
     if not os.path.exists(args.sextant):
@@ -77,7 +82,11 @@ def main():
         with open(cfg, "w") as f:
             f.write(CONFIG)
         drops = sum((["--drop-gnss", f"{a:.3f}:{b:.3f}"] for a, b in windows), [])
-        base = [args.sextant, "ins", "--imu", imu, "--gnss", gnss, "--config", cfg] + drops
+        if args.datasheet:
+            setup = ["--profile", "pedestrian", "--gyro-noise", "0.0038deg/s/rtHz", "--accel-noise", "70ug/rtHz", "--lever-arm-m=0,0,0"]
+        else:
+            setup = ["--config", cfg]
+        base = [args.sextant, "ins", "--imu", imu, "--gnss", gnss] + setup + drops
         for name, extra in (("filter", []), ("smoother", ["--smooth"])):
             out = os.path.join(tmp, f"{name}.csv")
             r = subprocess.run(base + ["-o", out] + extra, capture_output=True, text=True)

@@ -10,6 +10,9 @@ use serde::Deserialize;
 use sextant::fusion::ins::{InsParams, MagnetometerUse};
 use sextant::ins::Compensation;
 
+use super::datasheet::{self, Datasheet};
+use super::profile::Profile;
+
 /// Where the output position refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
@@ -79,6 +82,22 @@ pub struct Config {
     pub settings: Settings,
     /// `[initial_state]`: start from this state instead of self-aligning.
     pub initial_state: Option<InitialState>,
+    /// The vehicle profile applied, if any.
+    pub profile: Option<Profile>,
+}
+
+/// What the command line sets around the file: a profile and an IMU grade under it, datasheet
+/// figures and a lever arm over it.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Overrides {
+    /// Vehicle profile (overrides the file's `profile`).
+    pub profile: Option<String>,
+    /// Primer Table 3.2 grade (overrides the file's `imu_grade`).
+    pub imu_grade: Option<String>,
+    /// Datasheet figures (each overrides the file's key of the same name).
+    pub datasheet: Datasheet,
+    /// GNSS antenna lever arm, body frame, m (overrides `gnss_lever_arm_b_m`).
+    pub lever_arm_b_m: Option<[f64; 3]>,
 }
 
 /// An initial state given in the configuration (degrees, metres, m/s).
@@ -175,6 +194,17 @@ overlay! {
         use_float_fixes: bool,
         smoother_store: SmootherStore,
         heading_baseline_b_m: [f64; 3],
+        profile: String,
+        imu_grade: String,
+        auto_mounting: bool,
+        auto_mounting_min_dv_m_s: f64,
+        fix_velocity_window_s: f64,
+        gyro_noise: String,
+        accel_noise: String,
+        gyro_bias_instability: String,
+        accel_bias_instability: String,
+        gyro_turn_on_bias: String,
+        accel_turn_on_bias: String,
     }
 }
 
@@ -189,6 +219,14 @@ fn positive(key: &str, v: Option<f64>) -> anyhow::Result<Option<f64>> {
 
 /// Reads the configuration file `path` (the defaults when `None`).
 pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
+    load_with(path, &Overrides::default())
+}
+
+/// Reads the configuration file `path` under the command line's `o`. Precedence, lowest
+/// first: the library defaults, the profile, the IMU grade (`consumer` when datasheet
+/// noise is given without one), the file's keys, its datasheet strings, the command line's
+/// datasheet figures and lever arm.
+pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     let file: File = match path {
         Some(p) => {
             let text =
@@ -202,7 +240,51 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
         None => e,
     };
     let mut params = InsParams::default();
+    let profile = match o.profile.as_deref().or(file.profile.as_deref()) {
+        Some(name) => Some(Profile::from_name(name).ok_or_else(|| {
+            at(anyhow::anyhow!(
+                "profile \"{name}\": expected car, pedestrian, uav, boat or static"
+            ))
+        })?),
+        None => None,
+    };
+    if let Some(p) = profile {
+        p.apply(&mut params);
+    }
+    let sheet = Datasheet {
+        gyro_noise: file.gyro_noise.clone(),
+        accel_noise: file.accel_noise.clone(),
+        gyro_bias_instability: file.gyro_bias_instability.clone(),
+        accel_bias_instability: file.accel_bias_instability.clone(),
+        gyro_turn_on_bias: file.gyro_turn_on_bias.clone(),
+        accel_turn_on_bias: file.accel_turn_on_bias.clone(),
+    }
+    .overridden_by(&o.datasheet);
+    let grade = o.imu_grade.as_deref().or(file.imu_grade.as_deref());
+    match grade {
+        Some(g) => datasheet::apply_grade(datasheet::grade(g).map_err(at)?, &mut params),
+        None if !sheet.is_empty() => {
+            datasheet::apply_grade(sextant::sim::imu_model::ImuGrade::Consumer, &mut params)
+        }
+        None => {}
+    }
     file.apply(&mut params);
+    if file.imu_mounting_rpy_deg.is_some() {
+        params.auto_mounting = false;
+    }
+    if let Some(a) = file.auto_mounting {
+        params.auto_mounting = a;
+    }
+    if let Some(v) = file.auto_mounting_min_dv_m_s {
+        params.auto_mounting_min_dv_m_s = v;
+    }
+    if let Some(v) = file.fix_velocity_window_s {
+        params.fix_velocity_window_s = v;
+    }
+    sheet.apply(&mut params).map_err(at)?;
+    if let Some(l) = o.lever_arm_b_m {
+        params.gnss_lever_arm_b_m = nalgebra::Vector3::from(l);
+    }
     if let Some(m) = &file.magnetometer {
         params.magnetometer = match m.as_str() {
             "off" => MagnetometerUse::Off,
@@ -246,6 +328,7 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
         params,
         settings,
         initial_state: file.initial_state,
+        profile,
     })
 }
 
@@ -295,5 +378,48 @@ mod tests {
         assert!(format!("{e:#}").contains("gnss_sigma_ne_m"), "{e:#}");
         let e = load_text("magnetometer = \"sometimes\"\n").unwrap_err();
         assert!(format!("{e:#}").contains("sometimes"), "{e:#}");
+    }
+
+    #[test]
+    fn profile_then_grade_then_file_then_command_line() {
+        let o = Overrides {
+            profile: Some("car".into()),
+            datasheet: Datasheet {
+                gyro_noise: Some("0.0038deg/s/rtHz".into()),
+                ..Datasheet::default()
+            },
+            lever_arm_b_m: Some([0.0, -0.05, 0.0]),
+            ..Overrides::default()
+        };
+        let c = load_with(None, &o).unwrap();
+        assert_eq!(c.profile, Some(Profile::Car));
+        assert!(c.params.nhc_enabled && c.params.auto_mounting && c.params.estimate_mounting);
+        assert!((c.params.gyro_arw_deg_per_sqrt_hr - 0.228).abs() < 1e-9);
+        // Not given: the consumer grade's accelerometer noise (Table 3.2).
+        assert_eq!(c.params.accel_vrw_m_s_per_sqrt_hr, 1.0);
+        assert_eq!(
+            c.params.gnss_lever_arm_b_m,
+            nalgebra::Vector3::new(0.0, -0.05, 0.0)
+        );
+        // The file overrides the profile; a configured mounting switches the search off;
+        // unit strings in the file; the command line's figure beats the file's.
+        let dir = std::env::temp_dir().join(format!("sextant-ins-profile-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("p.toml");
+        std::fs::write(
+            &p,
+            "nhc_enabled = false\nimu_mounting_rpy_deg = [180.0, 0.0, 90.0]\ngyro_noise = \"1deg/rthr\"\naccel_noise = \"0.1m/s/rthr\"\n",
+        )
+        .unwrap();
+        let c = load_with(Some(&p), &o).unwrap();
+        std::fs::remove_file(&p).unwrap();
+        assert!(!c.params.nhc_enabled && !c.params.auto_mounting);
+        assert!((c.params.gyro_arw_deg_per_sqrt_hr - 0.228).abs() < 1e-9);
+        assert!((c.params.accel_vrw_m_s_per_sqrt_hr - 0.1).abs() < 1e-9);
+        let bad = Overrides {
+            profile: Some("tractor".into()),
+            ..Overrides::default()
+        };
+        assert!(format!("{:#}", load_with(None, &bad).unwrap_err()).contains("tractor"));
     }
 }

@@ -310,6 +310,9 @@ impl<const N: usize> Forward<'_, N> {
     /// Closes the output, runs the smoother's passes and writes the track.
     fn finish(mut self) -> anyhow::Result<Report> {
         let mut report = self.report;
+        if self.ekf.is_aligned() {
+            report.mounting = Some(self.ekf.mounting());
+        }
         if report.imu_samples == 0 {
             bail!("{}: no IMU samples", report.name);
         }

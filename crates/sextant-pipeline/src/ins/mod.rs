@@ -46,16 +46,21 @@ macro_rules! with_state_dimension {
 }
 
 pub mod config;
+pub mod datasheet;
 pub mod errors;
 mod forward;
 pub mod output;
+pub mod profile;
 pub mod run;
 mod smoother;
 pub mod sources;
 pub mod track;
 pub mod truth;
 
-pub use config::{Config, InitialState, OutputPoint, Settings, SmootherStore};
+pub use config::{Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore};
+pub use datasheet::Datasheet;
 pub use errors::{ErrorTable, Pose, TrajectoryErrors};
+pub use profile::Profile;
 pub use run::{gnss_measurement, initial_state, run, Counts, Job, Report, Window};
+pub use sextant::fusion::ins::Mounting;
 pub use sources::{Source, Truth};

@@ -132,6 +132,9 @@ pub struct Report {
     pub heading: Counts,
     /// Time alignment completed, s, and how heading was found.
     pub aligned: Option<(f64, String)>,
+    /// The IMU-to-vehicle mounting at the end of the forward pass (configured or found, with
+    /// its 1-σ), once aligned.
+    pub mounting: Option<sextant::fusion::ins::Mounting>,
     /// Wall-clock time of the whole run, s.
     pub run_time_s: f64,
     /// Error tables against [`Job::truth`]: `"filter"`, then `"smoother"` when smoothing.

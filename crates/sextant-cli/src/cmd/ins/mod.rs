@@ -27,7 +27,7 @@ pub(crate) use sextant_pipeline::with_state_dimension;
 use std::path::PathBuf;
 
 use anyhow::{bail, Context};
-use sextant_pipeline::ins::{Job, Source, Truth, Window};
+use sextant_pipeline::ins::{Datasheet, Job, Overrides, Source, Truth, Window};
 
 /// Arguments of `sextant ins`.
 #[derive(clap::Args, Debug, Clone)]
@@ -89,9 +89,71 @@ pub struct Args {
     /// Print a summary (counts, alignment, run time) even without --truth.
     #[arg(long)]
     pub verbose: bool,
+    /// Print the run's summary (counts, alignment, mounting with 1-σ, error tables) as JSON
+    /// on standard output.
+    #[arg(long)]
+    pub json: bool,
+    /// Vehicle profile: car, pedestrian, uav, boat or static (docs/gnss_ins.md, "Vehicle
+    /// profiles"); `--config` keys override it. Every profile finds the IMU mounting itself
+    /// unless `imu_mounting_rpy_deg` is configured.
+    #[arg(long)]
+    pub profile: Option<String>,
+    /// IMU grade of primer Table 3.2 (consumer, industrial, tactical, navigation) for the
+    /// noise figures not given otherwise.
+    #[arg(long)]
+    pub imu_grade: Option<String>,
+    /// Gyro noise density or ARW from the datasheet, in any unit `sextant noise` accepts
+    /// (0.0038deg/s/rtHz, 0.23deg/rthr).
+    #[arg(long, value_name = "DENSITY")]
+    pub gyro_noise: Option<String>,
+    /// Accelerometer noise density or VRW from the datasheet (70ug/rtHz, 0.04m/s/rthr).
+    #[arg(long, value_name = "DENSITY")]
+    pub accel_noise: Option<String>,
+    /// Gyro bias instability (e.g. 10deg/h).
+    #[arg(long, value_name = "RATE")]
+    pub gyro_bias_instability: Option<String>,
+    /// Accelerometer bias instability (e.g. 0.05mg).
+    #[arg(long, value_name = "ACCEL")]
+    pub accel_bias_instability: Option<String>,
+    /// Gyro turn-on bias, 1-σ (e.g. 0.5deg/s).
+    #[arg(long, value_name = "RATE")]
+    pub gyro_turn_on_bias: Option<String>,
+    /// Accelerometer turn-on bias, 1-σ (e.g. 20mg).
+    #[arg(long, value_name = "ACCEL")]
+    pub accel_turn_on_bias: Option<String>,
+    /// GNSS antenna lever arm from the IMU, vehicle frame x forward, y right, z down, m:
+    /// `X,Y,Z` (e.g. `--lever-arm-m=0,-0.05,0`).
+    #[arg(long, value_name = "X,Y,Z", value_parser = parse_lever_arm, allow_hyphen_values = true)]
+    pub lever_arm_m: Option<[f64; 3]>,
+}
+
+fn parse_lever_arm(s: &str) -> Result<[f64; 3], String> {
+    let v: Vec<f64> = s
+        .split(',')
+        .map(|x| x.trim().parse::<f64>().ok().filter(|v| v.is_finite()))
+        .collect::<Option<_>>()
+        .ok_or_else(|| format!("`{s}`: expected X,Y,Z in metres"))?;
+    <[f64; 3]>::try_from(v).map_err(|_| format!("`{s}`: expected three values X,Y,Z"))
 }
 
 impl Args {
+    /// What the command line sets around the configuration file.
+    fn overrides(&self) -> Overrides {
+        Overrides {
+            profile: self.profile.clone(),
+            imu_grade: self.imu_grade.clone(),
+            datasheet: Datasheet {
+                gyro_noise: self.gyro_noise.clone(),
+                accel_noise: self.accel_noise.clone(),
+                gyro_bias_instability: self.gyro_bias_instability.clone(),
+                accel_bias_instability: self.accel_bias_instability.clone(),
+                gyro_turn_on_bias: self.gyro_turn_on_bias.clone(),
+                accel_turn_on_bias: self.accel_turn_on_bias.clone(),
+            },
+            lever_arm_b_m: self.lever_arm_m,
+        }
+    }
+
     /// The pipeline's job for these arguments.
     fn job(&self) -> anyhow::Result<Job> {
         let source = match (&self.gnss_ins_sim, &self.kf_gins, &self.imu) {
@@ -136,8 +198,13 @@ impl Args {
 
 /// Runs `sextant ins`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let cfg = config::load(args.config.as_deref()).context("--config")?;
+    let cfg = sextant_pipeline::ins::config::load_with(args.config.as_deref(), &args.overrides())
+        .context("--config")?;
     let report = sextant_pipeline::ins::run(&args.job()?, &cfg)?;
+    if args.json {
+        println!("{}", serde_json::to_string_pretty(&output::json(&report))?);
+        return Ok(());
+    }
     if args.verbose || args.truth.is_some() {
         eprint!("{}", output::summary(&report));
     }

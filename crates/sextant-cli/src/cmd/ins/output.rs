@@ -31,7 +31,57 @@ pub fn summary(report: &Report) -> String {
         Some((t, how)) => s += &format!("aligned at t = {t:.3} s ({how})\n"),
         None => s += "never aligned (not enough static time, speed or heading information)\n",
     }
+    if let Some(m) = &report.mounting {
+        let [r, p, y] = m.rpy_deg;
+        let [sr, sp, sy] = m.sigma_deg;
+        let [ar, ap, ay] = m.arrangement_rpy_deg;
+        s += &format!(
+            "mounting ({}): imu_mounting_rpy_deg = [{r:.2}, {p:.2}, {y:.2}]  1-σ [{sr:.2}, {sp:.2}, {sy:.2}] °; nearest axis arrangement [{ar:.0}, {ap:.0}, {ay:.0}], {:.2}° off\n",
+            if m.estimated { "estimated" } else { "configured" },
+            m.off_arrangement_deg,
+        );
+    }
     s
+}
+
+/// The summary as JSON: counts, alignment, mounting (with 1-σ) and the error tables.
+pub fn json(report: &Report) -> serde_json::Value {
+    let g = &report.gnss;
+    let tables: serde_json::Map<String, serde_json::Value> = report
+        .tables
+        .iter()
+        .map(|(name, t)| {
+            let num = |x: f64| serde_json::json!(x.is_finite().then_some(x));
+            (
+                name.to_string(),
+                serde_json::json!({
+                    "horizontal_rms_m": num(t.horizontal_rms_m),
+                    "horizontal_max_m": num(t.horizontal_max_m),
+                    "vertical_rms_m": num(t.vertical_rms_m),
+                    "velocity_rms_m_s": num(t.velocity_rms_m_s),
+                    "outage_peak_m": num(t.outage_peak_m),
+                }),
+            )
+        })
+        .collect();
+    serde_json::json!({
+        "name": report.name,
+        "imu_samples": report.imu_samples,
+        "run_time_s": report.run_time_s,
+        "gnss": {
+            "read": g.read, "used": g.used, "down_weighted": g.down_weighted,
+            "rejected": g.rejected, "dropped": g.dropped, "skipped": g.skipped,
+        },
+        "aligned": report.aligned.as_ref().map(|(t, how)| serde_json::json!({"t_s": t, "method": how})),
+        "mounting": report.mounting.map(|m| serde_json::json!({
+            "imu_mounting_rpy_deg": m.rpy_deg,
+            "sigma_deg": m.sigma_deg,
+            "nearest_arrangement_rpy_deg": m.arrangement_rpy_deg,
+            "off_arrangement_deg": m.off_arrangement_deg,
+            "estimated": m.estimated,
+        })),
+        "tables": tables,
+    })
 }
 
 /// Formats error tables as a Markdown table, one row per named solution.

@@ -19,6 +19,9 @@ pub enum HeadingSource {
     Magnetometer,
     /// The GNSS velocity course (in-motion alignment).
     Course,
+    /// Velocity matching of the sensor frame with the course (in-motion alignment without a
+    /// mounting, [`super::InsParams::auto_mounting`]).
+    VelocityMatching,
 }
 
 /// Roll and pitch from the mean specific force `f_b` (at rest `f_b = −C_bn g`, so

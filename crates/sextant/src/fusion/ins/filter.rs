@@ -5,6 +5,7 @@
 use super::alignment::{
     attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,
 };
+use super::coarse::{FixVelocity, Mounting, SensorAlignment};
 use super::error::InsFilterError;
 use super::gating::{
     gate_and_update, Gate, Linearized, MeasurementKind, MeasurementOutcome, PartOutcome, Verdict,
@@ -129,6 +130,15 @@ pub struct GnssIns<const N: usize> {
     align: AlignSums,
     align_fix: Option<GnssMeasurement>,
     align_heading: Option<HeadingMeasurement>,
+    /// Velocity from successive fixes (receivers without velocity), for the alignment.
+    fix_velocity: FixVelocity,
+    /// The alignment's GNSS velocity and its horizontal 1-σ per axis (from the receiver or
+    /// from successive fixes).
+    align_v: Option<(Vector3<f64>, f64)>,
+    /// Velocity matching of the sensor frame (`auto_mounting`).
+    sensor_align: SensorAlignment,
+    /// 1-σ of the mounting found at alignment (zero when configured), rad.
+    mounting_sigma_rad: Vector3<f64>,
     declination_rad: Option<f64>,
     rejections: Rejections,
     last_gnss_used_t: f64,
@@ -190,7 +200,11 @@ impl<const N: usize> GnssIns<N> {
             si,
             layout,
             tau,
-            c_bs: c_sb.matrix().transpose(),
+            c_bs: if params.auto_mounting {
+                Matrix3::identity()
+            } else {
+                c_sb.matrix().transpose()
+            },
             mech: Mechanization::new(params.compensation),
             state: placeholder,
             heading_source: None,
@@ -211,6 +225,10 @@ impl<const N: usize> GnssIns<N> {
             align: AlignSums::new(),
             align_fix: None,
             align_heading: None,
+            fix_velocity: FixVelocity::new(),
+            align_v: None,
+            sensor_align: SensorAlignment::new(),
+            mounting_sigma_rad: Vector3::zeros(),
             declination_rad: params.magnetic_declination_deg.map(|d| d * PI / 180.0),
             rejections: Rejections::default(),
             last_gnss_used_t: f64::NEG_INFINITY,
@@ -294,6 +312,9 @@ impl<const N: usize> GnssIns<N> {
                 status.aligned = true;
                 status.just_aligned = true;
                 return Ok(status);
+            }
+            if self.params.auto_mounting {
+                self.sensor_align.imu(&dth, &dv);
             }
             self.align.sum_f_b += f_b;
             self.align.n += 1.0;
@@ -492,7 +513,8 @@ impl<const N: usize> GnssIns<N> {
         let Ok(lla) = Lla::new(fix.lat_rad, fix.lon_rad, fix.alt_m) else {
             return false;
         };
-        let static_ready = self.align.static_time_s >= self.params.align_static_time_s;
+        let static_ready = self.align.static_time_s >= self.params.align_static_time_s
+            && !self.params.auto_mounting;
         let tilt_sigma = (self.si.accel_bias_init_m_s2 / 9.8).max(0.05 * PI / 180.0);
         if static_ready {
             let Some(f) = self.align.mean_f_b() else {
@@ -546,12 +568,20 @@ impl<const N: usize> GnssIns<N> {
             }
         }
         // In-motion alignment from the GNSS course.
-        let Some(v) = fix.v_ned_m_s.filter(|_| fix.velocity_valid()) else {
+        let Some((v, sigma_v)) = self.align_v else {
             return false;
         };
         let speed_h = hypot(v.x, v.y);
         if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
             return false;
+        }
+        // The course's own 1-σ from the velocity's (σ_v / speed) bounds the heading's.
+        let course_sigma = self.si.align_course_sigma_rad.max(sigma_v / speed_h);
+        if course_sigma > 0.35 {
+            return false;
+        }
+        if self.params.auto_mounting {
+            return self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma);
         }
         // Tilt from the last window's mean specific force against the GNSS acceleration
         // minus gravity; without them, the flight-path angle and no roll.
@@ -580,12 +610,99 @@ impl<const N: usize> GnssIns<N> {
             t_s,
             Some([
                 fix.sigma_ned_m,
-                fix.sigma_v_ned_m_s * 2.0,
-                Vector3::new(ts, ts, self.si.align_course_sigma_rad),
+                (fix.sigma_v_ned_m_s * 2.0).sup(&Vector3::repeat(sigma_v * 2.0)),
+                Vector3::new(ts, ts, course_sigma),
             ]),
             HeadingSource::Course,
         );
         true
+    }
+
+    /// Feeds a fix to the alignment: its velocity (from the receiver, else from successive
+    /// fixes) for the course and the velocity matching.
+    fn align_observe(&mut self, m: &GnssMeasurement, t_valid: f64) {
+        let Ok(lla) = Lla::new(m.lat_rad, m.lon_rad, m.alt_m) else {
+            return;
+        };
+        self.fix_velocity.push(
+            t_valid,
+            &lla,
+            hypot(m.sigma_ned_m.x, m.sigma_ned_m.y) / core::f64::consts::SQRT_2,
+        );
+        self.align_v = match (m.v_ned_m_s, m.velocity_valid()) {
+            (Some(v), true) => Some((v, hypot(m.sigma_v_ned_m_s.x, m.sigma_v_ned_m_s.y))),
+            _ => self
+                .fix_velocity
+                .velocity(self.params.fix_velocity_window_s),
+        };
+        if let Some((v, _)) = self.align_v {
+            self.align.push_fix_velocity(t_valid, v);
+            if self.params.auto_mounting {
+                let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
+                self.sensor_align.fix(t_valid, &v, gamma);
+            }
+        }
+    }
+
+    /// In-motion alignment without a mounting: the sensor attitude from velocity matching,
+    /// the vehicle attitude from the course (body x along the horizontal velocity, pitch the
+    /// flight-path angle, no roll), and the mounting between them (`c_bs = C_bn C_ns`).
+    fn align_with_mounting(
+        &mut self,
+        t_s: f64,
+        fix: &GnssMeasurement,
+        lla: &Lla,
+        v: &Vector3<f64>,
+        sigma_v: f64,
+        course_sigma: f64,
+    ) -> bool {
+        let dv_min = self.params.auto_mounting_min_dv_m_s;
+        let Some(c_ns) = self.sensor_align.c_ns(dv_min) else {
+            return false;
+        };
+        let speed_h = hypot(v.x, v.y);
+        let q_nb = attitude(atan2(v.y, v.x), atan2(-v.z, speed_h), 0.0);
+        let c_nb = q_nb.to_rotation_matrix().into_inner();
+        self.c_bs = c_nb.transpose() * c_ns;
+        // Velocity matching: yaw good to the velocity noise over the horizontal change; the
+        // tilt to the accelerometer bias (as in static leveling).
+        let dv = self.sensor_align.dv_h_max();
+        let tilt = self.si.initial_tilt_sigma_rad;
+        let yaw = (2.0 * sigma_v.max(0.05) / dv).max(0.5 * PI / 180.0);
+        self.mounting_sigma_rad = Vector3::new(tilt, tilt, course_sigma.hypot(yaw));
+        let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
+        let (dlat, dlon, dh) = super::state::ned_to_dlla(lla, &(v * dt));
+        let lla =
+            Lla::new(lla.lat_rad() + dlat, lla.lon_rad() + dlon, lla.alt_m() + dh).unwrap_or(*lla);
+        let st = NominalState::new(t_s, lla, *v, q_nb, self.layout);
+        self.start(
+            st,
+            t_s,
+            Some([
+                fix.sigma_ned_m,
+                (fix.sigma_v_ned_m_s * 2.0).sup(&Vector3::repeat(sigma_v * 2.0)),
+                Vector3::new(tilt, tilt, yaw),
+            ]),
+            HeadingSource::VelocityMatching,
+        );
+        true
+    }
+
+    /// The IMU-to-vehicle mounting in use: the configured or found rotation with the
+    /// estimated residual (`C_vs = (I − [m×]) C_bs`), its 1-σ (the mounting states' when
+    /// estimated, else the alignment's), and the nearest axis arrangement.
+    pub fn mounting(&self) -> Mounting {
+        let m = self.state.mounting_rad;
+        let c_vs = (Matrix3::identity() - super::process::skew(&m)) * self.c_bs;
+        let sigma = match self.layout.mounting {
+            Some(k) if self.is_aligned() => diag3(&self.p, k),
+            _ => self.mounting_sigma_rad,
+        };
+        Mounting::from_c_bs(
+            &c_vs,
+            &sigma,
+            self.params.auto_mounting || self.layout.mounting.is_some(),
+        )
     }
 
     /// Propagates the covariance over the accumulated interval.
@@ -707,9 +824,7 @@ impl<const N: usize> GnssIns<N> {
         }
         if !self.is_aligned() {
             self.align_fix = Some(*m);
-            if let (Some(v), true) = (m.v_ned_m_s, m.velocity_valid()) {
-                self.align.push_fix_velocity(t_valid, v);
-            }
+            self.align_observe(m, t_valid);
             if let Some(t) = self.t_s {
                 self.try_align(t);
             }

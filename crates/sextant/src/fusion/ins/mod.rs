@@ -16,6 +16,7 @@
 //! No heap, `no_std`.
 
 mod alignment;
+mod coarse;
 mod error;
 mod filter;
 mod gating;
@@ -26,6 +27,7 @@ mod process;
 mod state;
 
 pub use alignment::HeadingSource;
+pub use coarse::Mounting;
 pub use error::InsFilterError;
 pub use filter::{GnssIns, ImuStatus, Solution, SolutionFlags, GNSS_OUTAGE_S};
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};

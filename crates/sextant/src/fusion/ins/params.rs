@@ -68,6 +68,15 @@ pub struct InsParams {
     /// sensor frame relative to the vehicle frame; default 0, 0, 0). The filter's body frame is
     /// the vehicle frame.
     pub imu_mounting_rpy_deg: [f64; 3],
+    /// Find the mounting instead of taking `imu_mounting_rpy_deg` (default false): the
+    /// in-motion alignment matches the sensor's specific force with the GNSS velocity changes
+    /// (any orientation), and the vehicle frame is body x along the GNSS course, z down.
+    pub auto_mounting: bool,
+    /// Horizontal GNSS velocity change that the automatic mounting waits for, m/s (default 1).
+    pub auto_mounting_min_dv_m_s: f64,
+    /// Window of the velocity from successive position fixes when the receiver gives none, s
+    /// (default 2; at least three fixes).
+    pub fix_velocity_window_s: f64,
     // --- timing ---
     /// Longest covariance propagation interval, s (default 0.1). Measurements also close an
     /// interval.
@@ -171,6 +180,9 @@ impl Default for InsParams {
             estimate_mounting: false,
             mounting_sigma_deg: 2.0,
             imu_mounting_rpy_deg: [0.0; 3],
+            auto_mounting: false,
+            auto_mounting_min_dv_m_s: 1.0,
+            fix_velocity_window_s: 2.0,
             covariance_interval_s: 0.1,
             max_delay_s: 0.5,
             gnss_latency_s: 0.0,
@@ -315,6 +327,8 @@ impl InsParams {
             ("lever_arm_sigma_m", self.lever_arm_sigma_m),
             ("mounting_sigma_deg", self.mounting_sigma_deg),
             ("covariance_interval_s", self.covariance_interval_s),
+            ("auto_mounting_min_dv_m_s", self.auto_mounting_min_dv_m_s),
+            ("fix_velocity_window_s", self.fix_velocity_window_s),
             ("align_static_time_s", self.align_static_time_s),
             ("align_min_speed_m_s", self.align_min_speed_m_s),
             ("align_course_sigma_deg", self.align_course_sigma_deg),
