@@ -108,6 +108,18 @@ def main():
                 print(row("KF-GINS (true initial state)", m_k))
             print(row("Sextant filter (self-aligned)", m_f, m_k))
             print(row("Sextant smoother", m_s, m_k))
+            kf_yaml = os.path.join(folder, "kf-gins", "kf-gins.yaml")
+            if os.path.exists(kf_yaml):
+                # KF-GINS's own inputs (positions only, no magnetometer), no configuration and
+                # no initial state: the filter aligns itself from the course of the fixes.
+                for label, extra_kf in (("filter", []), ("smoother", ["--smooth"])):
+                    out = os.path.join(tmp, f"{name}.kf-gins.{label}.csv")
+                    subprocess.run([args.sextant, "ins", "--kf-gins", kf_yaml, "-o", out] + extra_kf, check=True, capture_output=True)
+                    sol = score.nav_csv(out)
+                    sol["t_s"] = sol["t_s"] - KF_GINS_TIME_OFFSET_S
+                    m = score.metrics(sol, ref, windows)
+                    results[name][f"kf_gins_inputs_{label}"] = m
+                    print(row(f"Sextant {label} on KF-GINS's inputs (self-aligned)", m, m_k))
             print(
                 f"\n{n} IMU samples: filter {t_f:.3f} s ({n / t_f / 1e6:.2f} M samples/s), "
                 f"filter + smoother {t_s:.3f} s ({n / t_s / 1e6:.2f} M samples/s)"

@@ -575,11 +575,12 @@ impl<const N: usize> GnssIns<N> {
         if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
             return false;
         }
-        // The course's own 1-σ from the velocity's (σ_v / speed) bounds the heading's.
-        let course_sigma = self.si.align_course_sigma_rad.max(sigma_v / speed_h);
-        if course_sigma > 0.35 {
+        // The course's own 1-σ from the velocity's (σ_v / speed) bounds the heading's; a speed
+        // under 5 σ_v may be noise (a Rayleigh tail of e^−12.5 per epoch at rest).
+        if sigma_v * 5.0 > speed_h {
             return false;
         }
+        let course_sigma = self.si.align_course_sigma_rad.max(sigma_v / speed_h);
         if self.params.auto_mounting {
             return self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma);
         }
@@ -588,10 +589,18 @@ impl<const N: usize> GnssIns<N> {
         let yaw = atan2(v.y, v.x);
         let pitch_v = atan2(-v.z, speed_h);
         let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
+        // Velocities from successive fixes are too noisy to difference: level as if the
+        // acceleration were zero, with a looser tilt.
+        let derived = fix.v_ned_m_s.is_none() || !fix.velocity_valid();
+        let acceleration = if derived {
+            Some(Vector3::zeros())
+        } else {
+            self.align.gnss_acceleration(0.5)
+        };
         let (roll, pitch) = self
             .align
             .last_window_f_b
-            .zip(self.align.gnss_acceleration(0.5))
+            .zip(acceleration)
             .and_then(|(f_b, a_n)| {
                 tilt_in_motion(yaw, &f_b, &(a_n - Vector3::new(0.0, 0.0, gamma)), pitch_v)
             })
@@ -604,7 +613,11 @@ impl<const N: usize> GnssIns<N> {
         )
         .unwrap_or(lla);
         let st = NominalState::new(t_s, lla, v, attitude(yaw, pitch, roll), self.layout);
-        let ts = self.si.initial_tilt_sigma_rad;
+        let ts = if derived {
+            self.si.initial_tilt_sigma_rad.max(3.0 * PI / 180.0)
+        } else {
+            self.si.initial_tilt_sigma_rad
+        };
         self.start(
             st,
             t_s,
@@ -629,6 +642,7 @@ impl<const N: usize> GnssIns<N> {
             &lla,
             hypot(m.sigma_ned_m.x, m.sigma_ned_m.y) / core::f64::consts::SQRT_2,
         );
+        let receiver_velocity = m.v_ned_m_s.is_some() && m.velocity_valid();
         self.align_v = match (m.v_ned_m_s, m.velocity_valid()) {
             (Some(v), true) => Some((v, hypot(m.sigma_v_ned_m_s.x, m.sigma_v_ned_m_s.y))),
             _ => self
@@ -636,7 +650,9 @@ impl<const N: usize> GnssIns<N> {
                 .velocity(self.params.fix_velocity_window_s),
         };
         if let Some((v, _)) = self.align_v {
-            self.align.push_fix_velocity(t_valid, v);
+            if receiver_velocity {
+                self.align.push_fix_velocity(t_valid, v);
+            }
             if self.params.auto_mounting {
                 let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
                 self.sensor_align.fix(t_valid, &v, gamma);
