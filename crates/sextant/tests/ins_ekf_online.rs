@@ -86,12 +86,16 @@ fn the_mounting_pitch_and_yaw_are_estimated_through_the_nhc() {
             f.gnss(&fix(s, &Vector3::new(2.0, 2.0, 3.0), 0.05, &mut rng));
         }
     }
-    let m = f.solution().state.mounting_rad;
+    // The filter folds the estimated residual into its mounting rotation (the body frame it
+    // navigates is the vehicle's): the mounting it reports is R as roll, pitch, yaw, which for
+    // these small angles is −a (`R1 R2 R3 ≈ I − [(φ, θ, ψ)×]`, R ≈ I + [a×]).
+    let m = f.mounting();
     println!(
         "mounting estimate {:?}° (truth {:?}°)",
-        m.map(f64::to_degrees),
+        m.rpy_deg,
         a.map(f64::to_degrees)
     );
-    assert!((m.y - a.y).abs() < 0.3f64.to_radians(), "pitch {m:?}");
-    assert!((m.z - a.z).abs() < 0.3f64.to_radians(), "yaw {m:?}");
+    let want = -a.map(f64::to_degrees);
+    assert!((m.rpy_deg[1] - want.y).abs() < 0.3, "pitch {m:?}");
+    assert!((m.rpy_deg[2] - want.z).abs() < 0.3, "yaw {m:?}");
 }

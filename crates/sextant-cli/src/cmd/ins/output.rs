@@ -31,13 +31,12 @@ pub fn summary(report: &Report) -> String {
         Some((t, how)) => s += &format!("aligned at t = {t:.3} s ({how})\n"),
         None => s += "never aligned (not enough static time, speed or heading information)\n",
     }
-    if let Some(m) = &report.mounting {
+    if let Some(m) = report.mounting.as_ref().filter(|m| m.estimated) {
         let [r, p, y] = m.rpy_deg;
         let [sr, sp, sy] = m.sigma_deg;
         let [ar, ap, ay] = m.arrangement_rpy_deg;
         s += &format!(
-            "mounting ({}): imu_mounting_rpy_deg = [{r:.2}, {p:.2}, {y:.2}]  1-σ [{sr:.2}, {sp:.2}, {sy:.2}] °; nearest axis arrangement [{ar:.0}, {ap:.0}, {ay:.0}], {:.2}° off\n",
-            if m.estimated { "estimated" } else { "configured" },
+            "mounting (estimated): imu_mounting_rpy_deg = [{r:.2}, {p:.2}, {y:.2}]  1-σ [{sr:.2}, {sp:.2}, {sy:.2}] °; nearest axis arrangement [{ar:.0}, {ap:.0}, {ay:.0}], {:.2}° off\n",
             m.off_arrangement_deg,
         );
     }

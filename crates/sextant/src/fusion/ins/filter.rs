@@ -149,6 +149,25 @@ pub struct GnssIns<const N: usize> {
     node_ready: Option<(RtsNode<N>, NominalState)>,
 }
 
+/// Rows (`rows`) or columns of the body-frame blocks (biases, lever arm) of `m` multiplied by
+/// the rotation `r` (`T m` or `m Tᵀ` for `T` = `r` on those blocks, identity elsewhere).
+fn rotate_body_blocks<const N: usize>(
+    m: &mut SMatrix<f64, N, N>,
+    r: &Matrix3<f64>,
+    layout: &StateLayout,
+    rows: bool,
+) {
+    for k in [Some(BG), Some(BA), layout.lever_arm].into_iter().flatten() {
+        if rows {
+            let block = r * m.fixed_rows::<3>(k);
+            m.fixed_rows_mut::<3>(k).copy_from(&block);
+        } else {
+            let block = m.fixed_columns::<3>(k) * r.transpose();
+            m.fixed_columns_mut::<3>(k).copy_from(&block);
+        }
+    }
+}
+
 fn diag3<const N: usize>(p: &SMatrix<f64, N, N>, i: usize) -> Vector3<f64> {
     Vector3::new(
         sqrt(p[(i, i)]),
@@ -623,7 +642,11 @@ impl<const N: usize> GnssIns<N> {
             t_s,
             Some([
                 fix.sigma_ned_m,
-                (fix.sigma_v_ned_m_s * 2.0).sup(&Vector3::repeat(sigma_v * 2.0)),
+                if derived {
+                    Vector3::repeat(sigma_v * 2.0)
+                } else {
+                    fix.sigma_v_ned_m_s * 2.0
+                },
                 Vector3::new(ts, ts, course_sigma),
             ]),
             HeadingSource::Course,
@@ -644,7 +667,7 @@ impl<const N: usize> GnssIns<N> {
         );
         let receiver_velocity = m.v_ned_m_s.is_some() && m.velocity_valid();
         self.align_v = match (m.v_ned_m_s, m.velocity_valid()) {
-            (Some(v), true) => Some((v, hypot(m.sigma_v_ned_m_s.x, m.sigma_v_ned_m_s.y))),
+            (Some(v), true) => Some((v, m.sigma_v_ned_m_s.x.max(m.sigma_v_ned_m_s.y))),
             _ => self
                 .fix_velocity
                 .velocity(self.params.fix_velocity_window_s),
@@ -701,7 +724,41 @@ impl<const N: usize> GnssIns<N> {
             ]),
             HeadingSource::VelocityMatching,
         );
+        self.correlate_mounting(&c_nb, &Vector3::new(tilt, tilt, yaw), course_sigma);
         true
+    }
+
+    /// After velocity matching, the attitude error ψ of the sensor (Wahba) is also the error
+    /// of the found mounting: the vehicle attitude (course, flight-path angle, no roll) is
+    /// known to `vehicle_sigma_rad` (side slip, road bank), so `m = −C_bn ψ + ε` and
+    /// `P_mm = C_bn P_ψψ C_nb + diag(ε²)`, `P_mψ = −C_bn P_ψψ`.
+    fn correlate_mounting(
+        &mut self,
+        c_nb: &Matrix3<f64>,
+        sigma_psi: &Vector3<f64>,
+        vehicle_sigma_rad: f64,
+    ) {
+        let Some(k) = self.layout.mounting else {
+            return;
+        };
+        let p_psi = Matrix3::from_diagonal(&sigma_psi.component_mul(sigma_psi));
+        let c_bn = c_nb.transpose();
+        let e = Vector3::new(
+            self.si.initial_tilt_sigma_rad,
+            self.si.initial_tilt_sigma_rad,
+            vehicle_sigma_rad,
+        );
+        let p_mm = c_bn * p_psi * *c_nb + Matrix3::from_diagonal(&e.component_mul(&e));
+        let p_mpsi = -c_bn * p_psi;
+        self.p.fixed_view_mut::<3, 3>(k, k).copy_from(&p_mm);
+        self.p.fixed_view_mut::<3, 3>(k, ATT).copy_from(&p_mpsi);
+        self.p
+            .fixed_view_mut::<3, 3>(ATT, k)
+            .copy_from(&p_mpsi.transpose());
+        if let Some((node, _)) = self.node_pending.as_mut() {
+            node.p_prior = self.p;
+            node.p_post = self.p;
+        }
     }
 
     /// The IMU-to-vehicle mounting in use: the configured or found rotation with the
@@ -721,6 +778,34 @@ impl<const N: usize> GnssIns<N> {
         )
     }
 
+    /// Moves the estimated mounting residual into the mounting rotation, so that the body frame
+    /// the filter navigates is the vehicle frame and its attitude is the vehicle's: with
+    /// `C_b'b = I − [m×]` (the new body frame b' is the estimated vehicle frame),
+    /// `c_b's = C_b'b c_bs`, `C_nb' = C_nb C_b'bᵀ`, body-frame states (biases, lever arm)
+    /// resolved in b', and m = 0. The attitude error ψ (navigation frame) and the mounting
+    /// error are unchanged; the covariance of the body-frame blocks turns with them
+    /// (`P ← T P Tᵀ`). Returns `C_b'b` when it turned anything.
+    fn rebase_mounting(&mut self) -> Option<Matrix3<f64>> {
+        self.layout.mounting?;
+        let m = self.state.mounting_rad;
+        if m == Vector3::zeros() {
+            return None;
+        }
+        let q_b_bp = nalgebra::UnitQuaternion::from_scaled_axis(m);
+        let r: Matrix3<f64> = q_b_bp.inverse().to_rotation_matrix().into_inner();
+        self.c_bs = r * self.c_bs;
+        self.state.q_nb = self.state.q_nb * q_b_bp;
+        self.state.gyro_bias_rad_s = r * self.state.gyro_bias_rad_s;
+        self.state.accel_bias_m_s2 = r * self.state.accel_bias_m_s2;
+        if self.layout.lever_arm.is_some() {
+            self.state.lever_arm_b_m = r * self.state.lever_arm_b_m;
+        }
+        self.state.mounting_rad = Vector3::zeros();
+        rotate_body_blocks(&mut self.p, &r, &self.layout, true);
+        rotate_body_blocks(&mut self.p, &r, &self.layout, false);
+        Some(r)
+    }
+
     /// Propagates the covariance over the accumulated interval.
     fn propagate(&mut self) {
         let t = self.sums.dt_s;
@@ -734,8 +819,11 @@ impl<const N: usize> GnssIns<N> {
             &self.state.v_ned_m_s,
             &self.sums,
         );
-        let phi = transition(&f, t);
+        let mut phi = transition(&f, t);
         propagate_covariance(&mut self.p, &phi, &self.q_diag, t);
+        if let Some(r) = self.rebase_mounting() {
+            rotate_body_blocks(&mut phi, &r, &self.layout, true);
+        }
         self.f_last = f;
         self.sums = IntervalSums::zero();
         if self.params.smoothing {
