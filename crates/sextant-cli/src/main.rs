@@ -45,7 +45,7 @@ enum Command {
     /// Attitude and heading (AHRS) from gyroscope, accelerometer and magnetometer CSV data.
     Ahrs(cmd::ahrs::Args),
     /// GNSS/INS: position, velocity and attitude from IMU and GNSS data (filter, RTS smoother).
-    Ins(cmd::ins::Args),
+    Ins(Box<cmd::ins::Args>),
     /// Convert raw device logs, sensor/navigation CSV, NMEA, VectorNav, GPX, KML, GeoJSON.
     Convert(cmd::convert::Args),
     /// Read devices in real time, decode, filter and re-emit (NMEA, VectorNav, CSV); record/replay.

@@ -171,6 +171,13 @@ impl SensorAlignment {
             return None;
         }
         let svd = self.b.svd(true, true);
+        // All pairs along one direction (a constant acceleration from the first fix on) leave
+        // the rotation about it free: wait for a second direction.
+        let mut sv = svd.singular_values;
+        sv.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
+        if !(sv[1] > 1e-7 * sv[0]) {
+            return None;
+        }
         let (u, v_t) = (svd.u?, svd.v_t?);
         let d = (u.determinant() * v_t.determinant()).signum();
         let c_rn = u * Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, d)) * v_t;
@@ -292,7 +299,8 @@ mod tests {
 
     #[test]
     fn velocity_matching_recovers_the_sensor_attitude() {
-        // A sensor at C_ns, not rotating, accelerating north-east at 1 m/s² for 3 s.
+        // A sensor at C_ns, not rotating, at rest for 1 s, then accelerating north-east at
+        // 1 m/s² for 3 s.
         let c_ns = Euler321::from_deg(-120.0, 10.0, 170.0)
             .unwrap()
             .to_dcm()
@@ -300,19 +308,34 @@ mod tests {
             .transpose();
         let g = 9.8;
         let a_n = Vector3::new(0.8, 0.6, 0.0);
-        let f_s = c_ns.transpose() * (a_n - Vector3::new(0.0, 0.0, g));
+        let gravity = Vector3::new(0.0, 0.0, g);
         let mut s = SensorAlignment::new();
         let dt = 0.01;
         s.fix(0.0, &Vector3::zeros(), g);
-        for k in 1..=300 {
-            s.imu(&Vector3::zeros(), &(f_s * dt));
+        for k in 1..=400 {
+            let t = k as f64 * dt;
+            let a = if t > 1.0 { a_n } else { Vector3::zeros() };
+            s.imu(&Vector3::zeros(), &(c_ns.transpose() * (a - gravity) * dt));
             if k % 25 == 0 {
-                s.fix(k as f64 * dt, &(a_n * (k as f64 * dt)), g);
+                s.fix(t, &(a_n * (t - 1.0).max(0.0)), g);
             }
         }
         assert!((s.dv_h_max() - 3.0).abs() < 1e-9);
         assert!(s.c_ns(4.0).is_none());
         let est = s.c_ns(1.0).unwrap();
         assert!((est - c_ns).norm() < 1e-9, "{est}");
+        // Accelerating from the first fix on: one direction only, no answer.
+        let mut one = SensorAlignment::new();
+        one.fix(0.0, &Vector3::zeros(), g);
+        for k in 1..=300 {
+            one.imu(
+                &Vector3::zeros(),
+                &(c_ns.transpose() * (a_n - gravity) * dt),
+            );
+            if k % 25 == 0 {
+                one.fix(k as f64 * dt, &(a_n * (k as f64 * dt)), g);
+            }
+        }
+        assert!(one.dv_h_max() > 2.9 && one.c_ns(1.0).is_none());
     }
 }

@@ -794,7 +794,7 @@ impl<const N: usize> GnssIns<N> {
         let q_b_bp = nalgebra::UnitQuaternion::from_scaled_axis(m);
         let r: Matrix3<f64> = q_b_bp.inverse().to_rotation_matrix().into_inner();
         self.c_bs = r * self.c_bs;
-        self.state.q_nb = self.state.q_nb * q_b_bp;
+        self.state.q_nb *= q_b_bp;
         self.state.gyro_bias_rad_s = r * self.state.gyro_bias_rad_s;
         self.state.accel_bias_m_s2 = r * self.state.accel_bias_m_s2;
         if self.layout.lever_arm.is_some() {
