@@ -345,3 +345,82 @@ fn bad_input_names_the_file_line_and_field() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The evaluation interface on a log with the IMU upside down and turned 90°: no mounting
+/// given, only the profile, the datasheet noise and the lever arm. The mounting must be found
+/// (reported in `--json` with its σ) and the drive navigated through the outage.
+#[test]
+fn profile_and_datasheet_only_find_the_mounting_of_an_upside_down_imu() {
+    let dir = scratch("mounting");
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(
+        &scenario,
+        SCENARIO.replace(
+            "grade = \"industrial\"",
+            "grade = \"industrial\"\nmounting_rpy_deg = [180.0, 0.0, 90.0]",
+        ),
+    )
+    .unwrap();
+    let sim = dir.join("sim");
+    stdout_of(&["simulate", s(&scenario), "-o", s(&sim)]);
+    let out = dir.join("nav.csv");
+    let json = stdout_of(&[
+        "ins",
+        "--imu",
+        s(&sim.join("imu.csv")),
+        "--gnss",
+        s(&sim.join("gnss.csv")),
+        "--profile",
+        "car",
+        "--lever-arm-m=0,0,0",
+        "--gyro-noise",
+        "0.2deg/rthr",
+        "--accel-noise",
+        "0.1m/s/rthr",
+        "--imu-grade",
+        "industrial",
+        "--smooth",
+        "--truth",
+        s(&sim.join("truth.csv")),
+        "--json",
+        "-o",
+        s(&out),
+    ]);
+    let v: serde_json::Value = serde_json::from_str(&json).unwrap();
+    let m = &v["mounting"];
+    assert_eq!(m["estimated"], true, "{v}");
+    let rpy: Vec<f64> = (0..3)
+        .map(|i| m["imu_mounting_rpy_deg"][i].as_f64().unwrap())
+        .collect();
+    let arr: Vec<f64> = (0..3)
+        .map(|i| m["nearest_arrangement_rpy_deg"][i].as_f64().unwrap())
+        .collect();
+    // (180, 0, 90) and its equivalent Euler forms: compare the arrangement's axes.
+    let dcm = |a: &[f64]| {
+        let (r, p, y) = (a[0].to_radians(), a[1].to_radians(), a[2].to_radians());
+        let (sr, cr, sp, cp, sy, cy) = (r.sin(), r.cos(), p.sin(), p.cos(), y.sin(), y.cos());
+        [
+            [cp * cy, cp * sy, -sp],
+            [sr * sp * cy - cr * sy, sr * sp * sy + cr * cy, sr * cp],
+            [cr * sp * cy + sr * sy, cr * sp * sy - sr * cy, cr * cp],
+        ]
+    };
+    let (want, got) = (dcm(&[180.0, 0.0, 90.0]), dcm(&arr));
+    for i in 0..3 {
+        for j in 0..3 {
+            assert!(
+                (want[i][j] - got[i][j]).abs() < 1e-6,
+                "arrangement {arr:?}, found {rpy:?}"
+            );
+        }
+    }
+    let off = m["off_arrangement_deg"].as_f64().unwrap();
+    assert!(off < 1.0, "{off}° from the arrangement: {v}");
+    // Smoother through the 25 s outage, 0.3 × the industrial GNSS error model: metres.
+    let h = v["tables"]["smoother"]["horizontal_rms_m"]
+        .as_f64()
+        .unwrap();
+    let f = v["tables"]["filter"]["horizontal_rms_m"].as_f64().unwrap();
+    println!("mounting {rpy:?} ({off:.2}° off), filter {f:.3} m, smoother {h:.3} m");
+    assert!(f < 3.0 && h < 2.0, "{v}");
+}
