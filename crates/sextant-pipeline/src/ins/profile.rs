@@ -64,8 +64,8 @@ impl Profile {
                 p.nhc_sigma_m_s = 0.1;
                 p.estimate_mounting = true;
                 p.mounting_sigma_deg = 3.0;
-                p.align_min_speed_m_s = 1.0;
-                p.auto_mounting_min_dv_m_s = 1.0;
+                p.align_min_speed_m_s = 0.2;
+                p.auto_mounting_min_dv_m_s = 0.2;
                 p.align_course_sigma_deg = 3.0;
             }
             Profile::Pedestrian => {

@@ -120,6 +120,9 @@ pub(crate) struct SensorAlignment {
 /// bias of a consumer IMU, 100 °/h, turns r by 0.6° in that time).
 const MAX_SPAN_S: f64 = 20.0;
 
+/// Longest span of an accumulation while the GNSS velocity is zero, s.
+const REST_SPAN_S: f64 = 2.0;
+
 impl SensorAlignment {
     pub fn new() -> Self {
         Self {
@@ -139,10 +142,14 @@ impl SensorAlignment {
         self.q_rs.renormalize();
     }
 
-    /// A GNSS velocity at `t_s` (NED, m/s) with the local gravity magnitude `gamma`.
-    pub fn fix(&mut self, t_s: f64, v: &Vector3<f64>, gamma: f64) {
+    /// A GNSS velocity at `t_s` (NED, m/s) with the local gravity magnitude `gamma`; `at_rest`
+    /// when it is zero within its noise. At rest the accumulation restarts every
+    /// [`REST_SPAN_S`], so that motion starts at most that long after its reference: the
+    /// gyro bias turns the integrated gravity by `ω_b T` (100 °/h over 7 s puts 0.2 m/s of it
+    /// into the horizontal, as much as a slow start's whole velocity change).
+    pub fn fix(&mut self, t_s: f64, v: &Vector3<f64>, gamma: f64, at_rest: bool) {
         match self.first {
-            Some((t0, _, _)) if t_s - t0 <= MAX_SPAN_S => {}
+            Some((t0, _, _)) if t_s - t0 <= MAX_SPAN_S && !(at_rest && t_s - t0 > REST_SPAN_S) => {}
             _ => {
                 *self = Self::new();
                 self.first = Some((t_s, Vector3::zeros(), *v));
@@ -162,6 +169,11 @@ impl SensorAlignment {
     /// Largest horizontal GNSS velocity change in the accumulation, m/s.
     pub fn dv_h_max(&self) -> f64 {
         self.dv_h_max
+    }
+
+    /// Time since the accumulation's first fix, s.
+    pub fn span_s(&self, t_s: f64) -> f64 {
+        self.first.map_or(0.0, |(t0, _, _)| t_s - t0)
     }
 
     /// The sensor attitude now, `C_ns` (sensor → NED), once the horizontal velocity change
@@ -311,13 +323,13 @@ mod tests {
         let gravity = Vector3::new(0.0, 0.0, g);
         let mut s = SensorAlignment::new();
         let dt = 0.01;
-        s.fix(0.0, &Vector3::zeros(), g);
+        s.fix(0.0, &Vector3::zeros(), g, true);
         for k in 1..=400 {
             let t = k as f64 * dt;
             let a = if t > 1.0 { a_n } else { Vector3::zeros() };
             s.imu(&Vector3::zeros(), &(c_ns.transpose() * (a - gravity) * dt));
             if k % 25 == 0 {
-                s.fix(t, &(a_n * (t - 1.0).max(0.0)), g);
+                s.fix(t, &(a_n * (t - 1.0).max(0.0)), g, false);
             }
         }
         assert!((s.dv_h_max() - 3.0).abs() < 1e-9);
@@ -326,14 +338,14 @@ mod tests {
         assert!((est - c_ns).norm() < 1e-9, "{est}");
         // Accelerating from the first fix on: one direction only, no answer.
         let mut one = SensorAlignment::new();
-        one.fix(0.0, &Vector3::zeros(), g);
+        one.fix(0.0, &Vector3::zeros(), g, true);
         for k in 1..=300 {
             one.imu(
                 &Vector3::zeros(),
                 &(c_ns.transpose() * (a_n - gravity) * dt),
             );
             if k % 25 == 0 {
-                one.fix(k as f64 * dt, &(a_n * (k as f64 * dt)), g);
+                one.fix(k as f64 * dt, &(a_n * (k as f64 * dt)), g, false);
             }
         }
         assert!(one.dv_h_max() > 2.9 && one.c_ns(1.0).is_none());

@@ -145,9 +145,15 @@ pub struct GnssIns<const N: usize> {
     last_heading_info_t: f64,
     last_excitation_t: f64,
     last_mag_t: f64,
+    /// Time of the last non-holonomic constraint, s.
+    last_nhc_t: f64,
     node_pending: Option<(RtsNode<N>, NominalState)>,
     node_ready: Option<(RtsNode<N>, NominalState)>,
 }
+
+/// Largest 1-σ yaw of a velocity match that starts the navigation (2 σ_v / Δv), rad (8.6°:
+/// the mounting states then refine it through the NHC within their linear range).
+const MAX_MATCH_YAW_RAD: f64 = 0.15;
 
 /// Rows (`rows`) or columns of the body-frame blocks (biases, lever arm) of `m` multiplied by
 /// the rotation `r` (`T m` or `m Tᵀ` for `T` = `r` on those blocks, identity elsewhere).
@@ -254,6 +260,7 @@ impl<const N: usize> GnssIns<N> {
             last_heading_info_t: f64::NEG_INFINITY,
             last_excitation_t: f64::NEG_INFINITY,
             last_mag_t: f64::NEG_INFINITY,
+            last_nhc_t: f64::NEG_INFINITY,
             node_pending: None,
             node_ready: None,
             params,
@@ -398,6 +405,12 @@ impl<const N: usize> GnssIns<N> {
             if self.params.nhc_enabled {
                 status.nhc = Some(self.apply_nhc(t_s));
             }
+        } else if self.params.nhc_enabled
+            && t_s - self.last_nhc_t >= 1.5 * self.params.covariance_interval_s
+        {
+            // Measurements faster than the covariance interval (GNSS above 10 Hz) close every
+            // interval before it is full: the constraint still comes at this rate.
+            status.nhc = Some(self.apply_nhc(t_s));
         }
         if let Some(w) = window {
             let speed = self.state.v_ned_m_s.norm();
@@ -468,6 +481,7 @@ impl<const N: usize> GnssIns<N> {
         self.history.clear();
         self.history.push(self.snapshot());
         self.last_heading_info_t = t_s;
+        self.last_nhc_t = t_s;
         if self.declination_rad.is_none()
             && self.params.magnetometer != super::params::MagnetometerUse::Off
         {
@@ -672,13 +686,14 @@ impl<const N: usize> GnssIns<N> {
                 .fix_velocity
                 .velocity(self.params.fix_velocity_window_s),
         };
-        if let Some((v, _)) = self.align_v {
+        if let Some((v, sigma_v)) = self.align_v {
             if receiver_velocity {
                 self.align.push_fix_velocity(t_valid, v);
             }
             if self.params.auto_mounting {
                 let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
-                self.sensor_align.fix(t_valid, &v, gamma);
+                let at_rest = hypot(v.x, v.y) < (3.0 * sigma_v).max(0.05);
+                self.sensor_align.fix(t_valid, &v, gamma, at_rest);
             }
         }
     }
@@ -695,7 +710,12 @@ impl<const N: usize> GnssIns<N> {
         sigma_v: f64,
         course_sigma: f64,
     ) -> bool {
-        let dv_min = self.params.auto_mounting_min_dv_m_s;
+        // The horizontal velocity change must be large against the velocity noise: the yaw of
+        // the match is good to about 2 σ_v / Δv; wait until that is under MAX_MATCH_YAW_RAD.
+        let dv_min = self
+            .params
+            .auto_mounting_min_dv_m_s
+            .max(2.0 * sigma_v.max(0.01) / MAX_MATCH_YAW_RAD);
         let Some(c_ns) = self.sensor_align.c_ns(dv_min) else {
             return false;
         };
@@ -707,7 +727,11 @@ impl<const N: usize> GnssIns<N> {
         // tilt to the accelerometer bias (as in static leveling).
         let dv = self.sensor_align.dv_h_max();
         let tilt = self.si.initial_tilt_sigma_rad;
-        let yaw = (2.0 * sigma_v.max(0.05) / dv).max(0.5 * PI / 180.0);
+        // … and to the gyro bias turning the integrated gravity by ω_b T over the span T
+        // (a horizontal error of about g σ_bg T² / 2).
+        let span = self.sensor_align.span_s(t_s);
+        let gyro_term = 9.8 * self.si.gyro_bias_init_rad_s * span * span * 0.5;
+        let yaw = ((2.0 * sigma_v.max(0.01)).hypot(gyro_term) / dv).max(0.5 * PI / 180.0);
         self.mounting_sigma_rad = Vector3::new(tilt, tilt, course_sigma.hypot(yaw));
         let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
         let (dlat, dlon, dh) = super::state::ned_to_dlla(lla, &(v * dt));
@@ -1147,6 +1171,7 @@ impl<const N: usize> GnssIns<N> {
     }
 
     fn apply_nhc(&mut self, t_s: f64) -> MeasurementOutcome {
+        self.last_nhc_t = t_s;
         let (snap, delay) = match self.prepare(t_s) {
             Ok(x) => x,
             Err(v) => return MeasurementOutcome::all(MeasurementKind::Nhc, t_s, v, 2, None),
