@@ -187,7 +187,7 @@ impl SensorAlignment {
         // the rotation about it free: wait for a second direction.
         let mut sv = svd.singular_values;
         sv.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
-        if !(sv[1] > 1e-7 * sv[0]) {
+        if sv[1].is_nan() || sv[1] <= 1e-7 * sv[0] {
             return None;
         }
         let (u, v_t) = (svd.u?, svd.v_t?);
