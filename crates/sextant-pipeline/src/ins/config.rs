@@ -205,6 +205,62 @@ overlay! {
         accel_bias_instability: String,
         gyro_turn_on_bias: String,
         accel_turn_on_bias: String,
+        imu: ImuTable,
+    }
+}
+
+/// `[imu.noise]` as `sextant allan --noise-toml` writes it (IEEE 952 terms of the worst axis).
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ImuTable {
+    noise: Option<AllanNoise>,
+}
+
+/// The Allan-variance noise terms; the filter uses the white noise and the bias instability
+/// with its correlation time (rate random walk, quantization and rate ramp are accepted and
+/// not modelled).
+#[derive(Debug, Default, Clone, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct AllanNoise {
+    gyro_arw_deg_per_sqrt_hr: Option<f64>,
+    gyro_bias_instability_deg_per_hr: Option<f64>,
+    gyro_bias_corr_time_s: Option<f64>,
+    gyro_rrw_deg_per_hr_per_sqrt_hr: Option<f64>,
+    gyro_quantization_urad: Option<f64>,
+    gyro_rate_ramp_deg_per_hr2: Option<f64>,
+    accel_vrw_m_s_per_sqrt_hr: Option<f64>,
+    accel_bias_instability_mg: Option<f64>,
+    accel_bias_corr_time_s: Option<f64>,
+    accel_rrw_m_s2_per_sqrt_hr: Option<f64>,
+    accel_quantization_m_s: Option<f64>,
+    accel_rate_ramp_m_s3: Option<f64>,
+}
+
+impl AllanNoise {
+    fn apply(&self, p: &mut InsParams) {
+        let set = |dst: &mut f64, v: Option<f64>| {
+            if let Some(v) = v {
+                *dst = v;
+            }
+        };
+        set(
+            &mut p.gyro_arw_deg_per_sqrt_hr,
+            self.gyro_arw_deg_per_sqrt_hr,
+        );
+        set(
+            &mut p.gyro_bias_instability_deg_per_hr,
+            self.gyro_bias_instability_deg_per_hr,
+        );
+        set(&mut p.gyro_bias_corr_time_s, self.gyro_bias_corr_time_s);
+        set(
+            &mut p.accel_vrw_m_s_per_sqrt_hr,
+            self.accel_vrw_m_s_per_sqrt_hr,
+        );
+        set(
+            &mut p.accel_bias_instability_mg,
+            self.accel_bias_instability_mg,
+        );
+        set(&mut p.accel_bias_corr_time_s, self.accel_bias_corr_time_s);
     }
 }
 
@@ -261,12 +317,16 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     }
     .overridden_by(&o.datasheet);
     let grade = o.imu_grade.as_deref().or(file.imu_grade.as_deref());
+    let allan = file.imu.as_ref().and_then(|i| i.noise.as_ref());
     match grade {
         Some(g) => datasheet::apply_grade(datasheet::grade(g).map_err(at)?, &mut params),
-        None if !sheet.is_empty() => {
+        None if !sheet.is_empty() || allan.is_some() => {
             datasheet::apply_grade(sextant::sim::imu_model::ImuGrade::Consumer, &mut params)
         }
         None => {}
+    }
+    if let Some(a) = allan {
+        a.apply(&mut params);
     }
     file.apply(&mut params);
     if file.imu_mounting_rpy_deg.is_some() {
@@ -416,6 +476,27 @@ mod tests {
         assert!(!c.params.nhc_enabled && !c.params.auto_mounting);
         assert!((c.params.gyro_arw_deg_per_sqrt_hr - 0.228).abs() < 1e-9);
         assert!((c.params.accel_vrw_m_s_per_sqrt_hr - 0.1).abs() < 1e-9);
+        // `sextant allan --noise-toml` output as it is.
+        let text = sextant::sensors::allan::ImuNoiseConfig {
+            gyro: Some(sextant::sensors::allan::GyroDatasheet {
+                arw_deg_per_sqrt_hr: Some(0.3),
+                bias_instability_deg_per_hr: Some(7.0),
+                bias_corr_time_s: Some(50.0),
+                rrw_deg_per_hr_per_sqrt_hr: None,
+                quantization_urad: None,
+                rate_ramp_deg_per_hr2: None,
+            }),
+            accel: None,
+        }
+        .to_toml();
+        let c = load_text(&text).unwrap();
+        assert_eq!(c.params.gyro_arw_deg_per_sqrt_hr, 0.3);
+        assert_eq!(c.params.gyro_bias_instability_deg_per_hr, 7.0);
+        assert_eq!(c.params.gyro_bias_corr_time_s, 50.0);
+        assert_eq!(
+            c.params.accel_bias_init_mg, 10.0,
+            "consumer grade for the rest"
+        );
         let bad = Overrides {
             profile: Some("tractor".into()),
             ..Overrides::default()
