@@ -225,14 +225,20 @@ struct AllanNoise {
     gyro_arw_deg_per_sqrt_hr: Option<f64>,
     gyro_bias_instability_deg_per_hr: Option<f64>,
     gyro_bias_corr_time_s: Option<f64>,
+    #[allow(dead_code)] // accepted, not modelled
     gyro_rrw_deg_per_hr_per_sqrt_hr: Option<f64>,
+    #[allow(dead_code)] // accepted, not modelled
     gyro_quantization_urad: Option<f64>,
+    #[allow(dead_code)] // accepted, not modelled
     gyro_rate_ramp_deg_per_hr2: Option<f64>,
     accel_vrw_m_s_per_sqrt_hr: Option<f64>,
     accel_bias_instability_mg: Option<f64>,
     accel_bias_corr_time_s: Option<f64>,
+    #[allow(dead_code)] // accepted, not modelled
     accel_rrw_m_s2_per_sqrt_hr: Option<f64>,
+    #[allow(dead_code)] // accepted, not modelled
     accel_quantization_m_s: Option<f64>,
+    #[allow(dead_code)] // accepted, not modelled
     accel_rate_ramp_m_s3: Option<f64>,
 }
 
