@@ -5,6 +5,7 @@
 use super::alignment::{
     attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,
 };
+use super::coarse::{FixVelocity, Mounting, SensorAlignment};
 use super::error::InsFilterError;
 use super::gating::{
     gate_and_update, Gate, Linearized, MeasurementKind, MeasurementOutcome, PartOutcome, Verdict,
@@ -129,14 +130,48 @@ pub struct GnssIns<const N: usize> {
     align: AlignSums,
     align_fix: Option<GnssMeasurement>,
     align_heading: Option<HeadingMeasurement>,
+    /// Velocity from successive fixes (receivers without velocity), for the alignment.
+    fix_velocity: FixVelocity,
+    /// The alignment's GNSS velocity and its horizontal 1-σ per axis (from the receiver or
+    /// from successive fixes).
+    align_v: Option<(Vector3<f64>, f64)>,
+    /// Velocity matching of the sensor frame (`auto_mounting`).
+    sensor_align: SensorAlignment,
+    /// 1-σ of the mounting found at alignment (zero when configured), rad.
+    mounting_sigma_rad: Vector3<f64>,
     declination_rad: Option<f64>,
     rejections: Rejections,
     last_gnss_used_t: f64,
     last_heading_info_t: f64,
     last_excitation_t: f64,
     last_mag_t: f64,
+    /// Time of the last non-holonomic constraint, s.
+    last_nhc_t: f64,
     node_pending: Option<(RtsNode<N>, NominalState)>,
     node_ready: Option<(RtsNode<N>, NominalState)>,
+}
+
+/// Largest 1-σ yaw of a velocity match that starts the navigation (2 σ_v / Δv), rad (8.6°:
+/// the mounting states then refine it through the NHC within their linear range).
+const MAX_MATCH_YAW_RAD: f64 = 0.15;
+
+/// Rows (`rows`) or columns of the body-frame blocks (biases, lever arm) of `m` multiplied by
+/// the rotation `r` (`T m` or `m Tᵀ` for `T` = `r` on those blocks, identity elsewhere).
+fn rotate_body_blocks<const N: usize>(
+    m: &mut SMatrix<f64, N, N>,
+    r: &Matrix3<f64>,
+    layout: &StateLayout,
+    rows: bool,
+) {
+    for k in [Some(BG), Some(BA), layout.lever_arm].into_iter().flatten() {
+        if rows {
+            let block = r * m.fixed_rows::<3>(k);
+            m.fixed_rows_mut::<3>(k).copy_from(&block);
+        } else {
+            let block = m.fixed_columns::<3>(k) * r.transpose();
+            m.fixed_columns_mut::<3>(k).copy_from(&block);
+        }
+    }
 }
 
 fn diag3<const N: usize>(p: &SMatrix<f64, N, N>, i: usize) -> Vector3<f64> {
@@ -190,7 +225,11 @@ impl<const N: usize> GnssIns<N> {
             si,
             layout,
             tau,
-            c_bs: c_sb.matrix().transpose(),
+            c_bs: if params.auto_mounting {
+                Matrix3::identity()
+            } else {
+                c_sb.matrix().transpose()
+            },
             mech: Mechanization::new(params.compensation),
             state: placeholder,
             heading_source: None,
@@ -211,12 +250,17 @@ impl<const N: usize> GnssIns<N> {
             align: AlignSums::new(),
             align_fix: None,
             align_heading: None,
+            fix_velocity: FixVelocity::new(),
+            align_v: None,
+            sensor_align: SensorAlignment::new(),
+            mounting_sigma_rad: Vector3::zeros(),
             declination_rad: params.magnetic_declination_deg.map(|d| d * PI / 180.0),
             rejections: Rejections::default(),
             last_gnss_used_t: f64::NEG_INFINITY,
             last_heading_info_t: f64::NEG_INFINITY,
             last_excitation_t: f64::NEG_INFINITY,
             last_mag_t: f64::NEG_INFINITY,
+            last_nhc_t: f64::NEG_INFINITY,
             node_pending: None,
             node_ready: None,
             params,
@@ -295,6 +339,9 @@ impl<const N: usize> GnssIns<N> {
                 status.just_aligned = true;
                 return Ok(status);
             }
+            if self.params.auto_mounting {
+                self.sensor_align.imu(&dth, &dv);
+            }
             self.align.sum_f_b += f_b;
             self.align.n += 1.0;
             self.align.static_time_s += dt;
@@ -358,6 +405,12 @@ impl<const N: usize> GnssIns<N> {
             if self.params.nhc_enabled {
                 status.nhc = Some(self.apply_nhc(t_s));
             }
+        } else if self.params.nhc_enabled
+            && t_s - self.last_nhc_t >= 1.5 * self.params.covariance_interval_s
+        {
+            // Measurements faster than the covariance interval (GNSS above 10 Hz) close every
+            // interval before it is full: the constraint still comes at this rate.
+            status.nhc = Some(self.apply_nhc(t_s));
         }
         if let Some(w) = window {
             let speed = self.state.v_ned_m_s.norm();
@@ -428,6 +481,7 @@ impl<const N: usize> GnssIns<N> {
         self.history.clear();
         self.history.push(self.snapshot());
         self.last_heading_info_t = t_s;
+        self.last_nhc_t = t_s;
         if self.declination_rad.is_none()
             && self.params.magnetometer != super::params::MagnetometerUse::Off
         {
@@ -492,7 +546,8 @@ impl<const N: usize> GnssIns<N> {
         let Ok(lla) = Lla::new(fix.lat_rad, fix.lon_rad, fix.alt_m) else {
             return false;
         };
-        let static_ready = self.align.static_time_s >= self.params.align_static_time_s;
+        let static_ready = self.align.static_time_s >= self.params.align_static_time_s
+            && !self.params.auto_mounting;
         let tilt_sigma = (self.si.accel_bias_init_m_s2 / 9.8).max(0.05 * PI / 180.0);
         if static_ready {
             let Some(f) = self.align.mean_f_b() else {
@@ -546,22 +601,39 @@ impl<const N: usize> GnssIns<N> {
             }
         }
         // In-motion alignment from the GNSS course.
-        let Some(v) = fix.v_ned_m_s.filter(|_| fix.velocity_valid()) else {
+        let Some((v, sigma_v)) = self.align_v else {
             return false;
         };
         let speed_h = hypot(v.x, v.y);
         if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
             return false;
         }
+        // The course's own 1-σ from the velocity's (σ_v / speed) bounds the heading's; a speed
+        // under 5 σ_v may be noise (a Rayleigh tail of e^−12.5 per epoch at rest).
+        if sigma_v * 5.0 > speed_h {
+            return false;
+        }
+        let course_sigma = self.si.align_course_sigma_rad.max(sigma_v / speed_h);
+        if self.params.auto_mounting {
+            return self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma);
+        }
         // Tilt from the last window's mean specific force against the GNSS acceleration
         // minus gravity; without them, the flight-path angle and no roll.
         let yaw = atan2(v.y, v.x);
         let pitch_v = atan2(-v.z, speed_h);
         let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
+        // Velocities from successive fixes are too noisy to difference: level as if the
+        // acceleration were zero, with a looser tilt.
+        let derived = fix.v_ned_m_s.is_none() || !fix.velocity_valid();
+        let acceleration = if derived {
+            Some(Vector3::zeros())
+        } else {
+            self.align.gnss_acceleration(0.5)
+        };
         let (roll, pitch) = self
             .align
             .last_window_f_b
-            .zip(self.align.gnss_acceleration(0.5))
+            .zip(acceleration)
             .and_then(|(f_b, a_n)| {
                 tilt_in_motion(yaw, &f_b, &(a_n - Vector3::new(0.0, 0.0, gamma)), pitch_v)
             })
@@ -574,18 +646,188 @@ impl<const N: usize> GnssIns<N> {
         )
         .unwrap_or(lla);
         let st = NominalState::new(t_s, lla, v, attitude(yaw, pitch, roll), self.layout);
-        let ts = self.si.initial_tilt_sigma_rad;
+        let ts = if derived {
+            self.si.initial_tilt_sigma_rad.max(3.0 * PI / 180.0)
+        } else {
+            self.si.initial_tilt_sigma_rad
+        };
         self.start(
             st,
             t_s,
             Some([
                 fix.sigma_ned_m,
-                fix.sigma_v_ned_m_s * 2.0,
-                Vector3::new(ts, ts, self.si.align_course_sigma_rad),
+                if derived {
+                    Vector3::repeat(sigma_v * 2.0)
+                } else {
+                    fix.sigma_v_ned_m_s * 2.0
+                },
+                Vector3::new(ts, ts, course_sigma),
             ]),
             HeadingSource::Course,
         );
         true
+    }
+
+    /// Feeds a fix to the alignment: its velocity (from the receiver, else from successive
+    /// fixes) for the course and the velocity matching.
+    fn align_observe(&mut self, m: &GnssMeasurement, t_valid: f64) {
+        let Ok(lla) = Lla::new(m.lat_rad, m.lon_rad, m.alt_m) else {
+            return;
+        };
+        self.fix_velocity.push(
+            t_valid,
+            &lla,
+            hypot(m.sigma_ned_m.x, m.sigma_ned_m.y) / core::f64::consts::SQRT_2,
+        );
+        let receiver_velocity = m.v_ned_m_s.is_some() && m.velocity_valid();
+        self.align_v = match (m.v_ned_m_s, m.velocity_valid()) {
+            (Some(v), true) => Some((v, m.sigma_v_ned_m_s.x.max(m.sigma_v_ned_m_s.y))),
+            _ => self
+                .fix_velocity
+                .velocity(self.params.fix_velocity_window_s),
+        };
+        if let Some((v, sigma_v)) = self.align_v {
+            if receiver_velocity {
+                self.align.push_fix_velocity(t_valid, v);
+            }
+            if self.params.auto_mounting {
+                let gamma = crate::earth::normal_gravity(lla.lat_rad(), lla.alt_m()).unwrap_or(9.8);
+                let at_rest = hypot(v.x, v.y) < (3.0 * sigma_v).max(0.05);
+                self.sensor_align.fix(t_valid, &v, gamma, at_rest);
+            }
+        }
+    }
+
+    /// In-motion alignment without a mounting: the sensor attitude from velocity matching,
+    /// the vehicle attitude from the course (body x along the horizontal velocity, pitch the
+    /// flight-path angle, no roll), and the mounting between them (`c_bs = C_bn C_ns`).
+    fn align_with_mounting(
+        &mut self,
+        t_s: f64,
+        fix: &GnssMeasurement,
+        lla: &Lla,
+        v: &Vector3<f64>,
+        sigma_v: f64,
+        course_sigma: f64,
+    ) -> bool {
+        // The horizontal velocity change must be large against the velocity noise: the yaw of
+        // the match is good to about 2 σ_v / Δv; wait until that is under MAX_MATCH_YAW_RAD.
+        let dv_min = self
+            .params
+            .auto_mounting_min_dv_m_s
+            .max(2.0 * sigma_v.max(0.01) / MAX_MATCH_YAW_RAD);
+        let Some(c_ns) = self.sensor_align.c_ns(dv_min) else {
+            return false;
+        };
+        let speed_h = hypot(v.x, v.y);
+        let q_nb = attitude(atan2(v.y, v.x), atan2(-v.z, speed_h), 0.0);
+        let c_nb = q_nb.to_rotation_matrix().into_inner();
+        self.c_bs = c_nb.transpose() * c_ns;
+        // Velocity matching: yaw good to the velocity noise over the horizontal change; the
+        // tilt to the accelerometer bias (as in static leveling).
+        let dv = self.sensor_align.dv_h_max();
+        let tilt = self.si.initial_tilt_sigma_rad;
+        // … and to the gyro bias turning the integrated gravity by ω_b T over the span T
+        // (a horizontal error of about g σ_bg T² / 2).
+        let span = self.sensor_align.span_s(t_s);
+        let gyro_term = 9.8 * self.si.gyro_bias_init_rad_s * span * span * 0.5;
+        let yaw = ((2.0 * sigma_v.max(0.01)).hypot(gyro_term) / dv).max(0.5 * PI / 180.0);
+        self.mounting_sigma_rad = Vector3::new(tilt, tilt, course_sigma.hypot(yaw));
+        let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
+        let (dlat, dlon, dh) = super::state::ned_to_dlla(lla, &(v * dt));
+        let lla =
+            Lla::new(lla.lat_rad() + dlat, lla.lon_rad() + dlon, lla.alt_m() + dh).unwrap_or(*lla);
+        let st = NominalState::new(t_s, lla, *v, q_nb, self.layout);
+        self.start(
+            st,
+            t_s,
+            Some([
+                fix.sigma_ned_m,
+                (fix.sigma_v_ned_m_s * 2.0).sup(&Vector3::repeat(sigma_v * 2.0)),
+                Vector3::new(tilt, tilt, yaw),
+            ]),
+            HeadingSource::VelocityMatching,
+        );
+        self.correlate_mounting(&c_nb, &Vector3::new(tilt, tilt, yaw), course_sigma);
+        true
+    }
+
+    /// After velocity matching, the attitude error ψ of the sensor (Wahba) is also the error
+    /// of the found mounting: the vehicle attitude (course, flight-path angle, no roll) is
+    /// known to `vehicle_sigma_rad` (side slip, road bank), so `m = −C_bn ψ + ε` and
+    /// `P_mm = C_bn P_ψψ C_nb + diag(ε²)`, `P_mψ = −C_bn P_ψψ`.
+    fn correlate_mounting(
+        &mut self,
+        c_nb: &Matrix3<f64>,
+        sigma_psi: &Vector3<f64>,
+        vehicle_sigma_rad: f64,
+    ) {
+        let Some(k) = self.layout.mounting else {
+            return;
+        };
+        let p_psi = Matrix3::from_diagonal(&sigma_psi.component_mul(sigma_psi));
+        let c_bn = c_nb.transpose();
+        let e = Vector3::new(
+            self.si.initial_tilt_sigma_rad,
+            self.si.initial_tilt_sigma_rad,
+            vehicle_sigma_rad,
+        );
+        let p_mm = c_bn * p_psi * *c_nb + Matrix3::from_diagonal(&e.component_mul(&e));
+        let p_mpsi = -c_bn * p_psi;
+        self.p.fixed_view_mut::<3, 3>(k, k).copy_from(&p_mm);
+        self.p.fixed_view_mut::<3, 3>(k, ATT).copy_from(&p_mpsi);
+        self.p
+            .fixed_view_mut::<3, 3>(ATT, k)
+            .copy_from(&p_mpsi.transpose());
+        if let Some((node, _)) = self.node_pending.as_mut() {
+            node.p_prior = self.p;
+            node.p_post = self.p;
+        }
+    }
+
+    /// The IMU-to-vehicle mounting in use: the configured or found rotation with the
+    /// estimated residual (`C_vs = (I − [m×]) C_bs`), its 1-σ (the mounting states' when
+    /// estimated, else the alignment's), and the nearest axis arrangement.
+    pub fn mounting(&self) -> Mounting {
+        let m = self.state.mounting_rad;
+        let c_vs = (Matrix3::identity() - super::process::skew(&m)) * self.c_bs;
+        let sigma = match self.layout.mounting {
+            Some(k) if self.is_aligned() => diag3(&self.p, k),
+            _ => self.mounting_sigma_rad,
+        };
+        Mounting::from_c_bs(
+            &c_vs,
+            &sigma,
+            self.params.auto_mounting || self.layout.mounting.is_some(),
+        )
+    }
+
+    /// Moves the estimated mounting residual into the mounting rotation, so that the body frame
+    /// the filter navigates is the vehicle frame and its attitude is the vehicle's: with
+    /// `C_b'b = I − [m×]` (the new body frame b' is the estimated vehicle frame),
+    /// `c_b's = C_b'b c_bs`, `C_nb' = C_nb C_b'bᵀ`, body-frame states (biases, lever arm)
+    /// resolved in b', and m = 0. The attitude error ψ (navigation frame) and the mounting
+    /// error are unchanged; the covariance of the body-frame blocks turns with them
+    /// (`P ← T P Tᵀ`). Returns `C_b'b` when it turned anything.
+    fn rebase_mounting(&mut self) -> Option<Matrix3<f64>> {
+        self.layout.mounting?;
+        let m = self.state.mounting_rad;
+        if m == Vector3::zeros() {
+            return None;
+        }
+        let q_b_bp = nalgebra::UnitQuaternion::from_scaled_axis(m);
+        let r: Matrix3<f64> = q_b_bp.inverse().to_rotation_matrix().into_inner();
+        self.c_bs = r * self.c_bs;
+        self.state.q_nb *= q_b_bp;
+        self.state.gyro_bias_rad_s = r * self.state.gyro_bias_rad_s;
+        self.state.accel_bias_m_s2 = r * self.state.accel_bias_m_s2;
+        if self.layout.lever_arm.is_some() {
+            self.state.lever_arm_b_m = r * self.state.lever_arm_b_m;
+        }
+        self.state.mounting_rad = Vector3::zeros();
+        rotate_body_blocks(&mut self.p, &r, &self.layout, true);
+        rotate_body_blocks(&mut self.p, &r, &self.layout, false);
+        Some(r)
     }
 
     /// Propagates the covariance over the accumulated interval.
@@ -601,8 +843,11 @@ impl<const N: usize> GnssIns<N> {
             &self.state.v_ned_m_s,
             &self.sums,
         );
-        let phi = transition(&f, t);
+        let mut phi = transition(&f, t);
         propagate_covariance(&mut self.p, &phi, &self.q_diag, t);
+        if let Some(r) = self.rebase_mounting() {
+            rotate_body_blocks(&mut phi, &r, &self.layout, true);
+        }
         self.f_last = f;
         self.sums = IntervalSums::zero();
         if self.params.smoothing {
@@ -707,9 +952,7 @@ impl<const N: usize> GnssIns<N> {
         }
         if !self.is_aligned() {
             self.align_fix = Some(*m);
-            if let (Some(v), true) = (m.v_ned_m_s, m.velocity_valid()) {
-                self.align.push_fix_velocity(t_valid, v);
-            }
+            self.align_observe(m, t_valid);
             if let Some(t) = self.t_s {
                 self.try_align(t);
             }
@@ -928,6 +1171,7 @@ impl<const N: usize> GnssIns<N> {
     }
 
     fn apply_nhc(&mut self, t_s: f64) -> MeasurementOutcome {
+        self.last_nhc_t = t_s;
         let (snap, delay) = match self.prepare(t_s) {
             Ok(x) => x,
             Err(v) => return MeasurementOutcome::all(MeasurementKind::Nhc, t_s, v, 2, None),
