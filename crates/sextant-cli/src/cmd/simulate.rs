@@ -9,9 +9,9 @@ use sextant_pipeline::simulate::{self, Config, Plan};
 use std::path::PathBuf;
 
 const EXAMPLES: &str = "Examples:
-  sextant simulate examples/car_tunnel.toml -o out/car
+  sextant simulate examples/scenarios/car_tunnel.toml -o out/car
   sextant simulate --motion-def motion_def.csv --imu-grade industrial -o out/md
-  sextant simulate examples/drone_survey.toml -o out/mc --runs 20 --seed 7";
+  sextant simulate examples/scenarios/drone_survey.toml -o out/mc --runs 20 --seed 7";
 
 /// Arguments of `sextant simulate`.
 #[derive(clap::Args, Debug)]

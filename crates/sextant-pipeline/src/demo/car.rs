@@ -1,8 +1,8 @@
 //! The demo's car drive: a simulated drive with a 60 s tunnel, navigated by GNSS alone, by the
 //! GNSS/INS filter and by the filter plus the RTS smoother, and held to stated bounds.
 //!
-//! The scenario is examples/car_tunnel.toml and the filter configuration
-//! examples/ins_car_tunnel.toml, both compiled in. The front end writes them ([`Files`]),
+//! The scenario is examples/scenarios/car_tunnel.toml and the filter configuration
+//! examples/configs/ins_car_tunnel.toml, both compiled in. The front end writes them ([`Files`]),
 //! simulates the scenario into [`Files::sim`], and calls [`navigate`]. The simulator's truth
 //! refers to the GNSS antenna, so the solutions are scored there (`output_point = "antenna"`).
 
@@ -14,10 +14,10 @@ use sextant_io::nav_input::{GnssCsvReader, RecordSource, TruthCsvReader};
 use crate::ins::truth::TruthCursor;
 use crate::ins::{config, ErrorTable, Job, Pose, Report, Source, TrajectoryErrors, Truth};
 
-/// The simulation scenario (examples/car_tunnel.toml).
-pub const SCENARIO_TOML: &str = include_str!("../../../../examples/car_tunnel.toml");
-/// The filter configuration (examples/ins_car_tunnel.toml).
-pub const INS_CONFIG_TOML: &str = include_str!("../../../../examples/ins_car_tunnel.toml");
+/// The simulation scenario (examples/scenarios/car_tunnel.toml).
+pub const SCENARIO_TOML: &str = include_str!("../../../../examples/scenarios/car_tunnel.toml");
+/// The filter configuration (examples/configs/ins_car_tunnel.toml).
+pub const INS_CONFIG_TOML: &str = include_str!("../../../../examples/configs/ins_car_tunnel.toml");
 
 /// GNSS alone: every fix against the truth at its time; the longest gap between fixes, s.
 fn gnss_only(gnss_csv: &Path, truth_csv: &Path) -> anyhow::Result<(ErrorTable, f64)> {

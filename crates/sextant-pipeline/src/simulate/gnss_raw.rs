@@ -27,8 +27,9 @@ pub struct RawPlan {
 
 /// The built-in navigation file: GPS broadcast ephemerides of 2005-04-02 (toe from 2005-04-01
 /// 23:59:44 to 2005-04-03 00:00 GPST; GSI station 0759, RTKLIB test data, BSD-2;
-/// examples/data/07590920.05n).
-pub(super) const DEFAULT_NAV: &str = include_str!("../../../../examples/data/07590920.05n");
+/// examples/scenarios/data/07590920.05n).
+pub(super) const DEFAULT_NAV: &str =
+    include_str!("../../../../examples/scenarios/data/07590920.05n");
 
 /// The `[gnss_raw]` section resolved: the navigation file (relative to `scenario_dir`, or the
 /// built-in one), defaults from [`RawConfig::default`], parameters validated once here.

@@ -24,7 +24,7 @@ pub fn run(keep: Option<&Path>) -> anyhow::Result<()> {
 
 fn navigate(files: &Files) -> anyhow::Result<()> {
     println!(
-        "GNSS/INS: a simulated 347 s car drive with a 60 s tunnel (examples/car_tunnel.toml)\n"
+        "GNSS/INS: a simulated 347 s car drive with a 60 s tunnel (examples/scenarios/car_tunnel.toml)\n"
     );
     files.write_inputs()?;
     simulate::run(&simulate::Args {

@@ -1,7 +1,7 @@
 //! `sextant demo`: the bundled main job. It needs no arguments, no data files and no network:
 //!
 //! 1. [`primer`]: the primer's worked examples (Appendix A.1–A.3) beside its printed values;
-//! 2. [`car`]: a car drive through a 60 s tunnel (examples/car_tunnel.toml, compiled in) is
+//! 2. [`car`]: a car drive through a 60 s tunnel (examples/scenarios/car_tunnel.toml, compiled in) is
 //!    simulated, run through the GNSS/INS filter and the RTS smoother, and scored against the
 //!    simulator's truth next to GNSS alone.
 //!
