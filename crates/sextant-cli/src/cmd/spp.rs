@@ -150,7 +150,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         n += 1;
         progress.tick(n, &epoch.time);
         let row = epoch.row();
-        out.write_row_with_text(&row.values, &[(2, &row.t_utc)])?;
+        out.write_row(&row.values)?;
         if let Some(w) = nmea.as_mut() {
             w.write_all(epoch.nmea_sentences()?.as_bytes())?;
         }
@@ -255,13 +255,15 @@ mod tests {
         assert_eq!(lines.next().unwrap(), SOLUTION_COLUMNS.join(","));
         let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
         assert_eq!(rows.len(), 120);
-        assert_eq!(rows[0][2], "2005-04-01T23:59:47.000Z");
-        assert_eq!(rows[0][23], "1.0");
+        // 2005-04-02 00:00:00 GPST = 2005-04-01 23:59:47 UTC (13 leap seconds), since 1970.
+        assert_eq!(rows[0][0].parse::<f64>().unwrap(), 1_112_400_000.0);
+        assert_eq!(rows[0][3].parse::<f64>().unwrap(), 1_112_399_987.0);
+        assert_eq!(rows[0][24], "1.0");
         // RTKLIB's first fix: -3976219.2244 3382373.3920 3652513.1662.
-        let x: f64 = rows[0][3].parse().unwrap();
+        let x: f64 = rows[0][4].parse().unwrap();
         assert!((x + 3976219.2244).abs() < 1e-3, "{x}");
         // The last five epochs have GDOP > 30: fix 0, NaN position.
-        assert!(rows[115..].iter().all(|r| r[23] == "0.0" && r[3] == "NaN"));
+        assert!(rows[115..].iter().all(|r| r[24] == "0.0" && r[4] == "NaN"));
         let nmea = std::fs::read_to_string(dir.join("out.nmea")).unwrap();
         assert!(nmea.starts_with("$GPGGA,235947.00,3509.65248"), "{nmea}");
         assert!(

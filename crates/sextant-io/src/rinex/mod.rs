@@ -30,7 +30,7 @@ pub use obs::{ObsEpoch, ObsHeader, ObsReader, SatObs};
 pub struct RinexError {
     /// The source name (usually the path).
     pub file: String,
-    /// 1-based line number.
+    /// 1-based line number; 0 when the file could not be opened (no line read yet).
     pub line: u64,
     /// What went wrong.
     pub kind: RinexErrorKind,
@@ -38,18 +38,16 @@ pub struct RinexError {
 
 impl fmt::Display for RinexError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}:{}: {}", self.file, self.line, self.kind)
-    }
-}
-
-impl std::error::Error for RinexError {
-    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
-        match &self.kind {
-            RinexErrorKind::Io(e) => Some(e),
-            _ => None,
+        match self.line {
+            0 => write!(f, "{}: {}", self.file, self.kind),
+            line => write!(f, "{}:{line}: {}", self.file, self.kind),
         }
     }
 }
+
+/// The message already carries the I/O error's text, so it is not also reported as a source
+/// (an error chain printed in full would repeat it).
+impl std::error::Error for RinexError {}
 
 /// What went wrong, without the location.
 #[derive(Debug, thiserror::Error)]

@@ -2,17 +2,22 @@
 //! 1-σ and RAIM columns) and the NMEA 0183 GGA, RMC, GSA and GSV sentences.
 
 use sextant::gnss::spp::{SatStatus, SppSolution};
-use sextant::gnss::time::gps_to_utc;
+use sextant::gnss::time::{gps_to_utc, leap_seconds_at_gps};
 use sextant::gnss::Constellation;
+use sextant_io::export::time::GPS_EPOCH_UNIX_S;
 use sextant_io::nmea_out::{gga, gsa, gsv, rmc, NmeaFix};
 
 use super::{EpochSolution, GpsTime};
 
-/// The solution CSV's columns; `t_utc` (index 2) is text, every other one a number.
-pub const SOLUTION_COLUMNS: [&str; 27] = [
+/// The solution CSV's columns, every one a number. `t_s` is GPST in seconds since 1970-01-01
+/// (CONVENTIONS.md, Time), the time column `sextant ins --gnss` and `sextant convert` read;
+/// `t_gps_week` and `t_gps_s` are the same instant as GPS week and seconds of week, and
+/// `t_utc_s` as UTC seconds since 1970 (GPST − leap seconds).
+pub const SOLUTION_COLUMNS: [&str; 28] = [
+    "t_s",
     "t_gps_week",
     "t_gps_s",
-    "t_utc",
+    "t_utc_s",
     "x_m",
     "y_m",
     "z_m",
@@ -39,13 +44,23 @@ pub const SOLUTION_COLUMNS: [&str; 27] = [
     "n_excluded",
 ];
 
+/// GPST seconds since 1970-01-01 (calendar seconds, no leap seconds) of a GPS time.
+fn gpst_1970_s(t: &GpsTime) -> f64 {
+    GPS_EPOCH_UNIX_S + t.seconds_since_epoch()
+}
+
+/// UTC seconds since 1970-01-01 of a GPS time.
+fn utc_1970_s(t: &GpsTime) -> f64 {
+    gpst_1970_s(t) - f64::from(leap_seconds_at_gps(t))
+}
+
 /// One row of the solution CSV.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SolutionRow {
-    /// The numeric columns of [`SOLUTION_COLUMNS`] without `t_utc`, in order (NaN without a
-    /// fix, except week, seconds, `n_sat` = measurements, `fix` and `n_excluded` = 0).
-    pub values: [f64; 26],
-    /// UTC of the epoch, ISO 8601 with a `Z`.
+    /// The columns of [`SOLUTION_COLUMNS`], in order (NaN without a fix, except the times,
+    /// `n_sat` = measurements, `fix` and `n_excluded` = 0).
+    pub values: [f64; 28],
+    /// UTC of the epoch, ISO 8601 with a `Z`, for display.
     pub t_utc: String,
 }
 
@@ -54,12 +69,14 @@ impl EpochSolution {
     pub fn row(&self) -> SolutionRow {
         let Some(sol) = &self.fix else {
             let t_utc = format!("{}Z", gps_to_utc(&self.time));
-            let mut values = [f64::NAN; 26];
-            values[0] = f64::from(self.time.week());
-            values[1] = self.time.sow();
-            values[12] = self.n_measurements as f64;
-            values[22] = 0.0;
-            values[25] = 0.0;
+            let mut values = [f64::NAN; 28];
+            values[0] = gpst_1970_s(&self.time);
+            values[1] = f64::from(self.time.week());
+            values[2] = self.time.sow();
+            values[3] = utc_1970_s(&self.time);
+            values[14] = self.n_measurements as f64;
+            values[24] = 0.0;
+            values[27] = 0.0;
             return SolutionRow { values, t_utc };
         };
         let p = sol.position;
@@ -68,8 +85,10 @@ impl EpochSolution {
             .unwrap_or(nalgebra::Vector3::repeat(f64::NAN));
         let c = &sol.covariance_ned_m2;
         let values = [
+            gpst_1970_s(&sol.time),
             f64::from(sol.time.week()),
             sol.time.sow(),
+            utc_1970_s(&sol.time),
             p.x(),
             p.y(),
             p.z(),

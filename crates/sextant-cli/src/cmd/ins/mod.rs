@@ -39,7 +39,7 @@ pub struct Args {
     /// Output navigation CSV.
     #[arg(short, long)]
     pub output: PathBuf,
-    /// TOML file of tunables (keys and defaults in docs/ins.md; units in the names).
+    /// TOML file of tunables (keys and defaults in docs/gnss_ins.md; units in the names).
     #[arg(long)]
     pub config: Option<PathBuf>,
     /// Post-process with the RTS smoother: the output is the smoothed solution.

@@ -1,0 +1,189 @@
+//! What a new user meets first: `sextant spp`'s solution chains into `ins --gnss` and
+//! `convert`, a missing input is reported once and plainly, `ins --help` names the document
+//! that holds its keys, and no tracked file names an absolute path to the checkout or the
+//! shared data.
+
+mod common;
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use common::{sextant, stderr_of_failure};
+use sextant_io::nav_input::{GnssCsvReader, RecordSource};
+
+fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../..")
+        .canonicalize()
+        .expect("the checkout")
+}
+
+/// The GSI 0759 fixtures shipped with the RINEX reader's tests.
+fn gsi(name: &str) -> String {
+    repo()
+        .join("crates/sextant-io/tests/data")
+        .join(name)
+        .to_str()
+        .expect("utf-8 path")
+        .to_string()
+}
+
+/// `sextant spp` on GSI 0759 into `dir/pos.csv`, with `extra` options.
+fn spp(dir: &Path, extra: &[&str]) -> PathBuf {
+    let pos = dir.join("pos.csv");
+    let mut args = vec!["spp", "--obs"];
+    let (obs, nav) = (gsi("07590920.05o"), gsi("07590920.05n"));
+    args.extend([
+        obs.as_str(),
+        "--nav",
+        nav.as_str(),
+        "-o",
+        pos.to_str().unwrap(),
+    ]);
+    args.extend(extra);
+    let out = sextant(&args);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    pos
+}
+
+#[test]
+fn spp_solution_is_read_by_the_ins_gnss_reader() {
+    let tmp = tempfile::tempdir().unwrap();
+    let pos = spp(tmp.path(), &[]);
+    let mut reader = GnssCsvReader::open(&pos).expect("ins --gnss accepts the spp CSV");
+    let mut records = Vec::new();
+    while let Some(r) = reader.next_record().expect("every row reads") {
+        records.push(r);
+    }
+    // 120 epochs, the last five without a fix (GDOP > 30): skipped by their `fix` = 0.
+    assert_eq!(records.len(), 115);
+    // 2005-04-02 00:00:00 GPST in seconds since 1970 (CONVENTIONS.md), then 30 s epochs.
+    assert_eq!(records[0].t_s, 1_112_400_000.0);
+    assert_eq!(records[1].t_s - records[0].t_s, 30.0);
+    assert!((records[0].lat_deg - 35.16087).abs() < 1e-4);
+    assert!(records[0].sigma_ned_m.is_some());
+}
+
+#[test]
+fn spp_solution_converts_to_gpx_and_nmea() {
+    let tmp = tempfile::tempdir().unwrap();
+    // Every epoch with a fix (rows without one are convert's own concern).
+    let pos = spp(tmp.path(), &["--max-gdop", "100"]);
+    let gpx = tmp.path().join("pos.gpx");
+    let nmea = tmp.path().join("pos.nmea");
+    for out in [&gpx, &nmea] {
+        let run = sextant(&[
+            "convert",
+            pos.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+        ]);
+        assert!(
+            run.status.success(),
+            "{}",
+            String::from_utf8_lossy(&run.stderr)
+        );
+    }
+    assert_eq!(
+        std::fs::read_to_string(&gpx)
+            .unwrap()
+            .matches("<trkpt")
+            .count(),
+        120
+    );
+    // GPST 00:00:00 is 23:59:47 UTC on 2005-04-01: the UTC stamp comes from `t_s`.
+    let text = std::fs::read_to_string(&nmea).unwrap();
+    assert!(
+        text.starts_with("$GNGGA,235947.00,3509.65")
+            || text.starts_with("$GPGGA,235947.00,3509.65"),
+        "{text:.80}"
+    );
+}
+
+#[test]
+fn a_missing_rinex_file_is_reported_once_without_a_line() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("pos.csv");
+    let nav = gsi("07590920.05n");
+    let err = stderr_of_failure(&[
+        "spp",
+        "--obs",
+        "07590920.05o",
+        "--nav",
+        &nav,
+        "-o",
+        out.to_str().unwrap(),
+    ]);
+    assert!(err.contains("07590920.05o: "), "{err}");
+    assert!(!err.contains(":0:"), "{err}");
+    assert_eq!(err.matches("No such file or directory").count(), 1, "{err}");
+    assert!(!out.exists());
+}
+
+#[test]
+fn ins_help_names_the_document_with_the_keys() {
+    let out = sextant(&["ins", "--help"]);
+    let help = String::from_utf8_lossy(&out.stdout);
+    let docs: Vec<&str> = help
+        .split(|c: char| c.is_whitespace() || "(),;".contains(c))
+        .filter(|w| w.starts_with("docs/") && w.ends_with(".md"))
+        .collect();
+    assert!(!docs.is_empty(), "{help}");
+    for doc in docs {
+        let text =
+            std::fs::read_to_string(repo().join(doc)).unwrap_or_else(|e| panic!("{doc}: {e}"));
+        for key in [
+            "gyro_arw_deg_per_sqrt_hr",
+            "align_min_speed_m_s",
+            "gnss_lever_arm_b_m",
+        ] {
+            assert!(text.contains(key), "{doc} does not list {key}");
+        }
+    }
+}
+
+/// Tracked text files must not name the checkout's or the shared data's absolute path (use
+/// `../shared` from the repository root).
+#[test]
+fn no_tracked_file_names_an_absolute_path() {
+    let root = repo();
+    let listing = Command::new("git")
+        .args(["ls-files", "-z"])
+        .current_dir(&root)
+        .output()
+        .expect("git runs");
+    assert!(listing.status.success(), "git ls-files failed");
+    // The machine's own locations, when they are specific enough not to match a relative
+    // path by accident (at least two components: not "/src").
+    let mut patterns = vec![concat!("/", "work/").to_string()];
+    let here = [Ok(root.clone()), root.join("../shared").canonicalize()];
+    for dir in here.into_iter().flatten() {
+        if dir.components().count() > 2 {
+            patterns.push(format!("{}/", dir.display()));
+        }
+    }
+    let mut offenders = Vec::new();
+    for name in listing.stdout.split(|b| *b == 0).filter(|n| !n.is_empty()) {
+        let name = String::from_utf8_lossy(name);
+        let Ok(bytes) = std::fs::read(root.join(name.as_ref())) else {
+            continue; // deleted in the work tree
+        };
+        let Ok(text) = std::str::from_utf8(&bytes) else {
+            continue; // binary
+        };
+        for (i, line) in text.lines().enumerate() {
+            if let Some(p) = patterns.iter().find(|p| line.contains(p.as_str())) {
+                offenders.push(format!("{name}:{}: names {p}", i + 1));
+            }
+        }
+    }
+    assert!(
+        offenders.is_empty(),
+        "absolute paths in tracked files:\n{}",
+        offenders.join("\n")
+    );
+}
