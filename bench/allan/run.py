@@ -19,6 +19,8 @@ integrated in place), with time and peak memory from `/usr/bin/time -v`.
 Needs numpy, pandas, allantools and cargo (release builds of the CLI and the example are made
 or refreshed here).
 Run from the repository root: python3 bench/allan/run.py [N] [--big]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 import json
 import pathlib

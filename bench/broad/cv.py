@@ -9,6 +9,8 @@ Usage: python3 bench/broad/cv.py [--sextant PATH] [--data DIR] [KEY=VALUE ...]
   acc_noise_deg_sqrt_s=0.3. Several comma-separated values sweep that key:
   acc_lp_tau_s=1,2,3 (one row per value). Prints, per setting, the mean total / heading /
   inclination RMSE (degrees) on A, on B and on all trials, for real time and offline.
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse

@@ -9,6 +9,8 @@ scored with BROAD's metrics (the same scoring as bench/broad/run.py).
 
 Run from the repository root after `cargo build --release -p sextant-cli`:
     python3 bench/broad/mag_calibration.py [--data DIR]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 import argparse
 import os

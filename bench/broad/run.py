@@ -16,6 +16,8 @@ too.
 
 Usage: python3 bench/broad/run.py [--data DIR] [--sextant PATH] [--config ahrs.toml]
                                   [--json OUT.json] [--repeat N]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse

@@ -18,6 +18,8 @@ pass the executable with --kf-gins.
 
 Usage: python3 bench/gnss-ins/kf_gins_speed.py --kf-gins PATH BUILD [BUILD ...]
                                               [--data DIR] [--rounds N] [--self-align]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse

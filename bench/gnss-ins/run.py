@@ -15,6 +15,8 @@ process: files in, file out, the fastest of --repeat runs).
 
 Usage: python3 bench/gnss-ins/run.py [--data DIR] [--sextant PATH] [--config ins.toml]
                                      [--repeat N] [--json OUT.json]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse

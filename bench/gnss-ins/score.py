@@ -11,6 +11,8 @@ latitude), vertical the height difference, attitude errors are wrapped to (-180,
 Metrics: RMS, 95th percentile and maximum of the horizontal error, RMS of the vertical error,
 RMS of roll, pitch and yaw errors, and for each window (GNSS outage) the peak horizontal error
 inside it and the error at its end (the drift).
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import csv

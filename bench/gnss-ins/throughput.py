@@ -11,6 +11,8 @@ Usage: python3 bench/gnss-ins/throughput.py BUILD [BUILD ...] [--data DIR] [--ro
                                             [--config ins.toml] [-- EXTRA sextant ARGS]
 e.g.   git worktree add /tmp/base <rev> && (cd /tmp/base && cargo build --release -p sextant-cli)
        python3 bench/gnss-ins/throughput.py /tmp/base/target/release/sextant target/release/sextant
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse

@@ -13,6 +13,8 @@ alignment and the mounting; the antenna is at the IMU.
 
 Usage: python3 bench/gnss-ins/walk.py [--data DIR] [--sextant PATH] [--window 15] [--period 30]
                                       [--lead 20] [--json OUT.json]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse

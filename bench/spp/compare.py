@@ -5,6 +5,8 @@ usage: compare.py OURS.csv RTKLIB.pos REF_X,REF_Y,REF_Z LABEL [--ours-only]
 Prints one Markdown table row per solution (ours, RTKLIB): epochs, H/V RMS and 95 %, and the
 per-epoch difference ours − RTKLIB (median and max of the 3-D difference), matched by nearest
 time within 0.1 s.
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 import csv
 import sys
