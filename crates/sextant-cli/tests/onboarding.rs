@@ -187,3 +187,115 @@ fn no_tracked_file_names_an_absolute_path() {
         offenders.join("\n")
     );
 }
+
+/// The Rust version the README names is the workspace's `rust-version`, and the install step is
+/// there.
+#[test]
+fn readme_names_the_workspace_rust_version_and_the_install_step() {
+    let root = repo();
+    let cargo = std::fs::read_to_string(root.join("Cargo.toml")).unwrap();
+    let version = cargo
+        .lines()
+        .find_map(|l| l.strip_prefix("rust-version = "))
+        .expect("workspace rust-version")
+        .trim_matches('"');
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    assert!(
+        readme.contains(&format!("Rust {version} or newer")),
+        "README does not name Rust {version}"
+    );
+    assert!(readme.contains("cargo install --path crates/sextant-cli"));
+}
+
+/// Output folders the README's examples write stay out of git.
+#[test]
+fn out_is_ignored() {
+    let status = Command::new("git")
+        .args(["check-ignore", "-q", "out/car/nav.csv"])
+        .current_dir(repo())
+        .status()
+        .expect("git runs");
+    assert!(status.success(), "out/ is not in .gitignore");
+}
+
+/// Every third-party module a script under bench/ or tools/ imports is pinned in
+/// bench/requirements.txt (standard-library modules and the scripts' own siblings aside).
+#[test]
+fn python_imports_are_in_the_requirements() {
+    const STDLIB: &[&str] = &[
+        "argparse",
+        "ast",
+        "bisect",
+        "collections",
+        "concurrent",
+        "contextlib",
+        "csv",
+        "dataclasses",
+        "datetime",
+        "functools",
+        "glob",
+        "gzip",
+        "hashlib",
+        "io",
+        "itertools",
+        "json",
+        "math",
+        "os",
+        "pathlib",
+        "random",
+        "re",
+        "resource",
+        "shutil",
+        "statistics",
+        "struct",
+        "subprocess",
+        "sys",
+        "tempfile",
+        "textwrap",
+        "time",
+        "typing",
+        "urllib",
+        "warnings",
+        "zipfile",
+        "__future__",
+    ];
+    let root = repo();
+    let pinned: Vec<String> = std::fs::read_to_string(root.join("bench/requirements.txt"))
+        .expect("bench/requirements.txt")
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split("==").next().unwrap().trim().to_lowercase())
+        .collect();
+    assert!(pinned.iter().all(|p| !p.is_empty()));
+    let listing = Command::new("git")
+        .args(["ls-files", "bench/*.py", "tools/*.py"])
+        .current_dir(&root)
+        .output()
+        .expect("git runs");
+    let mut missing = Vec::new();
+    for script in String::from_utf8_lossy(&listing.stdout).lines() {
+        let path = root.join(script);
+        let text = std::fs::read_to_string(&path).unwrap();
+        for line in text.lines() {
+            let words: Vec<&str> = line.split_whitespace().collect();
+            let module = match words.as_slice() {
+                ["import", m, ..] | ["from", m, "import", ..] => {
+                    m.split('.').next().unwrap().trim_end_matches(',')
+                }
+                _ => continue,
+            };
+            let sibling = path.with_file_name(format!("{module}.py")).exists();
+            if STDLIB.contains(&module) || sibling || module.is_empty() {
+                continue;
+            }
+            if !pinned.iter().any(|p| p == &module.to_lowercase()) {
+                missing.push(format!("{script}: {module}"));
+            }
+        }
+    }
+    assert!(
+        missing.is_empty(),
+        "not in bench/requirements.txt:\n{}",
+        missing.join("\n")
+    );
+}
