@@ -17,6 +17,8 @@ arm (`--lever-arm-m=0,0,0`, antenna at the IMU); the mounting is found by the fi
 
 Usage: python3 bench/gnss-ins/walk.py [--data DIR] [--sextant PATH] [--window 15] [--period 30]
                                       [--lead 20] [--datasheet] [--json OUT.json]
+
+Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
 import argparse
