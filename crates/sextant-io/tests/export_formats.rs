@@ -1,5 +1,5 @@
-//! GPX / KML / GeoJSON writers: structure, UTC times from GPST, coordinate order, invalid
-//! input rejected. (XSD validation with xmllint and reading back with gpsbabel are in
+//! GPX / KML / GeoJSON writers: structure, UTC times from GPST, coordinate order, heights
+//! above mean sea level in GPX and KML, read back by `track_read`, invalid input rejected. (XSD validation with xmllint and reading back with gpsbabel are in
 //! `.ci/export_test.sh`.)
 
 use sextant_io::export::geojson::write_geojson;
@@ -25,7 +25,9 @@ fn gpx_has_points_with_utc_times() {
     write_gpx(&mut out, "walk <1>", &points()).unwrap();
     let s = String::from_utf8(out).unwrap();
     assert_eq!(s.matches("<trkpt ").count(), 3);
-    assert!(s.contains(r#"<trkpt lat="40.100010000" lon="-88.200000000"><ele>210.5000</ele><time>2024-08-27T17:30:00.250Z</time></trkpt>"#), "{s}");
+    assert!(s.contains(r#"<trkpt lat="40.100010000" lon="-88.200000000"><ele>243.0948</ele><time>2024-08-27T17:30:00.250Z</time></trkpt>"#), "{s}");
+    // h = 210.5 m, N = −32.5948 m (EGM96 near Champaign, IL): H = h − N, and the file says so.
+    assert!(s.contains("<desc>ele: height above mean sea level (EGM96 geoid), m</desc>"));
     assert!(s.contains("<name>walk &lt;1&gt;</name>"));
 }
 
@@ -38,9 +40,12 @@ fn kml_track_pairs_when_and_coord() {
     assert_eq!(s.matches("<gx:coord>").count(), 3);
     assert!(s.contains("<when>2024-08-27T17:30:00.500Z</when>"));
     assert!(
-        s.contains("<gx:coord>-88.200000000 40.100020000 210.5000</gx:coord>"),
-        "lon lat alt order"
+        s.contains("<gx:coord>-88.200000000 40.100020000 243.0948</gx:coord>"),
+        "lon lat alt order, height above mean sea level"
     );
+    assert!(s.contains(
+        "<description>altitudes: height above mean sea level (EGM96 geoid), m</description>"
+    ));
     // Without times: a LineString.
     let mut untimed = points();
     untimed[1].t_gpst_s = None;
@@ -58,6 +63,39 @@ fn geojson_is_lon_lat_alt() {
     assert!(s.contains(r#""name":"a\"b""#));
     assert!(s.contains("[-88.200000000,40.100000000,210.5000]"));
     assert!(s.contains(r#""times":["2024-08-27T17:30:00.000Z","#));
+}
+
+#[test]
+fn tracks_read_back_with_ellipsoidal_heights_and_times() {
+    use sextant_io::export::track_read::{read_geojson, read_gpx, read_kml};
+    type Reader =
+        fn(&str) -> Result<Vec<TrackPoint>, sextant_io::export::track_read::TrackReadError>;
+    let writers: [(&str, Reader); 3] = [
+        ("gpx", read_gpx),
+        ("kml", read_kml),
+        ("geojson", read_geojson),
+    ];
+    for (name, read) in writers {
+        let mut out = vec![];
+        match name {
+            "gpx" => write_gpx(&mut out, "t", &points()).unwrap(),
+            "kml" => write_kml(&mut out, "t", &points()).unwrap(),
+            _ => write_geojson(&mut out, "t", &points()).unwrap(),
+        }
+        let back = read(&String::from_utf8(out).unwrap()).unwrap();
+        assert_eq!(back.len(), 3, "{name}");
+        for (a, b) in points().iter().zip(&back) {
+            assert!((a.lat_deg - b.lat_deg).abs() < 1e-9, "{name}");
+            assert!(
+                (a.alt_m - b.alt_m).abs() < 1e-4,
+                "{name}: {} vs {}",
+                a.alt_m,
+                b.alt_m
+            );
+            let dt = a.t_gpst_s.unwrap() - b.t_gpst_s.unwrap();
+            assert!(dt.abs() < 1e-3, "{name}: time {dt}");
+        }
+    }
 }
 
 #[test]

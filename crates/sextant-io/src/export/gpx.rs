@@ -1,12 +1,16 @@
 //! GPX 1.1 (<https://www.topografix.com/GPX/1/1/>): one `trk` with one `trkseg`; each point
-//! has `lat`, `lon`, `ele` and, when known, `time` (UTC).
+//! has `lat`, `lon`, `ele` and, when known, `time` (UTC). `ele` is elevation above mean sea
+//! level, as GPX defines it; the track's `desc` states the geoid ([`HEIGHT_NOTE`]).
 
 use std::io::Write;
 
 use super::time::{gpst_to_utc, iso8601_utc};
-use super::{check_point, ExportError, TrackPoint};
+use super::{check_point, msl_height, ExportError, TrackPoint};
 
-/// Writes `points` as a GPX 1.1 document with a track named `name` (XML-escaped).
+/// The description of a written track: what its heights are.
+pub const HEIGHT_NOTE: &str = "ele: height above mean sea level (EGM96 geoid), m";
+
+/// Writes `points` as a GPX 1.1 document (`ele` = H = h − N) with a track named `name` (XML-escaped).
 pub fn write_gpx(
     out: &mut impl Write,
     name: &str,
@@ -19,7 +23,7 @@ pub fn write_gpx(
     )?;
     writeln!(
         out,
-        "  <trk>\n    <name>{}</name>\n    <trkseg>",
+        "  <trk>\n    <name>{}</name>\n    <desc>{HEIGHT_NOTE}</desc>\n    <trkseg>",
         xml_escape(name)
     )?;
     for (i, p) in points.iter().enumerate() {
@@ -27,7 +31,9 @@ pub fn write_gpx(
         write!(
             out,
             r#"      <trkpt lat="{:.9}" lon="{:.9}"><ele>{:.4}</ele>"#,
-            p.lat_deg, p.lon_deg, p.alt_m
+            p.lat_deg,
+            p.lon_deg,
+            msl_height(i, p)?
         )?;
         if let Some(t) = p.t_gpst_s {
             write!(out, "<time>{}</time>", iso8601_utc(gpst_to_utc(t)))?;

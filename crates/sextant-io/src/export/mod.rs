@@ -5,7 +5,10 @@
 //!
 //! All take a slice of [`TrackPoint`]s: WGS84 latitude/longitude in degrees, ellipsoidal
 //! height in metres, and time as seconds since 1970-01-01 **GPST** (see [`time`]), written out
-//! as UTC.
+//! as UTC. GPX and KML mean heights above mean sea level, so their writers write
+//! H = h − N with the EGM96 undulation N ([`sextant::earth::geoid`], primer §2.2.1) and say
+//! so in the file; GeoJSON (RFC 7946 §3.1.1) and ROS keep the ellipsoidal height.
+//! [`track_read`] reads GPX, KML and GeoJSON tracks back, to ellipsoidal heights.
 
 pub mod geojson;
 pub mod gpx;
@@ -13,6 +16,7 @@ pub mod kml;
 pub mod mcap;
 pub mod ros2bag;
 pub mod time;
+pub mod track_read;
 
 /// One point of a track.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -23,7 +27,7 @@ pub struct TrackPoint {
     pub lat_deg: f64,
     /// Longitude, degrees.
     pub lon_deg: f64,
-    /// Height, m.
+    /// Height above the WGS84 ellipsoid, m.
     pub alt_m: f64,
 }
 
@@ -73,4 +77,15 @@ pub(crate) fn check_point(index: usize, p: &TrackPoint) -> Result<(), ExportErro
         }
     }
     Ok(())
+}
+
+/// The height above mean sea level (EGM96) of a point checked by [`check_point`].
+pub(crate) fn msl_height(index: usize, p: &TrackPoint) -> Result<f64, ExportError> {
+    sextant::earth::geoid::msl_height(p.lat_deg.to_radians(), p.lon_deg.to_radians(), p.alt_m)
+        .map_err(|_| ExportError::BadValue {
+            index,
+            what: "lat_deg",
+            value: p.lat_deg,
+            expected: "a latitude and longitude of the EGM96 grid",
+        })
 }
