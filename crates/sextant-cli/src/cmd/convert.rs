@@ -3,14 +3,18 @@
 //! (NMEA, VectorNav ASCII, GPX 1.1, KML 2.2 `gx:Track`, GeoJSON, MCAP and ROS 2 bag
 //! directories), with [`sextant_pipeline::convert`] (which documents the formats).
 //!
-//! Formats come from the extensions or `--from` / `--to`; relative times of a navigation CSV
-//! are made absolute by `--epoch`, untimed VectorNav ASCII IMU messages timed by `--rate-hz`.
+//! Inputs also include RTKLIB `.pos` solutions and GPX, KML and GeoJSON tracks. Formats come
+//! from the extensions or `--from` / `--to`; relative times of a navigation CSV are made
+//! absolute by `--epoch`, untimed VectorNav ASCII IMU messages timed by `--rate-hz`; rows
+//! without a solution are skipped and counted; outputs are replaced only when complete.
 
 use std::path::PathBuf;
 
 use anyhow::Context;
 use sextant_io::export::time::parse_utc;
-use sextant_pipeline::convert::{self as pipeline, InputFormat, OutputFormat};
+use sextant_pipeline::convert::{
+    self as pipeline, GeoidSeparation, InputFormat, OutputFormat, PosHeight,
+};
 
 /// Input formats.
 #[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
@@ -21,6 +25,23 @@ pub enum From {
     SensorCsv,
     /// Navigation CSV.
     NavCsv,
+    /// RTKLIB .pos solution.
+    Pos,
+    /// GPX track (heights above mean sea level).
+    Gpx,
+    /// KML track (heights above mean sea level).
+    Kml,
+    /// GeoJSON track (ellipsoidal heights).
+    Geojson,
+}
+
+/// What the height column of an RTKLIB .pos is measured from.
+#[derive(clap::ValueEnum, Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PosHeights {
+    /// The WGS84 ellipsoid (RTKPOST's default).
+    Ellipsoidal,
+    /// Mean sea level; the EGM96 geoid separation is added.
+    Msl,
 }
 
 /// Output formats.
@@ -68,6 +89,13 @@ pub struct Args {
     /// Sample rate of untimed VectorNav ASCII IMU messages, Hz.
     #[arg(long)]
     pub rate_hz: Option<f64>,
+    /// Height reference of an RTKLIB .pos input.
+    #[arg(long, value_enum, default_value = "ellipsoidal")]
+    pub pos_heights: PosHeights,
+    /// Geoid separation N of `--pos-heights msl`, m, as the receiver states it (default: EGM96
+    /// at each fix).
+    #[arg(long, allow_negative_numbers = true)]
+    pub geoid_separation_m: Option<f64>,
     /// NMEA talker of written sentences (gpsd drops `HE`; use `GN`, `GP` or `IN`).
     #[arg(long, default_value = pipeline::DEFAULT_TALKER)]
     pub talker: String,
@@ -82,6 +110,10 @@ impl std::convert::From<From> for InputFormat {
             From::Raw => InputFormat::Raw,
             From::SensorCsv => InputFormat::SensorCsv,
             From::NavCsv => InputFormat::NavCsv,
+            From::Pos => InputFormat::Pos,
+            From::Gpx => InputFormat::Gpx,
+            From::Kml => InputFormat::Kml,
+            From::Geojson => InputFormat::Geojson,
         }
     }
 }
@@ -105,6 +137,9 @@ impl std::convert::From<To> for OutputFormat {
 
 /// Runs `sextant convert`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
+    if args.geoid_separation_m.is_some() && args.pos_heights != PosHeights::Msl {
+        anyhow::bail!("--geoid-separation-m applies to --pos-heights msl only");
+    }
     let epoch = match &args.epoch {
         Some(e) => Some(parse_utc(e).with_context(|| {
             format!("--epoch `{e}`: expected UTC like 2024-08-27T17:30:00Z or Unix seconds")
@@ -115,7 +150,25 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         Some(f) => f.into(),
         None => pipeline::infer_input(&args.input)?,
     };
-    let input = pipeline::read_input(&args.input, from, args.rate_hz, epoch)?;
+    let opts = pipeline::ReadOptions {
+        rate_hz: args.rate_hz,
+        epoch_utc: epoch,
+        pos_heights: match args.pos_heights {
+            PosHeights::Ellipsoidal => PosHeight::Ellipsoidal,
+            PosHeights::Msl => PosHeight::AboveSeaLevel(
+                args.geoid_separation_m
+                    .map_or(GeoidSeparation::Egm96, GeoidSeparation::ConstantM),
+            ),
+        },
+    };
+    let input = pipeline::read_input(&args.input, from, &opts)?;
+    if input.unsolved > 0 {
+        eprintln!(
+            "{}: skipped {} rows without a solution (empty or NaN time or position)",
+            args.input.display(),
+            input.unsolved
+        );
+    }
     if let Some(raw) = &input.raw {
         let c = raw.counters;
         eprintln!(

@@ -9,7 +9,7 @@ use std::path::Path;
 use anyhow::Context;
 use nalgebra::Vector3;
 use sextant_io::export::time::{
-    gpst_from_week_tow, unix_from_civil, utc_to_gpst, Civil, GPS_EPOCH_UNIX_S,
+    gpst_from_week_tow, gpst_to_utc, unix_from_civil, utc_to_gpst, Civil, GPS_EPOCH_UNIX_S,
 };
 use sextant_io::nmea::{self, Sentence};
 use sextant_io::sensor_csv::SensorSample;
@@ -17,7 +17,7 @@ use sextant_io::stream::{decode, Counters, Message, Splitter};
 use sextant_io::ubx::UbxMessage;
 use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket};
 
-use super::{v3, NavPoint, UT_PER_GAUSS};
+use super::{v3, NavPoint, ABSOLUTE_T_S, UT_PER_GAUSS};
 
 /// What a raw log yields.
 #[derive(Debug, Default)]
@@ -82,7 +82,10 @@ impl Extractor {
 
     /// Call at the end: moves the positions of the best source present (INS, VectorNav GNSS,
     /// UBX NAV-PVT, NMEA GGA, NMEA RMC, VectorNav binary timed by startup time only) into `out`.
+    /// NMEA GGA fixes get the speed and course (and the date) of the RMC of the same time.
     pub fn finish(&mut self, out: &mut RawContent) {
+        let (gga, rmc) = self.by_source.split_at_mut(SRC_RMC);
+        merge_rmc(&mut gga[SRC_GGA], &rmc[0]);
         if let Some(best) = self.by_source.iter_mut().find(|v| !v.is_empty()) {
             out.points.append(best);
         }
@@ -240,6 +243,33 @@ impl Extractor {
                 }
             }
             _ => {}
+        }
+    }
+}
+
+/// Gives each GGA fix the horizontal velocity of the RMC sentence with the same UTC time of
+/// day (within 1 ms; both lists in log order) and, for a GGA seen before any date (its time
+/// is UTC seconds of day), the RMC's absolute time. RMC has no vertical speed: down velocity
+/// is 0.
+fn merge_rmc(gga: &mut [NavPoint], rmc: &[NavPoint]) {
+    let day = |t: f64| {
+        let utc = if t >= ABSOLUTE_T_S { gpst_to_utc(t) } else { t };
+        utc.rem_euclid(86_400.0)
+    };
+    let mut j = 0;
+    for g in gga {
+        let found = (j..rmc.len().min(j + 4)).find(|&k| {
+            let d = (day(rmc[k].t_s) - day(g.t_s)).abs();
+            d < 1e-3 || d > 86_400.0 - 1e-3
+        });
+        let Some(k) = found else { continue };
+        j = k + 1;
+        let r = &rmc[k];
+        if g.vel_ned_m_s.is_none() {
+            g.vel_ned_m_s = r.vel_ned_m_s;
+        }
+        if g.t_s < ABSOLUTE_T_S && r.t_s >= ABSOLUTE_T_S {
+            g.t_s = r.t_s;
         }
     }
 }

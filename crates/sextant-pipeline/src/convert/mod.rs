@@ -4,13 +4,24 @@
 //! `sensor_msgs/Imu` and `nav_msgs/Odometry`).
 //!
 //! Formats come from the extensions ([`infer_input`], [`infer_output`]: `.csv`, `.nmea`,
-//! `.vna`, `.vnb`, `.ubx`, `.gpx`, `.kml`, `.geojson`, `.mcap`, a path ending in `/` for a
-//! ROS 2 bag directory; anything else is read as a raw log) or are given.
+//! `.vna`, `.vnb`, `.ubx`, `.pos`, `.gpx`, `.kml`, `.geojson`, `.mcap`, a path ending in `/`
+//! for a ROS 2 bag directory; anything else is read as a raw log) or are given.
 //!
-//! **Navigation CSV**: `t_s` (or `t_ns`), `lat_deg`, `lon_deg`, `alt_m` (ellipsoidal), optional
-//! `vel_n_m_s, vel_e_m_s, vel_d_m_s`, `yaw_deg, pitch_deg, roll_deg`, and optional `t_utc_s`.
-//! A `t_s` ≥ 10⁸ is absolute: seconds since 1970-01-01 in GPS time; a `t_utc_s` column gives
-//! UTC instead; otherwise an epoch (UTC Unix seconds of t_s = 0) is added to `t_s`.
+//! **Navigation CSV**: the schema of `ins` output ([`crate::ins::output::COLUMNS`]): `t_s` (or
+//! `t_ns`), `lat_deg`, `lon_deg`, `alt_m` (ellipsoidal), optional `vn_m_s, ve_m_s, vd_m_s` and
+//! `roll_deg, pitch_deg, yaw_deg`, and optional `t_utc_s`; other columns are ignored, and the
+//! older `vel_n_m_s, vel_e_m_s, vel_d_m_s` are still read. A `t_s` ≥ 10⁸ is absolute: seconds
+//! since 1970-01-01 in GPS time; a `t_utc_s` column gives UTC instead; otherwise an epoch (UTC
+//! Unix seconds of t_s = 0) is added to `t_s`. Rows without a solution (an empty or NaN time,
+//! latitude, longitude or height, as `ins` writes before alignment) are skipped and counted
+//! ([`Input::unsolved`]).
+//!
+//! **Heights**: GPX and KML carry heights above mean sea level (EGM96), converted from and to
+//! the ellipsoidal heights used everywhere else by `sextant_io::export`; an RTKLIB `.pos` is
+//! read as ellipsoidal unless [`ReadOptions::pos_heights`] says otherwise.
+//!
+//! **Outputs** are written atomically: into a temporary file in the target's folder, renamed
+//! over the target only when complete, so a failed run leaves an existing file as it was.
 //!
 //! **From raw logs** ([`Extractor`]): IMU samples (VectorNav YMR/QMR/MAR/IMU/ACC/GYR/MAG,
 //! binary common and IMU groups, UBX ESF-MEAS) become sensor samples (rad/s, m/s², µT; times
@@ -18,8 +29,10 @@
 //! untimed ASCII messages). Positions (VectorNav INS/GPS/ISL, binary INS/GNSS/common, NMEA GGA
 //! (RMC if no GGA), UBX NAV-PVT) become navigation points ([`NavPoint`]) with GPS time.
 
+mod atomic;
 mod extract;
 mod read;
+mod read_nav;
 mod ros;
 mod write;
 
@@ -30,7 +43,10 @@ use sextant_io::sensor_csv::SensorSample;
 use sextant_io::stream::Counters;
 
 pub use extract::{read_raw, Extractor, RawContent};
-pub use read::{infer_input, infer_output, read_input};
+pub use read::{infer_input, infer_output, read_input, ReadOptions};
+/// The EGM96 geoid (primer §2.2.1) behind the sea-level heights of GPX, KML and NMEA.
+pub use sextant::earth::geoid::{ellipsoidal_height, msl_height, undulation};
+pub use sextant_io::nav_input::{GeoidSeparation, PosHeight};
 pub use write::{point_utc, vn_ins_line, write_nmea_point, write_output, Output, WriteReport};
 
 /// Gauss → µT.
@@ -51,6 +67,29 @@ pub enum InputFormat {
     SensorCsv,
     /// Navigation CSV.
     NavCsv,
+    /// RTKLIB `.pos` solution.
+    Pos,
+    /// GPX 1.0/1.1 track, route or waypoints.
+    Gpx,
+    /// KML 2.2 `gx:Track` or `coordinates`.
+    Kml,
+    /// GeoJSON LineString, MultiLineString or Point.
+    Geojson,
+}
+
+impl InputFormat {
+    /// What the format is, for messages.
+    pub fn describe(self) -> &'static str {
+        match self {
+            InputFormat::Raw => "a raw device log (VectorNav ASCII/binary, UBX, NMEA)",
+            InputFormat::SensorCsv => "a sensor CSV (IMU samples)",
+            InputFormat::NavCsv => "a navigation CSV",
+            InputFormat::Pos => "an RTKLIB .pos solution",
+            InputFormat::Gpx => "a GPX track",
+            InputFormat::Kml => "a KML track",
+            InputFormat::Geojson => "a GeoJSON track",
+        }
+    }
 }
 
 /// Output formats.
@@ -111,12 +150,16 @@ pub struct RawStats {
 pub struct Input {
     /// The file read.
     pub path: PathBuf,
+    /// The format it was read as.
+    pub format: Option<InputFormat>,
     /// IMU samples.
     pub samples: Vec<SensorSample>,
     /// Navigation points.
     pub points: Vec<NavPoint>,
     /// Decoding statistics, for a raw log.
     pub raw: Option<RawStats>,
+    /// Rows without a solution (no finite time or position) that were skipped.
+    pub unsolved: u64,
 }
 
 /// `[x, y, z]` as a vector.

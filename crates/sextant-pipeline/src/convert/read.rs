@@ -1,82 +1,62 @@
-//! Input detection and the readers of `convert`: a raw log, a sensor CSV, a navigation CSV.
+//! Input detection and the readers of `convert`: a raw log, a sensor CSV, and the
+//! navigation inputs of [`super::read_nav`].
 
 use std::fs::File;
 use std::io::Read;
 use std::path::Path;
 
 use anyhow::{bail, Context};
-use sextant_io::export::time::utc_to_gpst;
+use sextant_io::nav_input::PosHeight;
 use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
 
-use super::{ext, read_raw, Input, InputFormat, NavPoint, OutputFormat, RawStats, ABSOLUTE_T_S};
+use super::read_nav::{read_nav_csv, read_pos, read_track, NavRead, Track};
+use super::{ext, read_raw, Input, InputFormat, OutputFormat, RawStats};
 
-/// Reads `path` as `format`: a raw log (untimed VectorNav ASCII IMU messages timed at
-/// `rate_hz`), a sensor CSV, or a navigation CSV (relative times made absolute by
-/// `epoch_utc`, UTC Unix seconds of t = 0, when given).
-pub fn read_input(
-    path: &Path,
-    format: InputFormat,
-    rate_hz: Option<f64>,
-    epoch_utc: Option<f64>,
-) -> anyhow::Result<Input> {
-    let (samples, points, raw) = match format {
+/// How `convert` reads its input.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ReadOptions {
+    /// Sample rate of untimed VectorNav ASCII IMU messages, Hz (they are dropped without).
+    pub rate_hz: Option<f64>,
+    /// UTC Unix seconds of t = 0, to make a navigation CSV's relative times absolute.
+    pub epoch_utc: Option<f64>,
+    /// What the height column of an RTKLIB `.pos` is measured from.
+    pub pos_heights: PosHeight,
+}
+
+/// Reads `path` as `format`; see the module documentation of [`super`].
+pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyhow::Result<Input> {
+    let mut input = Input {
+        path: path.to_path_buf(),
+        format: Some(format),
+        ..Default::default()
+    };
+    let nav = match format {
         InputFormat::Raw => {
-            let raw = read_raw(path, rate_hz)?;
-            let stats = RawStats {
+            let raw = read_raw(path, opts.rate_hz)?;
+            input.raw = Some(RawStats {
                 counters: raw.counters,
                 undecoded: raw.undecoded,
                 untimed_dropped: raw.untimed_dropped,
-            };
-            (raw.samples, raw.points, Some(stats))
+            });
+            input.samples = raw.samples;
+            NavRead {
+                points: raw.points,
+                unsolved: 0,
+            }
         }
-        InputFormat::SensorCsv => (read_sensor_csv(path)?, vec![], None),
-        InputFormat::NavCsv => (vec![], read_nav_csv(path, epoch_utc)?, None),
+        InputFormat::SensorCsv => {
+            input.samples = read_sensor_csv(path)?;
+            NavRead::default()
+        }
+        InputFormat::NavCsv => read_nav_csv(path, opts.epoch_utc)?,
+        InputFormat::Pos => read_pos(path, opts.pos_heights)?,
+        InputFormat::Gpx => read_track(path, Track::Gpx)?,
+        InputFormat::Kml => read_track(path, Track::Kml)?,
+        InputFormat::Geojson => read_track(path, Track::Geojson)?,
     };
-    Ok(Input {
-        path: path.to_path_buf(),
-        samples,
-        points,
-        raw,
-    })
-}
-
-fn read_nav_csv(path: &Path, epoch_utc: Option<f64>) -> anyhow::Result<Vec<NavPoint>> {
-    let mut r = SensorCsvReader::open(path)?;
-    let s = r.schema();
-    let col = |n: &str| s.extra_index(n);
-    let (Some(lat), Some(lon), Some(alt)) = (col("lat_deg"), col("lon_deg"), col("alt_m")) else {
-        bail!(
-            "{}: a navigation CSV needs columns lat_deg, lon_deg and alt_m",
-            path.display()
-        );
-    };
-    let vel = [col("vel_n_m_s"), col("vel_e_m_s"), col("vel_d_m_s")];
-    let ypr = [col("yaw_deg"), col("pitch_deg"), col("roll_deg")];
-    let t_utc = col("t_utc_s");
-    let mut points = vec![];
-    let mut sample = SensorSample::default();
-    while r.read_sample(&mut sample)? {
-        let e = &sample.extras;
-        let three = |c: [Option<usize>; 3]| -> Option<[f64; 3]> {
-            let v = [e[c[0]?], e[c[1]?], e[c[2]?]];
-            v.iter().all(|x| x.is_finite()).then_some(v)
-        };
-        let t_s = match (t_utc, epoch_utc) {
-            (Some(i), _) => utc_to_gpst(e[i]),
-            (None, _) if sample.t_s >= ABSOLUTE_T_S => sample.t_s,
-            (None, Some(ep)) => utc_to_gpst(ep + sample.t_s),
-            (None, None) => sample.t_s,
-        };
-        points.push(NavPoint {
-            t_s,
-            lat_deg: e[lat],
-            lon_deg: e[lon],
-            alt_m: e[alt],
-            vel_ned_m_s: three(vel),
-            ypr_deg: three(ypr),
-        });
-    }
-    Ok(points)
+    input.points = nav.points;
+    input.unsolved = nav.unsolved;
+    Ok(input)
 }
 
 fn read_sensor_csv(path: &Path) -> anyhow::Result<Vec<SensorSample>> {
@@ -93,10 +73,16 @@ fn read_sensor_csv(path: &Path) -> anyhow::Result<Vec<SensorSample>> {
 }
 
 /// The input format of `path`: a `.csv` with a `lat_deg` column is a navigation CSV, another
-/// `.csv` a sensor CSV, anything else a raw log.
+/// `.csv` a sensor CSV; `.pos`, `.gpx`, `.kml`, `.geojson` (or `.json`) are what they say;
+/// anything else (`.nmea`, `.ubx`, `.vna`, `.vnb`, `.bin`, …) a raw log.
 pub fn infer_input(path: &Path) -> anyhow::Result<InputFormat> {
-    if ext(path) != "csv" {
-        return Ok(InputFormat::Raw);
+    match ext(path).as_str() {
+        "csv" => {}
+        "pos" => return Ok(InputFormat::Pos),
+        "gpx" => return Ok(InputFormat::Gpx),
+        "kml" => return Ok(InputFormat::Kml),
+        "geojson" | "json" => return Ok(InputFormat::Geojson),
+        _ => return Ok(InputFormat::Raw),
     }
     let mut head = String::new();
     File::open(path)
@@ -151,10 +137,13 @@ mod tests {
     }
 
     #[test]
-    fn non_csv_inputs_are_raw_logs() {
-        assert_eq!(
-            infer_input(Path::new("missing.ubx")).unwrap(),
-            InputFormat::Raw
-        );
+    fn input_format_from_the_extension() {
+        let f = |p: &str| infer_input(Path::new(p)).unwrap();
+        assert_eq!(f("missing.ubx"), InputFormat::Raw);
+        assert_eq!(f("missing.nmea"), InputFormat::Raw);
+        assert_eq!(f("missing.pos"), InputFormat::Pos);
+        assert_eq!(f("missing.GPX"), InputFormat::Gpx);
+        assert_eq!(f("missing.kml"), InputFormat::Kml);
+        assert_eq!(f("missing.geojson"), InputFormat::Geojson);
     }
 }

@@ -3,9 +3,9 @@
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{bail, Context};
+use anyhow::bail;
 use nalgebra::Vector3;
 use sextant_io::export::mcap::McapWriter;
 use sextant_io::export::ros2bag::Ros2BagWriter;
@@ -17,9 +17,18 @@ use sextant_io::vectornav::ascii::{Ins, Mar};
 use sextant_io::vectornav::binary::{CommonGroup, ImuGroup};
 use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket, Checksum};
 
+use super::atomic::{write_dir, write_file};
 use super::ros::write_ros_messages;
 use super::{
-    Input, NavPoint, OutputFormat, ABSOLUTE_T_S, DEFAULT_TALKER, DEFAULT_TRACK_NAME, UT_PER_GAUSS,
+    Input, InputFormat, NavPoint, OutputFormat, ABSOLUTE_T_S, DEFAULT_TALKER, DEFAULT_TRACK_NAME,
+    UT_PER_GAUSS,
+};
+
+/// The columns of a written navigation CSV: time, position, velocity and attitude of the
+/// navigation schema ([`crate::ins::output::COLUMNS`]).
+const NAV_COLUMNS: [&str; 10] = {
+    let c = crate::ins::output::COLUMNS;
+    [c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9]]
 };
 
 /// Where and how `convert` writes.
@@ -159,12 +168,6 @@ pub fn vn_ins_line(p: &NavPoint) -> String {
     .to_line(Checksum::Xor8)
 }
 
-fn create(path: &Path) -> anyhow::Result<BufWriter<File>> {
-    Ok(BufWriter::new(
-        File::create(path).with_context(|| format!("creating {}", path.display()))?,
-    ))
-}
-
 fn track(points: &[NavPoint], epoch: Option<f64>) -> anyhow::Result<Vec<TrackPoint>> {
     points
         .iter()
@@ -184,58 +187,65 @@ fn track(points: &[NavPoint], epoch: Option<f64>) -> anyhow::Result<Vec<TrackPoi
         .collect()
 }
 
-/// Writes `input` as `to` says.
+/// Why `input` has no position to write, naming the format it was read as.
+fn no_positions(input: &Input, to: OutputFormat) -> anyhow::Error {
+    let read_as = input.format.map_or("the input", InputFormat::describe);
+    let why = match input.format {
+        _ if input.unsolved > 0 => format!(
+            "all {} rows lack a solution (empty or NaN t_s, lat_deg, lon_deg or alt_m, as `sextant ins` writes before alignment)",
+            input.unsolved
+        ),
+        Some(InputFormat::Raw) => "it holds no position messages (NMEA GGA/RMC, UBX NAV-PVT, VectorNav INS/GPS/ISL or binary INS/GNSS); pass --from for another format".into(),
+        Some(InputFormat::SensorCsv) => "a sensor CSV holds IMU samples only (a navigation CSV needs lat_deg, lon_deg, alt_m)".into(),
+        _ => "it holds no points".into(),
+    };
+    anyhow::anyhow!(
+        "{}: read as {read_as}: no navigation positions to write as {to:?}: {why}",
+        input.path.display()
+    )
+}
+
+/// Writes `input` as `to` says, atomically (see [`super::atomic`]).
 pub fn write_output(input: &Input, to: &Output) -> anyhow::Result<WriteReport> {
     let mut report = WriteReport::default();
-    let need_points = || -> anyhow::Result<()> {
-        if input.points.is_empty() {
-            bail!(
-                "{}: no navigation positions to write as {:?}",
-                input.path.display(),
-                to.format
-            );
-        }
-        Ok(())
-    };
+    let name = to.path.display().to_string();
+    let need_points = matches!(
+        to.format,
+        OutputFormat::NavCsv
+            | OutputFormat::Nmea
+            | OutputFormat::Gpx
+            | OutputFormat::Kml
+            | OutputFormat::Geojson
+    );
+    if need_points && input.points.is_empty() {
+        return Err(no_positions(input, to.format));
+    }
     match to.format {
-        OutputFormat::SensorCsv => report.skipped = write_sensor_csv(&to.path, &input.samples)?,
-        OutputFormat::NavCsv => {
-            need_points()?;
-            let cols = [
-                "t_s",
-                "lat_deg",
-                "lon_deg",
-                "alt_m",
-                "vel_n_m_s",
-                "vel_e_m_s",
-                "vel_d_m_s",
-                "yaw_deg",
-                "pitch_deg",
-                "roll_deg",
-            ];
-            let mut w = NumericCsvWriter::create(&to.path, &cols)?;
+        OutputFormat::SensorCsv => {
+            report.skipped =
+                write_file(&to.path, |out| write_sensor_csv(out, &name, &input.samples))?
+        }
+        OutputFormat::NavCsv => write_file(&to.path, |out| {
+            let mut w = NumericCsvWriter::new(out, name.as_str(), &NAV_COLUMNS)?;
             for p in &input.points {
                 let v = p.vel_ned_m_s.unwrap_or([f64::NAN; 3]);
                 let a = p.ypr_deg.unwrap_or([f64::NAN; 3]);
                 w.write_row(&[
-                    p.t_s, p.lat_deg, p.lon_deg, p.alt_m, v[0], v[1], v[2], a[0], a[1], a[2],
+                    p.t_s, p.lat_deg, p.lon_deg, p.alt_m, v[0], v[1], v[2], a[2], a[1], a[0],
                 ])?;
             }
-            w.flush()?;
-        }
-        OutputFormat::Nmea => {
-            need_points()?;
-            let mut out = create(&to.path)?;
+            Ok(w.flush()?)
+        })?,
+        OutputFormat::Nmea => write_file(&to.path, |mut out| {
             let mut s = String::new();
             for p in &input.points {
                 s.clear();
                 write_nmea_point(&mut s, &to.talker, p, point_utc(p, to.epoch_utc)?)?;
                 out.write_all(s.as_bytes())?;
             }
-            out.flush()?;
-        }
-        OutputFormat::VnAscii => {
-            let mut out = create(&to.path)?;
+            Ok(out.flush()?)
+        })?,
+        OutputFormat::VnAscii => write_file(&to.path, |mut out| {
             if input.points.is_empty() {
                 for s in &input.samples {
                     let line = AsciiMessage::Async(AsyncMessage::Mar(Mar {
@@ -252,67 +262,77 @@ pub fn write_output(input: &Input, to: &Output) -> anyhow::Result<WriteReport> {
                     out.write_all(vn_ins_line(&NavPoint { t_s: t, ..*p }).as_bytes())?;
                 }
             }
-            out.flush()?;
-        }
-        OutputFormat::VnBinary => {
-            let mut out = create(&to.path)?;
-            let mut buf = vec![];
-            for s in &input.samples {
-                if !(s.t_s.is_finite() && s.t_s >= 0.0) {
-                    bail!(
-                        "time {} s cannot be a VectorNav TimeStartup (needs t ≥ 0)",
-                        s.t_s
-                    );
-                }
-                let to32 = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
-                let p = BinaryPacket {
-                    common: CommonGroup {
-                        time_startup_ns: Some((s.t_s * 1e9).round() as u64),
-                        angular_rate_rad_s: s.gyr_rad_s.map(to32),
-                        accel_m_s2: s.acc_m_s2.map(to32),
-                        ..Default::default()
-                    },
-                    imu: ImuGroup {
-                        mag_gauss: s.mag_ut.map(|m| to32(m / UT_PER_GAUSS)),
-                        ..Default::default()
-                    },
-                    ..Default::default()
-                };
-                buf.clear();
-                p.write(&mut buf)?;
-                out.write_all(&buf)?;
-            }
-            out.flush()?;
-        }
-        OutputFormat::Mcap => {
-            let mut w = McapWriter::new(create(&to.path)?)?;
+            Ok(out.flush()?)
+        })?,
+        OutputFormat::VnBinary => write_file(&to.path, |out| write_vn_binary(out, &input.samples))?,
+        OutputFormat::Mcap => write_file(&to.path, |out| {
+            let mut w = McapWriter::new(out)?;
             write_ros_messages(&mut w, &input.samples, &input.points, to.epoch_utc)?;
-            w.finish()?;
-        }
+            w.finish()?; // writes the footer and flushes
+            Ok(())
+        })?,
         OutputFormat::Ros2bag => {
-            let mut bag = Ros2BagWriter::create(&to.path)?;
-            write_ros_messages(bag.mcap(), &input.samples, &input.points, to.epoch_utc)?;
-            let stats = bag.finish()?;
+            let stats = write_dir(&to.path, |dir| {
+                let mut bag = Ros2BagWriter::create(dir)?;
+                write_ros_messages(bag.mcap(), &input.samples, &input.points, to.epoch_utc)?;
+                Ok(bag.finish()?)
+            })?;
             report.ros2bag = Some((stats.imu.count, stats.odom.count));
         }
         OutputFormat::Gpx | OutputFormat::Kml | OutputFormat::Geojson => {
-            need_points()?;
             let t = track(&input.points, to.epoch_utc)?;
-            let mut out = create(&to.path)?;
-            match to.format {
-                OutputFormat::Gpx => gpx::write_gpx(&mut out, &to.name, &t)?,
-                OutputFormat::Kml => kml::write_kml(&mut out, &to.name, &t)?,
-                _ => geojson::write_geojson(&mut out, &to.name, &t)?,
-            }
-            out.flush()?;
+            write_file(&to.path, |mut out| {
+                match to.format {
+                    OutputFormat::Gpx => gpx::write_gpx(&mut out, &to.name, &t)?,
+                    OutputFormat::Kml => kml::write_kml(&mut out, &to.name, &t)?,
+                    _ => geojson::write_geojson(&mut out, &to.name, &t)?,
+                }
+                Ok(out.flush()?)
+            })?
         }
     }
     Ok(report)
 }
 
+/// Writes the samples as VectorNav binary packets (common group: TimeStartup, rates,
+/// acceleration; IMU group: magnetic field).
+fn write_vn_binary(mut out: BufWriter<File>, samples: &[SensorSample]) -> anyhow::Result<()> {
+    let mut buf = vec![];
+    for s in samples {
+        if !(s.t_s.is_finite() && s.t_s >= 0.0) {
+            bail!(
+                "time {} s cannot be a VectorNav TimeStartup (needs t ≥ 0)",
+                s.t_s
+            );
+        }
+        let to32 = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
+        let p = BinaryPacket {
+            common: CommonGroup {
+                time_startup_ns: Some((s.t_s * 1e9).round() as u64),
+                angular_rate_rad_s: s.gyr_rad_s.map(to32),
+                accel_m_s2: s.acc_m_s2.map(to32),
+                ..Default::default()
+            },
+            imu: ImuGroup {
+                mag_gauss: s.mag_ut.map(|m| to32(m / UT_PER_GAUSS)),
+                ..Default::default()
+            },
+            ..Default::default()
+        };
+        buf.clear();
+        p.write(&mut buf)?;
+        out.write_all(&buf)?;
+    }
+    Ok(out.flush()?)
+}
+
 /// Writes the samples with the sensors of the first one, in time order; returns how many
 /// were skipped (other sensors than the first, or going back in time).
-fn write_sensor_csv(path: &Path, samples: &[SensorSample]) -> anyhow::Result<u64> {
+fn write_sensor_csv(
+    out: BufWriter<File>,
+    name: &str,
+    samples: &[SensorSample],
+) -> anyhow::Result<u64> {
     let Some(first) = samples.first() else {
         bail!("no IMU samples to write as sensor CSV (try --to nav-csv)");
     };
@@ -322,7 +342,7 @@ fn write_sensor_csv(path: &Path, samples: &[SensorSample]) -> anyhow::Result<u64
         mag: first.mag_ut.map(|_| Default::default()),
         extras: vec![],
     };
-    let mut w = SensorCsvWriter::create(path, layout)?;
+    let mut w = SensorCsvWriter::new(out, name, layout)?;
     let mut skipped = 0u64;
     let mut last_t = f64::NEG_INFINITY;
     for s in samples {
