@@ -3,8 +3,10 @@
 //! - GPX 1.1: every `trkpt` (or, without any, every `rtept`, then every `wpt`) with its `lat`
 //!   and `lon` attributes and optional `ele` and `time` children. GPX's `ele` is elevation
 //!   above mean sea level (the GPX 1.1 schema: "Elevation (in meters) of the point").
-//! - KML 2.2: each `gx:Track` as its `when` / `gx:coord` (`lon lat alt`) pairs, or, without a
-//!   `gx:Track`, each `coordinates` list (`lon,lat[,alt]` tuples) untimed. KML altitudes are
+//! - KML 2.2: each `gx:Track` as its `when` / `gx:coord` (`lon lat alt`) pairs; without a
+//!   `gx:Track`, the Placemarks of one `Point` with a `TimeStamp` `when` (gpsbabel's track
+//!   points); without those, the `coordinates` (`lon,lat[,alt]` tuples) of each `LineString`
+//!   (or of any element) untimed. KML altitudes are
 //!   above mean sea level (OGC 07-147r2, `altitudeMode` absolute).
 //! - GeoJSON (RFC 7946): the `LineString`, `MultiLineString` or `Point` geometries of a
 //!   FeatureCollection, Feature or bare geometry, `[lon, lat, alt]`; times from a Feature's
@@ -291,12 +293,42 @@ pub fn read_kml(text: &str) -> Result<Vec<TrackPoint>, TrackReadError> {
         }
     }
     if tracks.is_empty() {
-        for c in elements(text, "coordinates", 0, text.len()) {
-            for tuple in cdata(c.content).split_whitespace() {
-                let p = lon_lat_alt(text, c.start, "coordinates", tuple, &[','])?;
-                pts.push(above_ellipsoid(text, c.start, "coordinates", p)?);
+        pts = kml_timed_points(text)?;
+    }
+    if pts.is_empty() {
+        let lines = elements(text, "LineString", 0, text.len());
+        let within: Vec<(usize, usize)> = if lines.is_empty() {
+            vec![(0, text.len())]
+        } else {
+            lines.iter().map(|l| l.range).collect()
+        };
+        for (a, b) in within {
+            for c in elements(text, "coordinates", a, b) {
+                for tuple in cdata(c.content).split_whitespace() {
+                    let p = lon_lat_alt(text, c.start, "coordinates", tuple, &[','])?;
+                    pts.push(above_ellipsoid(text, c.start, "coordinates", p)?);
+                }
             }
         }
+    }
+    Ok(pts)
+}
+
+/// The Placemarks of a KML that hold one `Point` and one `when` (as gpsbabel writes a track's
+/// points), as timed points.
+fn kml_timed_points(text: &str) -> Result<Vec<TrackPoint>, TrackReadError> {
+    let mut pts = vec![];
+    for pm in elements(text, "Placemark", 0, text.len()) {
+        let (a, b) = pm.range;
+        let (whens, points) = (elements(text, "when", a, b), elements(text, "Point", a, b));
+        let ([w], [pt]) = (&whens[..], &points[..]) else {
+            continue;
+        };
+        let coords = elements(text, "coordinates", pt.range.0, pt.range.1);
+        let Some(c) = coords.first() else { continue };
+        let mut p = lon_lat_alt(text, c.start, "coordinates", cdata(c.content), &[','])?;
+        p.t_gpst_s = Some(time(text, w.start, "when", cdata(w.content))?);
+        pts.push(above_ellipsoid(text, c.start, "coordinates", p)?);
     }
     Ok(pts)
 }
@@ -412,6 +444,10 @@ mod tests {
             (l.len(), l[1].alt_m, l[1].t_gpst_s),
             (2, n(47.3, 8.6), None)
         );
+        let g = "<kml><Placemark><TimeStamp><when>2024-08-27T17:30:00Z</when></TimeStamp><Point><coordinates>8.5,47.25,410</coordinates></Point></Placemark>\n<Placemark><LineString><coordinates>8.5,47.25,410 8.6,47.3,1</coordinates></LineString></Placemark></kml>";
+        let p = read_kml(g).unwrap();
+        assert_eq!(p.len(), 1, "timed points before the line");
+        assert!(p[0].t_gpst_s.is_some());
         let e = read_kml("<kml>\n<coordinates>8.5</coordinates></kml>").unwrap_err();
         assert_eq!((e.line, e.field.as_str()), (2, "coordinates"), "{e}");
     }
