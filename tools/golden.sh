@@ -75,6 +75,7 @@ cases=(
   "spp|\$S spp --obs $GSI/07590920.05o --nav $GSI/07590920.05n -o pos.csv --nmea pos.nmea"
   "dgps|\$S spp --obs $GSI/07590920.05o --nav $GSI/30400920.05n --base $GSI/30400920.05o --base-pos -3978241.958,3382840.234,3649900.853 -o dgps.csv"
   "convert_ubx|\$S convert $WALK/gnss_1730.ubx -o walk.gpx && \$S convert $WALK/gnss_1730.ubx -o walk.csv && \$S convert $WALK/gnss_1730.ubx -o walk.kml"
+  "convert_tracks|\$S convert $WALK/gnss_1730.ubx -o walk.gpx && \$S convert walk.gpx -o walk_from_gpx.csv && \$S convert $WALK/gnss_1730_sf.pos -o pos.kml --pos-heights msl --geoid-separation-m -21.387"
   "convert_nav|\$S simulate $REPO_DIR/examples/car_tunnel.toml -o car --seed 1 && \$S convert car/truth.csv -o nav.nmea --talker GN --epoch 2024-08-27T17:30:00Z && \$S convert car/truth.csv -o nav.geojson && \$S convert car/truth.csv -o nav.mcap && \$S convert car/imu.csv -o imu.vnb --to vn-binary"
   "live_replay|\$S live -i file:$WALK/gnss_1730.ubx -o nmea=live.nmea"
   "demo|\$S demo"
