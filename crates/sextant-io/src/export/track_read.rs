@@ -99,9 +99,9 @@ fn elements<'a>(text: &'a str, name: &str, from: usize, to: usize) -> Vec<Elemen
             break;
         };
         let attrs = &text[after..gt];
-        if attrs.ends_with('/') {
+        if let Some(attrs) = attrs.strip_suffix('/') {
             out.push(Element {
-                attrs: &attrs[..attrs.len() - 1],
+                attrs,
                 start: s,
                 content: "",
                 range: (gt + 1, gt + 1),

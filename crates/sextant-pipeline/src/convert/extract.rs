@@ -260,7 +260,7 @@ fn merge_rmc(gga: &mut [NavPoint], rmc: &[NavPoint]) {
     for g in gga {
         let found = (j..rmc.len().min(j + 4)).find(|&k| {
             let d = (day(rmc[k].t_s) - day(g.t_s)).abs();
-            d < 1e-3 || d > 86_400.0 - 1e-3
+            !(1e-3..=86_400.0 - 1e-3).contains(&d)
         });
         let Some(k) = found else { continue };
         j = k + 1;

@@ -49,7 +49,7 @@ pub(crate) fn read_nav_csv(path: &Path, epoch_utc: Option<f64>) -> anyhow::Resul
             path.display()
         );
     };
-    let find3 = |names: [&str; 3]| names.map(|n| col(n));
+    let find3 = |names: [&str; 3]| names.map(col);
     let mut vel = find3(velocity_columns());
     if vel.iter().all(Option::is_none) {
         vel = find3(OLD_VELOCITY_COLUMNS);
