@@ -322,3 +322,29 @@ fn rtklib_pos_and_old_velocity_names_are_read() {
     assert_eq!(v, [1.5, -2.5, 0.25]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn epoch_stamps_imu_messages_in_utc() {
+    let dir = scratch("epoch");
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, SCENARIO).unwrap();
+    let sim = dir.join("sim");
+    stdout_of(&["simulate", s(&scenario), "-o", s(&sim)]);
+    let bag = dir.join("bag");
+    let imu = sim.join("imu.csv");
+    convert(&[s(&imu), "-o", s(&bag), "--to", "ros2bag", "--epoch", EPOCH]);
+    let meta = std::fs::read_to_string(bag.join("metadata.yaml")).unwrap();
+    let start: f64 = meta
+        .split("nanoseconds_since_epoch: ")
+        .nth(1)
+        .and_then(|t| t.split_whitespace().next())
+        .and_then(|t| t.parse().ok())
+        .unwrap_or_else(|| panic!("no starting time in\n{meta}"));
+    // 2024-08-27T17:30:00Z is Unix 1 724 779 800 s; the first sample is within 1 s of it.
+    let t0 = start * 1e-9 - 1_724_779_800.0;
+    assert!(
+        (0.0..1.0).contains(&t0),
+        "first /imu stamp {t0} s after the epoch"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

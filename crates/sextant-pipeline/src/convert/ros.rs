@@ -25,6 +25,7 @@ fn ros_orientation(ypr_deg: [f64; 3]) -> ([f64; 4], nalgebra::Matrix3<f64>) {
 }
 
 /// Writes the IMU samples on `/imu` and the positions on `/odom` (ENU about the first one).
+/// With `epoch` (UTC Unix seconds of t = 0) relative times of both are stamped in UTC.
 pub(crate) fn write_ros_messages<W: Write + std::io::Seek>(
     w: &mut McapWriter<W>,
     samples: &[SensorSample],
@@ -36,8 +37,13 @@ pub(crate) fn write_ros_messages<W: Write + std::io::Seek>(
         bail!("nothing to write to MCAP: no IMU samples and no positions");
     }
     for s in samples {
+        // Sensor-clock times become UTC with the epoch, as the positions' times do.
+        let t_s = match epoch {
+            Some(e) if s.t_s < ABSOLUTE_T_S => e + s.t_s,
+            _ => s.t_s,
+        };
         w.write_imu(&ImuMsg {
-            t_s: s.t_s,
+            t_s,
             orientation_xyzw: None,
             angular_velocity_rad_s: frd_to_flu(s.gyr_rad_s.map_or([0.0; 3], Into::into)),
             linear_acceleration_m_s2: frd_to_flu(s.acc_m_s2.map_or([0.0; 3], Into::into)),
