@@ -11,8 +11,8 @@ use super::plot::{log_log_chart, plot_err, plot_kind, PlotKind};
 use anyhow::{bail, Context, Result};
 use plotters::prelude::*;
 use sextant_pipeline::allan::{
-    self, AllanColumn, AllanConfig, AllanPlot, CurveTable, DeviationKind, DEFAULT_CONFIDENCE,
-    DEFAULT_KIND, DEFAULT_PER_DECADE,
+    self, AllanColumn, AllanConfig, AllanPanel, AllanPlot, CurveTable, DeviationKind,
+    DEFAULT_CONFIDENCE, DEFAULT_KIND, DEFAULT_PER_DECADE,
 };
 
 /// Arguments of `sextant allan`.
@@ -238,17 +238,15 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
 }
 
 fn plot_curves(path: &Path, plot: &AllanPlot, kind: Kind) -> Result<()> {
+    // One 1000 × 500 panel per quantity, stacked.
+    let size = (1000, 500 * plot.panels.len().max(1) as u32);
     match plot_kind(path)? {
         PlotKind::Png => draw_allan(
-            BitMapBackend::new(path, (1000, 700)).into_drawing_area(),
+            BitMapBackend::new(path, size).into_drawing_area(),
             plot,
             kind,
         ),
-        PlotKind::Svg => draw_allan(
-            SVGBackend::new(path, (1000, 700)).into_drawing_area(),
-            plot,
-            kind,
-        ),
+        PlotKind::Svg => draw_allan(SVGBackend::new(path, size).into_drawing_area(), plot, kind),
     }
 }
 
@@ -260,14 +258,37 @@ fn draw_allan<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    let areas = root.split_evenly((plot.panels.len().max(1), 1));
+    for (area, panel) in areas.iter().zip(&plot.panels) {
+        draw_panel(area, panel, kind)?;
+    }
+    root.present().map_err(plot_err)?;
+    Ok(())
+}
+
+/// One quantity's columns on log-log axes labelled with their unit.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &AllanPanel,
+    kind: Kind,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let caption = format!("{}: {}", kind.title(), panel.quantity);
+    let y_desc = if panel.unit.is_empty() {
+        "σ(τ) [column unit]".to_string()
+    } else {
+        format!("σ(τ) [{}]", panel.unit)
+    };
     let (mut chart, text) = log_log_chart(
-        &root,
-        kind.title(),
-        ("τ [s]", "σ(τ) [input unit]"),
-        plot.tau_range_s,
-        plot.deviation_range,
+        area,
+        &caption,
+        ("τ [s]", &y_desc),
+        panel.tau_range_s,
+        panel.deviation_range,
     )?;
-    for (i, s) in plot.series.iter().enumerate() {
+    for (i, s) in panel.series.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
         chart
             .draw_series(std::iter::once(Polygon::new(
@@ -310,6 +331,5 @@ where
             .draw()
             .map_err(plot_err)?;
     }
-    root.present().map_err(plot_err)?;
     Ok(())
 }

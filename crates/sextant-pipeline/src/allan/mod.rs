@@ -17,8 +17,9 @@ use sextant::sensors::allan::{identify_noise, PhaseRecord};
 
 use crate::progress::Progress;
 use crate::series::{read_columns, read_schema, triad_column_names, Column, ColumnKind};
+use sextant_io::sensor_csv::{SensorSchema, SensorUnit, Triad};
 
-pub use plot::{AllanPlot, AllanPlotSeries};
+pub use plot::{AllanPanel, AllanPlot, AllanPlotSeries};
 pub use sextant::sensors::allan::{
     AllanCurve, DeviationKind, FittedLine, ImuNoiseConfig, NoiseTerms, TauGrid,
 };
@@ -102,11 +103,67 @@ pub fn column_suffix(kind: DeviationKind) -> &'static str {
     }
 }
 
+/// The unit a column is written in, and the factor from the library unit (rad/s, m/s², µT) to
+/// it: a deviation in the library unit times `per_library` is the deviation in the column's
+/// unit (the Allan family is linear in the data's scale, NIST SP 1065 eq. 11).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ColumnUnit {
+    /// The unit as a person writes it: `rad/s`, `deg/s`, `m/s²`, `g`, `mg`, `µT`, …, or empty
+    /// for an extra column (kept in its own unit).
+    pub label: &'static str,
+    /// Column-unit value of one library unit.
+    pub per_library: f64,
+}
+
+impl ColumnUnit {
+    /// The unit of header column `name` of `schema` (library unit for time and extras).
+    fn of(schema: &SensorSchema, name: &str) -> Self {
+        fn triad<U: SensorUnit>(
+            schema: &SensorSchema,
+            triad: &Option<Triad<U>>,
+            name: &str,
+        ) -> Option<U> {
+            triad
+                .as_ref()
+                .filter(|t| t.columns.iter().any(|&c| schema.columns[c] == name))
+                .map(|t| t.unit)
+        }
+        fn of_unit<U: SensorUnit>(unit: U) -> ColumnUnit {
+            let label = match unit.suffix() {
+                "rad_s" => "rad/s",
+                "deg_s" => "deg/s",
+                "m_s2" => "m/s²",
+                "uT" => "µT",
+                other => other,
+            };
+            ColumnUnit {
+                label,
+                per_library: unit.to_file(1.0),
+            }
+        }
+        if let Some(u) = triad(schema, &schema.gyr, name) {
+            return of_unit(u);
+        }
+        if let Some(u) = triad(schema, &schema.acc, name) {
+            return of_unit(u);
+        }
+        if let Some(u) = triad(schema, &schema.mag, name) {
+            return of_unit(u);
+        }
+        ColumnUnit {
+            label: "",
+            per_library: 1.0,
+        }
+    }
+}
+
 /// The columns a run will analyse, checked against the file's header.
 #[derive(Debug, Clone)]
 pub struct Selection {
     /// The column names, in output order.
     pub columns: Vec<String>,
+    /// Each column's unit, in the same order.
+    pub units: Vec<ColumnUnit>,
     /// The header's time column.
     time_column: String,
 }
@@ -135,8 +192,10 @@ pub fn select(config: &AllanConfig) -> Result<Selection> {
             schema.columns.join(", ")
         );
     }
+    let units = columns.iter().map(|c| ColumnUnit::of(&schema, c)).collect();
     Ok(Selection {
         columns,
+        units,
         time_column: schema.columns[schema.time.0].clone(),
     })
 }
@@ -148,7 +207,9 @@ pub struct AllanColumn {
     pub name: String,
     /// What it measures.
     pub quantity: Quantity,
-    /// The deviation with its confidence band.
+    /// The unit the column is written in (the curve table and plot are in it).
+    pub unit: ColumnUnit,
+    /// The deviation with its confidence band, in the library unit (rad/s, m/s², µT).
     pub curve: AllanCurve,
     /// The identified noise terms (overlapping Allan deviation only).
     pub terms: Option<NoiseTerms>,
@@ -192,7 +253,13 @@ pub fn run(
         })?,
     };
     let columns = analyse_all(
-        selection.columns.into_iter().zip(data).collect(),
+        selection
+            .columns
+            .into_iter()
+            .zip(selection.units)
+            .zip(data)
+            .map(|((name, unit), column)| (name, unit, column))
+            .collect(),
         tau0_s,
         config,
         analyse,
@@ -206,7 +273,7 @@ pub fn run(
 /// Analyses every column (integrated in place, no copy) on up to as many threads as there are
 /// cores and columns, reporting each finished column; results in the input order.
 fn analyse_all(
-    columns: Vec<(String, Column)>,
+    columns: Vec<(String, ColumnUnit, Column)>,
     tau0_s: f64,
     config: &AllanConfig,
     progress: &dyn Progress,
@@ -221,9 +288,10 @@ fn analyse_all(
         n as u64,
     );
     let grid = config.grid();
-    let mut groups: Vec<Vec<(usize, String, Column)>> = (0..workers).map(|_| Vec::new()).collect();
-    for (i, (name, column)) in columns.into_iter().enumerate() {
-        groups[i % workers].push((i, name, column));
+    let mut groups: Vec<Vec<(usize, String, ColumnUnit, Column)>> =
+        (0..workers).map(|_| Vec::new()).collect();
+    for (i, (name, unit, column)) in columns.into_iter().enumerate() {
+        groups[i % workers].push((i, name, unit, column));
     }
     let mut done: Vec<(usize, Result<AllanColumn>)> = std::thread::scope(|scope| {
         let handles: Vec<_> = groups
@@ -233,8 +301,8 @@ fn analyse_all(
                 scope.spawn(move || {
                     group
                         .into_iter()
-                        .map(|(i, name, column)| {
-                            let r = analyse(name, column, tau0_s, grid, config);
+                        .map(|(i, name, unit, column)| {
+                            let r = analyse(name, unit, column, tau0_s, grid, config);
                             progress.advance(1);
                             (i, r)
                         })
@@ -258,6 +326,7 @@ fn analyse_all(
 /// One column: integrate in place, the curve, and (Allan deviation) the noise terms.
 fn analyse(
     name: String,
+    unit: ColumnUnit,
     column: Column,
     tau0_s: f64,
     grid: &TauGrid,
@@ -278,6 +347,7 @@ fn analyse(
     Ok(AllanColumn {
         name,
         quantity,
+        unit,
         curve,
         terms,
     })
@@ -372,7 +442,10 @@ mod tests {
         }
         assert!(result.noise_config().to_toml().contains("gyro"));
         let plot = result.plot_data().unwrap();
-        assert_eq!(plot.series.len(), 3);
-        assert!(plot.series[0].band.len() > plot.series[0].curve.len());
+        assert_eq!(plot.panels.len(), 1);
+        assert_eq!(plot.panels[0].unit, "rad/s");
+        let series = &plot.panels[0].series;
+        assert_eq!(series.len(), 3);
+        assert!(series[0].band.len() > series[0].curve.len());
     }
 }

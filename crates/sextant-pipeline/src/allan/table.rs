@@ -19,7 +19,8 @@ pub struct CurveRow {
     pub cells: Vec<Option<Band>>,
 }
 
-/// Every curve of a run on the union of their τ points (by averaging factor).
+/// Every curve of a run on the union of their τ points (by averaging factor), each column's
+/// deviations in that column's own unit ([`super::ColumnUnit`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CurveTable {
     /// `tau_s`, then `<column>_<kind>`, `<column>_<kind>_lo`, `<column>_<kind>_hi` per column.
@@ -35,10 +36,11 @@ impl AllanResult {
         let mut rows: BTreeMap<usize, Vec<Option<Band>>> = BTreeMap::new();
         let mut taus: BTreeMap<usize, f64> = BTreeMap::new();
         for (i, column) in self.columns.iter().enumerate() {
+            let k = column.unit.per_library;
             for p in &column.curve.points {
                 taus.insert(p.m, p.tau_s);
                 rows.entry(p.m).or_insert_with(|| vec![None; n])[i] =
-                    Some((p.deviation, p.deviation_lo, p.deviation_hi));
+                    Some((k * p.deviation, k * p.deviation_lo, k * p.deviation_hi));
             }
         }
         let k = column_suffix(self.kind);
