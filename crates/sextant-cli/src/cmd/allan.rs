@@ -187,11 +187,17 @@ fn report_text(column: &AllanColumn) -> String {
     for (key, l) in column.fitted_lines() {
         let _ = writeln!(
             s,
-            "  {key}: slope {:+.1} fitted on τ = {:.3e} … {:.3e} s ({} points)",
-            l.slope, l.tau_min_s, l.tau_max_s, l.n_points
+            "  {key}: slope {:+.1} fitted on τ = {:.3e} … {:.3e} s ({} points, EDF {:.1}; \
+             SI value {:.4e}, interval {:.4e} … {:.4e})",
+            l.slope, l.tau_min_s, l.tau_max_s, l.n_points, l.edf, l.value, l.value_lo, l.value_hi
         );
     }
     if let Some(b) = column.terms.and_then(|t| t.bias_instability) {
+        let _ = writeln!(
+            s,
+            "  bias_instability: curve minimum at τ = {:.3e} s",
+            b.tau_s
+        );
         if !b.is_interior_minimum {
             let _ = writeln!(
                 s,
@@ -208,6 +214,7 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
     m.insert("n_samples".into(), curve.n_samples.into());
     m.insert("n_nan".into(), curve.n_nan.into());
     m.insert("tau0_s".into(), curve.tau0_s.into());
+    m.insert("unit".into(), column.unit.label.into());
     for (key, value) in column.datasheet() {
         m.insert(
             key.into(),
@@ -219,8 +226,11 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
         fits.insert(
             key.into(),
             serde_json::json!({
-                "slope": l.slope, "deviation_at_1s": l.coefficient, "value_si": l.value,
-                "tau_min_s": l.tau_min_s, "tau_max_s": l.tau_max_s, "n_points": l.n_points,
+                "slope": l.slope,
+                "deviation_at_1s": l.coefficient * column.unit.per_library,
+                "value_si": l.value, "value_si_lo": l.value_lo, "value_si_hi": l.value_hi,
+                "edf": l.edf, "tau_min_s": l.tau_min_s, "tau_max_s": l.tau_max_s,
+                "n_points": l.n_points,
             }),
         );
     }
@@ -228,7 +238,9 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
         fits.insert(
             "bias_instability".into(),
             serde_json::json!({
-                "value_si": b.value, "deviation_min": b.deviation_min, "tau_s": b.tau_s,
+                "value_si": b.value,
+                "deviation_min": b.deviation_min * column.unit.per_library,
+                "tau_min_s": b.tau_s, "tau_max_s": b.tau_s, "tau_s": b.tau_s,
                 "is_interior_minimum": b.is_interior_minimum,
             }),
         );

@@ -1,7 +1,9 @@
 //! AHRS parameters of a run: the filter's defaults ([`Params::default`]), overridden by a TOML
 //! file (keys carry their units; angles in degrees, converted to radians here), then by the
 //! WMM2025 declination at a given place and date, then by an explicit declination. The
-//! magnetometer calibration (hard iron in µT, soft-iron matrix) is part of the same file.
+//! magnetometer calibration (hard iron in µT, soft-iron matrix) is part of the same file, and
+//! so may be the `[imu.noise]` table of `sextant allan --noise-toml` (its gyro terms set the
+//! gyro noise and bias random walk; the file's own keys override them).
 
 use std::path::Path;
 
@@ -10,6 +12,8 @@ use nalgebra::Vector3;
 use serde::Deserialize;
 use sextant::earth::magnetic::MagneticModel;
 use sextant::fusion::ahrs::Params;
+
+use crate::allan::ImuNoiseSection;
 
 /// Parameter overrides read from TOML; units in the key names, angles in degrees.
 #[derive(Debug, Default, Deserialize)]
@@ -50,6 +54,38 @@ struct Config {
     sensor_latency_s: Option<f64>,
     init_tilt_sigma_deg: Option<f64>,
     init_heading_sigma_deg: Option<f64>,
+    /// `[imu.noise]` as `sextant allan --noise-toml` writes it (docs/calibration.md).
+    imu: Option<ImuNoiseSection>,
+}
+
+impl Config {
+    /// The gyro terms of `[imu.noise]`: the white rate noise is the filter's gyro noise; the
+    /// bias random walk is the rate random walk, or else the drive of a first-order
+    /// Gauss–Markov bias of σ = bias instability and the given correlation time T,
+    /// q = σ·√(2/T) (its stationary σ² = q²T/2).
+    fn apply_noise_table(&self, p: &mut Params, path: &Path) -> anyhow::Result<()> {
+        let Some(table) = self.imu.as_ref().and_then(|i| i.noise.as_ref()) else {
+            return Ok(());
+        };
+        let t = table.to_si().map_err(|e| {
+            anyhow::anyhow!("{}: `imu.noise.{}`: {}", path.display(), e.key, e.problem)
+        })?;
+        if let Some(n) = t.gyro_noise {
+            p.gyr_noise_rad_s_sqrt_hz = n;
+        }
+        match (
+            t.gyro_rate_random_walk,
+            t.gyro_bias_instability,
+            t.gyro_bias_corr_time,
+        ) {
+            (Some(k), _, _) => p.gyr_bias_rw_rad_s_sqrt_s = k,
+            (None, Some(b), Some(tc)) if tc > 0.0 => {
+                p.gyr_bias_rw_rad_s_sqrt_s = b * (2.0 / tc).sqrt()
+            }
+            _ => {}
+        }
+        Ok(())
+    }
 }
 
 impl Config {
@@ -206,6 +242,7 @@ pub fn load_params(
             .with_context(|| format!("reading config {}", path.display()))?;
         let config: Config =
             toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))?;
+        config.apply_noise_table(&mut p, path)?;
         config.apply(&mut p);
     }
     if let Some(site) = wmm {

@@ -7,6 +7,7 @@
 //! ([`PhaseRecord::from_rate_vec`]) and the columns are analysed in parallel on the available
 //! cores.
 
+mod noise_table;
 mod plot;
 mod table;
 
@@ -19,6 +20,7 @@ use crate::progress::Progress;
 use crate::series::{read_columns, read_schema, triad_column_names, Column, ColumnKind};
 use sextant_io::sensor_csv::{SensorSchema, SensorUnit, Triad};
 
+pub use noise_table::{ImuNoiseSection, NoiseKeyError, NoiseTable, NoiseTableToml};
 pub use plot::{AllanPanel, AllanPlot, AllanPlotSeries};
 pub use sextant::sensors::allan::{
     AllanCurve, DeviationKind, FittedLine, ImuNoiseConfig, NoiseTerms, TauGrid,

@@ -220,6 +220,8 @@ pub(super) struct ImuToml {
     pub(super) temp_start_c: Option<f64>,
     pub(super) temp_end_c: Option<f64>,
     pub(super) temp_tau_s: Option<f64>,
+    /// `[imu.noise]`: datasheet noise strings (docs/calibration.md).
+    pub(super) noise: Option<crate::allan::NoiseTableToml>,
 }
 
 #[derive(Debug, Deserialize, Default)]

@@ -12,6 +12,68 @@ use sextant::sim::gnss_pvt::{GnssConfig, MultipathBursts, SkyZone, Spoofing};
 use sextant::sim::imu_model::{ImuErrorModel, ImuGrade};
 use sextant::sim::magnetometer::{Disturbance, MagConfig};
 
+/// The `[imu.noise]` table (docs/calibration.md; what `sextant allan --noise-toml` writes) on
+/// top of the model, for every term whose `[imu]` key is not given (those keys win): noise
+/// densities, Gauss–Markov bias drift of σ = bias instability with the table's correlation
+/// time (else `bias_correlation_time_s`), and rate random walks.
+fn apply_noise_table(
+    m: &mut sextant::sim::imu_model::ImuErrorModel,
+    t: &ImuToml,
+    at: &Located,
+) -> anyhow::Result<()> {
+    use nalgebra::Vector3;
+    use sextant::sim::imu_model::{BiasDrift, TriadErrors};
+    let Some(table) = &t.noise else {
+        return Ok(());
+    };
+    let n = table
+        .to_si()
+        .map_err(|e| at.in_section("imu.noise").bad(e.key, e.problem))?;
+    let default_tau = at.positive("bias_correlation_time_s", t.bias_correlation_time_s, 100.0)?;
+    let set = |triad: &mut TriadErrors,
+               density: Option<f64>,
+               has_density_key: bool,
+               instability: Option<f64>,
+               corr: Option<f64>,
+               has_instability_key: bool,
+               rrw: Option<f64>,
+               has_rrw_key: bool| {
+        if let (Some(d), false) = (density, has_density_key) {
+            triad.noise_density = Vector3::repeat(d);
+        }
+        if let (Some(b), false) = (instability, has_instability_key) {
+            triad.drift = BiasDrift::GaussMarkov {
+                sigma: Vector3::repeat(b),
+                tau_s: corr.filter(|c| *c > 0.0).unwrap_or(default_tau),
+            };
+        }
+        if let (Some(k), false) = (rrw, has_rrw_key) {
+            triad.rate_random_walk = Vector3::repeat(k);
+        }
+    };
+    set(
+        &mut m.gyro,
+        n.gyro_noise,
+        t.arw_deg_per_sqrt_hr.is_some(),
+        n.gyro_bias_instability,
+        n.gyro_bias_corr_time,
+        t.gyro_bias_instability_deg_hr.is_some() || t.gyro_flicker_bias_deg_hr.is_some(),
+        n.gyro_rate_random_walk,
+        t.gyro_rate_random_walk_deg_hr_per_sqrt_hr.is_some(),
+    );
+    set(
+        &mut m.accel,
+        n.accel_noise,
+        t.vrw_m_s_per_sqrt_hr.is_some(),
+        n.accel_bias_instability,
+        n.accel_bias_corr_time,
+        t.accel_bias_instability_mg.is_some() || t.accel_flicker_bias_mg.is_some(),
+        n.accel_rate_random_walk,
+        false,
+    );
+    Ok(())
+}
+
 /// The IMU error model of `grade` (or `ideal`) with the `[imu]` overrides applied.
 pub(super) fn imu_model(grade: &str, t: &ImuToml, at: &Located) -> anyhow::Result<ImuErrorModel> {
     use nalgebra::{Matrix3, Vector3};
@@ -167,6 +229,7 @@ pub(super) fn imu_model(grade: &str, t: &ImuToml, at: &Located) -> anyhow::Resul
         // Sensor axes rotated by (r, p, y) from the body: v_s = C_sb v_b = q_bs⁻¹ v_b.
         m.q_sb = e.to_quat().inverse();
     }
+    apply_noise_table(&mut m, t, at)?;
     m.validate().map_err(|e| at.bad("imu", e))?;
     Ok(m)
 }

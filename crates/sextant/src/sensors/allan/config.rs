@@ -4,6 +4,7 @@ use alloc::string::String;
 use core::fmt::Write;
 
 use super::identify::{AccelDatasheet, GyroDatasheet, NoiseTerms};
+use crate::sensors::units::{G0_M_S2, SQRT_S_PER_SQRT_HOUR};
 
 /// IMU noise configuration for the filters, in datasheet units (keys of `[imu.noise]`).
 ///
@@ -90,37 +91,54 @@ impl ImuNoiseConfig {
         }
     }
 
-    /// The `[imu.noise]` TOML table. Keys carry their units; a term that was not identified is
-    /// written as a comment saying so.
+    /// The `[imu.noise]` TOML table (format: docs/calibration.md): every value a string of a
+    /// number and its unit, as the datasheet parser ([`crate::sensors::quantity`]) reads it;
+    /// a term that was not identified is written as a comment saying so.
     pub fn to_toml(&self) -> String {
         let mut out = String::from(
             "[imu.noise]\n# From overlapping Allan deviation (IEEE 952 terms); worst axis.\n",
         );
         if let Some(g) = &self.gyro {
             let fields = [
-                ("gyro_arw_deg_per_sqrt_hr", g.arw_deg_per_sqrt_hr),
+                // ARW in °/√h is the density in °/s/√Hz times 60 (√h = 60 √s).
                 (
-                    "gyro_bias_instability_deg_per_hr",
+                    "gyro_noise",
+                    g.arw_deg_per_sqrt_hr.map(|v| v / SQRT_S_PER_SQRT_HOUR),
+                    "deg/s/rtHz",
+                ),
+                (
+                    "gyro_bias_instability",
                     g.bias_instability_deg_per_hr,
+                    "deg/h",
                 ),
-                ("gyro_bias_corr_time_s", g.bias_corr_time_s),
+                ("gyro_bias_corr_time", g.bias_corr_time_s, "s"),
                 (
-                    "gyro_rrw_deg_per_hr_per_sqrt_hr",
+                    "gyro_rate_random_walk",
                     g.rrw_deg_per_hr_per_sqrt_hr,
+                    "deg/h/rt-hr",
                 ),
-                ("gyro_quantization_urad", g.quantization_urad),
-                ("gyro_rate_ramp_deg_per_hr2", g.rate_ramp_deg_per_hr2),
+                ("gyro_quantization", g.quantization_urad, "urad"),
+                ("gyro_rate_ramp", g.rate_ramp_deg_per_hr2, "deg/h/h"),
             ];
             write_fields(&mut out, &fields);
         }
         if let Some(a) = &self.accel {
+            let ug = G0_M_S2 * 1e-6;
             let fields = [
-                ("accel_vrw_m_s_per_sqrt_hr", a.vrw_m_s_per_sqrt_hr),
-                ("accel_bias_instability_mg", a.bias_instability_mg),
-                ("accel_bias_corr_time_s", a.bias_corr_time_s),
-                ("accel_rrw_m_s2_per_sqrt_hr", a.rrw_m_s2_per_sqrt_hr),
-                ("accel_quantization_m_s", a.quantization_m_s),
-                ("accel_rate_ramp_m_s3", a.rate_ramp_m_s3),
+                (
+                    "accel_noise",
+                    a.vrw_m_s_per_sqrt_hr.map(|v| v / SQRT_S_PER_SQRT_HOUR / ug),
+                    "ug/rtHz",
+                ),
+                ("accel_bias_instability", a.bias_instability_mg, "mg"),
+                ("accel_bias_corr_time", a.bias_corr_time_s, "s"),
+                (
+                    "accel_rate_random_walk",
+                    a.rrw_m_s2_per_sqrt_hr,
+                    "m/s2/rt-hr",
+                ),
+                ("accel_quantization", a.quantization_m_s, "m/s"),
+                ("accel_rate_ramp", a.rate_ramp_m_s3, "m/s2/s"),
             ];
             write_fields(&mut out, &fields);
         }
@@ -128,11 +146,11 @@ impl ImuNoiseConfig {
     }
 }
 
-fn write_fields(out: &mut String, fields: &[(&str, Option<f64>)]) {
-    for (key, value) in fields {
+fn write_fields(out: &mut String, fields: &[(&str, Option<f64>, &str)]) {
+    for (key, value, unit) in fields {
         // Writing to a String cannot fail.
         let _ = match value {
-            Some(v) if v.is_finite() => writeln!(out, "{key} = {v:?}"),
+            Some(v) if v.is_finite() => writeln!(out, "{key} = \"{v:.6e} {unit}\""),
             _ => writeln!(out, "# {key}: not identified on this record"),
         };
     }

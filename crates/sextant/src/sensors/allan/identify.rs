@@ -3,10 +3,14 @@
 //!
 //! Method: every point gets the log-log slope of a least-squares line through it and its two
 //! neighbours; a point is classed to the nearest of the slopes −1, −½, 0, +½, +1 when within
-//! ±0.2 of it, else left unclassed (transition). For each term the longest run of consecutive
-//! points of its class (at least two; ties to the shorter τ) is fitted with a line of that fixed
-//! slope, `log σ = log C + slope·log τ`, weighting each point by its EDF. The term is read off
-//! the line:
+//! ±0.2 of it, else left unclassed (transition). Each term is searched only in the region of
+//! the curve where its slope belongs: quantization (−1) and white rate noise (−½) left of the
+//! curve's minimum, quantization before the white-noise run when there is one (short τ); rate
+//! random walk (+½) and rate ramp (+1) right of the minimum (long τ). In its region the
+//! longest run of consecutive points of the term's class — at least [`MIN_FIT_POINTS`]; ties
+//! to the shorter τ — is fitted with a line of that fixed slope,
+//! `log σ = log C + slope·log τ`, weighting each point by its EDF; a shorter run identifies
+//! nothing. The term is read off the line:
 //!
 //! | term | slope | read | value |
 //! |---|---|---|---|
@@ -15,12 +19,21 @@
 //! | rate random walk K | +½ | σ(3 s) | `K = C·√3` (unit/√s) |
 //! | rate ramp R | +1 | σ(√2 s) | `R = C·√2` (unit/s) |
 //!
+//! Every fitted term carries a confidence interval at the curve's level from the χ²
+//! distribution with the largest EDF among its points (Greenhall & Riley's EDF, see
+//! [`super::edf_greenhall`]): the points of one curve share their data, so their EDFs do not
+//! add, and at long τ — where the rate random walk lives and few independent spans remain —
+//! the interval is as wide as the best single point says.
+//!
 //! Bias instability is the curve's minimum divided by 0.664 (√(2 ln 2 / π), the flicker-noise
 //! plateau), reported with the τ of the minimum; that τ serves as a first-order Gauss–Markov
 //! correlation time for filter tuning (a heuristic: the GM deviation peaks near 1.9 T_c).
 
-use super::{AllanCurve, AllanError, DeviationKind};
+use super::{confidence, AllanCurve, AllanError, DeviationKind};
 use crate::math::{abs, log10, powf, round, sqrt};
+
+/// The fewest curve points a term is identified from.
+pub const MIN_FIT_POINTS: usize = 4;
 
 const DEG_PER_RAD: f64 = 180.0 / core::f64::consts::PI;
 const STANDARD_GRAVITY_M_S2: f64 = 9.806_65;
@@ -42,8 +55,14 @@ pub struct FittedLine {
     pub tau_min_s: f64,
     /// Largest τ of the points used, s.
     pub tau_max_s: f64,
-    /// Number of curve points used.
+    /// Number of curve points used (at least [`MIN_FIT_POINTS`]).
     pub n_points: usize,
+    /// Lower end of the term's confidence interval (same unit as `value`).
+    pub value_lo: f64,
+    /// Upper end of the term's confidence interval.
+    pub value_hi: f64,
+    /// The EDF the interval is taken from (the largest of the points used).
+    pub edf: f64,
 }
 
 impl FittedLine {
@@ -180,27 +199,6 @@ pub fn identify_noise(curve: &AllanCurve) -> Result<NoiseTerms, AllanError> {
         })
         .collect();
 
-    let fit = |class: i32, read: fn(f64) -> f64| -> Option<FittedLine> {
-        let (start, len) = longest_run(&classes, class)?;
-        let slope = class as f64 / 2.0;
-        let run = start..start + len;
-        let (mut wsum, mut acc) = (0.0, 0.0);
-        for i in run.clone() {
-            let w = pts[i].edf;
-            wsum += w;
-            acc += w * (ls[i] - slope * lt[i]);
-        }
-        let coefficient = powf(10.0, acc / wsum);
-        Some(FittedLine {
-            slope,
-            coefficient,
-            value: read(coefficient),
-            tau_min_s: pts[start].tau_s,
-            tau_max_s: pts[start + len - 1].tau_s,
-            n_points: len,
-        })
-    };
-
     let (imin, pmin) = pts
         .iter()
         .enumerate()
@@ -213,12 +211,47 @@ pub fn identify_noise(curve: &AllanCurve) -> Result<NoiseTerms, AllanError> {
         is_interior_minimum: imin + 1 < pts.len(),
     });
 
+    let fit =
+        |class: i32, region: core::ops::Range<usize>, read: fn(f64) -> f64| -> Option<FittedLine> {
+            let (start, len) = longest_run(&classes, class, region)?;
+            let slope = class as f64 / 2.0;
+            let run = start..start + len;
+            let (mut wsum, mut acc, mut edf) = (0.0, 0.0, 0.0f64);
+            for i in run.clone() {
+                let w = pts[i].edf;
+                wsum += w;
+                acc += w * (ls[i] - slope * lt[i]);
+                edf = edf.max(w);
+            }
+            let coefficient = powf(10.0, acc / wsum);
+            let (lo, hi) = confidence::interval(coefficient, edf, curve.confidence);
+            Some(FittedLine {
+                slope,
+                coefficient,
+                value: read(coefficient),
+                tau_min_s: pts[start].tau_s,
+                tau_max_s: pts[start + len - 1].tau_s,
+                n_points: len,
+                value_lo: read(lo),
+                value_hi: read(hi),
+                edf,
+            })
+        };
+
+    // Short τ: left of the minimum; quantization before the white-noise run. Long τ: right of
+    // the minimum.
+    let white = fit(-1, 0..imin + 1, |c| c);
+    let quantization_end = white.map_or(imin + 1, |w| {
+        pts.iter()
+            .position(|p| p.tau_s >= w.tau_min_s)
+            .map_or(imin + 1, |i| i + 1)
+    });
     Ok(NoiseTerms {
-        quantization: fit(-2, |c| c / sqrt(3.0)),
-        white: fit(-1, |c| c),
+        quantization: fit(-2, 0..quantization_end, |c| c / sqrt(3.0)),
+        white,
         bias_instability,
-        rate_random_walk: fit(1, |c| c * sqrt(3.0)),
-        rate_ramp: fit(2, |c| c * sqrt(2.0)),
+        rate_random_walk: fit(1, imin..pts.len(), |c| c * sqrt(3.0)),
+        rate_ramp: fit(2, imin..pts.len(), |c| c * sqrt(2.0)),
     })
 }
 
@@ -239,10 +272,17 @@ fn regression_slope(x: &[f64], y: &[f64]) -> f64 {
     }
 }
 
-/// `(start, length)` of the longest run (≥ 2) of `class`; ties to the earliest.
-fn longest_run(classes: &[Option<i32>], class: i32) -> Option<(usize, usize)> {
+/// `(start, length)` of the longest run (at least [`MIN_FIT_POINTS`]) of `class` within
+/// `region`; ties to the earliest.
+fn longest_run(
+    classes: &[Option<i32>],
+    class: i32,
+    region: core::ops::Range<usize>,
+) -> Option<(usize, usize)> {
+    let end = region.end.min(classes.len());
+    let classes = &classes[..end];
     let mut best: Option<(usize, usize)> = None;
-    let mut i = 0;
+    let mut i = region.start;
     while i < classes.len() {
         if classes[i] == Some(class) {
             let start = i;
@@ -250,7 +290,7 @@ fn longest_run(classes: &[Option<i32>], class: i32) -> Option<(usize, usize)> {
                 i += 1;
             }
             let len = i - start;
-            if len >= 2 && best.is_none_or(|(_, l)| len > l) {
+            if len >= MIN_FIT_POINTS && best.is_none_or(|(_, l)| len > l) {
                 best = Some((start, len));
             }
         } else {

@@ -38,10 +38,11 @@ mod confidence;
 mod config;
 mod identify;
 
-pub use confidence::{chi_squared_quantile, edf_simple, NoiseExponent};
+pub use confidence::{chi_squared_quantile, edf_greenhall, edf_simple, NoiseExponent};
 pub use config::{ImuNoiseConfig, SensorNoise};
 pub use identify::{
     identify_noise, AccelDatasheet, BiasInstability, FittedLine, GyroDatasheet, NoiseTerms,
+    MIN_FIT_POINTS,
 };
 
 use alloc::vec::Vec;
@@ -440,7 +441,8 @@ impl PhaseRecord {
     }
 
     /// The deviation curve of `kind` over `grid`, with confidence intervals at `confidence`
-    /// (two-sided, e.g. 0.683) from [`edf_simple`] and the χ² distribution.
+    /// (two-sided, e.g. 0.683) from the χ² distribution with the EDF of Greenhall & Riley
+    /// ([`edf_greenhall`]) for the overlapping Allan deviation, [`edf_simple`] for the others.
     pub fn deviation(
         &self,
         kind: DeviationKind,
@@ -463,7 +465,10 @@ impl PhaseRecord {
         let mut points = Vec::with_capacity(raw.len());
         for (idx, &(m, dev, count)) in raw.iter().enumerate() {
             let noise = NoiseExponent::from_slope(kind, local_slope(&raw, idx));
-            let edf = edf_simple(n_phase, m, noise);
+            let edf = match kind {
+                DeviationKind::Overlapping => edf_greenhall(n_phase, m, noise),
+                _ => edf_simple(n_phase, m, noise),
+            };
             let (lo, hi) = confidence::interval(dev, edf, confidence);
             points.push(AllanPoint {
                 tau_s: m as f64 * self.tau0_s,
