@@ -99,14 +99,32 @@ fn datasheet_units_and_toml() {
     let cfg = ImuNoiseConfig::from_axes(&[terms, terms], &[terms]);
     let toml = cfg.to_toml();
     assert!(toml.starts_with("[imu.noise]\n"));
-    let line = toml
-        .lines()
-        .find(|l| l.starts_with("gyro_arw_deg_per_sqrt_hr = "))
-        .unwrap();
-    let v: f64 = line.split(" = ").nth(1).unwrap().parse().unwrap();
-    assert_eq!(v, arw);
-    assert!(toml.contains("accel_bias_instability_mg = "));
-    assert!(toml.contains("gyro_bias_corr_time_s = "));
+    // Values are unit strings the datasheet parser reads back to the same SI value.
+    let value = |key: &str| {
+        let line = toml
+            .lines()
+            .find(|l| l.starts_with(&format!("{key} = \"")))
+            .unwrap_or_else(|| panic!("no {key} in {toml}"));
+        let text = line.split(" = ").nth(1).unwrap().trim_matches('"');
+        sextant::sensors::quantity::parse_quantity(text).unwrap()
+    };
+    match value("gyro_noise") {
+        sextant::sensors::quantity::Quantity::GyroDensity(d) => {
+            let want = terms.white.unwrap().value;
+            assert!((d.si() / want - 1.0).abs() < 1e-6, "{} vs {want}", d.si());
+        }
+        q => panic!("gyro_noise is {q:?}"),
+    }
+    match value("accel_bias_instability") {
+        sextant::sensors::quantity::Quantity::Acceleration { m_s2 } => {
+            assert!((m_s2 / bi_si - 1.0).abs() < 1e-6)
+        }
+        q => panic!("accel_bias_instability is {q:?}"),
+    }
+    assert!(matches!(
+        value("gyro_bias_corr_time"),
+        sextant::sensors::quantity::Quantity::Time { .. }
+    ));
 }
 
 #[test]
@@ -132,11 +150,11 @@ fn worst_axis_and_missing_terms_in_toml() {
         cfg.to_toml(),
         "[imu.noise]\n\
          # From overlapping Allan deviation (IEEE 952 terms); worst axis.\n\
-         gyro_arw_deg_per_sqrt_hr = 0.25\n\
-         gyro_bias_instability_deg_per_hr = 5.0\n\
-         gyro_bias_corr_time_s = 20.0\n\
-         # gyro_rrw_deg_per_hr_per_sqrt_hr: not identified on this record\n\
-         # gyro_quantization_urad: not identified on this record\n\
-         # gyro_rate_ramp_deg_per_hr2: not identified on this record\n"
+         gyro_noise = \"4.166667e-3 deg/s/rtHz\"\n\
+         gyro_bias_instability = \"5.000000e0 deg/h\"\n\
+         gyro_bias_corr_time = \"2.000000e1 s\"\n\
+         # gyro_rate_random_walk: not identified on this record\n\
+         # gyro_quantization: not identified on this record\n\
+         # gyro_rate_ramp: not identified on this record\n"
     );
 }
