@@ -11,8 +11,8 @@ use super::plot::{log_log_chart, plot_err, plot_kind, PlotKind};
 use anyhow::{bail, Context, Result};
 use plotters::prelude::*;
 use sextant_pipeline::allan::{
-    self, AllanColumn, AllanConfig, AllanPlot, CurveTable, DeviationKind, DEFAULT_CONFIDENCE,
-    DEFAULT_KIND, DEFAULT_PER_DECADE,
+    self, AllanColumn, AllanConfig, AllanPanel, AllanPlot, CurveTable, DeviationKind,
+    DEFAULT_CONFIDENCE, DEFAULT_KIND, DEFAULT_PER_DECADE,
 };
 
 /// Arguments of `sextant allan`.
@@ -187,11 +187,17 @@ fn report_text(column: &AllanColumn) -> String {
     for (key, l) in column.fitted_lines() {
         let _ = writeln!(
             s,
-            "  {key}: slope {:+.1} fitted on τ = {:.3e} … {:.3e} s ({} points)",
-            l.slope, l.tau_min_s, l.tau_max_s, l.n_points
+            "  {key}: slope {:+.1} fitted on τ = {:.3e} … {:.3e} s ({} points, EDF {:.1}; \
+             SI value {:.4e}, interval {:.4e} … {:.4e})",
+            l.slope, l.tau_min_s, l.tau_max_s, l.n_points, l.edf, l.value, l.value_lo, l.value_hi
         );
     }
     if let Some(b) = column.terms.and_then(|t| t.bias_instability) {
+        let _ = writeln!(
+            s,
+            "  bias_instability: curve minimum at τ = {:.3e} s",
+            b.tau_s
+        );
         if !b.is_interior_minimum {
             let _ = writeln!(
                 s,
@@ -208,6 +214,7 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
     m.insert("n_samples".into(), curve.n_samples.into());
     m.insert("n_nan".into(), curve.n_nan.into());
     m.insert("tau0_s".into(), curve.tau0_s.into());
+    m.insert("unit".into(), column.unit.label.into());
     for (key, value) in column.datasheet() {
         m.insert(
             key.into(),
@@ -219,8 +226,11 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
         fits.insert(
             key.into(),
             serde_json::json!({
-                "slope": l.slope, "deviation_at_1s": l.coefficient, "value_si": l.value,
-                "tau_min_s": l.tau_min_s, "tau_max_s": l.tau_max_s, "n_points": l.n_points,
+                "slope": l.slope,
+                "deviation_at_1s": l.coefficient * column.unit.per_library,
+                "value_si": l.value, "value_si_lo": l.value_lo, "value_si_hi": l.value_hi,
+                "edf": l.edf, "tau_min_s": l.tau_min_s, "tau_max_s": l.tau_max_s,
+                "n_points": l.n_points,
             }),
         );
     }
@@ -228,7 +238,9 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
         fits.insert(
             "bias_instability".into(),
             serde_json::json!({
-                "value_si": b.value, "deviation_min": b.deviation_min, "tau_s": b.tau_s,
+                "value_si": b.value,
+                "deviation_min": b.deviation_min * column.unit.per_library,
+                "tau_min_s": b.tau_s, "tau_max_s": b.tau_s, "tau_s": b.tau_s,
                 "is_interior_minimum": b.is_interior_minimum,
             }),
         );
@@ -238,17 +250,15 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
 }
 
 fn plot_curves(path: &Path, plot: &AllanPlot, kind: Kind) -> Result<()> {
+    // One 1000 × 500 panel per quantity, stacked.
+    let size = (1000, 500 * plot.panels.len().max(1) as u32);
     match plot_kind(path)? {
         PlotKind::Png => draw_allan(
-            BitMapBackend::new(path, (1000, 700)).into_drawing_area(),
+            BitMapBackend::new(path, size).into_drawing_area(),
             plot,
             kind,
         ),
-        PlotKind::Svg => draw_allan(
-            SVGBackend::new(path, (1000, 700)).into_drawing_area(),
-            plot,
-            kind,
-        ),
+        PlotKind::Svg => draw_allan(SVGBackend::new(path, size).into_drawing_area(), plot, kind),
     }
 }
 
@@ -260,14 +270,37 @@ fn draw_allan<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
+    let areas = root.split_evenly((plot.panels.len().max(1), 1));
+    for (area, panel) in areas.iter().zip(&plot.panels) {
+        draw_panel(area, panel, kind)?;
+    }
+    root.present().map_err(plot_err)?;
+    Ok(())
+}
+
+/// One quantity's columns on log-log axes labelled with their unit.
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    panel: &AllanPanel,
+    kind: Kind,
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let caption = format!("{}: {}", kind.title(), panel.quantity);
+    let y_desc = if panel.unit.is_empty() {
+        "σ(τ) [column unit]".to_string()
+    } else {
+        format!("σ(τ) [{}]", panel.unit)
+    };
     let (mut chart, text) = log_log_chart(
-        &root,
-        kind.title(),
-        ("τ [s]", "σ(τ) [input unit]"),
-        plot.tau_range_s,
-        plot.deviation_range,
+        area,
+        &caption,
+        ("τ [s]", &y_desc),
+        panel.tau_range_s,
+        panel.deviation_range,
     )?;
-    for (i, s) in plot.series.iter().enumerate() {
+    for (i, s) in panel.series.iter().enumerate() {
         let color = Palette99::pick(i).to_rgba();
         chart
             .draw_series(std::iter::once(Polygon::new(
@@ -310,6 +343,5 @@ where
             .draw()
             .map_err(plot_err)?;
     }
-    root.present().map_err(plot_err)?;
     Ok(())
 }
