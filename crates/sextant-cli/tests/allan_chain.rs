@@ -98,6 +98,21 @@ fn simulate_allan_ahrs_and_simulate_chain() {
         &d("ahrs.csv"),
     ]);
 
+    // ins --config reads it as it is: the filter's ARW and VRW are the identified terms.
+    let ins = sextant_pipeline::ins::config::load(Some(&dir.join("noise.toml"))).unwrap();
+    let (ins_arw, ins_vrw) = (
+        ins.params.gyro_arw_deg_per_sqrt_hr,
+        ins.params.accel_vrw_m_s_per_sqrt_hr,
+    );
+    assert!(
+        (ins_arw / ARW_DEG_PER_SQRT_HR - 1.0).abs() < 0.05,
+        "ins ARW {ins_arw}"
+    );
+    assert!(
+        (ins_vrw / VRW_M_S_PER_SQRT_HR - 1.0).abs() < 0.05,
+        "ins VRW {ins_vrw}"
+    );
+
     // simulate reads it inside [imu]: the second log has the same white noise.
     let second = scenario(&dir, "second.toml", "", &table);
     stdout_of(&["simulate", second.to_str().unwrap(), "-o", &d("b")]);

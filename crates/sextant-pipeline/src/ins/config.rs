@@ -9,9 +9,11 @@ use anyhow::{bail, Context};
 use serde::Deserialize;
 use sextant::fusion::ins::{InsParams, MagnetometerUse};
 use sextant::ins::Compensation;
+use sextant::sensors::units::G0_M_S2;
 
 use super::datasheet::{self, Datasheet};
 use super::profile::Profile;
+use crate::allan::{ImuNoiseSection, NoiseTable};
 
 /// Where the output position refers to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
@@ -205,69 +207,35 @@ overlay! {
         accel_bias_instability: String,
         gyro_turn_on_bias: String,
         accel_turn_on_bias: String,
-        imu: ImuTable,
+        imu: ImuNoiseSection,
     }
 }
 
-/// `[imu.noise]` as `sextant allan --noise-toml` writes it (IEEE 952 terms of the worst axis).
-#[derive(Debug, Default, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct ImuTable {
-    noise: Option<AllanNoise>,
-}
-
-/// The Allan-variance noise terms; the filter uses the white noise and the bias instability
-/// with its correlation time (rate random walk, quantization and rate ramp are accepted and
-/// not modelled).
-#[derive(Debug, Default, Clone, Deserialize)]
-#[serde(deny_unknown_fields)]
-struct AllanNoise {
-    gyro_arw_deg_per_sqrt_hr: Option<f64>,
-    gyro_bias_instability_deg_per_hr: Option<f64>,
-    gyro_bias_corr_time_s: Option<f64>,
-    #[allow(dead_code)] // accepted, not modelled
-    gyro_rrw_deg_per_hr_per_sqrt_hr: Option<f64>,
-    #[allow(dead_code)] // accepted, not modelled
-    gyro_quantization_urad: Option<f64>,
-    #[allow(dead_code)] // accepted, not modelled
-    gyro_rate_ramp_deg_per_hr2: Option<f64>,
-    accel_vrw_m_s_per_sqrt_hr: Option<f64>,
-    accel_bias_instability_mg: Option<f64>,
-    accel_bias_corr_time_s: Option<f64>,
-    #[allow(dead_code)] // accepted, not modelled
-    accel_rrw_m_s2_per_sqrt_hr: Option<f64>,
-    #[allow(dead_code)] // accepted, not modelled
-    accel_quantization_m_s: Option<f64>,
-    #[allow(dead_code)] // accepted, not modelled
-    accel_rate_ramp_m_s3: Option<f64>,
-}
-
-impl AllanNoise {
-    fn apply(&self, p: &mut InsParams) {
-        let set = |dst: &mut f64, v: Option<f64>| {
-            if let Some(v) = v {
-                *dst = v;
-            }
-        };
-        set(
-            &mut p.gyro_arw_deg_per_sqrt_hr,
-            self.gyro_arw_deg_per_sqrt_hr,
-        );
-        set(
-            &mut p.gyro_bias_instability_deg_per_hr,
-            self.gyro_bias_instability_deg_per_hr,
-        );
-        set(&mut p.gyro_bias_corr_time_s, self.gyro_bias_corr_time_s);
-        set(
-            &mut p.accel_vrw_m_s_per_sqrt_hr,
-            self.accel_vrw_m_s_per_sqrt_hr,
-        );
-        set(
-            &mut p.accel_bias_instability_mg,
-            self.accel_bias_instability_mg,
-        );
-        set(&mut p.accel_bias_corr_time_s, self.accel_bias_corr_time_s);
-    }
+/// The `[imu.noise]` table of `sextant allan --noise-toml` (docs/calibration.md) on the
+/// filter's parameters: the white noise, and the bias instability with its correlation time
+/// (rate random walk, quantization and rate ramp are accepted and not modelled).
+fn apply_noise_table(t: &NoiseTable, p: &mut InsParams) {
+    let set = |dst: &mut f64, v: Option<f64>, si_to_key: f64| {
+        if let Some(v) = v {
+            *dst = v * si_to_key;
+        }
+    };
+    // rad/√s → °/√h, rad/s → °/h, m/s/√s → m/s/√h, m/s² → mg.
+    let deg = 1f64.to_degrees();
+    set(&mut p.gyro_arw_deg_per_sqrt_hr, t.gyro_noise, deg * 60.0);
+    set(
+        &mut p.gyro_bias_instability_deg_per_hr,
+        t.gyro_bias_instability,
+        deg * 3600.0,
+    );
+    set(&mut p.gyro_bias_corr_time_s, t.gyro_bias_corr_time, 1.0);
+    set(&mut p.accel_vrw_m_s_per_sqrt_hr, t.accel_noise, 60.0);
+    set(
+        &mut p.accel_bias_instability_mg,
+        t.accel_bias_instability,
+        1e3 / G0_M_S2,
+    );
+    set(&mut p.accel_bias_corr_time_s, t.accel_bias_corr_time, 1.0);
 }
 
 fn positive(key: &str, v: Option<f64>) -> anyhow::Result<Option<f64>> {
@@ -323,7 +291,13 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     }
     .overridden_by(&o.datasheet);
     let grade = o.imu_grade.as_deref().or(file.imu_grade.as_deref());
-    let allan = file.imu.as_ref().and_then(|i| i.noise.as_ref());
+    let allan = file
+        .imu
+        .as_ref()
+        .and_then(|i| i.noise.as_ref())
+        .map(|n| n.to_si())
+        .transpose()
+        .map_err(|e| at(anyhow::anyhow!("[imu.noise] `{}`: {}", e.key, e.problem)))?;
     match grade {
         Some(g) => datasheet::apply_grade(datasheet::grade(g).map_err(at)?, &mut params),
         None if !sheet.is_empty() || allan.is_some() => {
@@ -331,8 +305,8 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         }
         None => {}
     }
-    if let Some(a) = allan {
-        a.apply(&mut params);
+    if let Some(t) = &allan {
+        apply_noise_table(t, &mut params);
     }
     file.apply(&mut params);
     if file.imu_mounting_rpy_deg.is_some() {
