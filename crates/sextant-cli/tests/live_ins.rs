@@ -407,8 +407,9 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
 
     // Every NMEA sentence parses (checksum) and the last GGA is the last CSV position.
     let nmea = fs::read_to_string(p(d, "live.nmea")).unwrap();
-    // Per solution: GGA, RMC, HDT, VTG, each with a valid checksum, carrying the CSV's position
-    // (within the GGA digits), speed and course (RMC/VTG digits) and yaw (HDT, 0.01°).
+    // Per solution: GGA, RMC, VTG, HDT, each with a valid checksum, carrying the CSV's position
+    // (within the GGA digits), speed and course (RMC/VTG digits) and yaw (HDT, 0.01°); a
+    // computed solution invents no satellite count or HDOP.
     use sextant_io::nmea::Sentence;
     let lines: Vec<&str> = nmea.lines().collect();
     assert_eq!(lines.len(), 4 * lrows.len());
@@ -422,10 +423,11 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
                     .sentence
             })
             .collect();
-        let [Sentence::Gga(g), Sentence::Rmc(m), Sentence::Hdt(h), Sentence::Vtg(v)] = &parsed[..]
+        let [Sentence::Gga(g), Sentence::Rmc(m), Sentence::Vtg(v), Sentence::Hdt(h)] = &parsed[..]
         else {
             panic!("{group:?}")
         };
+        assert_eq!((g.num_sats, g.hdop), (None, None), "{group:?}");
         let gga = (
             g.lat_deg.unwrap(),
             g.lon_deg.unwrap(),
@@ -540,7 +542,7 @@ fn bad_input_is_flagged_not_fatal() {
         &["--replay", &p(d, "imu.sxraw"), &p(d, "rmc.sxraw")],
     );
     assert!(
-        stderr.contains("729 RMC-only fixes (no altitude) ignored"),
+        stderr.contains("729 fixes without height (RMC only) ignored"),
         "{stderr}"
     );
     assert!(

@@ -12,8 +12,8 @@ use sextant::fusion::ahrs::{Ahrs, AhrsEstimate, Params, Status};
 use sextant_io::sensor_csv::SensorSample;
 use sextant_io::stream::Message;
 
+use super::fix::Fix;
 use crate::ahrs::to_input;
-use crate::convert::NavPoint;
 
 /// An AHRS output: the estimate after the sample at sensor time `t_s`.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,10 +27,11 @@ pub struct AttitudeSolution {
 }
 
 /// What a filter emits.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum Solution {
-    /// A position solution (GNSS fix, INS), with velocity and attitude when known.
-    Nav(NavPoint),
+    /// A position solution (a receiver's fix with its own fields, or an INS solution), with
+    /// velocity and attitude when known.
+    Nav(Fix),
     /// An attitude solution (AHRS).
     Attitude(AttitudeSolution),
 }
@@ -40,13 +41,14 @@ pub enum Solution {
 pub trait Filter {
     /// One IMU sample (sensor time in `s.t_s`). Returns a solution to emit, if any.
     fn on_sample(&mut self, s: &SensorSample, source: usize, host_s: f64) -> Option<Solution>;
-    /// One GNSS or INS fix. Returns a solution to emit, if any.
-    fn on_fix(&mut self, p: &NavPoint, source: usize, host_s: f64) -> Option<Solution>;
+    /// One GNSS or INS fix (a receiver's: with its [`Fix::receiver`] fields). Returns a
+    /// solution to emit, if any.
+    fn on_fix(&mut self, f: &Fix, source: usize, host_s: f64) -> Option<Solution>;
     /// One-line state for the status line.
     fn state(&self) -> String;
     /// Every decoded message of `source`, before the samples and fixes of its chunk reach
-    /// [`Filter::on_sample`] / [`Filter::on_fix`] (for what a [`NavPoint`] does not carry:
-    /// NMEA RMC velocity, UBX NAV-PVT accuracies). Default: ignored.
+    /// [`Filter::on_sample`] / [`Filter::on_fix`] (for messages that make no sample or fix).
+    /// Default: ignored.
     fn on_message(&mut self, _msg: &Message, _source: usize) {}
     /// A warning for the end of the run (e.g. the filter never produced a solution).
     fn final_warning(&self) -> Option<String> {
@@ -54,7 +56,8 @@ pub trait Filter {
     }
 }
 
-/// Re-emits fixes unchanged and counts IMU samples.
+/// Re-emits fixes unchanged (the receiver's fields and sentences as received) and counts IMU
+/// samples.
 #[derive(Debug, Default)]
 pub struct PassThrough {
     samples: u64,
@@ -66,9 +69,9 @@ impl Filter for PassThrough {
         self.samples += 1;
         None
     }
-    fn on_fix(&mut self, p: &NavPoint, _source: usize, _host_s: f64) -> Option<Solution> {
+    fn on_fix(&mut self, f: &Fix, _source: usize, _host_s: f64) -> Option<Solution> {
         self.fixes += 1;
-        Some(Solution::Nav(*p))
+        Some(Solution::Nav(f.clone()))
     }
     fn state(&self) -> String {
         format!(
@@ -83,8 +86,8 @@ impl Filter for PassThrough {
 /// The time step is the difference of consecutive sensor times, exactly as an AHRS run
 /// computes it from a sensor CSV, so both give the same estimates for the same samples.
 /// Emits one [`Solution::Attitude`] per sample once initialized, and passes fixes through
-/// as [`Solution::Nav`] with the AHRS attitude once its heading is magnetic (the fix's own
-/// attitude, if any, before); fixes do not aid the filter.
+/// unchanged as [`Solution::Nav`], adding the AHRS attitude once its heading is magnetic (the
+/// fix's own attitude, if any, before); fixes do not aid the filter.
 #[derive(Debug)]
 pub struct AhrsFilter {
     ahrs: Ahrs,
@@ -155,15 +158,14 @@ impl Filter for AhrsFilter {
         }))
     }
 
-    fn on_fix(&mut self, p: &NavPoint, _source: usize, _host_s: f64) -> Option<Solution> {
+    fn on_fix(&mut self, f: &Fix, _source: usize, _host_s: f64) -> Option<Solution> {
         self.fixes += 1;
-        let ypr_deg = if self.ahrs.is_initialized() && self.ahrs.is_heading_referenced() {
+        let mut f = f.clone();
+        if self.ahrs.is_initialized() && self.ahrs.is_heading_referenced() {
             let (roll, pitch, yaw) = self.ahrs.q_nb().euler_angles();
-            Some([yaw, pitch, roll].map(f64::to_degrees))
-        } else {
-            p.ypr_deg
-        };
-        Some(Solution::Nav(NavPoint { ypr_deg, ..*p }))
+            f.point.ypr_deg = Some([yaw, pitch, roll].map(f64::to_degrees));
+        }
+        Some(Solution::Nav(f))
     }
 
     fn state(&self) -> String {

@@ -33,13 +33,11 @@ use nalgebra::Vector3;
 use sextant::fusion::ins::{GnssIns, MagnetometerUse, StateLayout};
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord};
-use sextant_io::nmea::Sentence;
 use sextant_io::sensor_csv::SensorSample;
-use sextant_io::stream::Message;
 use sextant_io::timing::TimeMapper;
-use sextant_io::ubx::UbxMessage;
 
 use super::filter::{Filter, Solution};
+use super::fix::Fix;
 use crate::convert::{NavPoint, ABSOLUTE_T_S};
 use crate::ins::config::{Config, Settings};
 use crate::ins::output::output_position;
@@ -48,23 +46,6 @@ use crate::ins::{gnss_measurement, initial_state};
 
 /// σ of the down velocity of an NMEA RMC fix (RMC has none: effectively unobserved), m/s.
 const RMC_SIGMA_VD_M_S: f64 = 100.0;
-/// How many recent RMC / NAV-PVT extras are kept for matching with their fixes.
-const EXTRAS: usize = 8;
-
-/// What a fix's message carried beyond the [`NavPoint`], matched by its exact latitude and
-/// longitude (the GGA and RMC of one epoch print the same digits; NAV-PVT is the fix itself).
-#[derive(Debug, Clone, Copy)]
-struct Extra {
-    lat_deg: f64,
-    lon_deg: f64,
-    /// From an RMC (which has no altitude).
-    rmc: bool,
-    /// RMC: horizontal velocity (north, east), m/s.
-    v_ne_m_s: Option<[f64; 2]>,
-    /// NAV-PVT: 1-σ horizontal, vertical position and speed accuracy, m, m, m/s.
-    acc: Option<[f64; 3]>,
-}
-
 /// A backward step of the IMU clock larger than this is a sensor clock restart (the time
 /// continues from the last sample with the last step), s.
 const IMU_RESTART_S: f64 = 1.0;
@@ -128,7 +109,6 @@ pub struct InsFilter<const N: usize> {
     fix_clocks: Vec<Option<TimeMapper>>,
     gpst_minus_imu_s: Option<f64>,
     pending: VecDeque<Pending>,
-    extras: VecDeque<Extra>,
     aligned_at: Option<f64>,
     n: Counts,
     last_error: Option<String>,
@@ -150,7 +130,6 @@ impl<const N: usize> InsFilter<N> {
             fix_clocks: vec![],
             gpst_minus_imu_s: None,
             pending: VecDeque::new(),
-            extras: VecDeque::new(),
             aligned_at: None,
             n: Counts::default(),
             last_error: None,
@@ -219,6 +198,18 @@ impl<const N: usize> InsFilter<N> {
     }
 }
 
+/// The solution class of a GGA quality code (NMEA 0183: 1 GNSS, 2 differential, 4 RTK fixed,
+/// 5 RTK float).
+fn gga_quality(q: u8) -> GnssQuality {
+    match q {
+        1 => GnssQuality::Single,
+        2 => GnssQuality::Dgps,
+        4 => GnssQuality::Fixed,
+        5 => GnssQuality::Float,
+        _ => GnssQuality::Unknown,
+    }
+}
+
 fn finite3(v: &Option<Vector3<f64>>) -> bool {
     v.is_none_or(|v| v.iter().all(|x| x.is_finite()))
 }
@@ -274,13 +265,19 @@ impl<const N: usize> Filter for InsFilter<N> {
         self.apply_due(t);
         self.ekf
             .is_aligned()
-            .then(|| Solution::Nav(self.solution(t)))
+            .then(|| Solution::Nav(Fix::computed(self.solution(t))))
     }
 
-    fn on_fix(&mut self, p: &NavPoint, source: usize, host_s: f64) -> Option<Solution> {
+    fn on_fix(&mut self, f: &Fix, source: usize, host_s: f64) -> Option<Solution> {
         self.n.fixes += 1;
+        let p = &f.point;
         if !p.t_s.is_finite() {
             self.n.untimed += 1;
+            return None;
+        }
+        // An RMC-only epoch has no height: it would pull the height anywhere, so not used.
+        if !p.alt_m.is_finite() {
+            self.n.no_altitude += 1;
             return None;
         }
         let Some(t_valid_s) = self.fix_time_in_imu_clock(p.t_s, source, host_s) else {
@@ -290,36 +287,32 @@ impl<const N: usize> Filter for InsFilter<N> {
         if p.t_s >= ABSOLUTE_T_S {
             self.gpst_minus_imu_s = Some(p.t_s - t_valid_s);
         }
-        let extra = self
-            .extras
-            .iter()
-            .rev()
-            .find(|e| e.lat_deg == p.lat_deg && e.lon_deg == p.lon_deg)
-            .copied();
-        // An RMC-only fix (the extractor's RMC point: velocity but altitude 0) would pull the
-        // height to 0 m: not used. (GGA points never carry velocity.)
-        if extra.is_some_and(|e| e.rmc) && (p.vel_ned_m_s.is_some() || p.alt_m == 0.0) {
-            self.n.no_altitude += 1;
-            return None;
-        }
+        let r = f.receiver.as_deref();
         let mut v_ned_m_s = p.vel_ned_m_s.map(|v| Vector3::new(v[0], v[1], v[2]));
         let mut sigma_ned_m = None;
         let mut sigma_v_ned_m_s = None;
-        if let Some(e) = extra {
-            if let (None, Some([vn, ve])) = (v_ned_m_s, e.v_ne_m_s) {
-                let sv = self
-                    .settings
-                    .gnss_sigma_v_m_s
-                    .unwrap_or(GENERIC_SIGMAS.v_m_s);
-                v_ned_m_s = Some(Vector3::new(vn, ve, 0.0));
-                sigma_v_ned_m_s = Some(Vector3::new(sv, sv, RMC_SIGMA_VD_M_S));
-            }
-            if let Some([h, v, s]) = e.acc.filter(|a| a.iter().all(|x| *x > 0.0)) {
-                // hAcc is a horizontal 1-σ radius: per axis h/√2.
-                let ne = h / std::f64::consts::SQRT_2;
-                sigma_ned_m = Some(Vector3::new(ne, ne, v));
-                sigma_v_ned_m_s = Some(Vector3::repeat(s));
-            }
+        // The epoch's RMC (or VTG) speed and course: horizontal velocity, no down component.
+        if let (None, Some(v), Some(c)) = (
+            v_ned_m_s,
+            r.and_then(|r| r.speed_m_s),
+            r.and_then(|r| r.course_deg),
+        ) {
+            let (s, c) = c.to_radians().sin_cos();
+            let sv = self
+                .settings
+                .gnss_sigma_v_m_s
+                .unwrap_or(GENERIC_SIGMAS.v_m_s);
+            v_ned_m_s = Some(Vector3::new(v * c, v * s, 0.0));
+            sigma_v_ned_m_s = Some(Vector3::new(sv, sv, RMC_SIGMA_VD_M_S));
+        }
+        if let Some([h, v, s]) = r
+            .and_then(|r| r.accuracy)
+            .filter(|a| a.iter().all(|x| *x > 0.0))
+        {
+            // hAcc is a horizontal 1-σ radius: per axis h/√2.
+            let ne = h / std::f64::consts::SQRT_2;
+            sigma_ned_m = Some(Vector3::new(ne, ne, v));
+            sigma_v_ned_m_s = Some(Vector3::repeat(s));
         }
         let rec = GnssRecord {
             t_s: t_valid_s,
@@ -329,8 +322,10 @@ impl<const N: usize> Filter for InsFilter<N> {
             v_ned_m_s,
             sigma_ned_m,
             sigma_v_ned_m_s,
-            quality: GnssQuality::Unknown,
-            n_sat: None,
+            quality: r
+                .and_then(|r| r.quality)
+                .map_or(GnssQuality::Unknown, gga_quality),
+            n_sat: r.and_then(|r| r.num_sats).map(u32::from),
             line: self.n.fixes,
         };
         let pending = Pending { t_valid_s, rec };
@@ -346,45 +341,6 @@ impl<const N: usize> Filter for InsFilter<N> {
             self.n.dropped += 1;
         }
         None
-    }
-
-    fn on_message(&mut self, msg: &Message, _source: usize) {
-        let extra = match msg {
-            Message::Nmea(n) => match &n.sentence {
-                Sentence::Rmc(r) => match (r.valid, r.lat_deg, r.lon_deg) {
-                    (true, Some(lat_deg), Some(lon_deg)) => Some(Extra {
-                        lat_deg,
-                        lon_deg,
-                        rmc: true,
-                        v_ne_m_s: r.speed_m_s.zip(r.course_deg).map(|(v, c)| {
-                            let (s, c) = c.to_radians().sin_cos();
-                            [v * c, v * s]
-                        }),
-                        acc: None,
-                    }),
-                    _ => None,
-                },
-                _ => None,
-            },
-            Message::Ubx(UbxMessage::NavPvt(p)) => Some(Extra {
-                lat_deg: p.lat_deg(),
-                lon_deg: p.lon_deg(),
-                rmc: false,
-                v_ne_m_s: None,
-                acc: Some([
-                    p.h_acc_mm as f64 * 1e-3,
-                    p.v_acc_mm as f64 * 1e-3,
-                    p.s_acc_mm_s as f64 * 1e-3,
-                ]),
-            }),
-            _ => None,
-        };
-        if let Some(e) = extra {
-            self.extras.push_back(e);
-            if self.extras.len() > EXTRAS {
-                self.extras.pop_front();
-            }
-        }
     }
 
     fn final_warning(&self) -> Option<String> {
@@ -427,7 +383,7 @@ impl<const N: usize> Filter for InsFilter<N> {
             (n.other_source, "samples of other inputs"),
             (n.filter_errors, "samples refused by the filter"),
             (n.untimed, "fixes without time base"),
-            (n.no_altitude, "RMC-only fixes (no altitude)"),
+            (n.no_altitude, "fixes without height (RMC only)"),
             (n.dropped, "queued fixes dropped"),
         ] {
             if k > 0 {

@@ -4,7 +4,9 @@
 //! through a navigation [`Filter`] (the AHRS, a GNSS/INS, or a pass-through), and its
 //! solutions are written to every [`Output`]. The raw input can be recorded, and a recording
 //! replayed ([`spawn_replay`]) through the same pipeline with the same chunking and host
-//! times, so the output is the same bit for bit.
+//! times, so the output is the same bit for bit; a plain device file replays stamped by its
+//! own time tags ([`timed_chunks`]). Receiver fixes keep the receiver's fields ([`Fix`],
+//! NMEA sentences grouped into epochs by their time, [`NmeaEpochs`]).
 //!
 //! Time: each source's sample and fix times (sensor/GPS time) are mapped to host time by a
 //! [`TimeMapper`] (drift + lower-envelope offset, primer 2.10.2); the position CSV carries the
@@ -16,7 +18,9 @@
 //! the run limits, the status cadence and the latency statistics.
 
 mod filter;
+mod fix;
 mod ins;
+mod nmea;
 mod output;
 mod replay;
 mod stats;
@@ -29,14 +33,16 @@ use std::time::{Duration, Instant};
 
 use anyhow::Context;
 use sextant_io::serial::{host_time_s, ns_to_s, s_to_ns, RawRecorder};
-use sextant_io::stream::{decode, Splitter};
+use sextant_io::stream::{decode, FrameKind, Message, Splitter};
 use sextant_io::timing::TimeMapper;
+use sextant_io::ubx::UbxMessage;
 
 pub use filter::{
     make_filter, AhrsFilter, AttitudeSolution, Filter, FilterKind, PassThrough, Solution,
 };
+pub use fix::{nav_pvt_fix, nav_pvt_quality, nmea_time_s, Fix, NmeaEpochs, Receiver};
 pub use output::{Format, Output, Sink, Stamp, NAV_COLUMNS};
-pub use replay::spawn_replay;
+pub use replay::{is_recording, spawn_replay, timed_chunks};
 pub use stats::{Latency, Rate, SourceStatus, SourceSummary};
 
 use crate::convert::{Extractor, RawContent};
@@ -82,6 +88,10 @@ pub trait Observer {
 struct SourceState {
     splitter: Splitter,
     extractor: Extractor,
+    /// NMEA sentences grouped into epochs by their time.
+    epochs: NmeaEpochs,
+    /// The best kind of fix this source delivered so far ([`FixKind`]).
+    best_fix: Option<FixKind>,
     /// Sensor time → host time of this source's fixes (section 2.10.2).
     fix_clock: TimeMapper,
     /// Sensor time → host time of this source's IMU samples.
@@ -114,6 +124,19 @@ pub struct Live {
     last_stamp_ns: u64,
     last_solution: Option<Solution>,
     solutions: Vec<(Solution, Option<f64>)>,
+    last_stamp_s: f64,
+}
+
+/// Kinds of fixes of one source, best first: a stream that carries several (a u-blox receiver
+/// printing NAV-PVT and NMEA) yields only the best one present, as `sextant convert` does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum FixKind {
+    /// VectorNav INS or GNSS solutions (through the [`Extractor`]).
+    VectorNav,
+    /// UBX NAV-PVT.
+    Ubx,
+    /// NMEA epochs.
+    Nmea,
 }
 
 impl Live {
@@ -143,6 +166,8 @@ impl Live {
             .map(|_| SourceState {
                 splitter: Splitter::new(),
                 extractor: Extractor::new(rate_hz),
+                epochs: NmeaEpochs::new(),
+                best_fix: None,
                 fix_clock: TimeMapper::new(200),
                 imu_clock: TimeMapper::new(400),
                 delay_sum: 0.0,
@@ -162,6 +187,7 @@ impl Live {
             last_stamp_ns: 0,
             last_solution: None,
             solutions: vec![],
+            last_stamp_s: 0.0,
         })
     }
 
@@ -205,6 +231,7 @@ impl Live {
                 Event::Done => done += 1,
             }
         }
+        self.close_epochs()?;
         for out in &mut self.outputs {
             out.flush()?;
         }
@@ -236,13 +263,35 @@ impl Live {
         st.bytes_since += chunk.bytes.len() as u64;
         st.splitter.push(&chunk.bytes);
         let mut content = RawContent::default();
+        let mut fixes: Vec<(FixKind, f64, Fix)> = vec![];
+        let mut epoch_fixes = vec![];
         while let Some(frame) = st.splitter.next_frame() {
-            if let Ok(msg) = decode(&frame) {
-                filter.on_message(&msg, chunk.source);
-                st.extractor.add(&msg, &mut content)?;
+            let msg = match decode(&frame) {
+                Ok(msg) => msg,
+                Err(_) if frame.kind == FrameKind::Nmea => {
+                    st.epochs
+                        .push_undecoded(frame.bytes, stamp, &mut epoch_fixes);
+                    continue;
+                }
+                Err(_) => continue,
+            };
+            filter.on_message(&msg, chunk.source);
+            match &msg {
+                Message::Nmea(n) => st.epochs.push(n, frame.bytes, stamp, &mut epoch_fixes),
+                Message::Ubx(UbxMessage::NavPvt(p)) => {
+                    fixes.extend(nav_pvt_fix(p).map(|f| (FixKind::Ubx, stamp, f)));
+                }
+                _ => st.extractor.add(&msg, &mut content)?,
             }
         }
         st.extractor.drain_live(&mut content);
+        fixes.extend(
+            content
+                .points
+                .drain(..)
+                .map(|p| (FixKind::VectorNav, stamp, Fix::computed(p))),
+        );
+        fixes.extend(epoch_fixes.into_iter().map(|(h, f)| (FixKind::Nmea, h, f)));
         let solutions = &mut self.solutions;
         solutions.clear();
         for s in &content.samples {
@@ -257,25 +306,42 @@ impl Live {
                 solutions.push((sol, tov));
             }
         }
-        for p in &content.points {
-            st.fixes.add(stamp, p.t_s);
-            st.fix_clock.observe(p.t_s, stamp);
-            if let Some(sol) = filter.on_fix(p, chunk.source, stamp) {
-                solutions.push((sol, st.fix_clock.to_host(p.t_s)));
-            }
+        on_fixes(st, filter.as_mut(), fixes, chunk.source, solutions);
+        self.last_stamp_s = stamp;
+        self.write_solutions(stamp)?;
+        if !self.solutions.is_empty() {
+            self.latency.add(received.elapsed().as_secs_f64());
         }
-        for (sol, tov) in solutions.iter() {
+        Ok(())
+    }
+
+    /// Closes every source's open NMEA epoch (the end of the inputs) and writes its solutions.
+    fn close_epochs(&mut self) -> anyhow::Result<()> {
+        self.solutions.clear();
+        for (k, st) in self.sources.iter_mut().enumerate() {
+            let mut out = vec![];
+            st.epochs.close(&mut out);
+            let fixes = out
+                .into_iter()
+                .map(|(h, f)| (FixKind::Nmea, h, f))
+                .collect();
+            on_fixes(st, self.filter.as_mut(), fixes, k, &mut self.solutions);
+        }
+        self.write_solutions(self.last_stamp_s)
+    }
+
+    fn write_solutions(&mut self, host_s: f64) -> anyhow::Result<()> {
+        for (sol, tov) in self.solutions.iter() {
             let stamp = Stamp {
-                host_s: stamp,
+                host_s,
                 t_valid_host_s: tov.unwrap_or(f64::NAN),
             };
             for out in &mut self.outputs {
                 out.write(sol, stamp, &self.talker)?;
             }
-            self.last_solution = Some(*sol);
         }
-        if !solutions.is_empty() {
-            self.latency.add(received.elapsed().as_secs_f64());
+        if let Some((sol, _)) = self.solutions.last() {
+            self.last_solution = Some(sol.clone());
         }
         Ok(())
     }
@@ -335,5 +401,30 @@ impl Live {
     /// The last solution written.
     pub fn last_solution(&self) -> Option<&Solution> {
         self.last_solution.as_ref()
+    }
+}
+
+/// Feeds the fixes of one chunk (of the best kind this source delivered so far), each with the
+/// host time its last byte arrived, to the filter.
+fn on_fixes(
+    st: &mut SourceState,
+    filter: &mut dyn Filter,
+    fixes: Vec<(FixKind, f64, Fix)>,
+    source: usize,
+    solutions: &mut Vec<(Solution, Option<f64>)>,
+) {
+    if let Some(best) = fixes.iter().map(|(k, _, _)| *k).min() {
+        st.best_fix = Some(st.best_fix.map_or(best, |b| b.min(best)));
+    }
+    for (kind, stamp, f) in fixes {
+        if Some(kind) != st.best_fix {
+            continue;
+        }
+        let t_s = f.point.t_s;
+        st.fixes.add(stamp, t_s);
+        st.fix_clock.observe(t_s, stamp);
+        if let Some(sol) = filter.on_fix(&f, source, stamp) {
+            solutions.push((sol, st.fix_clock.to_host(t_s)));
+        }
     }
 }

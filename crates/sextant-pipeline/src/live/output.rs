@@ -3,7 +3,7 @@
 //!
 //! | format | position solution | attitude solution (AHRS) |
 //! |---|---|---|
-//! | `nmea` | GGA, RMC (+ HDT with a yaw, VTG with a velocity) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
+//! | `nmea` | a receiver's NMEA epoch as received (+ HDT of a computed heading); else GGA, RMC (+ VTG with a speed, HDT with a heading) from the receiver's fields (module `nmea`) | THS (mode A with magnetic heading, E relative) + HDT when the heading is magnetic |
 //! | `vn-ascii` (= `vn-ypr`) | `$VNINS` | `$VNYPR` |
 //! | `vn-qtn` | `$VNINS` | `$VNQTN` (scalar last) |
 //! | `vn-binary` | binary, common group: GPS time, YPR, LLA, NED velocity | binary, common group: TimeStartup (the sample's sensor time), YPR, quaternion |
@@ -22,8 +22,10 @@ use sextant_io::vectornav::binary::CommonGroup;
 use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket, Checksum};
 
 use super::filter::{AttitudeSolution, Solution};
+use super::fix::Fix;
+use super::nmea::{wrap_360, write_fix};
 use crate::ahrs::{estimate_row, Frame, COLUMNS};
-use crate::convert::{point_utc, vn_ins_line, write_nmea_point, ABSOLUTE_T_S};
+use crate::convert::{vn_ins_line, ABSOLUTE_T_S};
 
 /// Output formats.
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -131,26 +133,10 @@ impl Output {
         match (self.format, sol) {
             (Format::Csv, _) => return self.write_csv(sol, stamp),
             (Format::VnBinary, _) => return self.write_binary(sol),
-            (Format::Nmea, Solution::Nav(p)) => {
-                let utc = point_utc(p, None)
-                    .unwrap_or(sextant_io::export::time::gpst_to_utc(stamp.host_s));
-                write_nmea_point(&mut self.text, talker, p, utc)?;
-                if let Some([vn, ve, _]) = p.vel_ned_m_s {
-                    nmea::write_vtg(
-                        &mut self.text,
-                        talker,
-                        &nmea::Vtg {
-                            course_true_deg: Some(wrap_360(ve.atan2(vn).to_degrees())),
-                            course_mag_deg: None,
-                            speed_m_s: Some(vn.hypot(ve)),
-                            mode: Some('A'),
-                        },
-                    )?;
-                }
-            }
+            (Format::Nmea, Solution::Nav(f)) => write_fix(&mut self.text, talker, f)?,
             (Format::Nmea, Solution::Attitude(a)) => nmea_heading(&mut self.text, talker, a)?,
-            (Format::VnYpr | Format::VnQtn, Solution::Nav(p)) => {
-                self.text.push_str(&vn_ins_line(p));
+            (Format::VnYpr | Format::VnQtn, Solution::Nav(f)) => {
+                self.text.push_str(&vn_ins_line(&f.point));
             }
             (Format::VnYpr, Solution::Attitude(a)) => {
                 let (roll, pitch, yaw) = a.estimate.q_nb.euler_angles();
@@ -188,7 +174,7 @@ impl Output {
                     ..Default::default()
                 }
             }
-            Solution::Nav(p) => CommonGroup {
+            Solution::Nav(Fix { point: p, .. }) => CommonGroup {
                 time_gps_ns: (p.t_s >= ABSOLUTE_T_S)
                     .then(|| ((p.t_s - GPS_EPOCH_UNIX_S) * 1e9).round() as u64),
                 ypr_deg: p.ypr_deg.map(f32s),
@@ -213,7 +199,9 @@ impl Output {
     fn write_csv(&mut self, sol: &Solution, stamp: Stamp) -> anyhow::Result<()> {
         let rows = match sol {
             Solution::Attitude(_) => CsvRows::Attitude,
-            Solution::Nav(p) if p.vel_ned_m_s.is_some() && p.ypr_deg.is_some() => {
+            Solution::Nav(Fix { point: p, .. })
+                if p.vel_ned_m_s.is_some() && p.ypr_deg.is_some() =>
+            {
                 CsvRows::Navigation
             }
             Solution::Nav(_) => CsvRows::Position,
@@ -236,7 +224,7 @@ impl Output {
             return Ok(());
         };
         match (sol, *kind) {
-            (Solution::Nav(p), CsvRows::Position | CsvRows::Navigation) => {
+            (Solution::Nav(Fix { point: p, .. }), CsvRows::Position | CsvRows::Navigation) => {
                 let [vn, ve, vd] = p.vel_ned_m_s.unwrap_or([f64::NAN; 3]);
                 let [yaw, pitch, roll] = p.ypr_deg.unwrap_or([f64::NAN; 3]);
                 let row = [
@@ -276,16 +264,6 @@ impl Output {
             State::Empty => {}
         }
         Ok(())
-    }
-}
-
-/// `deg` in [0, 360) (`rem_euclid` can round up to exactly 360.0 for tiny negative angles).
-fn wrap_360(deg: f64) -> f64 {
-    let d = deg.rem_euclid(360.0);
-    if d >= 360.0 {
-        0.0
-    } else {
-        d
     }
 }
 
@@ -362,14 +340,16 @@ mod tests {
             host_s: 10.0,
             t_valid_host_s: 9.5,
         };
-        out.write(&Solution::Nav(p), stamp, "GN").unwrap();
+        out.write(&Solution::Nav(Fix::computed(p)), stamp, "GN")
+            .unwrap();
         // A position with velocity and attitude after a plain one keeps the 6 columns.
         let full = NavPoint {
             vel_ned_m_s: Some([1.0, 0.0, 0.0]),
             ypr_deg: Some([90.0, 0.0, 0.0]),
             ..p
         };
-        out.write(&Solution::Nav(full), stamp, "GN").unwrap();
+        out.write(&Solution::Nav(Fix::computed(full)), stamp, "GN")
+            .unwrap();
         out.flush().unwrap();
         assert_eq!(out.written, 2);
         let text = String::from_utf8(bytes.0.borrow().clone()).unwrap();

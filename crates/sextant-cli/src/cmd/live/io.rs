@@ -4,12 +4,13 @@
 use std::fs::File;
 use std::io::{BufWriter, Read, Write};
 use std::net::{TcpListener, TcpStream, UdpSocket};
+use std::path::Path;
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
 use anyhow::{bail, Context};
 use sextant_io::serial::{RawReplay, SerialConfig, SerialSource};
-use sextant_pipeline::live::{Chunk, Event};
+use sextant_pipeline::live::{is_recording, timed_chunks, Chunk, Event};
 
 /// Parses `PATH[:BAUD[:8N1]]`.
 pub fn serial_config(spec: &str) -> anyhow::Result<SerialConfig> {
@@ -138,7 +139,8 @@ fn sender(source: usize, tx: mpsc::Sender<Event>) -> impl Fn(&[u8]) -> bool {
 
 /// Starts the reader thread of input `source`: `serial:PATH[:BAUD[:8N1]]`, `tcp:HOST:PORT`
 /// (connect), `udp:[HOST:]PORT` (bind and receive datagrams), `file:PATH` (a recorded log
-/// plays at its recorded speed, any other file as fast as it is read) or `-` (stdin).
+/// plays at its recorded speed, any other file as fast as it is read, stamped by its own time
+/// tags) or `-` (stdin).
 pub fn spawn_input(source: usize, spec: String, tx: mpsc::Sender<Event>) -> anyhow::Result<()> {
     let send = sender(source, tx.clone());
     if let Some(rest) = spec.strip_prefix("serial:") {
@@ -194,16 +196,27 @@ pub fn spawn_input(source: usize, spec: String, tx: mpsc::Sender<Event>) -> anyh
     } else if let Some(addr) = spec.strip_prefix("tcp:") {
         Box::new(TcpStream::connect(addr).with_context(|| format!("connecting to {addr}"))?)
     } else if let Some(path) = spec.strip_prefix("file:") {
-        let mut f = File::open(path).with_context(|| format!("opening {path}"))?;
-        let mut magic = [0u8; 8];
-        let is_raw = f.read_exact(&mut magic).is_ok() && &magic == sextant_io::serial::RAW_MAGIC;
-        drop(f);
-        if is_raw {
+        if is_recording(Path::new(path))? {
             let rp = RawReplay::new(File::open(path)?)?;
             std::thread::spawn(move || play_at_recorded_speed(rp, send, tx));
             return Ok(());
         }
-        Box::new(File::open(path)?)
+        // A plain device file: as fast as read, each epoch stamped by its own time tags.
+        let chunks = timed_chunks(Path::new(path))?;
+        std::thread::spawn(move || {
+            for (t, bytes) in chunks {
+                let chunk = Chunk {
+                    source,
+                    bytes,
+                    host_s: Some(t),
+                };
+                if tx.send(Event::Data(chunk)).is_err() {
+                    return;
+                }
+            }
+            let _ = tx.send(Event::Done);
+        });
+        return Ok(());
     } else {
         bail!(
             "input `{spec}`: expected serial:PATH[:BAUD[:8N1]], tcp:HOST:PORT, udp:[HOST:]PORT, file:PATH or -"

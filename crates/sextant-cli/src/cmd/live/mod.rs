@@ -31,11 +31,14 @@ use self::io::spawn_input;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Input: `serial:PATH[:BAUD[:8N1]]`, `tcp:HOST:PORT`, `udp:[HOST:]PORT` (bind),
-    /// `file:PATH` (a `--record` log plays at recorded speed, other files as fast as read) or
-    /// `-` (stdin). Repeat for an IMU and a GNSS source.
+    /// `file:PATH` (a `--record` log plays at recorded speed; a plain NMEA, UBX or VectorNav
+    /// file as fast as read, each epoch stamped by its own time tags) or `-` (stdin). Repeat
+    /// for an IMU and a GNSS source.
     #[arg(long = "input", short = 'i', visible_aliases = ["imu", "gnss"])]
     pub inputs: Vec<String>,
-    /// Replay recorded logs (`--record` output) as fast as possible instead of live inputs.
+    /// Replay files as fast as possible instead of live inputs, merged by time: `--record`
+    /// logs by their host stamps, plain NMEA / UBX / VectorNav files by their own time tags
+    /// (GPS time), e.g. a receiver log and an IMU log converted from a sensor CSV.
     #[arg(long, num_args = 1.., conflicts_with = "inputs")]
     pub replay: Vec<PathBuf>,
     /// Record the raw input: input 0 to LOG, input k to LOG.k.
@@ -205,9 +208,9 @@ impl Observer for Status {
             return;
         }
         match live.last_solution() {
-            Some(Solution::Nav(p)) => line.push_str(&format!(
+            Some(Solution::Nav(f)) => line.push_str(&format!(
                 "fix {:.7} {:.7} {:.1} m | ",
-                p.lat_deg, p.lon_deg, p.alt_m
+                f.point.lat_deg, f.point.lon_deg, f.point.alt_m
             )),
             Some(Solution::Attitude(_)) => {}
             None => line.push_str("no solution | "),
