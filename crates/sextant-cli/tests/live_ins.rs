@@ -488,6 +488,57 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
     }
 }
 
+/// The NMEA stream with GGA and RMC of each epoch in separate reads (RMC 5 ms after its GGA),
+/// as a serial line delivers them.
+fn split_gnss_chunks(chunks: &[(f64, Vec<u8>)]) -> Vec<(f64, Vec<u8>)> {
+    let mut out = vec![];
+    for (t, bytes) in chunks {
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        for (k, line) in text.split_inclusive('\n').enumerate() {
+            out.push((t + 0.005 * k as f64, line.as_bytes().to_vec()));
+        }
+    }
+    out
+}
+
+#[test]
+fn gga_and_rmc_in_separate_reads_align_as_one_epoch() {
+    let s = scenario("split");
+    let d = &s.dir;
+    let gnss = fs::read_to_string(d.join("gnss.nmea")).unwrap();
+    let (h, rows) = csv(&p(d, "sim/gnss.csv"));
+    let t_valid: Vec<f64> = rows.iter().map(|r| r[col(&h, "t_s")]).collect();
+    record(
+        &p(d, "split.sxraw"),
+        &split_gnss_chunks(&gnss_chunks(&gnss, &t_valid)),
+    );
+    let together = live(
+        &s,
+        "together",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "gnss.sxraw")],
+    );
+    let split = live(
+        &s,
+        "split",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "split.sxraw")],
+    );
+    assert!(split.contains("INS aligned"), "{split}");
+    assert!(together.contains("INS aligned"), "{together}");
+    let end = |tag: &str| {
+        let (h, rows) = csv(&p(d, &format!("{tag}.csv")));
+        let l = rows.last().unwrap().clone();
+        (
+            l[col(&h, "lat_deg")],
+            l[col(&h, "lon_deg")],
+            l[col(&h, "alt_m")],
+        )
+    };
+    // The epoch now completes 5 ms later, and the time mapping sees that arrival: the time of
+    // validity moves by 5 ms (5 cm at 10 m/s), nothing more.
+    let (dh, dv) = distance_m(end("split"), end("together"));
+    assert!(dh < 0.1 && dv < 0.02, "split vs together: {dh} m, {dv} m");
+}
+
 /// NMEA sentence with its checksum.
 fn sentence(body: &str) -> String {
     let mut s = String::new();
