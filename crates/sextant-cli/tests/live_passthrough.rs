@@ -291,3 +291,26 @@ fn every_live_mode_runs_on_the_shared_walk_files() {
         "{err}"
     );
 }
+
+#[test]
+fn json_summary_on_stdout() {
+    let dir = tempdir("json");
+    let rtk = data("rtk.nmea");
+    let out_nmea = format!("nmea={}", s(&dir.join("o.nmea")));
+    let v = common::json_of(&["live", "--replay", s(&rtk), "-o", &out_nmea, "--json"]);
+    assert_eq!(v["solutions_written"], 4, "{v}");
+    assert_eq!(v["inputs"][0]["fixes"], 4, "{v}");
+    assert_eq!(v["inputs"][0]["frames_nmea"], 20, "{v}");
+    assert_eq!(v["inputs"][0]["bytes"], 1104, "{v}");
+    assert!(v["warning"].is_null(), "{v}");
+    assert!(v["filter"].as_str().unwrap().starts_with("pass-through"));
+    // The INS that never aligns says so in the JSON too.
+    let v = common::json_of(&["live", "--ins", "--replay", s(&rtk), "--json"]);
+    assert!(
+        v["warning"].as_str().unwrap().contains("never aligned"),
+        "{v}"
+    );
+    // JSON and a stream on stdout would mix: refused.
+    let err = common::stderr_of_failure(&["live", "--replay", s(&rtk), "-o", "nmea=-", "--json"]);
+    assert!(err.contains("--json prints on stdout"), "{err}");
+}

@@ -15,6 +15,7 @@
 
 mod io;
 mod output;
+mod summary;
 
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -83,6 +84,9 @@ pub struct Args {
     /// Print a status line every second on stderr.
     #[arg(long)]
     pub status: bool,
+    /// Also print the end-of-run summary as JSON (pretty-printed) on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn filter_kind(args: &Args) -> anyhow::Result<FilterKind> {
@@ -117,6 +121,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if n_sources == 0 {
         bail!("no input: pass --input SOURCE (or --replay LOG)");
     }
+    if args.json && args.outputs.iter().any(|o| o.ends_with("=-")) {
+        bail!("--json prints on stdout: send the --out stream to a file or socket, not `-`");
+    }
     let filter = make_filter(filter_kind(args)?)?;
     let outputs = args
         .outputs
@@ -149,35 +156,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         last: Instant::now(),
     };
     live.run(&rx, limits, &mut status)?;
-    summary(&live);
-    if let Some(w) = live.filter().final_warning() {
+    summary::print(&live);
+    let warning = live.filter().final_warning();
+    if let Some(w) = &warning {
         eprintln!("sextant live: warning: {w}");
     }
-    Ok(())
-}
-
-fn summary(live: &Live) {
-    for (k, s) in live.source_summaries().iter().enumerate() {
-        let c = &s.counters;
-        eprintln!(
-            "sextant live: input {k}: bytes={} frames_vn_ascii={} frames_vn_binary={} frames_nmea={} frames_ubx={} \
-             rejected={} imu_samples={} imu_rate_hz={:.3} imu_rate_sensor_hz={:.3} fixes={} fix_rate_hz={:.3} \
-             imu_clock_drift_ppm={:.1} imu_arrival_delay_ms={:.3}",
-            c.bytes_in, c.accepted[0], c.accepted[1], c.accepted[2], c.accepted[3], c.rejected(),
-            s.imu.n, s.imu.host_hz(), s.imu.sensor_hz(),
-            s.fixes.n, s.fixes.host_hz(),
-            s.imu_clock_drift_ppm,
-            s.imu_arrival_delay_ms
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary::to_json(&live, warning.as_deref()))?
         );
     }
-    let latency = live.latency();
-    eprintln!(
-        "sextant live: solutions_written={} latency_mean_ms={:.3} latency_max_ms={:.3} filter: {}",
-        live.solutions_written(),
-        latency.mean_ms(),
-        latency.max_s * 1e3,
-        live.filter().state()
-    );
+    Ok(())
 }
 
 /// The status line: printed (with `--status`) every second, rates since the last one.
