@@ -4,9 +4,9 @@
 //!
 //! **NMEA epochs.** A receiver prints several sentences per epoch (RMC, VTG, GGA, GSA, GSV,
 //! HDT, …) and a serial line delivers them in reads that cut anywhere, so [`NmeaEpochs`]
-//! groups sentences by their UTC time field (GGA, RMC, GLL-like timed sentences: GGA, RMC,
-//! GST, ZDA), never by read: untimed sentences (VTG, GSA, GSV, HDT, THS) join the open
-//! epoch. An epoch closes when a timed sentence with another time arrives, when its
+//! groups sentences by their UTC time field (the timed sentences GGA, RMC, GST, ZDA), never
+//! by read: untimed sentences (VTG, GSA, GSV, HDT, THS, and sentences this crate does not
+//! decode, such as GLL and TXT) join the open epoch. An epoch closes when a timed sentence with another time arrives, when its
 //! sequence of sentence types repeats the previous epoch's (so a steady receiver's epoch is
 //! emitted with its last sentence, not one epoch late), or at the end of the input. The
 //! date comes from the epoch's RMC or ZDA (else the last one seen), so a GGA printed before
@@ -18,8 +18,8 @@
 //! `height − hMSL`, the receiver's own), ground speed, heading of motion and accuracies.
 //!
 //! Heights: [`NavPoint::alt_m`] is ellipsoidal. For GGA it is the sea-level height plus the
-//! sentence's own geoid separation; only when that field is empty is EGM96 used (section
-//! 2.1.5 of the primer: the receiver's model is what its sea-level height was made with).
+//! sentence's own geoid separation; only when that field is empty is EGM96 used (the
+//! receiver's geoid model is the one its sea-level height was made with).
 
 use std::sync::Arc;
 
@@ -197,11 +197,9 @@ impl NmeaEpochs {
                     e.position = Some((lat, lon));
                 }
             }
-            Sentence::Zda(z) => {
-                if z.date.is_some() {
-                    r.date = r.date.or(z.date);
-                    self.date = z.date;
-                }
+            Sentence::Zda(z) if z.date.is_some() => {
+                r.date = r.date.or(z.date);
+                self.date = z.date;
             }
             Sentence::Vtg(v) => e.vtg = Some((v.speed_m_s, v.course_true_deg)),
             Sentence::Gsa(g) => e.gsa_hdop = e.gsa_hdop.or(g.hdop),

@@ -126,7 +126,8 @@ pub fn write_fix(out: &mut String, talker: &str, f: &Fix) -> anyhow::Result<()> 
     Ok(())
 }
 
-fn hdt(out: &mut String, talker: &str, heading_deg: f64) -> anyhow::Result<()> {
+/// Appends `$xxHDT` with `heading_deg` (true).
+pub(super) fn hdt(out: &mut String, talker: &str, heading_deg: f64) -> anyhow::Result<()> {
     nmea::write_hdt(
         out,
         talker,

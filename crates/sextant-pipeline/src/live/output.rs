@@ -23,7 +23,7 @@ use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket, Checksum};
 
 use super::filter::{AttitudeSolution, Solution};
 use super::fix::Fix;
-use super::nmea::{wrap_360, write_fix};
+use super::nmea::{hdt, wrap_360, write_fix};
 use crate::ahrs::{estimate_row, Frame, COLUMNS};
 use crate::convert::{vn_ins_line, ABSOLUTE_T_S};
 
@@ -272,13 +272,7 @@ fn nmea_heading(out: &mut String, talker: &str, a: &AttitudeSolution) -> anyhow:
     let (_, _, yaw) = a.estimate.q_nb.euler_angles();
     let heading_deg = wrap_360(yaw.to_degrees());
     if a.heading_referenced {
-        nmea::write_hdt(
-            out,
-            talker,
-            &nmea::Hdt {
-                heading_deg: Some(heading_deg),
-            },
-        )?;
+        hdt(out, talker, heading_deg)?;
     }
     nmea::write_ths(
         out,
