@@ -314,3 +314,22 @@ fn json_summary_on_stdout() {
     let err = common::stderr_of_failure(&["live", "--replay", s(&rtk), "-o", "nmea=-", "--json"]);
     assert!(err.contains("--json prints on stdout"), "{err}");
 }
+
+#[test]
+fn a_file_without_time_tags_plays_as_read_and_replay_says_why_not() {
+    let dir = tempdir("untimed");
+    let mut text = String::new();
+    for _ in 0..3 {
+        sextant_io::nmea::write_sentence(&mut text, "GP", "GSV,1,1,01,05,40,083,46").unwrap();
+    }
+    let path = dir.join("gsv.nmea");
+    fs::write(&path, &text).unwrap();
+    let out = common::sextant(&["live", "-i", &format!("file:{}", s(&path))]);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        out.status.success() && err.contains("frames_nmea=3"),
+        "{err}"
+    );
+    let err = common::stderr_of_failure(&["live", "--replay", s(&path)]);
+    assert!(err.contains("gsv.nmea: no time tag"), "{err}");
+}

@@ -31,8 +31,11 @@ use sextant_io::ubx::UbxMessage;
 use super::fix::{nav_pvt_fix, nmea_time_s};
 use super::{Chunk, Event};
 
-/// A chunk source of a replay: (host stamp, bytes) in stamp order.
-type Chunks = Box<dyn Iterator<Item = (f64, Vec<u8>)> + Send>;
+/// A chunk of a replay: its host stamp (s) and bytes.
+pub type Stamped = (f64, Vec<u8>);
+
+/// A chunk source of a replay, in stamp order.
+type Chunks = Box<dyn Iterator<Item = Stamped> + Send>;
 
 /// Whether `path` is a `RawRecorder` log.
 pub fn is_recording(path: &Path) -> anyhow::Result<bool> {
@@ -51,7 +54,13 @@ fn chunks_of(path: &Path) -> anyhow::Result<Chunks> {
             log.next_chunk(&mut b).ok().flatten().map(|t| (t, b))
         })))
     } else {
-        Ok(Box::new(timed_chunks(path)?.into_iter()))
+        let Some(chunks) = timed_chunks(path)? else {
+            anyhow::bail!(
+                "{}: no time tag to replay it by (NMEA GGA/RMC/ZDA time, UBX NAV-PVT with valid UTC, VectorNav binary time); play it with -i file: (as fast as read)",
+                path.display()
+            );
+        };
+        Ok(Box::new(chunks.into_iter()))
     }
 }
 
@@ -105,9 +114,9 @@ fn time_tag(msg: &Message, date: &mut Option<Date>) -> Option<f64> {
     }
 }
 
-/// A plain device file as chunks stamped by its time tags (see the module documentation).
-/// The file is read into memory.
-pub fn timed_chunks(path: &Path) -> anyhow::Result<Vec<(f64, Vec<u8>)>> {
+/// A plain device file as chunks stamped by its time tags (see the module documentation), or
+/// `None` when it has no time tag at all. The file is read into memory.
+pub fn timed_chunks(path: &Path) -> anyhow::Result<Option<Vec<Stamped>>> {
     let mut data = vec![];
     File::open(path)
         .and_then(|mut f| f.read_to_end(&mut data))
@@ -132,17 +141,14 @@ pub fn timed_chunks(path: &Path) -> anyhow::Result<Vec<(f64, Vec<u8>)>> {
         }
     }
     let Some(first_tag) = groups.iter().find_map(|g| g.1) else {
-        anyhow::bail!(
-            "{}: no time tag (NMEA GGA/RMC/ZDA time, UBX NAV-PVT with valid UTC, VectorNav binary time) to replay it by; record it with `sextant live --record` or pass it with -i file:",
-            path.display()
-        );
+        return Ok(None);
     };
     let mut out = Vec::with_capacity(groups.len());
     for (k, (start, tag)) in groups.iter().enumerate() {
         let end = groups.get(k + 1).map_or(data.len(), |g| g.0);
         out.push((tag.unwrap_or(first_tag), data[*start..end].to_vec()));
     }
-    Ok(out)
+    Ok(Some(out))
 }
 
 /// Starts the thread replaying `paths` as fast as possible, merged by their stamps (the
@@ -154,7 +160,7 @@ pub fn spawn_replay(paths: &[PathBuf], tx: mpsc::Sender<Event>) -> anyhow::Resul
         .map(|p| chunks_of(p))
         .collect::<anyhow::Result<Vec<_>>>()?;
     std::thread::spawn(move || {
-        let mut heads: Vec<Option<(f64, Vec<u8>)>> = logs.iter_mut().map(|l| l.next()).collect();
+        let mut heads: Vec<Option<Stamped>> = logs.iter_mut().map(|l| l.next()).collect();
         loop {
             let next = heads
                 .iter()

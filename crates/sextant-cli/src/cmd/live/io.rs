@@ -201,22 +201,27 @@ pub fn spawn_input(source: usize, spec: String, tx: mpsc::Sender<Event>) -> anyh
             std::thread::spawn(move || play_at_recorded_speed(rp, send, tx));
             return Ok(());
         }
-        // A plain device file: as fast as read, each epoch stamped by its own time tags.
-        let chunks = timed_chunks(Path::new(path))?;
-        std::thread::spawn(move || {
-            for (t, bytes) in chunks {
-                let chunk = Chunk {
-                    source,
-                    bytes,
-                    host_s: Some(t),
-                };
-                if tx.send(Event::Data(chunk)).is_err() {
-                    return;
-                }
+        // A plain device file: as fast as read, each epoch stamped by its own time tags
+        // (stamped on receipt when it has none, e.g. untimed VectorNav ASCII).
+        match timed_chunks(Path::new(path))? {
+            Some(chunks) => {
+                std::thread::spawn(move || {
+                    for (t, bytes) in chunks {
+                        let chunk = Chunk {
+                            source,
+                            bytes,
+                            host_s: Some(t),
+                        };
+                        if tx.send(Event::Data(chunk)).is_err() {
+                            return;
+                        }
+                    }
+                    let _ = tx.send(Event::Done);
+                });
+                return Ok(());
             }
-            let _ = tx.send(Event::Done);
-        });
-        return Ok(());
+            None => Box::new(File::open(path)?),
+        }
     } else {
         bail!(
             "input `{spec}`: expected serial:PATH[:BAUD[:8N1]], tcp:HOST:PORT, udp:[HOST:]PORT, file:PATH or -"
