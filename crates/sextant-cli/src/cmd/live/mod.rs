@@ -34,8 +34,7 @@ pub struct Args {
     /// Input: `serial:PATH[:BAUD[:8N1]]`, `tcp:HOST:PORT`, `udp:[HOST:]PORT` (bind),
     /// `file:PATH` (a `--record` log plays at recorded speed; a plain NMEA, UBX or VectorNav
     /// file as fast as read, each epoch stamped by its own time tags, if it has any) or `-`
-    /// (stdin). Repeat
-    /// for an IMU and a GNSS source.
+    /// (stdin). Repeat for an IMU and a GNSS source.
     #[arg(long = "input", short = 'i', visible_aliases = ["imu", "gnss"])]
     pub inputs: Vec<String>,
     /// Replay files as fast as possible instead of live inputs, merged by time: `--record`
