@@ -407,8 +407,9 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
 
     // Every NMEA sentence parses (checksum) and the last GGA is the last CSV position.
     let nmea = fs::read_to_string(p(d, "live.nmea")).unwrap();
-    // Per solution: GGA, RMC, HDT, VTG, each with a valid checksum, carrying the CSV's position
-    // (within the GGA digits), speed and course (RMC/VTG digits) and yaw (HDT, 0.01°).
+    // Per solution: GGA, RMC, VTG, HDT, each with a valid checksum, carrying the CSV's position
+    // (within the GGA digits), speed and course (RMC/VTG digits) and yaw (HDT, 0.01°); a
+    // computed solution invents no satellite count or HDOP.
     use sextant_io::nmea::Sentence;
     let lines: Vec<&str> = nmea.lines().collect();
     assert_eq!(lines.len(), 4 * lrows.len());
@@ -422,10 +423,11 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
                     .sentence
             })
             .collect();
-        let [Sentence::Gga(g), Sentence::Rmc(m), Sentence::Hdt(h), Sentence::Vtg(v)] = &parsed[..]
+        let [Sentence::Gga(g), Sentence::Rmc(m), Sentence::Vtg(v), Sentence::Hdt(h)] = &parsed[..]
         else {
             panic!("{group:?}")
         };
+        assert_eq!((g.num_sats, g.hdop), (None, None), "{group:?}");
         let gga = (
             g.lat_deg.unwrap(),
             g.lon_deg.unwrap(),
@@ -486,6 +488,57 @@ fn live_ins_agrees_with_sextant_ins_and_truth_and_replays() {
     }
 }
 
+/// The NMEA stream with GGA and RMC of each epoch in separate reads (RMC 5 ms after its GGA),
+/// as a serial line delivers them.
+fn split_gnss_chunks(chunks: &[(f64, Vec<u8>)]) -> Vec<(f64, Vec<u8>)> {
+    let mut out = vec![];
+    for (t, bytes) in chunks {
+        let text = String::from_utf8(bytes.clone()).unwrap();
+        for (k, line) in text.split_inclusive('\n').enumerate() {
+            out.push((t + 0.005 * k as f64, line.as_bytes().to_vec()));
+        }
+    }
+    out
+}
+
+#[test]
+fn gga_and_rmc_in_separate_reads_align_as_one_epoch() {
+    let s = scenario("split");
+    let d = &s.dir;
+    let gnss = fs::read_to_string(d.join("gnss.nmea")).unwrap();
+    let (h, rows) = csv(&p(d, "sim/gnss.csv"));
+    let t_valid: Vec<f64> = rows.iter().map(|r| r[col(&h, "t_s")]).collect();
+    record(
+        &p(d, "split.sxraw"),
+        &split_gnss_chunks(&gnss_chunks(&gnss, &t_valid)),
+    );
+    let together = live(
+        &s,
+        "together",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "gnss.sxraw")],
+    );
+    let split = live(
+        &s,
+        "split",
+        &["--replay", &p(d, "imu.sxraw"), &p(d, "split.sxraw")],
+    );
+    assert!(split.contains("INS aligned"), "{split}");
+    assert!(together.contains("INS aligned"), "{together}");
+    let end = |tag: &str| {
+        let (h, rows) = csv(&p(d, &format!("{tag}.csv")));
+        let l = rows.last().unwrap().clone();
+        (
+            l[col(&h, "lat_deg")],
+            l[col(&h, "lon_deg")],
+            l[col(&h, "alt_m")],
+        )
+    };
+    // The epoch now completes 5 ms later, and the time mapping sees that arrival: the time of
+    // validity moves by 5 ms (5 cm at 10 m/s), nothing more.
+    let (dh, dv) = distance_m(end("split"), end("together"));
+    assert!(dh < 0.1 && dv < 0.02, "split vs together: {dh} m, {dv} m");
+}
+
 /// NMEA sentence with its checksum.
 fn sentence(body: &str) -> String {
     let mut s = String::new();
@@ -540,7 +593,7 @@ fn bad_input_is_flagged_not_fatal() {
         &["--replay", &p(d, "imu.sxraw"), &p(d, "rmc.sxraw")],
     );
     assert!(
-        stderr.contains("729 RMC-only fixes (no altitude) ignored"),
+        stderr.contains("729 fixes without height (RMC only) ignored"),
         "{stderr}"
     );
     assert!(

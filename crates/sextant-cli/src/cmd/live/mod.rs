@@ -15,6 +15,7 @@
 
 mod io;
 mod output;
+mod summary;
 
 use std::path::PathBuf;
 use std::sync::mpsc;
@@ -31,11 +32,14 @@ use self::io::spawn_input;
 #[derive(clap::Args, Debug)]
 pub struct Args {
     /// Input: `serial:PATH[:BAUD[:8N1]]`, `tcp:HOST:PORT`, `udp:[HOST:]PORT` (bind),
-    /// `file:PATH` (a `--record` log plays at recorded speed, other files as fast as read) or
-    /// `-` (stdin). Repeat for an IMU and a GNSS source.
+    /// `file:PATH` (a `--record` log plays at recorded speed; a plain NMEA, UBX or VectorNav
+    /// file as fast as read, each epoch stamped by its own time tags, if it has any) or `-`
+    /// (stdin). Repeat for an IMU and a GNSS source.
     #[arg(long = "input", short = 'i', visible_aliases = ["imu", "gnss"])]
     pub inputs: Vec<String>,
-    /// Replay recorded logs (`--record` output) as fast as possible instead of live inputs.
+    /// Replay files as fast as possible instead of live inputs, merged by time: `--record`
+    /// logs by their host stamps, plain NMEA / UBX / VectorNav files by their own time tags
+    /// (GPS time), e.g. a receiver log and an IMU log converted from a sensor CSV.
     #[arg(long, num_args = 1.., conflicts_with = "inputs")]
     pub replay: Vec<PathBuf>,
     /// Record the raw input: input 0 to LOG, input k to LOG.k.
@@ -80,6 +84,9 @@ pub struct Args {
     /// Print a status line every second on stderr.
     #[arg(long)]
     pub status: bool,
+    /// Also print the end-of-run summary as JSON (pretty-printed) on stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn filter_kind(args: &Args) -> anyhow::Result<FilterKind> {
@@ -114,6 +121,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     if n_sources == 0 {
         bail!("no input: pass --input SOURCE (or --replay LOG)");
     }
+    if args.json && args.outputs.iter().any(|o| o.ends_with("=-")) {
+        bail!("--json prints on stdout: send the --out stream to a file or socket, not `-`");
+    }
     let filter = make_filter(filter_kind(args)?)?;
     let outputs = args
         .outputs
@@ -146,35 +156,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         last: Instant::now(),
     };
     live.run(&rx, limits, &mut status)?;
-    summary(&live);
-    if let Some(w) = live.filter().final_warning() {
+    summary::print(&live);
+    let warning = live.filter().final_warning();
+    if let Some(w) = &warning {
         eprintln!("sextant live: warning: {w}");
     }
-    Ok(())
-}
-
-fn summary(live: &Live) {
-    for (k, s) in live.source_summaries().iter().enumerate() {
-        let c = &s.counters;
-        eprintln!(
-            "sextant live: input {k}: bytes={} frames_vn_ascii={} frames_vn_binary={} frames_nmea={} frames_ubx={} \
-             rejected={} imu_samples={} imu_rate_hz={:.3} imu_rate_sensor_hz={:.3} fixes={} fix_rate_hz={:.3} \
-             imu_clock_drift_ppm={:.1} imu_arrival_delay_ms={:.3}",
-            c.bytes_in, c.accepted[0], c.accepted[1], c.accepted[2], c.accepted[3], c.rejected(),
-            s.imu.n, s.imu.host_hz(), s.imu.sensor_hz(),
-            s.fixes.n, s.fixes.host_hz(),
-            s.imu_clock_drift_ppm,
-            s.imu_arrival_delay_ms
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&summary::to_json(&live, warning.as_deref()))?
         );
     }
-    let latency = live.latency();
-    eprintln!(
-        "sextant live: solutions_written={} latency_mean_ms={:.3} latency_max_ms={:.3} filter: {}",
-        live.solutions_written(),
-        latency.mean_ms(),
-        latency.max_s * 1e3,
-        live.filter().state()
-    );
+    Ok(())
 }
 
 /// The status line: printed (with `--status`) every second, rates since the last one.
@@ -205,9 +198,9 @@ impl Observer for Status {
             return;
         }
         match live.last_solution() {
-            Some(Solution::Nav(p)) => line.push_str(&format!(
+            Some(Solution::Nav(f)) => line.push_str(&format!(
                 "fix {:.7} {:.7} {:.1} m | ",
-                p.lat_deg, p.lon_deg, p.alt_m
+                f.point.lat_deg, f.point.lon_deg, f.point.alt_m
             )),
             Some(Solution::Attitude(_)) => {}
             None => line.push_str("no solution | "),
