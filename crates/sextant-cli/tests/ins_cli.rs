@@ -227,14 +227,16 @@ fn adapters_read_gnss_ins_sim_kf_gins_and_rtklib_files_as_they_are() {
     let dir = scratch("adapters");
     let f = fixtures();
     let out = dir.join("a.csv");
-    // gnss-ins-sim folder: one output row per IMU sample.
-    stdout_of(&[
-        "ins",
-        "--gnss-ins-sim",
-        s(&f.join("gnss_ins_sim")),
-        "-o",
-        s(&out),
-    ]);
+    // gnss-ins-sim folder: one output row per IMU sample. The fixtures are too short to
+    // align in; a run without a solution fails unless a partial one is accepted.
+    let folder = f.join("gnss_ins_sim");
+    let gis = ["ins", "--gnss-ins-sim", s(&folder), "-o", s(&out)];
+    let e = stderr_of_failure(&gis);
+    assert!(
+        e.contains("never aligned: ") && e.contains("--allow-partial"),
+        "{e}"
+    );
+    stdout_of(&[&gis[..], &["--allow-partial"]].concat());
     let time_rows = std::fs::read_to_string(f.join("gnss_ins_sim/time.csv"))
         .unwrap()
         .lines()
@@ -247,7 +249,14 @@ fn adapters_read_gnss_ins_sim_kf_gins_and_rtklib_files_as_they_are() {
     // KF-GINS configuration with its text files.
     let yaml = f.join("kf_gins/kf-gins.yaml");
     if yaml.exists() {
-        stdout_of(&["ins", "--kf-gins", s(&yaml), "-o", s(&out)]);
+        stdout_of(&[
+            "ins",
+            "--kf-gins",
+            s(&yaml),
+            "-o",
+            s(&out),
+            "--allow-partial",
+        ]);
         assert!(std::fs::read_to_string(&out).unwrap().lines().count() > 1);
     }
     // RTKLIB .pos as the GNSS input with the project IMU CSV.
@@ -259,6 +268,7 @@ fn adapters_read_gnss_ins_sim_kf_gins_and_rtklib_files_as_they_are() {
         s(&f.join("walk.pos")),
         "-o",
         s(&out),
+        "--allow-partial",
     ]);
     let imu_rows = std::fs::read_to_string(f.join("walk_imu.csv"))
         .unwrap()

@@ -85,6 +85,7 @@ pub(super) fn run<const N: usize>(
     } = inputs;
     let report = Report {
         name,
+        align_min_speed_m_s: params.align_min_speed_m_s,
         ..Report::default()
     };
     let point = settings.output_point;
@@ -199,6 +200,11 @@ impl<const N: usize> Forward<'_, N> {
             if g.t_s + latency > t_s {
                 break;
             }
+            if let Some(v) = g.v_ned_m_s {
+                let speed = v.x.hypot(v.y);
+                let max = self.report.gnss_max_speed_m_s.get_or_insert(speed);
+                *max = max.max(speed);
+            }
             let counts = &mut self.report.gnss;
             counts.read += 1;
             if self.job.drop_gnss.iter().any(|w| w.contains(g.t_s)) {
@@ -293,6 +299,8 @@ impl<const N: usize> Forward<'_, N> {
             }
         }
         if self.decimate.due(t_s) {
+            self.report.rows.written += 1;
+            self.report.rows.with_solution += u64::from(sol.flags.aligned);
             if let Some(w) = self.nav.as_mut() {
                 let state = sol.flags.aligned.then_some(&sol.state);
                 let sig = if sol.flags.aligned {

@@ -61,6 +61,9 @@ pub use config::{Config, InitialState, OutputPoint, Overrides, Settings, Smoothe
 pub use datasheet::Datasheet;
 pub use errors::{ErrorTable, Pose, TrajectoryErrors};
 pub use profile::Profile;
-pub use run::{gnss_measurement, initial_state, run, Counts, Job, Report, Window};
+pub use run::{
+    gnss_measurement, initial_state, run, Counts, Job, Report, RowCounts, Window,
+    MIN_SOLUTION_SHARE,
+};
 pub use sextant::fusion::ins::Mounting;
 pub use sources::{Source, Truth};

@@ -139,12 +139,80 @@ pub struct Report {
     pub run_time_s: f64,
     /// Error tables against [`Job::truth`]: `"filter"`, then `"smoother"` when smoothing.
     pub tables: Vec<(&'static str, ErrorTable)>,
+    /// Output rows written by the forward pass, and how many of them have a solution.
+    pub rows: RowCounts,
+    /// The largest horizontal speed of a GNSS fix with velocity, m/s (`None`: no fix had one).
+    pub gnss_max_speed_m_s: Option<f64>,
+    /// The in-motion alignment's speed threshold in force (`align_min_speed_m_s`), m/s.
+    pub align_min_speed_m_s: f64,
 }
+
+/// Output rows of a run.
+#[derive(Debug, Default, Clone, Copy, PartialEq, Eq)]
+pub struct RowCounts {
+    /// Rows written.
+    pub written: u64,
+    /// Rows with a solution (aligned); the others hold NaN.
+    pub with_solution: u64,
+}
+
+/// A run whose solution covers less than this share of its output rows is a failed run unless
+/// the caller accepts a partial one.
+pub const MIN_SOLUTION_SHARE: f64 = 0.5;
 
 impl Report {
     /// The error table of the solution `name` (`"filter"` or `"smoother"`).
     pub fn table(&self, name: &str) -> Option<&ErrorTable> {
         self.tables.iter().find(|(n, _)| *n == name).map(|(_, t)| t)
+    }
+
+    /// Why the run's solution falls short: it never aligned (with the cause and the key or
+    /// flag to change), or it covers less than [`MIN_SOLUTION_SHARE`] of the output rows.
+    /// `None` for a run with a solution for most of its rows.
+    pub fn coverage_problem(&self) -> Option<String> {
+        let g = &self.gnss;
+        if self.aligned.is_none() {
+            let cause = if g.read == 0 {
+                "no GNSS fix was read (is the GNSS input empty, or outside the IMU's time span?)"
+                    .to_string()
+            } else if g.read == g.dropped + g.skipped {
+                format!(
+                    "all {} GNSS fixes were dropped (--drop-gnss) or skipped for their quality \
+                     (use_float_fixes)",
+                    g.read
+                )
+            } else {
+                match self.gnss_max_speed_m_s {
+                    Some(v) if v < self.align_min_speed_m_s => format!(
+                        "GNSS speed never exceeded align_min_speed_m_s = {} m/s (max {v:.1} m/s); \
+                         use a --profile for the platform (pedestrian, car, …) or set \
+                         align_min_speed_m_s in --config",
+                        self.align_min_speed_m_s
+                    ),
+                    _ => format!(
+                        "{} GNSS fixes, {} used, {} rejected; a static start needs \
+                         align_static_time_s at rest, a moving one a course from GNSS \
+                         (see docs/gnss_ins.md, \"your own log\")",
+                        g.read, g.used, g.rejected
+                    ),
+                }
+            };
+            return Some(format!("{}: never aligned: {cause}", self.name));
+        }
+        let r = self.rows;
+        if r.written > 0 && (r.with_solution as f64) < MIN_SOLUTION_SHARE * r.written as f64 {
+            let (t, how) = self.aligned.as_ref().expect("aligned");
+            return Some(format!(
+                "{}: a solution for only {} of {} output rows ({:.0} %; aligned at t = {t:.3} s \
+                 by {how}), below the {:.0} % a run must cover",
+                self.name,
+                r.with_solution,
+                r.written,
+                100.0 * r.with_solution as f64 / r.written as f64,
+                100.0 * MIN_SOLUTION_SHARE
+            ));
+        }
+        None
     }
 }
 

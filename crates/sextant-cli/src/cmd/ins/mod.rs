@@ -68,9 +68,17 @@ pub struct Args {
     /// Ignore the magnetometer.
     #[arg(long)]
     pub no_mag: bool,
-    /// Print a summary (counts, alignment, run time) even without --truth.
-    #[arg(long)]
+    /// Print the summary (counts, alignment, run time) on standard error: the default, kept
+    /// for scripts that pass it.
+    #[arg(long, conflicts_with = "quiet")]
     pub verbose: bool,
+    /// Print no summary on standard error (errors and warnings still are).
+    #[arg(long)]
+    pub quiet: bool,
+    /// Accept a run whose solution covers less than half of the output rows (or none): warn
+    /// instead of failing.
+    #[arg(long)]
+    pub allow_partial: bool,
     /// Print the run's summary (counts, alignment, mounting with 1-σ, error tables) as JSON
     /// on standard output.
     #[arg(long)]
@@ -185,13 +193,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let report = sextant_pipeline::ins::run(&args.job()?, &cfg)?;
     if args.json {
         println!("{}", serde_json::to_string_pretty(&output::json(&report))?);
-        return Ok(());
+    } else {
+        if !args.quiet {
+            eprint!("{}", output::summary(&report));
+        }
+        if !report.tables.is_empty() {
+            println!("{}", output::markdown(&report.tables));
+        }
     }
-    if args.verbose || args.truth.is_some() {
-        eprint!("{}", output::summary(&report));
-    }
-    if !report.tables.is_empty() {
-        println!("{}", output::markdown(&report.tables));
+    match report.coverage_problem() {
+        Some(problem) if args.allow_partial => eprintln!("warning: {problem}"),
+        Some(problem) => bail!("{problem}; --allow-partial accepts a partial solution"),
+        None => {}
     }
     Ok(())
 }
