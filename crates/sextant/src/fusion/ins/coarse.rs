@@ -186,7 +186,7 @@ impl SensorAlignment {
         // All pairs along one direction (a constant acceleration from the first fix on) leave
         // the rotation about it free: wait for a second direction.
         let mut sv = svd.singular_values;
-        sv.as_mut_slice().sort_by(|a, b| b.total_cmp(a));
+        sv.as_mut_slice().sort_unstable_by(|a, b| b.total_cmp(a));
         if sv[1].is_nan() || sv[1] <= 1e-7 * sv[0] {
             return None;
         }

@@ -731,8 +731,8 @@ impl<const N: usize> GnssIns<N> {
         // (a horizontal error of about g σ_bg T² / 2).
         let span = self.sensor_align.span_s(t_s);
         let gyro_term = 9.8 * self.si.gyro_bias_init_rad_s * span * span * 0.5;
-        let yaw = ((2.0 * sigma_v.max(0.01)).hypot(gyro_term) / dv).max(0.5 * PI / 180.0);
-        self.mounting_sigma_rad = Vector3::new(tilt, tilt, course_sigma.hypot(yaw));
+        let yaw = (hypot(2.0 * sigma_v.max(0.01), gyro_term) / dv).max(0.5 * PI / 180.0);
+        self.mounting_sigma_rad = Vector3::new(tilt, tilt, hypot(course_sigma, yaw));
         let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
         let (dlat, dlon, dh) = super::state::ned_to_dlla(lla, &(v * dt));
         let lla =
