@@ -205,7 +205,8 @@ fn no_positions(input: &Input, to: OutputFormat) -> anyhow::Error {
     )
 }
 
-/// Writes `input` as `to` says, atomically (see [`super::atomic`]).
+/// Writes `input` as `to` says, atomically: to a temporary file in the target's folder, renamed
+/// onto the target when complete.
 pub fn write_output(input: &Input, to: &Output) -> anyhow::Result<WriteReport> {
     let mut report = WriteReport::default();
     let name = to.path.display().to_string();
