@@ -1,6 +1,7 @@
 //! Decoded UBX messages.
 
 use super::{split_frame, write_frame, UbxError};
+use crate::export::time::{unix_from_civil, utc_to_gpst, Civil};
 
 /// Little-endian reader over a payload whose size was checked beforehand.
 struct Rd<'a> {
@@ -150,6 +151,32 @@ impl NavPvt {
     /// Whether the fix is valid (gnssFixOK).
     pub fn fix_ok(&self) -> bool {
         self.flags & 1 != 0
+    }
+    /// Whether the UTC date and time fields are valid (`valid` bits 0 and 1).
+    pub fn utc_valid(&self) -> bool {
+        self.valid & 3 == 3
+    }
+    /// The epoch's UTC from the date and time fields as calendar seconds since 1970 (`nano`
+    /// is signed, −5e8..5e8 ns; the conversion normalises it). Meaningful when
+    /// [`Self::utc_valid`].
+    pub fn utc_unix_s(&self) -> f64 {
+        unix_from_civil(&Civil {
+            year: i64::from(self.year),
+            month: u32::from(self.month),
+            day: u32::from(self.day),
+            hour: u32::from(self.hour),
+            minute: u32::from(self.min),
+            second: f64::from(self.sec) + f64::from(self.nano_ns) * 1e-9,
+        })
+    }
+    /// The epoch's time: GPST seconds since 1970 when the UTC fields are valid, else the GPS
+    /// time of week, s.
+    pub fn time_s(&self) -> f64 {
+        if self.utc_valid() {
+            utc_to_gpst(self.utc_unix_s())
+        } else {
+            f64::from(self.i_tow_ms) * 1e-3
+        }
     }
 
     fn parse(p: &[u8]) -> Result<Self, UbxError> {

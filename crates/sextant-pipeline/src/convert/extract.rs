@@ -330,19 +330,7 @@ fn vn_binary(p: &BinaryPacket, out: &mut RawContent, by_source: &mut [Vec<NavPoi
 fn ubx(m: &UbxMessage, out: &mut RawContent, by_source: &mut [Vec<NavPoint>; SOURCES]) {
     match m {
         UbxMessage::NavPvt(p) if p.fix_ok() && (2..=4).contains(&p.fix_type) => {
-            // valid bits 0 and 1: UTC date and time valid.
-            let t = if p.valid & 3 == 3 {
-                utc_to_gpst(unix_from_civil(&Civil {
-                    year: i64::from(p.year),
-                    month: u32::from(p.month),
-                    day: u32::from(p.day),
-                    hour: u32::from(p.hour),
-                    minute: u32::from(p.min),
-                    second: f64::from(p.sec) + f64::from(p.nano_ns) * 1e-9,
-                }))
-            } else {
-                f64::from(p.i_tow_ms) * 1e-3
-            };
+            let t = p.time_s();
             by_source[SRC_UBX].push(NavPoint {
                 t_s: t,
                 lat_deg: p.lat_deg(),

@@ -288,18 +288,9 @@ pub fn nav_pvt_fix(p: &NavPvt) -> Option<Fix> {
     if !(p.fix_ok() && (2..=4).contains(&p.fix_type)) {
         return None;
     }
-    // valid bits 0 and 1: UTC date and time valid. `nano` is signed (−5e8..5e8 ns): the
-    // civil time is normalised through the Unix time, to the millisecond.
-    let utc_valid = p.valid & 3 == 3;
-    let unix = unix_from_civil(&Civil {
-        year: i64::from(p.year),
-        month: u32::from(p.month),
-        day: u32::from(p.day),
-        hour: u32::from(p.hour),
-        minute: u32::from(p.min),
-        second: f64::from(p.sec) + f64::from(p.nano_ns) * 1e-9,
-    });
-    let c = civil_from_unix(unix);
+    // The civil time is normalised through the Unix time (`nano` is signed), to the millisecond.
+    let utc_valid = p.utc_valid();
+    let c = civil_from_unix(p.utc_unix_s());
     let time = UtcTime {
         hour: c.hour as u8,
         minute: c.minute as u8,
@@ -310,11 +301,7 @@ pub fn nav_pvt_fix(p: &NavPvt) -> Option<Fix> {
         month: c.month as u8,
         day: c.day as u8,
     };
-    let t_s = if utc_valid {
-        utc_to_gpst(unix)
-    } else {
-        f64::from(p.i_tow_ms) * 1e-3
-    };
+    let t_s = p.time_s();
     let height = p.height_m();
     let msl = f64::from(p.h_msl_mm) * 1e-3;
     let receiver = Receiver {

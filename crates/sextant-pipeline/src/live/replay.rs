@@ -101,9 +101,7 @@ fn time_tag(msg: &Message, date: &mut Option<Date>) -> Option<f64> {
             }?;
             Some(nmea_time_s(*date, time))
         }
-        Message::Ubx(UbxMessage::NavPvt(p)) if p.valid & 3 == 3 => {
-            nav_pvt_fix(p).map(|f| f.point.t_s)
-        }
+        Message::Ubx(UbxMessage::NavPvt(p)) if p.utc_valid() => nav_pvt_fix(p).map(|f| f.point.t_s),
         Message::VnBinary(p) => {
             let gps = p.common.time_gps_ns.or(p.time.time_gps_ns);
             let startup = p.common.time_startup_ns.or(p.time.time_startup_ns);
