@@ -16,8 +16,8 @@ use super::records::{ImuData, ImuRecord, RecordSource};
 use super::text::check_time;
 use crate::sensor_csv::{SensorCsvReader, SensorSample};
 
-/// The increment columns, in the order Δθ x y z, Δv x y z.
-const INCREMENTS: [&str; 6] = [
+/// The increment columns of an IMU CSV, in the order Δθ x y z, Δv x y z (after `t_s`).
+pub const INCREMENTS: [&str; 6] = [
     "dtheta_x_rad",
     "dtheta_y_rad",
     "dtheta_z_rad",

@@ -38,7 +38,7 @@ pub use gnss_ins_sim::{
     GnssInsSim, GnssInsSimGnssReader, GnssInsSimImuReader, GnssInsSimTruthReader, GnssOutage,
 };
 pub use heading_csv::{HeadingCsvReader, HeadingRecord};
-pub use imu_csv::ImuCsvReader;
+pub use imu_csv::{ImuCsvReader, INCREMENTS};
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };

@@ -8,6 +8,7 @@ use sextant::sim::dual_antenna::DualAntenna;
 use sextant::sim::gnss_pvt::{GnssFix, GnssReceiver};
 use sextant::sim::magnetometer::Magnetometer;
 use sextant::sim::truth::TruthState;
+use sextant_io::nav_input::INCREMENTS;
 use sextant_io::sensor_csv::{
     MagUnit, NumericCsvWriter, SensorCsvWriter, SensorLayout, SensorSample,
 };
@@ -78,15 +79,16 @@ pub(super) fn gnss_row(f: &GnssFix) -> [f64; 19] {
     ]
 }
 
-/// `imu.csv` columns when the IMU writes Δθ/Δv increments.
+/// `imu.csv` columns when the IMU writes Δθ/Δv increments: `t_s`, then the increment columns
+/// that `sextant ins` reads ([`INCREMENTS`]).
 pub(super) const INCREMENT_COLUMNS: [&str; 7] = [
     "t_s",
-    "dtheta_x_rad",
-    "dtheta_y_rad",
-    "dtheta_z_rad",
-    "dv_x_m_s",
-    "dv_y_m_s",
-    "dv_z_m_s",
+    INCREMENTS[0],
+    INCREMENTS[1],
+    INCREMENTS[2],
+    INCREMENTS[3],
+    INCREMENTS[4],
+    INCREMENTS[5],
 ];
 
 /// Output intervals (IMU samples) between two outputs of a sensor at `rate_hz`.
