@@ -6,7 +6,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
-use super::columns::{Bar, Unit};
+use super::bar::{Bar, Unit};
 use super::plot::{log_log_chart, plot_err, plot_kind, PlotKind};
 use anyhow::{bail, Context, Result};
 use plotters::prelude::*;

@@ -12,7 +12,7 @@ use sextant_pipeline::calibrate::{
     DEFAULT_MIN_DURATION_S, DEFAULT_THRESHOLD_FACTOR, DEFAULT_WINDOW_S,
 };
 
-use super::columns::{Bar, Unit};
+use super::bar::{Bar, Unit};
 use super::plot::{font_available, plot_err, plot_kind, PlotKind};
 
 /// Arguments of `sextant calibrate`.

@@ -3,9 +3,9 @@
 pub mod ahrs;
 pub mod allan;
 pub mod attitude;
+pub mod bar;
 pub mod budget;
 pub mod calibrate;
-pub mod columns;
 pub mod convert;
 pub mod demo;
 pub mod geo;

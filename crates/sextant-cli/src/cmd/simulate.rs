@@ -3,8 +3,8 @@
 //! turns the arguments into its [`Config`], draws the progress bar and prints the summary.
 
 use anyhow::bail;
-use indicatif::{ProgressBar, ProgressStyle};
-use sextant_pipeline::progress::Progress;
+
+use super::bar::{Bar, Unit};
 use sextant_pipeline::simulate::{self, Config, Plan};
 use std::path::PathBuf;
 
@@ -42,23 +42,6 @@ pub struct Args {
     pub output: PathBuf,
 }
 
-/// The progress bar of the runs (IMU samples over all runs), drawn only on a terminal.
-struct Bar(ProgressBar);
-
-impl Progress for Bar {
-    fn start(&self, _what: &str, total: u64) {
-        self.0.set_length(total);
-    }
-
-    fn advance(&self, done: u64) {
-        self.0.inc(done);
-    }
-
-    fn finish(&self) {
-        self.0.finish_and_clear();
-    }
-}
-
 /// Runs `sextant simulate`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
     if args.runs == 0 {
@@ -72,12 +55,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         gnss_rate_hz: args.gnss_rate_hz,
         seed: args.seed,
     })?;
-    let bar = ProgressBar::new(0);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:40} {percent:>3}% {elapsed_precise} ETA {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let summary = sextant_pipeline::simulate::run(&plan, args.runs, &args.output, &Bar(bar))?;
+    // Progress counts IMU samples over all runs.
+    let bar = Bar::new(Unit::Percent);
+    let summary = sextant_pipeline::simulate::run(&plan, args.runs, &args.output, &bar)?;
     eprintln!(
         "simulated {:.1} s × {} run(s): IMU {} Hz{} → {}",
         summary.duration_s,

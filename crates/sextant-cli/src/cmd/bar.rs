@@ -1,6 +1,6 @@
-//! Progress bars on standard error for the batch analyses (`allan`, `calibrate`): an indicatif
-//! bar implementing the pipeline's [`Progress`], drawn only when standard error is a terminal.
-//! The column reading itself is `sextant_pipeline::series`.
+//! Progress bars on standard error for the long commands (`allan`, `calibrate`, `simulate`): an
+//! indicatif bar implementing the pipeline's [`Progress`], drawn only when standard error is a
+//! terminal.
 
 use std::io::IsTerminal;
 
@@ -14,6 +14,8 @@ pub enum Unit {
     Bytes,
     /// Plain steps (shown as counts with the elapsed time).
     Steps,
+    /// Samples of a long run (shown as a percentage with the elapsed time and an ETA).
+    Percent,
 }
 
 /// A progress bar on standard error, hidden (hence silent) when standard error is piped or
@@ -29,10 +31,14 @@ impl Bar {
         let template = match unit {
             Unit::Bytes => "{msg} [{bar:30}] {bytes}/{total_bytes} ({eta})",
             Unit::Steps => "{msg} [{bar:30}] {pos}/{len} ({elapsed})",
+            Unit::Percent => "{bar:40} {percent:>3}% {elapsed_precise} ETA {eta}",
         };
-        let style = ProgressStyle::with_template(template)
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> ");
+        let style =
+            ProgressStyle::with_template(template).unwrap_or_else(|_| ProgressStyle::default_bar());
+        let style = match unit {
+            Unit::Percent => style,
+            Unit::Bytes | Unit::Steps => style.progress_chars("=> "),
+        };
         Self(ProgressBar::new(0).with_style(style))
     }
 }
