@@ -108,7 +108,28 @@ assert imu[0].orientation_covariance[0] == -1.0
 odom = [m for t, m in read(sys.argv[2]) if t == "/odom"]
 assert len(odom) == 20 and odom[0].header.frame_id == "odom" and odom[0].child_frame_id == "base_link"
 assert abs(odom[0].pose.pose.position.x) < 1e-9
-print(f"export_test: ok: MCAP read by mcap-ros2-support: {len(imu)} /imu, {len(odom)} /odom messages")
+# /fix (NavSatFix) against pyubx2's decoding of the same NAV-PVT messages (ubx_pyubx2.json,
+# written by tools/gen_protocol_vectors.py): position, and the covariance diagonal from hAcc
+# (east, north) and vAcc (up), as the ROS u-blox driver reads them.
+import json
+from types import SimpleNamespace
+pvt = [SimpleNamespace(**m) for m in json.load(open("crates/sextant-io/tests/data/protocols/ubx_pyubx2.json"))
+       if m["identity"] == "NAV-PVT" and m["fixType"] in (2, 3, 4) and m["gnssFixOk"]]
+fix = [m for t, m in read(sys.argv[2]) if t == "/fix"]
+assert len(fix) == len(pvt) == len(odom), (len(fix), len(pvt), len(odom))
+for p, m in zip(pvt, fix):
+    assert abs(m.latitude - p.lat) < 1e-7 and abs(m.longitude - p.lon) < 1e-7, (m.latitude, p.lat)
+    assert abs(m.altitude - p.height / 1e3) < 1e-6
+    h, v = p.hAcc / 1e3, p.vAcc / 1e3
+    c = m.position_covariance
+    assert m.position_covariance_type == 2 and abs(c[0] - h * h) < 1e-9 and abs(c[4] - h * h) < 1e-9 and abs(c[8] - v * v) < 1e-9, (c, h, v)
+    assert abs(odom[0].pose.covariance[0] - pvt[0].hAcc ** 2 / 1e6) < 1e-9
+# Chunks are zstd-compressed by default.
+from mcap.reader import make_reader as mk
+with open(sys.argv[2], "rb") as f:
+    chunks = mk(f).get_summary().chunk_indexes
+assert chunks and all(c.compression == "zstd" for c in chunks), [c.compression for c in chunks]
+print(f"export_test: ok: MCAP read by mcap-ros2-support: {len(imu)} /imu, {len(odom)} /odom, {len(fix)} /fix (against pyubx2), zstd chunks")
 PY
 
 # ROS 2 bag directories: rosbags reads metadata.yaml and the MCAP inside, topics and values.
@@ -116,8 +137,10 @@ python3 -c "import rosbags" 2>/dev/null || pip install -q rosbags >/dev/null
 python3 -c "import pymap3d" 2>/dev/null || pip install -q pymap3d >/dev/null
 "$S" convert crates/sextant-io/tests/data/protocols/ubx_pyubx2.ubx -o "$work/ubx_nav.csv" --to nav-csv 2>/dev/null
 "$S" convert "$work/ubx_nav.csv" -o "$work/nav_bag/" 2>/dev/null
-"$S" convert crates/sextant-io/tests/data/vectornav/mixed_stream.bin -o "$work/mixed_bag" --to ros2bag --rate-hz 100 2>/dev/null
-python3 - "$work/nav_bag" "$work/mixed_bag" "$work/ubx_nav.csv" <<'PY'
+"$S" convert crates/sextant-io/tests/data/vectornav/mixed_stream.bin -o "$work/mixed_bag" --to ros2bag --rate-hz 100 --mcap-compression lz4 2>/dev/null
+# MCAP input: the bag read back by convert gives the navigation CSV's positions again.
+"$S" convert "$work/nav_bag" -o "$work/nav_from_bag.csv" --to nav-csv 2>/dev/null
+python3 - "$work/nav_bag" "$work/mixed_bag" "$work/ubx_nav.csv" "$work/nav_from_bag.csv" <<'PY'
 import csv, sys
 from pathlib import Path
 from rosbags.rosbag2 import Reader
@@ -132,8 +155,9 @@ def read(d):
 topics, msgs, count = read(sys.argv[1])
 rows = list(csv.DictReader(open(sys.argv[3])))
 assert topics["/odom"] == ("nav_msgs/msg/Odometry", len(rows)) and topics["/imu"][1] == 0, topics
-assert count == len(rows) == len(msgs) == 20, (count, len(rows), len(msgs))
-odom = [m for _, _, m in msgs]
+assert topics["/fix"] == ("sensor_msgs/msg/NavSatFix", len(rows)), topics
+assert count == 2 * len(rows) == len(msgs) == 40, (count, len(rows), len(msgs))
+odom = [m for t, _, m in msgs if t == "/odom"]
 assert odom[0].header.frame_id == "odom" and odom[0].child_frame_id == "base_link"
 # ENU about the first point, against pymap3d's geodetic2enu (WGS84), to 1 mm.
 import pymap3d
@@ -153,5 +177,10 @@ assert topics["/imu"] == ("sensor_msgs/msg/Imu", 4) and len(imu) == 4, topics
 # First sample: $VNYMR gyro (-0.000018, 0.001122, -0.000551) rad/s FRD -> FLU; accel z -9.701 -> +9.701.
 assert abs(imu[0].angular_velocity.y + 0.001122) < 1e-12 and abs(imu[0].linear_acceleration.z - 9.701) < 1e-12
 assert imu[0].orientation_covariance[0] == -1.0 and imu[0].header.frame_id == "base_link"
-print(f"export_test: ok: ROS 2 bags read by rosbags: {len(odom)} /odom (nav CSV), {len(imu)} /imu (VectorNav log)")
+back = list(csv.DictReader(open(sys.argv[4])))
+assert len(back) == len(rows)
+for a, b in zip(rows, back):
+    for k in ("lat_deg", "lon_deg", "alt_m"):
+        assert abs(float(a[k]) - float(b[k])) < 1e-6, (k, a[k], b[k])
+print(f"export_test: ok: ROS 2 bags read by rosbags (zstd and lz4 chunks): {len(odom)} /odom (nav CSV), {len(imu)} /imu (VectorNav log); the bag read back by convert")
 PY

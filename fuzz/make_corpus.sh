@@ -106,3 +106,12 @@ head -c 4000 "$shared/protocols/vectornav/mixed_stream.bin" >"$c/replay/vn_mixed
     printf '\000\312\232\073\000\000\000\000\006\000\000\000$GPGGA'
     printf '\000\224\065\167\000\000\000\000\003\000\000\000,,*'
 } >"$c/replay/recording"
+
+# mcap_read: small MCAP files as `sextant convert` writes them, one per chunk compression
+# (needs a built `sextant`: SEXTANT=path, default target/debug/sextant).
+S=${SEXTANT:-target/debug/sextant}
+mkdir -p "$c/mcap_read"
+find "$c/mcap_read" -type f ! -name 'found_*' -delete
+"$S" convert "$io/vectornav/mixed_stream.bin" -o "$c/mcap_read/mixed_zstd.mcap" --rate-hz 100 --quiet
+"$S" convert "$io/vectornav/mixed_stream.bin" -o "$c/mcap_read/mixed_lz4.mcap" --rate-hz 100 --mcap-compression lz4 --quiet
+"$S" convert "$io/protocols/ubx_pyubx2.ubx" -o "$c/mcap_read/ubx_none.mcap" --mcap-compression none --quiet

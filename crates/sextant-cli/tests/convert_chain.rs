@@ -321,3 +321,63 @@ fn epoch_stamps_imu_messages_in_utc() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// The filter's horizontal RMS error against truth from `ins --truth`'s table.
+fn filter_horizontal_rms_m(stdout: &str) -> f64 {
+    stdout
+        .lines()
+        .find_map(|l| l.strip_prefix("| filter | "))
+        .and_then(|l| l.split(" |").next())
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or_else(|| panic!("no filter row in\n{stdout}"))
+}
+
+#[test]
+fn ins_navigates_from_mcap_imu_and_fixes() {
+    let dir = scratch("mcap-ins");
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, SCENARIO).unwrap();
+    let sim = dir.join("sim");
+    stdout_of(&["simulate", s(&scenario), "-o", s(&sim)]);
+    let (imu, gnss, truth) = (
+        sim.join("imu.csv"),
+        sim.join("gnss.csv"),
+        sim.join("truth.csv"),
+    );
+    let (imu_mcap, gnss_bag) = (dir.join("imu.mcap"), dir.join("gnss_bag"));
+    convert(&[s(&imu), "-o", s(&imu_mcap)]);
+    convert(&[
+        s(&gnss),
+        "-o",
+        s(&gnss_bag),
+        "--to",
+        "ros2bag",
+        "--mcap-compression",
+        "lz4",
+    ]);
+    let run = |imu: &Path, gnss: &Path, out: &str| {
+        let nav = dir.join(out);
+        let args = [
+            "ins",
+            "--imu",
+            s(imu),
+            "--gnss",
+            s(gnss),
+            "--truth",
+            s(&truth),
+            "-o",
+            s(&nav),
+        ];
+        filter_horizontal_rms_m(&stdout_of(&args))
+    };
+    let from_csv = run(&imu, &gnss, "nav_csv.csv");
+    let from_mcap = run(&imu_mcap, &gnss_bag, "nav_mcap.csv");
+    // NavSatFix has no velocity, so the MCAP run has positions (with their σ) only: it
+    // navigates, a little worse than with the CSV's velocities (about 3.8 m against 2.7 m).
+    assert!(from_csv < 4.0, "CSV run: {from_csv} m");
+    assert!(
+        from_mcap < 2.0 * from_csv,
+        "MCAP run {from_mcap} m, CSV run {from_csv} m"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -2,7 +2,7 @@
 //! and times in `metadata.yaml`. (Reading them back with the outside reader, PyPI `rosbags`,
 //! is done by `.ci/export_test.sh`.)
 
-use sextant_io::export::mcap::{ImuMsg, OdometryMsg};
+use sextant_io::export::mcap::{ImuMsg, McapCompression, OdometryMsg};
 use sextant_io::export::ros2bag::Ros2BagWriter;
 
 #[test]
@@ -10,7 +10,7 @@ fn bag_directory_has_metadata_and_one_mcap() {
     let dir = std::env::temp_dir().join(format!("sextant_bag_{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let bag = dir.join("run_7");
-    let mut w = Ros2BagWriter::create(&bag).unwrap();
+    let mut w = Ros2BagWriter::create(&bag, McapCompression::default()).unwrap();
     for k in 0..5 {
         w.mcap()
             .write_imu(&ImuMsg {
@@ -22,8 +22,12 @@ fn bag_directory_has_metadata_and_one_mcap() {
     w.mcap()
         .write_odometry(&OdometryMsg {
             t_s: 1.7e9 + 1.0,
+            position_enu_m: [0.0; 3],
             orientation_xyzw: [0.0, 0.0, 0.0, 1.0],
-            ..Default::default()
+            linear_flu_m_s: [0.0; 3],
+            angular_flu_rad_s: [0.0; 3],
+            pose_covariance: [0.0; 36],
+            twist_covariance: [0.0; 36],
         })
         .unwrap();
     let stats = w.finish().unwrap();
@@ -39,6 +43,8 @@ fn bag_directory_has_metadata_and_one_mcap() {
         "      message_count: 5\n".to_string(),
         "        name: /odom\n        type: nav_msgs/msg/Odometry\n".to_string(),
         "      message_count: 1\n".to_string(),
+        "        name: /fix\n        type: sensor_msgs/msg/NavSatFix\n".to_string(),
+        "      message_count: 0\n".to_string(),
         "  relative_file_paths:\n    - run_7_0.mcap\n  files:\n    - path: run_7_0.mcap\n".to_string(),
         "          - history: keep_last\n            depth: 10\n".to_string(),
     ] {

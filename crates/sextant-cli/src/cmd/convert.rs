@@ -11,6 +11,7 @@
 use std::path::PathBuf;
 
 use anyhow::Context;
+use sextant_io::export::mcap::McapCompression;
 use sextant_io::export::time::parse_utc;
 use sextant_pipeline::convert::{
     self as pipeline, GeoidSeparation, InputFormat, OutputFormat, PosHeight,
@@ -33,6 +34,8 @@ pub enum From {
     Kml,
     /// GeoJSON track (ellipsoidal heights).
     Geojson,
+    /// MCAP or ROS 2 bag directory: sensor_msgs/Imu and sensor_msgs/NavSatFix topics.
+    Mcap,
 }
 
 /// What the height column of an RTKLIB .pos is measured from.
@@ -63,7 +66,8 @@ pub enum To {
     Kml,
     /// GeoJSON.
     Geojson,
-    /// MCAP with ROS 2 sensor_msgs/Imu (/imu) and nav_msgs/Odometry (/odom).
+    /// MCAP with ROS 2 sensor_msgs/Imu (/imu), nav_msgs/Odometry (/odom) and
+    /// sensor_msgs/NavSatFix (/fix).
     Mcap,
     /// ROS 2 bag directory (metadata.yaml + DIR_0.mcap, the MCAP of `mcap`).
     Ros2bag,
@@ -102,6 +106,9 @@ pub struct Args {
     /// Track name in GPX/KML/GeoJSON.
     #[arg(long, default_value = pipeline::DEFAULT_TRACK_NAME)]
     pub name: String,
+    /// Chunk compression of MCAP and ROS 2 bag outputs: zstd, lz4 or none.
+    #[arg(long, default_value_t = McapCompression::default())]
+    pub mcap_compression: McapCompression,
     /// Print the summary (what was read, skipped and written) as JSON on standard output
     /// instead of the lines on standard error.
     #[arg(long)]
@@ -121,6 +128,7 @@ impl std::convert::From<From> for InputFormat {
             From::Gpx => InputFormat::Gpx,
             From::Kml => InputFormat::Kml,
             From::Geojson => InputFormat::Geojson,
+            From::Mcap => InputFormat::Mcap,
         }
     }
 }
@@ -203,6 +211,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             epoch_utc: epoch,
             talker: args.talker.clone(),
             name: args.name.clone(),
+            mcap_compression: args.mcap_compression,
         },
     )?;
     if args.json {
@@ -230,7 +239,11 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     "untimed_dropped": raw.untimed_dropped,
                 })
             }),
-            "ros2bag": report.ros2bag.map(|(imu, odom)| serde_json::json!({"imu": imu, "odom": odom})),
+            "ros2bag": report.ros2bag.map(|stats| serde_json::json!({
+                "imu": stats.imu.count,
+                "odom": stats.odom.count,
+                "fix": stats.fix.count,
+            })),
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
         return Ok(());
@@ -244,10 +257,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             report.skipped
         );
     }
-    if let Some((imu, odom)) = report.ros2bag {
+    if let Some(stats) = report.ros2bag {
         eprintln!(
-            "ROS 2 bag {}: {imu} /imu, {odom} /odom messages",
-            args.output.display()
+            "ROS 2 bag {}: {} /imu, {} /odom, {} /fix messages",
+            args.output.display(),
+            stats.imu.count,
+            stats.odom.count,
+            stats.fix.count
         );
     }
     eprintln!(

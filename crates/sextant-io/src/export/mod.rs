@@ -1,7 +1,8 @@
 //! Writers of navigation tracks for GIS and robotics tools: GPX 1.1 ([`gpx`]), KML 2.2 with a
 //! `gx:Track` ([`kml`]) and GeoJSON (RFC 7946, [`geojson`]); time scales and ISO 8601 UTC
-//! text in [`time`]; MCAP with ROS 2 `sensor_msgs/Imu` and `nav_msgs/Odometry` in [`mcap`], and
-//! the same as a ROS 2 bag directory (`metadata.yaml` + MCAP) in [`ros2bag`].
+//! text in [`time`]; MCAP with ROS 2 `sensor_msgs/Imu`, `nav_msgs/Odometry` and
+//! `sensor_msgs/NavSatFix` in [`mcap`] (read back by [`mcap_read`]), and the same as a ROS 2 bag
+//! directory (`metadata.yaml` + MCAP) in [`ros2bag`].
 //!
 //! All take a slice of [`TrackPoint`]s: WGS84 latitude/longitude in degrees, ellipsoidal
 //! height in metres, and time as seconds since 1970-01-01 **GPST** (see [`time`]), written out
@@ -14,6 +15,7 @@ pub mod geojson;
 pub mod gpx;
 pub mod kml;
 pub mod mcap;
+pub mod mcap_read;
 pub mod ros2bag;
 pub mod time;
 pub mod track_read;

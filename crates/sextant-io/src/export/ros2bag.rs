@@ -1,5 +1,5 @@
 //! ROS 2 bag directories as `ros2 bag record -s mcap -o DIR` leaves them: `DIR/DIR_0.mcap`
-//! (the [`McapWriter`] file: `/imu` and `/odom`, CDR) and `DIR/metadata.yaml`, the
+//! (the [`McapWriter`] file: `/imu`, `/odom` and `/fix`, CDR) and `DIR/metadata.yaml`, the
 //! `rosbag2_bagfile_information` of rosbag2 (format version 9: storage `mcap`, start time and
 //! duration in ns, per-topic type, serialization format `cdr`, offered QoS profiles and message
 //! count, the file list). `ros2 bag info/play` and the `rosbags` Python library open the
@@ -15,7 +15,7 @@ use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use super::mcap::{
-    McapError, McapStats, McapWriter, TopicStats, IMU_TYPE, ODOMETRY_TYPE, QOS_PROFILE_YAML,
+    McapCompression, McapError, McapStats, McapWriter, TopicStats, QOS_PROFILE_YAML,
 };
 
 /// Errors writing a bag directory.
@@ -52,9 +52,9 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> Ros2BagError + '_ {
 }
 
 impl Ros2BagWriter {
-    /// Creates `dir` (and parents) and `dir/<name>_0.mcap`, `<name>` being the directory's
-    /// last component.
-    pub fn create(dir: &Path) -> Result<Self, Ros2BagError> {
+    /// Creates `dir` (and parents) and `dir/<name>_0.mcap` (chunks compressed as
+    /// `compression`), `<name>` being the directory's last component.
+    pub fn create(dir: &Path, compression: McapCompression) -> Result<Self, Ros2BagError> {
         let name = dir
             .file_name()
             .and_then(|n| n.to_str())
@@ -66,7 +66,7 @@ impl Ros2BagWriter {
         Ok(Ros2BagWriter {
             dir: dir.to_path_buf(),
             file_name,
-            mcap: McapWriter::new(BufWriter::new(f))?,
+            mcap: McapWriter::new(BufWriter::new(f), compression)?,
         })
     }
 
@@ -84,11 +84,11 @@ impl Ros2BagWriter {
     }
 }
 
-/// The `metadata.yaml` text for one MCAP file `file_name` holding `stats`. Both topics are
+/// The `metadata.yaml` text for one MCAP file `file_name` holding `stats`. Every topic is
 /// listed (as `ros2 bag record` lists every recorded topic, with 0 messages if none), in the
 /// order of the MCAP channel ids, which readers such as `rosbags` match them by.
 pub fn metadata_yaml(file_name: &str, stats: &McapStats) -> String {
-    let all: TopicStats = stats.imu.merge(&stats.odom);
+    let all: TopicStats = stats.imu.merge(&stats.odom).merge(&stats.fix);
     let duration = all.last_ns - all.first_ns;
     let qos: String = QOS_PROFILE_YAML
         .lines()
@@ -103,10 +103,7 @@ pub fn metadata_yaml(file_name: &str, stats: &McapStats) -> String {
          nanoseconds_since_epoch: {}\n  message_count: {}\n  topics_with_message_count:\n",
         all.first_ns, all.count
     );
-    for (name, ty, t) in [
-        ("/imu", IMU_TYPE, &stats.imu),
-        ("/odom", ODOMETRY_TYPE, &stats.odom),
-    ] {
+    for (name, ty, t) in stats.topics() {
         let _ = write!(
             y,
             "    - topic_metadata:\n        name: {name}\n        type: {ty}\n        \

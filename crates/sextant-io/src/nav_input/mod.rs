@@ -13,6 +13,7 @@
 //! | KF-GINS | [`KfGinsImuReader`] (`imu.txt`) | [`KfGinsGnssReader`] (`gnss.txt`) | [`KfGinsNavReader`] (`.nav`) |
 //! | RTKLIB | – | [`RtklibPosReader`] (`.pos`) | – |
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
+//! | MCAP / ROS 2 bag | [`McapImuReader`] (`sensor_msgs/Imu`) | [`McapGnssReader`] (`sensor_msgs/NavSatFix`) | – |
 //!
 //! Dual-antenna headings: [`HeadingCsvReader`].
 //!
@@ -25,6 +26,7 @@ mod gnss_ins_sim;
 mod heading_csv;
 mod imu_csv;
 mod kf_gins;
+mod mcap;
 mod named_csv;
 mod open;
 mod records;
@@ -42,6 +44,7 @@ pub use imu_csv::{ImuCsvReader, INCREMENTS};
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
+pub use mcap::{is_ros2_bag, mcap_files, nav_sat_fix_sigma_ned_m, McapGnssReader, McapImuReader};
 pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{GeoidSeparation, PosFormat, PosHeight, PosTimeScale, RtklibPosReader};

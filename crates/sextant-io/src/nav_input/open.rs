@@ -1,5 +1,5 @@
 //! Opening an input by what the path is: a gnss-ins-sim folder, a KF-GINS text file, an
-//! RTKLIB `.pos` or a project CSV. For CLIs that take `--imu PATH`, `--gnss PATH`,
+//! RTKLIB `.pos`, an MCAP file or ROS 2 bag directory, or a project CSV. For CLIs that take `--imu PATH`, `--gnss PATH`,
 //! `--truth PATH`.
 
 use std::path::Path;
@@ -7,8 +7,8 @@ use std::path::Path;
 use super::error::{NavInputError, NavInputErrorKind};
 use super::records::{GnssRecord, ImuRecord, RecordSource, TruthRecord};
 use super::{
-    GnssCsvReader, GnssInsSim, ImuCsvReader, KfGinsGnssReader, KfGinsImuReader, KfGinsNavReader,
-    RtklibPosReader, TruthCsvReader,
+    is_ros2_bag, GnssCsvReader, GnssInsSim, ImuCsvReader, KfGinsGnssReader, KfGinsImuReader,
+    KfGinsNavReader, McapGnssReader, McapImuReader, RtklibPosReader, TruthCsvReader,
 };
 
 /// A boxed IMU source.
@@ -37,10 +37,14 @@ fn unknown(path: &Path, expected: &str) -> NavInputError {
     )
 }
 
-/// Opens IMU samples: a folder → gnss-ins-sim (`time.csv`, `gyro-0.csv`, …); `.csv` → the
-/// sensor CSV schema ([`ImuCsvReader`]); `.txt`/`.imu` → KF-GINS `imu.txt`.
+/// Opens IMU samples: a ROS 2 bag directory or `.mcap` → its `sensor_msgs/Imu` messages; a
+/// folder → gnss-ins-sim (`time.csv`, `gyro-0.csv`, …); `.csv` → the sensor CSV schema
+/// ([`ImuCsvReader`]); `.txt`/`.imu` → KF-GINS `imu.txt`.
 pub fn open_imu(path: impl AsRef<Path>) -> Result<ImuSource, NavInputError> {
     let path = path.as_ref();
+    if is_ros2_bag(path) || extension(path) == "mcap" {
+        return Ok(Box::new(McapImuReader::open(path)?));
+    }
     if path.is_dir() {
         return Ok(Box::new(GnssInsSim::new(path).imu()?));
     }
@@ -49,15 +53,19 @@ pub fn open_imu(path: impl AsRef<Path>) -> Result<ImuSource, NavInputError> {
         "txt" | "imu" => Ok(Box::new(KfGinsImuReader::open(path)?)),
         _ => Err(unknown(
             path,
-            "a gnss-ins-sim folder, a sensor CSV (.csv) or a KF-GINS IMU file (.txt)",
+            "a gnss-ins-sim folder, a sensor CSV (.csv), a KF-GINS IMU file (.txt), an MCAP file (.mcap) or a ROS 2 bag directory",
         )),
     }
 }
 
-/// Opens GNSS fixes: a folder → gnss-ins-sim (`gps_time.csv`, `gps-0.csv`, visibility);
-/// `.pos` → RTKLIB; `.csv` → the GNSS CSV schema; `.txt`/`.gnss` → KF-GINS `gnss.txt`.
+/// Opens GNSS fixes: a ROS 2 bag directory or `.mcap` → its `sensor_msgs/NavSatFix` messages;
+/// a folder → gnss-ins-sim (`gps_time.csv`, `gps-0.csv`, visibility); `.pos` → RTKLIB; `.csv`
+/// → the GNSS CSV schema; `.txt`/`.gnss` → KF-GINS `gnss.txt`.
 pub fn open_gnss(path: impl AsRef<Path>) -> Result<GnssSource, NavInputError> {
     let path = path.as_ref();
+    if is_ros2_bag(path) || extension(path) == "mcap" {
+        return Ok(Box::new(McapGnssReader::open(path)?));
+    }
     if path.is_dir() {
         return Ok(Box::new(GnssInsSim::new(path).gnss()?));
     }
@@ -67,7 +75,7 @@ pub fn open_gnss(path: impl AsRef<Path>) -> Result<GnssSource, NavInputError> {
         "txt" | "gnss" => Ok(Box::new(KfGinsGnssReader::open(path)?)),
         _ => Err(unknown(
             path,
-            "a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv) or a KF-GINS GNSS file (.txt)",
+            "a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv), a KF-GINS GNSS file (.txt), an MCAP file (.mcap) or a ROS 2 bag directory",
         )),
     }
 }

@@ -17,7 +17,7 @@ use sextant_io::stream::{decode, Counters, Message, Splitter};
 use sextant_io::ubx::UbxMessage;
 use sextant_io::vectornav::{AsciiMessage, AsyncMessage, BinaryPacket};
 
-use super::{v3, NavPoint, ABSOLUTE_T_S, UT_PER_GAUSS};
+use super::{v3, FixQuality, NavPoint, ABSOLUTE_T_S, UT_PER_GAUSS};
 
 /// What a raw log yields.
 #[derive(Debug, Default)]
@@ -162,6 +162,7 @@ impl Extractor {
                     alt_m: m.alt_m,
                     vel_ned_m_s: Some(m.vel_ned_m_s),
                     ypr_deg: Some(m.ypr_deg),
+                    ..Default::default()
                 },
             )),
             AsyncMessage::Gps(m) if m.fix >= 2 => Some((
@@ -173,6 +174,7 @@ impl Extractor {
                     alt_m: m.alt_m,
                     vel_ned_m_s: Some(m.vel_ned_m_s),
                     ypr_deg: None,
+                    ..Default::default()
                 },
             )),
             _ => None,
@@ -218,7 +220,7 @@ impl Extractor {
                         lon_deg: lon,
                         alt_m: 0.0,
                         vel_ned_m_s: vel,
-                        ypr_deg: None,
+                        ..Default::default()
                     });
                 }
             }
@@ -236,8 +238,12 @@ impl Extractor {
                             lat_deg: lat,
                             lon_deg: lon,
                             alt_m: g.alt_msl_m.unwrap_or(0.0) + g.geoid_sep_m.unwrap_or(0.0),
-                            vel_ned_m_s: None,
-                            ypr_deg: None,
+                            quality: Some(FixQuality {
+                                gga_quality: Some(q),
+                                num_sats: g.num_sats,
+                                hdop: g.hdop,
+                            }),
+                            ..Default::default()
                         });
                     }
                 }
@@ -323,6 +329,7 @@ fn vn_binary(p: &BinaryPacket, out: &mut RawContent, by_source: &mut [Vec<NavPoi
                 .or(p.gnss.vel_ned_m_s)
                 .map(f3),
             ypr_deg: c.ypr_deg.or(p.attitude.ypr_deg).map(f3),
+            ..Default::default()
         });
     }
 }
@@ -331,13 +338,26 @@ fn ubx(m: &UbxMessage, out: &mut RawContent, by_source: &mut [Vec<NavPoint>; SOU
     match m {
         UbxMessage::NavPvt(p) if p.fix_ok() && (2..=4).contains(&p.fix_type) => {
             let t = p.time_s();
+            // 1-σ per axis as the ROS u-blox driver reads hAcc and vAcc.
+            let (h_acc, v_acc, s_acc) = (
+                f64::from(p.h_acc_mm) * 1e-3,
+                f64::from(p.v_acc_mm) * 1e-3,
+                f64::from(p.s_acc_mm_s) * 1e-3,
+            );
             by_source[SRC_UBX].push(NavPoint {
                 t_s: t,
                 lat_deg: p.lat_deg(),
                 lon_deg: p.lon_deg(),
                 alt_m: p.height_m(),
                 vel_ned_m_s: Some(p.vel_ned_m_s()),
-                ypr_deg: None,
+                sigma_ned_m: Some([h_acc, h_acc, v_acc]),
+                sigma_vel_ned_m_s: Some([s_acc; 3]),
+                quality: Some(FixQuality {
+                    gga_quality: Some(crate::live::nav_pvt_quality(p)),
+                    num_sats: Some(p.num_sv),
+                    hdop: None,
+                }),
+                ..Default::default()
             });
         }
         UbxMessage::EsfMeas(e) => {

@@ -31,6 +31,7 @@
 
 mod extract;
 mod read;
+mod read_mcap;
 mod read_nav;
 mod ros;
 mod write;
@@ -74,6 +75,8 @@ pub enum InputFormat {
     Kml,
     /// GeoJSON LineString, MultiLineString or Point.
     Geojson,
+    /// MCAP file or ROS 2 bag directory (`sensor_msgs/Imu`, `sensor_msgs/NavSatFix`).
+    Mcap,
 }
 
 impl InputFormat {
@@ -87,6 +90,7 @@ impl InputFormat {
             InputFormat::Gpx => "a GPX track",
             InputFormat::Kml => "a KML track",
             InputFormat::Geojson => "a GeoJSON track",
+            InputFormat::Mcap => "an MCAP file or ROS 2 bag (Imu and NavSatFix messages)",
         }
     }
 }
@@ -131,6 +135,25 @@ pub struct NavPoint {
     pub vel_ned_m_s: Option<[f64; 3]>,
     /// Yaw, pitch, roll, deg.
     pub ypr_deg: Option<[f64; 3]>,
+    /// 1-σ position error north, east, down, m.
+    pub sigma_ned_m: Option<[f64; 3]>,
+    /// 1-σ velocity error north, east, down, m/s.
+    pub sigma_vel_ned_m_s: Option<[f64; 3]>,
+    /// 1-σ attitude error yaw, pitch, roll, deg.
+    pub sigma_ypr_deg: Option<[f64; 3]>,
+    /// The receiver's fix quality, satellites and HDOP, when the point is a receiver's fix.
+    pub quality: Option<FixQuality>,
+}
+
+/// What a receiver said of the quality of a fix (`None`: not reported).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FixQuality {
+    /// GGA fix quality (1 GNSS, 2 DGNSS, 4 RTK fixed, 5 RTK float, 6 estimated).
+    pub gga_quality: Option<u8>,
+    /// Satellites used.
+    pub num_sats: Option<u8>,
+    /// Horizontal dilution of precision.
+    pub hdop: Option<f64>,
 }
 
 /// Decoding statistics of a raw log.

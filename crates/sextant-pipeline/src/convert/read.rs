@@ -6,9 +6,10 @@ use std::io::Read;
 use std::path::Path;
 
 use anyhow::{bail, Context};
-use sextant_io::nav_input::PosHeight;
+use sextant_io::nav_input::{is_ros2_bag, PosHeight};
 use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
 
+use super::read_mcap::read_mcap;
 use super::read_nav::{read_nav_csv, read_pos, read_track, NavRead, Track};
 use super::{ext, read_raw, Input, InputFormat, OutputFormat, RawStats};
 
@@ -53,6 +54,11 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
         InputFormat::Gpx => read_track(path, Track::Gpx)?,
         InputFormat::Kml => read_track(path, Track::Kml)?,
         InputFormat::Geojson => read_track(path, Track::Geojson)?,
+        InputFormat::Mcap => {
+            let (samples, nav) = read_mcap(path)?;
+            input.samples = samples;
+            nav
+        }
     };
     input.points = nav.points;
     input.unsolved = nav.unsolved;
@@ -73,15 +79,20 @@ fn read_sensor_csv(path: &Path) -> anyhow::Result<Vec<SensorSample>> {
 }
 
 /// The input format of `path`: a `.csv` with a `lat_deg` column is a navigation CSV, another
-/// `.csv` a sensor CSV; `.pos`, `.gpx`, `.kml`, `.geojson` (or `.json`) are what they say;
-/// anything else (`.nmea`, `.ubx`, `.vna`, `.vnb`, `.bin`, …) a raw log.
+/// `.csv` a sensor CSV; `.pos`, `.gpx`, `.kml`, `.geojson` (or `.json`), `.mcap` are what
+/// they say, as is a ROS 2 bag directory; anything else (`.nmea`, `.ubx`, `.vna`, `.vnb`,
+/// `.bin`, …) a raw log.
 pub fn infer_input(path: &Path) -> anyhow::Result<InputFormat> {
+    if is_ros2_bag(path) {
+        return Ok(InputFormat::Mcap);
+    }
     match ext(path).as_str() {
         "csv" => {}
         "pos" => return Ok(InputFormat::Pos),
         "gpx" => return Ok(InputFormat::Gpx),
         "kml" => return Ok(InputFormat::Kml),
         "geojson" | "json" => return Ok(InputFormat::Geojson),
+        "mcap" => return Ok(InputFormat::Mcap),
         _ => return Ok(InputFormat::Raw),
     }
     let mut head = String::new();

@@ -8,10 +8,10 @@ use anyhow::{bail, Context};
 use sextant_io::export::time::utc_to_gpst;
 use sextant_io::export::track_read::{read_geojson, read_gpx, read_kml};
 use sextant_io::export::TrackPoint;
-use sextant_io::nav_input::{PosHeight, RecordSource, RtklibPosReader};
+use sextant_io::nav_input::{GnssQuality, PosHeight, RecordSource, RtklibPosReader};
 use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
 
-use super::{NavPoint, ABSOLUTE_T_S};
+use super::{FixQuality, NavPoint, ABSOLUTE_T_S};
 use crate::ins::output::COLUMNS;
 
 /// The velocity columns of the navigation schema (`vn_m_s, ve_m_s, vd_m_s`).
@@ -22,6 +22,26 @@ pub(crate) fn velocity_columns() -> [&'static str; 3] {
 /// The attitude columns of the navigation schema, yaw first (`yaw_deg, pitch_deg, roll_deg`).
 pub(crate) fn ypr_columns() -> [&'static str; 3] {
     [COLUMNS[9], COLUMNS[8], COLUMNS[7]]
+}
+
+/// The 1-σ columns of the navigation schema: position NED, velocity NED, attitude yaw first.
+fn sigma_columns() -> [[&'static str; 3]; 3] {
+    [
+        [COLUMNS[10], COLUMNS[11], COLUMNS[12]],
+        [COLUMNS[13], COLUMNS[14], COLUMNS[15]],
+        [COLUMNS[18], COLUMNS[17], COLUMNS[16]],
+    ]
+}
+
+/// GGA fix quality of an RTKLIB solution quality (`None` when the source did not say).
+pub(crate) fn gga_quality(q: GnssQuality) -> Option<u8> {
+    match q {
+        GnssQuality::Fixed => Some(4),
+        GnssQuality::Float => Some(5),
+        GnssQuality::Sbas | GnssQuality::Dgps => Some(2),
+        GnssQuality::Single | GnssQuality::Ppp => Some(1),
+        GnssQuality::Unknown => None,
+    }
 }
 
 /// The velocity columns that `convert` wrote before it used the navigation schema's names;
@@ -55,6 +75,7 @@ pub(crate) fn read_nav_csv(path: &Path, epoch_utc: Option<f64>) -> anyhow::Resul
         vel = find3(OLD_VELOCITY_COLUMNS);
     }
     let ypr = find3(ypr_columns());
+    let [sigma_pos, sigma_vel, sigma_att] = sigma_columns().map(find3);
     let t_utc = col("t_utc_s");
     let mut out = NavRead::default();
     let mut sample = SensorSample::default();
@@ -81,6 +102,10 @@ pub(crate) fn read_nav_csv(path: &Path, epoch_utc: Option<f64>) -> anyhow::Resul
             alt_m: e[alt],
             vel_ned_m_s: three(vel),
             ypr_deg: three(ypr),
+            sigma_ned_m: three(sigma_pos),
+            sigma_vel_ned_m_s: three(sigma_vel),
+            sigma_ypr_deg: three(sigma_att),
+            quality: None,
         });
     }
     Ok(out)
@@ -98,7 +123,14 @@ pub(crate) fn read_pos(path: &Path, heights: PosHeight) -> anyhow::Result<NavRea
             lon_deg: f.lon_deg,
             alt_m: f.alt_m,
             vel_ned_m_s: f.v_ned_m_s.map(Into::into),
-            ypr_deg: None,
+            sigma_ned_m: f.sigma_ned_m.map(Into::into),
+            sigma_vel_ned_m_s: f.sigma_v_ned_m_s.map(Into::into),
+            quality: Some(FixQuality {
+                gga_quality: gga_quality(f.quality),
+                num_sats: f.n_sat.map(|n| n.min(u32::from(u8::MAX)) as u8),
+                hdop: None,
+            }),
+            ..Default::default()
         });
     }
     Ok(out)
@@ -133,8 +165,7 @@ pub(crate) fn read_track(path: &Path, kind: Track) -> anyhow::Result<NavRead> {
             lat_deg: p.lat_deg,
             lon_deg: p.lon_deg,
             alt_m: p.alt_m,
-            vel_ned_m_s: None,
-            ypr_deg: None,
+            ..Default::default()
         })
         .collect();
     Ok(NavRead {

@@ -7,11 +7,10 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use nalgebra::Vector3;
-use sextant_io::export::mcap::McapWriter;
+use sextant_io::export::mcap::{McapCompression, McapStats, McapWriter};
 use sextant_io::export::ros2bag::Ros2BagWriter;
 use sextant_io::export::time::{gpst_to_utc, utc_to_gpst, week_tow_from_gpst};
 use sextant_io::export::{geojson, gpx, kml, TrackPoint};
-use sextant_io::nmea;
 use sextant_io::sensor_csv::{NumericCsvWriter, SensorCsvWriter, SensorLayout, SensorSample};
 use sextant_io::vectornav::ascii::{Ins, Mar};
 use sextant_io::vectornav::binary::{CommonGroup, ImuGroup};
@@ -44,6 +43,8 @@ pub struct Output {
     pub talker: String,
     /// Track name in GPX/KML/GeoJSON ([`DEFAULT_TRACK_NAME`]).
     pub name: String,
+    /// Chunk compression of MCAP and ROS 2 bag outputs.
+    pub mcap_compression: McapCompression,
 }
 
 impl Output {
@@ -55,6 +56,7 @@ impl Output {
             epoch_utc: None,
             talker: DEFAULT_TALKER.to_string(),
             name: DEFAULT_TRACK_NAME.to_string(),
+            mcap_compression: McapCompression::default(),
         }
     }
 }
@@ -66,7 +68,12 @@ pub struct WriteReport {
     /// time).
     pub skipped: u64,
     /// Messages on `/imu` and `/odom` of a ROS 2 bag.
-    pub ros2bag: Option<(u64, u64)>,
+    pub ros2bag: Option<McapStats>,
+}
+
+/// The root-sum-square of three σ, 0 when absent.
+fn rss(sigma: Option<[f64; 3]>) -> f64 {
+    sigma.map_or(0.0, |[a, b, c]| (a * a + b * b + c * c).sqrt())
 }
 
 /// UTC Unix seconds of a point, using `epoch` for relative times.
@@ -83,73 +90,36 @@ pub fn point_utc(p: &NavPoint, epoch_utc: Option<f64>) -> anyhow::Result<f64> {
     }
 }
 
-/// Writes a point as NMEA GGA + RMC (+ HDT with a yaw).
+/// Writes a point as NMEA GGA, RMC (+ VTG with a velocity, HDT with a yaw) at UTC `utc`, with
+/// the live pipeline's writer ([`crate::live::Fix`]): the fix quality, satellites and HDOP
+/// are the receiver's where the input carried them (NMEA GGA, NAV-PVT, RTKLIB `.pos`) and
+/// empty otherwise, never invented.
 pub fn write_nmea_point(
     out: &mut String,
     talker: &str,
     p: &NavPoint,
     utc: f64,
 ) -> anyhow::Result<()> {
-    let c = sextant_io::export::time::civil_from_unix(utc);
-    let time = Some(nmea::UtcTime {
-        hour: c.hour as u8,
-        minute: c.minute as u8,
-        second: c.second,
+    let receiver = p.quality.map(|q| {
+        std::sync::Arc::new(crate::live::Receiver {
+            quality: q.gga_quality,
+            num_sats: q.num_sats,
+            hdop: q.hdop,
+            ..Default::default()
+        })
     });
-    let n = sextant::earth::geoid::undulation(p.lat_deg.to_radians(), p.lon_deg.to_radians())
-        .map_err(|e| anyhow::anyhow!("geoid at {} {}: {e}", p.lat_deg, p.lon_deg))?;
-    let gga = nmea::Gga {
-        time,
-        lat_deg: Some(p.lat_deg),
-        lon_deg: Some(p.lon_deg),
-        quality: 1,
-        num_sats: Some(12),
-        hdop: Some(1.0),
-        alt_msl_m: Some(p.alt_m - n),
-        geoid_sep_m: Some(n),
-        ..Default::default()
+    let fix = crate::live::Fix {
+        point: NavPoint {
+            t_s: utc_to_gpst(utc),
+            ..*p
+        },
+        receiver,
     };
-    nmea::write_gga(out, talker, &gga)?;
-    let (speed, course) = match p.vel_ned_m_s {
-        Some([vn, ve, _]) => {
-            let c = ve.atan2(vn).to_degrees();
-            (
-                Some(vn.hypot(ve)),
-                Some(if c < 0.0 { c + 360.0 } else { c }),
-            )
-        }
-        None => (None, None),
-    };
-    let rmc = nmea::Rmc {
-        time,
-        valid: true,
-        lat_deg: Some(p.lat_deg),
-        lon_deg: Some(p.lon_deg),
-        speed_m_s: speed,
-        course_deg: course,
-        date: Some(nmea::Date {
-            year: c.year as u16,
-            month: c.month as u8,
-            day: c.day as u8,
-        }),
-        mag_var_deg: None,
-        mode: Some('A'),
-    };
-    nmea::write_rmc(out, talker, &rmc)?;
-    if let Some(ypr) = p.ypr_deg {
-        let h = ypr[0].rem_euclid(360.0);
-        nmea::write_hdt(
-            out,
-            talker,
-            &nmea::Hdt {
-                heading_deg: Some(h),
-            },
-        )?;
-    }
-    Ok(())
+    crate::live::write_fix(out, talker, &fix)
 }
 
-/// A point as a `$VNINS` line (status 0x0002 = INS tracking, uncertainties 0).
+/// A point as a `$VNINS` line (status 0x0002 = INS tracking). The uncertainties are the
+/// root-sum-square of the point's 1-σ attitude, position and velocity, 0 where it has none.
 pub fn vn_ins_line(p: &NavPoint) -> String {
     let (week, tow_s) = week_tow_from_gpst(p.t_s);
     AsciiMessage::Async(AsyncMessage::Ins(Ins {
@@ -161,9 +131,9 @@ pub fn vn_ins_line(p: &NavPoint) -> String {
         lon_deg: p.lon_deg,
         alt_m: p.alt_m,
         vel_ned_m_s: p.vel_ned_m_s.unwrap_or([0.0; 3]),
-        att_u_deg: 0.0,
-        pos_u_m: 0.0,
-        vel_u_m_s: 0.0,
+        att_u_deg: rss(p.sigma_ypr_deg),
+        pos_u_m: rss(p.sigma_ned_m),
+        vel_u_m_s: rss(p.sigma_vel_ned_m_s),
     }))
     .to_line(Checksum::Xor8)
 }
@@ -269,18 +239,18 @@ pub fn write_output(input: &Input, to: &Output) -> anyhow::Result<WriteReport> {
         })?,
         OutputFormat::VnBinary => write_file(&to.path, |out| write_vn_binary(out, &input.samples))?,
         OutputFormat::Mcap => write_file(&to.path, |out| {
-            let mut w = McapWriter::new(out)?;
+            let mut w = McapWriter::new(out, to.mcap_compression)?;
             write_ros_messages(&mut w, &input.samples, &input.points, to.epoch_utc)?;
             w.finish()?; // writes the footer and flushes
             Ok(())
         })?,
         OutputFormat::Ros2bag => {
             let stats = write_dir(&to.path, |dir| {
-                let mut bag = Ros2BagWriter::create(dir)?;
+                let mut bag = Ros2BagWriter::create(dir, to.mcap_compression)?;
                 write_ros_messages(bag.mcap(), &input.samples, &input.points, to.epoch_utc)?;
                 Ok(bag.finish()?)
             })?;
-            report.ros2bag = Some((stats.imu.count, stats.odom.count));
+            report.ros2bag = Some(stats);
         }
         OutputFormat::Gpx | OutputFormat::Kml | OutputFormat::Geojson => {
             let t = track(&input.points, to.epoch_utc)?;

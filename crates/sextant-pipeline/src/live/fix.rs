@@ -262,6 +262,7 @@ impl NmeaEpochs {
                 alt_m,
                 vel_ned_m_s: None,
                 ypr_deg: None,
+                ..Default::default()
             },
             receiver: Some(Arc::new(e.receiver)),
         };
@@ -335,7 +336,7 @@ pub fn nav_pvt_fix(p: &NavPvt) -> Option<Fix> {
             lon_deg: p.lon_deg(),
             alt_m: height,
             vel_ned_m_s: Some(p.vel_ned_m_s()),
-            ypr_deg: None,
+            ..Default::default()
         },
         receiver: Some(Arc::new(receiver)),
     })

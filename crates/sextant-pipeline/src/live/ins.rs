@@ -195,6 +195,7 @@ impl<const N: usize> InsFilter<N> {
             alt_m: alt,
             vel_ned_m_s: Some([v.x, v.y, v.z]),
             ypr_deg: Some([e.yaw_rad(), e.pitch_rad(), e.roll_rad()].map(f64::to_degrees)),
+            ..Default::default()
         }
     }
 }

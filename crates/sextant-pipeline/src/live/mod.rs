@@ -46,6 +46,7 @@ pub use filter::{
 };
 pub use fix::{nav_pvt_fix, nav_pvt_quality, nmea_time_s, Fix, NmeaEpochs, Receiver};
 pub use net::{bind_addr, spawn_tcp_input, TcpFanout, TcpInput};
+pub use nmea::write_fix;
 pub use output::{Format, Output, Sink, Stamp, NAV_COLUMNS};
 pub use queue::{queue, Feed, Inbox, INPUT_QUEUE_CHUNKS};
 pub use replay::{check_input_file, is_recording, spawn_file_input, spawn_replay, timed_chunks};
