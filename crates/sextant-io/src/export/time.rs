@@ -113,7 +113,14 @@ pub fn iso8601_utc(utc_s: f64) -> String {
     )
 }
 
+/// Years [`parse_utc`] accepts: the four-digit years of ISO 8601's basic calendar form. Beyond
+/// them the day count of [`days_from_civil`] would overflow (a year near 10¹⁴ or more) long
+/// before a time means anything to a navigation record.
+pub const UTC_YEARS: core::ops::RangeInclusive<i64> = 0..=9999;
+
 /// Parses `YYYY-MM-DDTHH:MM:SS[.fff]Z` (or a plain number of Unix seconds) as UTC Unix seconds.
+/// `None` for anything else: a year outside [`UTC_YEARS`], a month, day, hour or minute out of
+/// range, or seconds that are not a finite number in [0, 61) (60.x is a leap second).
 pub fn parse_utc(text: &str) -> Option<f64> {
     if let Ok(v) = text.parse::<f64>() {
         return v.is_finite().then_some(v);
@@ -128,7 +135,13 @@ pub fn parse_utc(text: &str) -> Option<f64> {
     let hour: u32 = c.next()?.parse().ok()?;
     let minute: u32 = c.next().unwrap_or("0").parse().ok()?;
     let second: f64 = c.next().unwrap_or("0").parse().ok()?;
-    if !(1..=12).contains(&month) || !(1..=31).contains(&day) || hour > 23 || minute > 59 {
+    if !UTC_YEARS.contains(&year)
+        || !(1..=12).contains(&month)
+        || !(1..=31).contains(&day)
+        || hour > 23
+        || minute > 59
+        || !(0.0..61.0).contains(&second)
+    {
         return None;
     }
     Some(unix_from_civil(&Civil {
@@ -154,11 +167,29 @@ mod tests {
         assert_eq!(civil_from_days(days_from_civil(2024, 2, 29)), (2024, 2, 29));
         assert_eq!(iso8601_utc(1_724_779_800.25), "2024-08-27T17:30:00.250Z");
         assert_eq!(parse_utc("2024-08-27T17:30:00.25Z"), Some(1_724_779_800.25));
+        assert_eq!(parse_utc("9999-12-31T23:59:60.5Z"), Some(253_402_300_800.5));
         assert_eq!(leap_seconds_at_utc(1_724_779_800.0), 18.0);
         assert_eq!(leap_seconds_at_utc(GPS_EPOCH_UNIX_S), 0.0);
         let g = utc_to_gpst(1_724_779_800.0);
         assert_eq!(gpst_to_utc(g), 1_724_779_800.0);
         let (w, tow) = week_tow_from_gpst(gpst_from_week_tow(2329, 345_600.5));
         assert_eq!((w, tow), (2329, 345_600.5));
+    }
+
+    /// A year of 19 digits used to overflow the day count (found by fuzzing `convert_read`);
+    /// non-finite or negative seconds used to pass as a time.
+    #[test]
+    fn absurd_years_and_seconds_are_not_times() {
+        for text in [
+            "9223372036854775807-01-01T00:00:00Z",
+            "100000000000000-01-01T00:00:00Z",
+            "10000-01-01T00:00:00Z",
+            "2024-08-27T17:30:infZ",
+            "2024-08-27T17:30:NaNZ",
+            "2024-08-27T17:30:-1Z",
+            "2024-08-27T17:30:61Z",
+        ] {
+            assert_eq!(parse_utc(text), None, "{text}");
+        }
     }
 }

@@ -463,4 +463,18 @@ mod tests {
         assert_eq!(e.field, "geometry.coordinates[0]");
         assert!(read_geojson("{\n\"type\": ").unwrap_err().line == 2);
     }
+
+    /// A GPX time with a 19-digit year overflowed the calendar day count (found by fuzzing
+    /// `convert_read`; the input is `fuzz/corpus/convert_read/found_gpx_huge_year`): every
+    /// reader of a UTC text time now gives an error naming the element.
+    #[test]
+    fn a_time_with_an_absurd_year_is_an_error_not_an_overflow() {
+        let g = "<gpx>\n<trkpt lat=\"47\" lon=\"8\"><time>9223372036854775807-01-01T00:00:00Z</time></trkpt></gpx>";
+        let e = read_gpx(g).unwrap_err();
+        assert_eq!((e.line, e.field.as_str()), (2, "time"), "{e}");
+        let k = "<kml><gx:Track>\n<when>-922337203685477580-01-01T00:00:00Z</when><gx:coord>8 47 0</gx:coord></gx:Track></kml>";
+        assert_eq!(read_kml(k).unwrap_err().line, 2);
+        let j = r#"{"type":"Feature","properties":{"times":["99999999999999999-01-01T00:00:00Z"]},"geometry":{"type":"LineString","coordinates":[[8,47]]}}"#;
+        assert_eq!(read_geojson(j).unwrap_err().field, "features[0].geometry.times[0]");
+    }
 }
