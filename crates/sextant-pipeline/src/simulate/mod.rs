@@ -96,6 +96,9 @@ pub struct Plan {
     /// Largest estimated output of a set of runs ([`Plan::estimated_output_bytes`] × runs),
     /// bytes: [`run`] refuses more before writing anything.
     pub max_output_bytes: f64,
+    /// The files the plan was read from (scenario, motion definition, recorded trajectory,
+    /// navigation file): [`run`] refuses to write over any of them.
+    pub inputs: Vec<PathBuf>,
 }
 
 impl Plan {
@@ -148,6 +151,12 @@ impl Plan {
             (None, None) => None,
         };
         let recorded = traj.recorded.as_ref().map(|p| scenario_dir.join(p));
+        let raw_nav = scenario.gnss_raw.as_ref().and_then(|t| t.nav.as_ref());
+        let inputs = [config.scenario.clone(), md_path.clone(), recorded.clone()]
+            .into_iter()
+            .flatten()
+            .chain(raw_nav.map(|p| scenario_dir.join(p)))
+            .collect();
         let profile: Box<dyn MotionProfile + Sync> = match (md_path, &scenario.segment) {
             (Some(md), _) => Box::new(trajectory::motion_def_profile(
                 &md,
@@ -237,6 +246,7 @@ impl Plan {
                 crate::validate::Range::positive_gb().check("--max-output-gb", gb)?;
                 gb * 1e9
             },
+            inputs,
         })
     }
 

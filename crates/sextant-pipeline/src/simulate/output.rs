@@ -32,6 +32,17 @@ pub(super) fn truth_row(s: &TruthState) -> [f64; 10] {
     ]
 }
 
+/// Every file a run may write into its folder (which of them depends on the plan's sensors).
+pub(super) const OUTPUT_FILES: [&str; 7] = [
+    "truth.csv",
+    "imu.csv",
+    "gnss.csv",
+    "mag.csv",
+    "dual_antenna.csv",
+    "aiding.csv",
+    "gnss_raw.csv",
+];
+
 /// `gnss.csv` columns (docs/simulate.md).
 pub(super) const GNSS_COLUMNS: [&str; 19] = [
     "t_s",

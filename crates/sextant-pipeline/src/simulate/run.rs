@@ -2,7 +2,7 @@
 //! streamed to the CSV files; Monte Carlo runs in parallel, run k with seed + k.
 
 use super::gnss_raw::RawOutput;
-use super::output::{gnss_row, truth_row, Extras, GNSS_COLUMNS, INCREMENT_COLUMNS};
+use super::output::{gnss_row, truth_row, Extras, GNSS_COLUMNS, INCREMENT_COLUMNS, OUTPUT_FILES};
 use super::Plan;
 use crate::atomic::Outputs;
 use crate::progress::Progress;
@@ -50,6 +50,7 @@ pub fn run(
             plan.max_output_bytes / 1e9
         );
     }
+    refuse_overwriting_inputs(plan, runs, dir)?;
     progress.start("IMU samples", plan.steps() * runs as u64);
     if runs == 1 {
         run_one(plan, plan.seed, dir, progress)?;
@@ -58,7 +59,7 @@ pub fn run(
             run_one(
                 plan,
                 plan.seed.wrapping_add(k as u64),
-                &dir.join(format!("run_{k:03}")),
+                &run_dir(dir, runs, k),
                 progress,
             )
         })?;
@@ -70,6 +71,27 @@ pub fn run(
         imu_rate_hz: plan.imu_rate_hz,
         gnss_rate_hz: plan.gnss.as_ref().map(|g| g.rate_hz),
     })
+}
+
+/// The folder of run `k` of `runs` inside the output folder `dir`.
+fn run_dir(dir: &Path, runs: usize, k: usize) -> std::path::PathBuf {
+    if runs == 1 {
+        dir.to_path_buf()
+    } else {
+        dir.join(format!("run_{k:03}"))
+    }
+}
+
+/// Refuses, before anything is written, a set of runs into `dir` that would replace one of
+/// the plan's inputs (`-o` the scenario's own folder with `recorded = "truth.csv"`, say):
+/// every file name a run may write, in every run's folder, is checked.
+fn refuse_overwriting_inputs(plan: &Plan, runs: usize, dir: &Path) -> anyhow::Result<()> {
+    let inputs: Vec<&Path> = plan.inputs.iter().map(|p| p.as_path()).collect();
+    let outputs: Vec<std::path::PathBuf> = (0..runs)
+        .flat_map(|k| OUTPUT_FILES.map(|name| run_dir(dir, runs, k).join(name)))
+        .collect();
+    let outputs: Vec<&Path> = outputs.iter().map(|p| p.as_path()).collect();
+    crate::atomic::refuse_overwriting(&inputs, &outputs)
 }
 
 /// IMU samples between two progress reports.

@@ -172,3 +172,36 @@ fn gnss_raw_csv_round_trips_through_spp() {
     let e = format!("{:#}", run_text("late.toml", &text, &out).unwrap_err());
     assert!(e.contains("outside the validity"), "{e}");
 }
+
+/// A run whose output folder would replace one of its inputs (here a recorded trajectory
+/// read from a previous run's `truth.csv`, in the same folder and in a Monte Carlo run
+/// folder) is refused before anything is written; the input stays byte for byte.
+#[test]
+fn outputs_never_replace_an_input() {
+    let dir = std::env::temp_dir().join(format!("sextant-sim-inputs-{}", std::process::id()));
+    let text = format!("{HEAD}[gnss]\nrate_hz = 5.0\n\n[[segment]]\ntype = \"hold\"\nduration_s = 2.0\n");
+    run_text("first.toml", &text, &dir).unwrap();
+    let truth = std::fs::read(dir.join("truth.csv")).unwrap();
+    let scenario = dir.join("again.toml");
+    std::fs::write(&scenario, "[trajectory]\nrecorded = \"truth.csv\"\n").unwrap();
+    let config = Config {
+        scenario: Some(scenario.clone()),
+        imu_rate_hz: Some(50.0),
+        ..Config::default()
+    };
+    let e = simulate(&config, 1, &dir).unwrap_err().to_string();
+    assert!(e.contains("refusing to overwrite an input"), "{e}");
+    std::fs::create_dir_all(dir.join("run_001")).unwrap();
+    std::fs::copy(dir.join("truth.csv"), dir.join("run_001/gnss.csv")).unwrap();
+    std::fs::write(&scenario, "[trajectory]\nrecorded = \"run_001/gnss.csv\"\n").unwrap();
+    let e = simulate(&config, 2, &dir).unwrap_err().to_string();
+    assert!(e.contains("refusing to overwrite an input"), "{e}");
+    assert_eq!(std::fs::read(dir.join("truth.csv")).unwrap(), truth);
+    // Every file a run writes is one the check knows.
+    for e in std::fs::read_dir(&dir).unwrap().flatten() {
+        let name = e.file_name().into_string().unwrap();
+        if name.ends_with(".csv") {
+            assert!(super::output::OUTPUT_FILES.contains(&name.as_str()), "{name}");
+        }
+    }
+}
