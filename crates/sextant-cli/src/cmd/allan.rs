@@ -7,7 +7,7 @@ use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
 use super::bar::{Bar, Unit};
-use super::plot::{log_log_chart, plot_err, plot_kind, PlotKind};
+use super::plot::{log_log_chart, plot_err, save_plot};
 use anyhow::{bail, Result};
 use plotters::prelude::*;
 use sextant_pipeline::allan::{
@@ -264,14 +264,12 @@ fn terms_json(column: &AllanColumn) -> serde_json::Value {
 fn plot_curves(path: &Path, plot: &AllanPlot, kind: Kind) -> Result<()> {
     // One 1000 × 500 panel per quantity, stacked.
     let size = (1000, 500 * plot.panels.len().max(1) as u32);
-    match plot_kind(path)? {
-        PlotKind::Png => draw_allan(
-            BitMapBackend::new(path, size).into_drawing_area(),
-            plot,
-            kind,
-        ),
-        PlotKind::Svg => draw_allan(SVGBackend::new(path, size).into_drawing_area(), plot, kind),
-    }
+    save_plot(
+        path,
+        size,
+        |root| draw_allan(root, plot, kind),
+        |root| draw_allan(root, plot, kind),
+    )
 }
 
 fn draw_allan<DB: DrawingBackend>(

@@ -14,7 +14,7 @@ use sextant_pipeline::calibrate::{
 };
 
 use super::bar::{Bar, Unit};
-use super::plot::{plot_err, plot_kind, register_font, PlotKind, FONT};
+use super::plot::{plot_err, register_font, save_plot, FONT};
 
 /// Arguments of `sextant calibrate`.
 #[derive(clap::Args, Debug)]
@@ -188,18 +188,12 @@ fn run_mag(a: &MagArgs) -> Result<()> {
 }
 
 fn plot_mag(path: &Path, plot: &MagPlot, unit: &str) -> Result<()> {
-    match plot_kind(path)? {
-        PlotKind::Png => draw_mag(
-            BitMapBackend::new(path, (1500, 900)).into_drawing_area(),
-            plot,
-            unit,
-        ),
-        PlotKind::Svg => draw_mag(
-            SVGBackend::new(path, (1500, 900)).into_drawing_area(),
-            plot,
-            unit,
-        ),
-    }
+    save_plot(
+        path,
+        (1500, 900),
+        |root| draw_mag(root, plot, unit),
+        |root| draw_mag(root, plot, unit),
+    )
 }
 
 /// Top row: the x–y, x–z, y–z projections before (grey) and after (blue) with the reference
@@ -343,13 +337,12 @@ fn run_imu(a: &ImuArgs) -> Result<()> {
     }
     if let Some(path) = &a.plot {
         let res = run.interval_residuals();
-        match plot_kind(path)? {
-            PlotKind::Png => draw_imu(
-                BitMapBackend::new(path, (1200, 800)).into_drawing_area(),
-                &res,
-            ),
-            PlotKind::Svg => draw_imu(SVGBackend::new(path, (1200, 800)).into_drawing_area(), &res),
-        }?;
+        save_plot(
+            path,
+            (1200, 800),
+            |root| draw_imu(root, &res),
+            |root| draw_imu(root, &res),
+        )?;
     }
     Ok(())
 }

@@ -2,9 +2,11 @@
 //! `ins`, `ahrs`, `spp`): format from the file name, plotters errors as anyhow errors, the
 //! embedded font, and the drawing of the pipeline's time-series figures.
 
+use std::io::Write as _;
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
+use image::ImageEncoder as _;
 use plotters::chart::SeriesAnno;
 use plotters::coord::Shift;
 use plotters::prelude::{
@@ -13,6 +15,7 @@ use plotters::prelude::{
     LogCoord, Palette, Palette99, PathElement, Rectangle, SVGBackend, SeriesLabelPosition, Text,
     BLACK, WHITE,
 };
+use sextant_pipeline::atomic;
 use sextant_pipeline::plot::{Figure, Panel, Style};
 
 /// Converts a plotters error into anyhow.
@@ -98,15 +101,52 @@ pub type LogLogChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<LogCoord<f64>, L
 /// Height of one panel of a [`Figure`], px (panels are stacked, 1100 px wide).
 const PANEL_HEIGHT_PX: u32 = 420;
 
+/// Writes a plot of `(width, height)` px to `path`, PNG or SVG by its extension: `png` or
+/// `svg` (the same drawing on the two backends) draws it in memory, and the encoded file is
+/// then written atomically like every other output (`sextant_pipeline::atomic`): a failed or
+/// killed run leaves an existing plot as it was and no partial one.
+pub fn save_plot(
+    path: &Path,
+    (width, height): (u32, u32),
+    png: impl FnOnce(DrawingArea<BitMapBackend<'_>, Shift>) -> Result<()>,
+    svg: impl FnOnce(DrawingArea<SVGBackend<'_>, Shift>) -> Result<()>,
+) -> Result<()> {
+    let bytes = match plot_kind(path)? {
+        PlotKind::Png => {
+            let mut rgb = vec![0u8; width as usize * height as usize * 3];
+            png(BitMapBackend::with_buffer(&mut rgb, (width, height)).into_drawing_area())
+                .with_context(|| format!("--plot {}", path.display()))?;
+            // The encoder and settings plotters' own PNG file output uses (`image::save_buffer`).
+            let mut encoded = Vec::new();
+            image::codecs::png::PngEncoder::new(&mut encoded)
+                .write_image(&rgb, width, height, image::ColorType::Rgb8)
+                .with_context(|| format!("--plot {}: encoding the PNG", path.display()))?;
+            encoded
+        }
+        PlotKind::Svg => {
+            let mut text = String::new();
+            svg(SVGBackend::with_string(&mut text, (width, height)).into_drawing_area())
+                .with_context(|| format!("--plot {}", path.display()))?;
+            text.into_bytes()
+        }
+    };
+    atomic::write_file(path, |mut w| {
+        w.write_all(&bytes)
+            .and_then(|()| w.flush())
+            .with_context(|| format!("writing {}", path.display()))
+    })
+}
+
 /// Draws `figure` (the pipeline's plot data of `ins`, `ahrs` or `spp`) to `path`, PNG or SVG
 /// by its extension.
 pub fn draw_figure(path: &Path, figure: &Figure) -> Result<()> {
     let size = (1100, PANEL_HEIGHT_PX * figure.panels.len().max(1) as u32);
-    match plot_kind(path)? {
-        PlotKind::Png => draw_panels(BitMapBackend::new(path, size).into_drawing_area(), figure),
-        PlotKind::Svg => draw_panels(SVGBackend::new(path, size).into_drawing_area(), figure),
-    }
-    .with_context(|| format!("--plot {}", path.display()))
+    save_plot(
+        path,
+        size,
+        |root| draw_panels(root, figure),
+        |root| draw_panels(root, figure),
+    )
 }
 
 fn draw_panels<DB: DrawingBackend>(root: DrawingArea<DB, Shift>, figure: &Figure) -> Result<()>
@@ -297,5 +337,46 @@ mod tests {
         let text = std::fs::read_to_string(&svg).unwrap();
         assert!(text.contains("first panel caption") && text.contains("aligned"));
         assert!(draw_figure(&dir.path().join("f.pdf"), &figure).is_err());
+    }
+
+    /// A plot that fails while drawing leaves the existing file as it was and no temporary;
+    /// one that succeeds holds the same bytes plotters' own file backend writes.
+    #[test]
+    fn plots_are_written_atomically_and_as_plotters_writes_them() {
+        let dir = tempfile::tempdir().unwrap();
+        let png = dir.path().join("p.png");
+        std::fs::write(&png, "old").unwrap();
+        let e = save_plot(&png, (40, 30), |_| bail!("drawing failed"), |_| Ok(())).unwrap_err();
+        assert!(format!("{e:#}").contains("drawing failed"), "{e:#}");
+        assert_eq!(std::fs::read(&png).unwrap(), b"old");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+        let figure = Figure {
+            panels: vec![Panel::lines(
+                "p",
+                "t [s]",
+                "m",
+                vec![Series {
+                    name: "a".into(),
+                    points: vec![(0.0, 1.0), (1.0, 2.0)],
+                }],
+            )],
+        };
+        draw_figure(&png, &figure).unwrap();
+        let direct = dir.path().join("direct.png");
+        draw_panels(
+            BitMapBackend::new(&direct, (1100, PANEL_HEIGHT_PX)).into_drawing_area(),
+            &figure,
+        )
+        .unwrap();
+        assert_eq!(std::fs::read(&png).unwrap(), std::fs::read(&direct).unwrap());
+        let svg = dir.path().join("p.svg");
+        draw_figure(&svg, &figure).unwrap();
+        let direct = dir.path().join("direct.svg");
+        draw_panels(
+            SVGBackend::new(&direct, (1100, PANEL_HEIGHT_PX)).into_drawing_area(),
+            &figure,
+        )
+        .unwrap();
+        assert_eq!(std::fs::read(&svg).unwrap(), std::fs::read(&direct).unwrap());
     }
 }

@@ -15,7 +15,7 @@ use sextant_pipeline::budget::ins::{
 };
 
 use super::print_json;
-use crate::cmd::plot::{log_log_chart, plot_err, plot_kind, PlotKind};
+use crate::cmd::plot::{log_log_chart, plot_err, save_plot};
 
 /// `--times` default as clap shows it: the pipeline's `DEFAULT_TIMES_S`.
 const DEFAULT_TIMES_TEXT: &str = "1,10,60,600,3600";
@@ -329,17 +329,12 @@ fn ins_json(r: &InsBudgetReport) -> Value {
 
 /// Log-log plot of the horizontal position error per term and the 1-σ total.
 fn plot_ins(path: &Path, growth: &PositionGrowth) -> Result<()> {
-    match plot_kind(path)? {
-        PlotKind::Png => draw_ins(
-            BitMapBackend::new(path, (1000, 700)).into_drawing_area(),
-            growth,
-        ),
-        PlotKind::Svg => draw_ins(
-            SVGBackend::new(path, (1000, 700)).into_drawing_area(),
-            growth,
-        ),
-    }
-    .with_context(|| format!("--plot {}", path.display()))
+    save_plot(
+        path,
+        (1000, 700),
+        |root| draw_ins(root, growth),
+        |root| draw_ins(root, growth),
+    )
 }
 
 fn draw_ins<DB: DrawingBackend>(
