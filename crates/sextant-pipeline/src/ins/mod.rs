@@ -45,6 +45,7 @@ macro_rules! with_state_dimension {
     };
 }
 
+mod batch_pool;
 pub mod config;
 pub mod datasheet;
 pub mod errors;

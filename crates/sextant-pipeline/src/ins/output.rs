@@ -24,6 +24,7 @@ use sextant_io::sensor_csv::NumericCsvWriter;
 
 use crate::atomic::OutputFile;
 
+use super::batch_pool::BatchPool;
 use super::config::OutputPoint;
 
 /// Output column names, in order.
@@ -301,10 +302,9 @@ impl NavSample {
 pub struct NavWriter {
     point: OutputPoint,
     batch: Vec<NavSample>,
-    /// Batches allocated so far (at most [`BATCHES`]).
-    allocated: usize,
+    /// Where the next empty batch comes from (at most [`BATCHES`] exist).
+    pool: BatchPool<NavSample>,
     to_writer: Option<std::sync::mpsc::SyncSender<Vec<NavSample>>>,
-    recycled: std::sync::mpsc::Receiver<Vec<NavSample>>,
     thread: Option<std::thread::JoinHandle<anyhow::Result<()>>>,
     /// The output; `None` once [`NavWriter::finish`] has handed it on.
     out: Option<OutputFile>,
@@ -318,7 +318,7 @@ impl NavWriter {
         let name = out.name();
         let file = out.file()?;
         let (to_writer, samples) = std::sync::mpsc::sync_channel::<Vec<NavSample>>(BATCHES);
-        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<NavSample>>();
+        let (mut pool, give_back) = BatchPool::new(BATCHES, BATCH_ROWS);
         let thread = std::thread::spawn(move || -> anyhow::Result<()> {
             let mut csv =
                 NumericCsvWriter::on_file(file, name, &COLUMNS)?.with_decimals(&DECIMALS)?;
@@ -335,10 +335,9 @@ impl NavWriter {
         });
         Ok(Self {
             point,
-            batch: Vec::with_capacity(BATCH_ROWS),
-            allocated: 1,
+            batch: pool.take().unwrap_or_default(),
+            pool,
             to_writer: Some(to_writer),
-            recycled,
             thread: Some(thread),
             out: Some(out),
         })
@@ -373,28 +372,18 @@ impl NavWriter {
 
     /// Hands the current batch to the writer thread and takes an empty one back.
     fn send(&mut self) -> anyhow::Result<()> {
-        let next = match self.recycled.try_recv() {
-            Ok(b) => Some(b),
-            Err(_) if self.allocated < BATCHES => {
-                self.allocated += 1;
-                Some(Vec::with_capacity(BATCH_ROWS))
-            }
-            Err(_) => None,
-        };
-        let full = std::mem::replace(&mut self.batch, next.unwrap_or_default());
+        let full = std::mem::take(&mut self.batch);
         let sent = self
             .to_writer
             .as_ref()
             .is_some_and(|tx| tx.send(full).is_ok());
-        if sent && self.batch.capacity() == 0 {
-            // Every batch is out: wait for the writer to finish one (an error: it stopped).
-            match self.recycled.recv() {
-                Ok(b) => self.batch = b,
-                Err(_) => return Err(self.stopped()),
-            }
-        }
         if !sent {
             return Err(self.stopped());
+        }
+        // None: every batch is out and none can come back, the writer stopped.
+        match self.pool.take() {
+            Some(b) => self.batch = b,
+            None => return Err(self.stopped()),
         }
         Ok(())
     }

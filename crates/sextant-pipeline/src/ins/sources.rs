@@ -2,6 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
+use super::batch_pool::BatchPool;
 use sextant_io::nav_input::{
     self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader,
     HeadingRecord, ImuRecord, KfGinsConfig, NavInputError, RecordSource, TruthRecord,
@@ -122,7 +123,7 @@ impl ThreadedImu {
         F: FnOnce() -> Result<Stream<ImuRecord>, NavInputError> + Send + 'static,
     {
         let (tx, rx) = std::sync::mpsc::sync_channel(IMU_BATCHES);
-        let (give_back, recycled) = std::sync::mpsc::channel::<Vec<ImuRecord>>();
+        let (mut pool, give_back) = BatchPool::new(IMU_BATCHES, IMU_BATCH);
         std::thread::spawn(move || {
             let mut source = match open() {
                 Ok(s) => s,
@@ -132,22 +133,11 @@ impl ThreadedImu {
                 }
             };
             let mut size = FIRST_IMU_BATCH;
-            let mut allocated = 0;
             loop {
-                let mut batch = match recycled.try_recv() {
-                    Ok(b) => b,
-                    Err(_) if allocated < IMU_BATCHES => {
-                        allocated += 1;
-                        Vec::with_capacity(IMU_BATCH)
-                    }
-                    // Every batch is out: wait for the filter to finish one. An error means
-                    // the run stopped.
-                    Err(_) => match recycled.recv() {
-                        Ok(b) => b,
-                        Err(_) => return,
-                    },
+                // No batch: the filter has stopped.
+                let Some(mut batch) = pool.take() else {
+                    return;
                 };
-                batch.clear();
                 let mut failed = None;
                 while batch.len() < size {
                     match source.next_record() {
