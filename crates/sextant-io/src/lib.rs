@@ -31,3 +31,4 @@ pub mod timing;
 pub mod ubx;
 pub mod vectornav;
 pub mod warnings;
+pub mod whole_file;

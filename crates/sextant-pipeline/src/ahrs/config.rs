@@ -238,8 +238,12 @@ pub fn load_params(
 ) -> anyhow::Result<Params> {
     let mut p = Params::default();
     if let Some(path) = config {
-        let text = std::fs::read_to_string(path)
-            .with_context(|| format!("reading config {}", path.display()))?;
+        let text = sextant_io::whole_file::read_text(
+            path,
+            sextant_io::whole_file::MAX_CONFIG_BYTES,
+            "configuration",
+        )
+        .with_context(|| format!("reading config {}", path.display()))?;
         let config: Config =
             toml::from_str(&text).with_context(|| format!("parsing config {}", path.display()))?;
         config.apply_noise_table(&mut p, path)?;

@@ -207,8 +207,12 @@ pub fn ins_budget(config: &InsBudgetConfig) -> Result<InsBudgetReport> {
     let (source, spec) = match &config.imu {
         ImuSource::Grade(grade) => (format!("{} grade (Table 3.2)", grade.name()), grade.spec()),
         ImuSource::File(path) => {
-            let text = std::fs::read_to_string(path)
-                .with_context(|| format!("--imu {}: cannot read", path.display()))?;
+            let text = sextant_io::whole_file::read_text(
+                path,
+                sextant_io::whole_file::MAX_CONFIG_BYTES,
+                "configuration",
+            )
+            .with_context(|| format!("--imu {}: cannot read", path.display()))?;
             let spec =
                 parse_imu_toml(&text).with_context(|| format!("--imu {}", path.display()))?;
             (format!("IMU from {}", path.display()), spec)

@@ -115,8 +115,12 @@ pub(crate) enum Track {
 /// Reads a GPX, KML or GeoJSON track (heights back to ellipsoidal). Untimed points get
 /// t_s = 0, 1, 2, … (relative seconds, in file order).
 pub(crate) fn read_track(path: &Path, kind: Track) -> anyhow::Result<NavRead> {
-    let text =
-        std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+    let text = sextant_io::whole_file::read_text(
+        path,
+        sextant_io::whole_file::MAX_TRACK_BYTES,
+        "GPX, KML or GeoJSON track",
+    )
+    .with_context(|| format!("reading {}", path.display()))?;
     let read = match kind {
         Track::Gpx => read_gpx,
         Track::Kml => read_kml,

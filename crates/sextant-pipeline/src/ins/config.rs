@@ -251,7 +251,12 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
 pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     let text = match path {
         Some(p) => {
-            std::fs::read_to_string(p).with_context(|| format!("reading {}", p.display()))?
+            sextant_io::whole_file::read_text(
+                p,
+                sextant_io::whole_file::MAX_CONFIG_BYTES,
+                "configuration",
+            )
+            .with_context(|| format!("reading {}", p.display()))?
         }
         None => String::new(),
     };

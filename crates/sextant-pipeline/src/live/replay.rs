@@ -27,6 +27,7 @@ use sextant_io::nmea::{Date, Sentence};
 use sextant_io::serial::{RawReplay, RAW_MAGIC};
 use sextant_io::stream::{decode, Message, Splitter};
 use sextant_io::ubx::UbxMessage;
+use sextant_io::whole_file;
 
 use super::fix::{nav_pvt_fix, nmea_time_s};
 use super::queue::Feed;
@@ -146,13 +147,16 @@ fn time_tag(msg: &Message, date: &mut Option<Date>) -> Option<f64> {
     }
 }
 
+/// The whole plain device file `path`, at most [`whole_file::MAX_REPLAY_BYTES`].
+fn read_device_file(path: &Path) -> anyhow::Result<Vec<u8>> {
+    whole_file::read(path, whole_file::MAX_REPLAY_BYTES, "device file to replay")
+        .with_context(|| format!("reading {}", path.display()))
+}
+
 /// A plain device file as chunks stamped by its time tags (see the module documentation), or
 /// `None` when it has no time tag at all. The file is read into memory.
 pub fn timed_chunks(path: &Path) -> anyhow::Result<Option<Vec<Stamped>>> {
-    let mut data = vec![];
-    File::open(path)
-        .and_then(|mut f| f.read_to_end(&mut data))
-        .with_context(|| format!("reading {}", path.display()))?;
+    let data = read_device_file(path)?;
     let mut date = first_date(&data);
     let mut s = Splitter::new();
     s.push(&data);
@@ -290,10 +294,7 @@ pub fn spawn_file_input(source: usize, path: &Path, feed: Feed) -> anyhow::Resul
     let chunks = match timed_chunks(path)? {
         Some(chunks) => chunks.into_iter().map(|(t, b)| (Some(t), b)).collect(),
         None => {
-            let mut data = vec![];
-            File::open(path)
-                .and_then(|mut f| f.read_to_end(&mut data))
-                .with_context(|| format!("reading {}", path.display()))?;
+            let data = read_device_file(path)?;
             data.chunks(4096)
                 .map(|b| (None, b.to_vec()))
                 .collect::<Vec<_>>()

@@ -804,8 +804,12 @@ fn summary_table(files: &InsFiles, run: Option<&Report>) -> Result<Panel> {
         rows.push(("run time (s)".into(), cell(r.run_time_s, 3)));
     }
     if let Some(path) = &files.summary {
-        let text =
-            std::fs::read_to_string(path).with_context(|| format!("reading {}", path.display()))?;
+        let text = sextant_io::whole_file::read_text(
+            path,
+            sextant_io::whole_file::MAX_CONFIG_BYTES,
+            "run summary",
+        )
+        .with_context(|| format!("reading {}", path.display()))?;
         let json: serde_json::Value =
             serde_json::from_str(&text).with_context(|| format!("{}: not JSON", path.display()))?;
         flatten("", &json, &mut rows);

@@ -29,6 +29,7 @@ use sextant::sim::gnss_pvt::GnssConfig;
 use sextant::sim::imu_model::ImuErrorModel;
 use sextant::sim::magnetometer::MagConfig;
 use sextant::sim::trajectory::MotionProfile;
+use sextant_io::whole_file;
 use std::path::{Path, PathBuf};
 
 /// IMU output rate when neither the caller nor the scenario gives one, Hz.
@@ -107,7 +108,7 @@ impl Plan {
     pub fn load(config: &Config) -> anyhow::Result<Plan> {
         let (scenario, text, path) = match &config.scenario {
             Some(p) => {
-                let text = std::fs::read_to_string(p)
+                let text = whole_file::read_text(p, whole_file::MAX_CONFIG_BYTES, "scenario")
                     .with_context(|| format!("reading {}", p.display()))?;
                 let s: Scenario =
                     toml::from_str(&text).map_err(|e| anyhow!("{}: {e}", p.display()))?;

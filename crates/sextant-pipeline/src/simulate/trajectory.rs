@@ -245,8 +245,12 @@ pub(super) fn motion_def_profile(
     imu_rate_hz: f64,
     at: &Located,
 ) -> anyhow::Result<MotionDefProfile> {
-    let md_text = std::fs::read_to_string(md_path)
-        .with_context(|| format!("reading {}", md_path.display()))?;
+    let md_text = sextant_io::whole_file::read_text(
+        md_path,
+        sextant_io::whole_file::MAX_CONFIG_BYTES,
+        "motion definition",
+    )
+    .with_context(|| format!("reading {}", md_path.display()))?;
     let def = parse_motion_def(&md_text).map_err(|e| anyhow!("{}: {e}", md_path.display()))?;
     let deg = |key: &str, v: Option<f64>, default_rad: f64| -> anyhow::Result<f64> {
         Ok(at.positive(key, v, default_rad.to_degrees())?.to_radians())

@@ -210,7 +210,12 @@ impl KfGinsConfig {
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, NavInputError> {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| NavInputError::io(&name, 0, e))?;
+        let text = crate::whole_file::read_text(
+            path,
+            crate::whole_file::MAX_CONFIG_BYTES,
+            "KF-GINS configuration",
+        )
+        .map_err(|e| NavInputError::io(&name, 0, e))?;
         Self::from_text(&text, path)
     }
 
