@@ -78,7 +78,8 @@ mod tests {
         File::create(&big).unwrap().set_len(2 << 30).unwrap();
         let e = read(&big, MAX_TRACK_BYTES, "track").unwrap_err();
         assert!(
-            e.to_string().contains("2147483648 bytes, more than the 268435456 bytes (256 MiB) a track"),
+            e.to_string()
+                .contains("2147483648 bytes, more than the 268435456 bytes (256 MiB) a track"),
             "{e}"
         );
         std::fs::write(&small, b"a = \xff\n").unwrap();
@@ -94,6 +95,10 @@ mod tests {
     #[test]
     fn an_endless_file_stops_at_the_cap() {
         let e = read(Path::new("/dev/zero"), 1 << 20, "configuration").unwrap_err();
-        assert!(e.to_string().contains("holds more than the 1048576 bytes (1 MiB)"), "{e}");
+        assert!(
+            e.to_string()
+                .contains("holds more than the 1048576 bytes (1 MiB)"),
+            "{e}"
+        );
     }
 }

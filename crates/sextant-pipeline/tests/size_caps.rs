@@ -31,15 +31,16 @@ fn tracks_and_configurations_over_their_cap_are_refused() {
     assert_names_file_and_cap(&e, &gpx, MAX_TRACK_BYTES);
 
     let toml = sparse(dir.path(), "huge.toml", MAX_CONFIG_BYTES + 1);
-    let e = sextant_pipeline::ins::config::load_with(Some(&toml), &Default::default())
-        .unwrap_err();
+    let e = sextant_pipeline::ins::config::load_with(Some(&toml), &Default::default()).unwrap_err();
     assert_names_file_and_cap(&e, &toml, MAX_CONFIG_BYTES);
 
     let scenario = sextant_pipeline::simulate::Config {
         scenario: Some(toml.clone()),
         ..Default::default()
     };
-    let e = sextant_pipeline::simulate::Plan::load(&scenario).err().unwrap();
+    let e = sextant_pipeline::simulate::Plan::load(&scenario)
+        .err()
+        .unwrap();
     assert_names_file_and_cap(&e, &toml, MAX_CONFIG_BYTES);
 
     let yaml = sparse(dir.path(), "huge.yaml", MAX_CONFIG_BYTES + 1);

@@ -368,7 +368,10 @@ mod tests {
             &figure,
         )
         .unwrap();
-        assert_eq!(std::fs::read(&png).unwrap(), std::fs::read(&direct).unwrap());
+        assert_eq!(
+            std::fs::read(&png).unwrap(),
+            std::fs::read(&direct).unwrap()
+        );
         let svg = dir.path().join("p.svg");
         draw_figure(&svg, &figure).unwrap();
         let direct = dir.path().join("direct.svg");
@@ -377,6 +380,9 @@ mod tests {
             &figure,
         )
         .unwrap();
-        assert_eq!(std::fs::read(&svg).unwrap(), std::fs::read(&direct).unwrap());
+        assert_eq!(
+            std::fs::read(&svg).unwrap(),
+            std::fs::read(&direct).unwrap()
+        );
     }
 }

@@ -475,6 +475,9 @@ mod tests {
         let k = "<kml><gx:Track>\n<when>-922337203685477580-01-01T00:00:00Z</when><gx:coord>8 47 0</gx:coord></gx:Track></kml>";
         assert_eq!(read_kml(k).unwrap_err().line, 2);
         let j = r#"{"type":"Feature","properties":{"times":["99999999999999999-01-01T00:00:00Z"]},"geometry":{"type":"LineString","coordinates":[[8,47]]}}"#;
-        assert_eq!(read_geojson(j).unwrap_err().field, "features[0].geometry.times[0]");
+        assert_eq!(
+            read_geojson(j).unwrap_err().field,
+            "features[0].geometry.times[0]"
+        );
     }
 }

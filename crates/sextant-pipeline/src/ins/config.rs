@@ -250,14 +250,12 @@ pub fn load(path: Option<&Path>) -> anyhow::Result<Config> {
 /// datasheet figures and lever arm.
 pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     let text = match path {
-        Some(p) => {
-            sextant_io::whole_file::read_text(
-                p,
-                sextant_io::whole_file::MAX_CONFIG_BYTES,
-                "configuration",
-            )
-            .with_context(|| format!("reading {}", p.display()))?
-        }
+        Some(p) => sextant_io::whole_file::read_text(
+            p,
+            sextant_io::whole_file::MAX_CONFIG_BYTES,
+            "configuration",
+        )
+        .with_context(|| format!("reading {}", p.display()))?,
         None => String::new(),
     };
     let file: File = match path {

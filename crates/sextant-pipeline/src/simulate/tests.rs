@@ -179,7 +179,8 @@ fn gnss_raw_csv_round_trips_through_spp() {
 #[test]
 fn outputs_never_replace_an_input() {
     let dir = std::env::temp_dir().join(format!("sextant-sim-inputs-{}", std::process::id()));
-    let text = format!("{HEAD}[gnss]\nrate_hz = 5.0\n\n[[segment]]\ntype = \"hold\"\nduration_s = 2.0\n");
+    let text =
+        format!("{HEAD}[gnss]\nrate_hz = 5.0\n\n[[segment]]\ntype = \"hold\"\nduration_s = 2.0\n");
     run_text("first.toml", &text, &dir).unwrap();
     let truth = std::fs::read(dir.join("truth.csv")).unwrap();
     let scenario = dir.join("again.toml");
@@ -201,7 +202,10 @@ fn outputs_never_replace_an_input() {
     for e in std::fs::read_dir(&dir).unwrap().flatten() {
         let name = e.file_name().into_string().unwrap();
         if name.ends_with(".csv") {
-            assert!(super::output::OUTPUT_FILES.contains(&name.as_str()), "{name}");
+            assert!(
+                super::output::OUTPUT_FILES.contains(&name.as_str()),
+                "{name}"
+            );
         }
     }
 }
