@@ -361,28 +361,25 @@ mod tests {
                 }],
             )],
         };
-        draw_figure(&png, &figure).unwrap();
-        let direct = dir.path().join("direct.png");
+        // plotters writing the files itself, as before.
+        let size = (1100, PANEL_HEIGHT_PX);
+        let direct = |ext: &str| dir.path().join(format!("direct.{ext}"));
+        let (png_direct, svg_direct) = (direct("png"), direct("svg"));
         draw_panels(
-            BitMapBackend::new(&direct, (1100, PANEL_HEIGHT_PX)).into_drawing_area(),
+            BitMapBackend::new(&png_direct, size).into_drawing_area(),
             &figure,
         )
         .unwrap();
-        assert_eq!(
-            std::fs::read(&png).unwrap(),
-            std::fs::read(&direct).unwrap()
-        );
-        let svg = dir.path().join("p.svg");
-        draw_figure(&svg, &figure).unwrap();
-        let direct = dir.path().join("direct.svg");
         draw_panels(
-            SVGBackend::new(&direct, (1100, PANEL_HEIGHT_PX)).into_drawing_area(),
+            SVGBackend::new(&svg_direct, size).into_drawing_area(),
             &figure,
         )
         .unwrap();
-        assert_eq!(
-            std::fs::read(&svg).unwrap(),
-            std::fs::read(&direct).unwrap()
-        );
+        for ext in ["png", "svg"] {
+            let atomic = dir.path().join(format!("p.{ext}"));
+            draw_figure(&atomic, &figure).unwrap();
+            let read = |p: &Path| std::fs::read(p).unwrap();
+            assert!(read(&atomic) == read(&direct(ext)), "{ext} differs");
+        }
     }
 }
