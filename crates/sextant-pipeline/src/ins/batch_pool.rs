@@ -35,20 +35,31 @@ impl<T> BatchPool<T> {
         (pool, give_back)
     }
 
-    /// An empty batch: one given back, else a new one while the limit allows, else the next
-    /// one given back (waiting for it). `None` when every batch is out and the consumer has
-    /// dropped its sender, which means it stopped.
-    pub(crate) fn take(&mut self) -> Option<Vec<T>> {
-        let mut batch = match self.recycled.try_recv() {
-            Ok(b) => b,
+    /// An empty batch without waiting: one given back, else a new one while the limit allows;
+    /// `None` when every batch is out.
+    pub(crate) fn try_take(&mut self) -> Option<Vec<T>> {
+        match self.recycled.try_recv() {
+            Ok(mut b) => {
+                b.clear();
+                Some(b)
+            }
             Err(_) if self.allocated < self.batches => {
                 self.allocated += 1;
-                return Some(Vec::with_capacity(self.capacity));
+                Some(Vec::with_capacity(self.capacity))
             }
-            Err(_) => self.recycled.recv().ok()?,
-        };
-        batch.clear();
-        Some(batch)
+            Err(_) => None,
+        }
+    }
+
+    /// An empty batch: [`BatchPool::try_take`], else the next one given back (waiting for
+    /// it). `None` when every batch is out and the consumer has dropped its sender, which
+    /// means it stopped.
+    pub(crate) fn take(&mut self) -> Option<Vec<T>> {
+        self.try_take().or_else(|| {
+            let mut b = self.recycled.recv().ok()?;
+            b.clear();
+            Some(b)
+        })
     }
 }
 
@@ -60,8 +71,9 @@ mod tests {
     fn batches_are_reused_and_bounded() {
         let (mut pool, give_back) = BatchPool::<u32>::new(2, 8);
         let mut a = pool.take().unwrap();
-        let b = pool.take().unwrap();
+        let b = pool.try_take().unwrap();
         assert_eq!((a.capacity(), b.capacity()), (8, 8));
+        assert!(pool.try_take().is_none(), "the limit is reached");
         a.extend([1, 2, 3]);
         let address = a.as_ptr();
         give_back.send(a).unwrap();

@@ -372,7 +372,8 @@ impl NavWriter {
 
     /// Hands the current batch to the writer thread and takes an empty one back.
     fn send(&mut self) -> anyhow::Result<()> {
-        let full = std::mem::take(&mut self.batch);
+        let next = self.pool.try_take().unwrap_or_default();
+        let full = std::mem::replace(&mut self.batch, next);
         let sent = self
             .to_writer
             .as_ref()
@@ -380,10 +381,12 @@ impl NavWriter {
         if !sent {
             return Err(self.stopped());
         }
-        // None: every batch is out and none can come back, the writer stopped.
-        match self.pool.take() {
-            Some(b) => self.batch = b,
-            None => return Err(self.stopped()),
+        if self.batch.capacity() == 0 {
+            // Every batch is out: wait for the writer to give one back (none: it stopped).
+            match self.pool.take() {
+                Some(b) => self.batch = b,
+                None => return Err(self.stopped()),
+            }
         }
         Ok(())
     }
