@@ -29,6 +29,7 @@ use sextant::sim::gnss_pvt::GnssConfig;
 use sextant::sim::imu_model::ImuErrorModel;
 use sextant::sim::magnetometer::MagConfig;
 use sextant::sim::trajectory::MotionProfile;
+use sextant_io::whole_file;
 use std::path::{Path, PathBuf};
 
 /// IMU output rate when neither the caller nor the scenario gives one, Hz.
@@ -96,6 +97,9 @@ pub struct Plan {
     /// Largest estimated output of a set of runs ([`Plan::estimated_output_bytes`] × runs),
     /// bytes: [`run`] refuses more before writing anything.
     pub max_output_bytes: f64,
+    /// The files the plan was read from (scenario, motion definition, recorded trajectory,
+    /// navigation file): [`run`] refuses to write over any of them.
+    pub inputs: Vec<PathBuf>,
 }
 
 impl Plan {
@@ -104,7 +108,7 @@ impl Plan {
     pub fn load(config: &Config) -> anyhow::Result<Plan> {
         let (scenario, text, path) = match &config.scenario {
             Some(p) => {
-                let text = std::fs::read_to_string(p)
+                let text = whole_file::read_text(p, whole_file::MAX_CONFIG_BYTES, "scenario")
                     .with_context(|| format!("reading {}", p.display()))?;
                 let s: Scenario =
                     toml::from_str(&text).map_err(|e| anyhow!("{}: {e}", p.display()))?;
@@ -148,6 +152,12 @@ impl Plan {
             (None, None) => None,
         };
         let recorded = traj.recorded.as_ref().map(|p| scenario_dir.join(p));
+        let raw_nav = scenario.gnss_raw.as_ref().and_then(|t| t.nav.as_ref());
+        let inputs = [config.scenario.clone(), md_path.clone(), recorded.clone()]
+            .into_iter()
+            .flatten()
+            .chain(raw_nav.map(|p| scenario_dir.join(p)))
+            .collect();
         let profile: Box<dyn MotionProfile + Sync> = match (md_path, &scenario.segment) {
             (Some(md), _) => Box::new(trajectory::motion_def_profile(
                 &md,
@@ -237,6 +247,7 @@ impl Plan {
                 crate::validate::Range::positive_gb().check("--max-output-gb", gb)?;
                 gb * 1e9
             },
+            inputs,
         })
     }
 
