@@ -5,12 +5,21 @@
 //! `lat_1e7_deg`, `height_mm`) so decoding and re-encoding is bit-exact; accessor methods give
 //! SI values. Decoded: NAV-PVT, NAV-ATT, NAV-SAT, RXM-RAWX, ESF-MEAS; anything else is
 //! [`UbxMessage::Other`]. Splitting a stream into frames is [`crate::stream`]'s job.
+//! RXM-SFRBX navigation data become ephemerides in [`NavDecoder`]; a whole log is read as
+//! observation epochs by [`UbxObsReader`].
 
+mod bits;
+mod inav;
+mod lnav;
 mod messages;
+mod obs;
+mod sfrbx;
 
 pub use messages::{
     EsfMeas, EsfMeasDatum, NavAtt, NavPvt, NavSat, NavSatSv, RawxMeas, RxmRawx, UbxMessage,
 };
+pub use obs::{rinex_signal, satellite, UbxObsError, UbxObsReader};
+pub use sfrbx::{NavCounters, NavDecoder, RxmSfrbx, SFRBX_CLASS_ID};
 
 /// UBX sync bytes.
 pub const SYNC: [u8; 2] = [0xB5, 0x62];

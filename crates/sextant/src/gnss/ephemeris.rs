@@ -31,7 +31,7 @@ pub fn orbit_constants(system: Constellation) -> (f64, f64) {
 
 /// Nominal GPS user range accuracies (m) of URA indices 0–14 (IS-GPS-200 §20.3.3.3.1.3); a
 /// RINEX "SV accuracy" in metres is rounded up to one of these.
-const URA_NOMINAL_M: [f64; 15] = [
+pub const URA_NOMINAL_M: [f64; 15] = [
     2.4, 3.4, 4.85, 6.85, 9.65, 13.65, 24.0, 48.0, 96.0, 192.0, 384.0, 768.0, 1536.0, 3072.0,
     6144.0,
 ];
