@@ -84,3 +84,97 @@ fn walk_log_epochs_signals_and_ephemerides() {
         );
     }
 }
+
+/// The log written as RINEX 3.04 and read back by the project's RINEX readers: every epoch,
+/// value (to the format's 1 mm / 0.001 cycle) and loss-of-lock flag, and every ephemeris
+/// (to the D19.12 format's 13 significant digits) come back.
+#[test]
+fn walk_log_round_trips_through_rinex() {
+    use sextant_io::rinex::ObsReader;
+    use sextant_io::rinex::{read_nav_from, write_nav, write_obs_epoch, write_obs_header};
+    let Some(path) = walk_log() else { return };
+    let mut ubx = UbxObsReader::open(&path).expect("UBX log");
+    let mut epochs = Vec::new();
+    while let Some(e) = ubx.next_epoch().expect("epoch") {
+        epochs.push(e);
+    }
+    let mut text = Vec::new();
+    write_obs_header(&mut text, ubx.header(), &epochs[0].time, "test").unwrap();
+    for e in &epochs {
+        write_obs_epoch(&mut text, e).unwrap();
+    }
+    let mut rinex = ObsReader::from_reader(std::io::Cursor::new(text), "round.rnx").unwrap();
+    assert_eq!(rinex.header().codes, ubx.header().codes);
+    assert_eq!(rinex.header().interval_s, Some(0.25));
+    let mut n = 0;
+    let mut lli_set = 0;
+    for e in &epochs {
+        let r = rinex.next_epoch().unwrap().expect("as many epochs");
+        assert!(
+            r.time.diff(&e.time).abs() < 1e-7,
+            "{:?} {:?}",
+            r.time,
+            e.time
+        );
+        assert_eq!(r.sats.len(), e.sats.len());
+        for (a, b) in r.sats.iter().zip(&e.sats) {
+            assert_eq!(a.sat, b.sat);
+            assert_eq!(a.lli, b.lli, "{} at {:?}", a.sat, e.time);
+            lli_set += a.lli.iter().filter(|l| **l != 0).count();
+            for (x, y) in a.values.iter().zip(&b.values) {
+                match (x, y) {
+                    (Some(x), Some(y)) => assert!((x - y).abs() <= 0.0005 + 1e-9, "{x} {y}"),
+                    (None, None) => {}
+                    _ => panic!("{}: {x:?} vs {y:?}", a.sat),
+                }
+            }
+        }
+        n += 1;
+    }
+    assert!(rinex.next_epoch().unwrap().is_none());
+    assert_eq!(n, 536);
+    assert!(lli_set > 0, "some phases carry a loss-of-lock flag");
+
+    let nav = ubx.nav();
+    let mut text = Vec::new();
+    let (written, skipped) = write_nav(
+        &mut text,
+        &nav.ephemerides,
+        nav.klobuchar.as_ref(),
+        nav.leap_seconds,
+        "t",
+    )
+    .unwrap();
+    assert_eq!((written, skipped), (11, 0));
+    let back = read_nav_from(std::io::Cursor::new(text), "round.nav").unwrap();
+    assert_eq!(back.leap_seconds, Some(18));
+    assert_eq!(back.ephemerides.len(), nav.ephemerides.len());
+    let close = |a: f64, b: f64| (a - b).abs() <= 1e-12 * a.abs().max(b.abs()) + 1e-300;
+    for (a, b) in back.ephemerides.iter().zip(&nav.ephemerides) {
+        assert_eq!(
+            (a.sat, a.toe, a.toc, a.iode, a.health),
+            (b.sat, b.toe, b.toc, b.iode, b.health)
+        );
+        assert_eq!(a.data_source, b.data_source);
+        for (x, y) in [
+            (a.af0_s, b.af0_s),
+            (a.af1_s_s, b.af1_s_s),
+            (a.m0_rad, b.m0_rad),
+            (a.e, b.e),
+            (a.sqrt_a, b.sqrt_a),
+            (a.omega0_rad, b.omega0_rad),
+            (a.i0_rad, b.i0_rad),
+            (a.omega_rad, b.omega_rad),
+            (a.omega_dot_rad_s, b.omega_dot_rad_s),
+            (a.idot_rad_s, b.idot_rad_s),
+            (a.delta_n_rad_s, b.delta_n_rad_s),
+            (a.crs_m, b.crs_m),
+            (a.cic_rad, b.cic_rad),
+            (a.tgd_s[0], b.tgd_s[0]),
+            (a.tgd_s[1], b.tgd_s[1]),
+            (a.accuracy_m, b.accuracy_m),
+        ] {
+            assert!(close(x, y), "{}: {x} vs {y}", a.sat);
+        }
+    }
+}

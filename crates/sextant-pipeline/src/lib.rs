@@ -17,6 +17,7 @@ pub mod calc;
 pub mod calibrate;
 pub mod convert;
 pub mod demo;
+pub mod gnss_input;
 pub mod ins;
 pub mod live;
 pub mod plot;

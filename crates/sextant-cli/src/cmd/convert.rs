@@ -1,7 +1,9 @@
 //! `sextant convert IN -o OUT`: converts between raw device logs (VectorNav ASCII/binary, UBX,
 //! NMEA, mixed on one stream), the sensor CSV schema, a navigation CSV, and track formats
 //! (NMEA, VectorNav ASCII, GPX 1.1, KML 2.2 `gx:Track`, GeoJSON, MCAP and ROS 2 bag
-//! directories), with [`sextant_pipeline::convert`] (which documents the formats).
+//! directories), with [`sextant_pipeline::convert`] (which documents the formats); a raw GNSS
+//! log to an output named `.rnx`, `.obs` or `.YYo` becomes RINEX 3.04 observation and
+//! navigation files.
 //!
 //! Inputs also include RTKLIB `.pos` solutions and GPX, KML and GeoJSON tracks. Formats come
 //! from the extensions or `--from` / `--to`; relative times of a navigation CSV are made
@@ -153,6 +155,20 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         })?),
         None => None,
     };
+    if pipeline::is_rinex_output(&args.output) && args.to.is_none() {
+        let r = pipeline::to_rinex(&args.input, &args.output)?;
+        if !args.quiet {
+            let nav = r.nav_path.as_ref().map(|p| p.display().to_string());
+            eprintln!(
+                "wrote {} ({} epochs) and {} ({} ephemerides)",
+                r.obs_path.display(),
+                r.epochs,
+                nav.as_deref().unwrap_or("no navigation file"),
+                r.ephemerides
+            );
+        }
+        return Ok(());
+    }
     let from = match args.from {
         Some(f) => f.into(),
         None => pipeline::infer_input(&args.input)?,

@@ -1,4 +1,5 @@
-//! `sextant spp --obs ROVER.obs --nav NAV [--base BASE.obs --base-pos X,Y,Z] -o pos.csv`:
+//! `sextant spp --obs ROVER.obs --nav NAV [--base BASE.obs --base-pos X,Y,Z] -o pos.csv`
+//! (`--obs log.ubx` without `--nav`: a u-blox log and its own ephemerides):
 //! single-point positioning (or DGPS with a base station) of every epoch of a RINEX
 //! observation file, written as CSV with DOP, 1-σ and RAIM columns. The run is
 //! `sextant_pipeline::spp`; this module turns the arguments into its configuration, writes the
@@ -53,11 +54,13 @@ impl From<Iono> for spp::Iono {
 /// Arguments of `sextant spp`.
 #[derive(clap::Args, Debug)]
 pub struct Args {
-    /// Rover RINEX observation file (2.10/2.11 or 3.0x; gzip accepted).
+    /// Rover RINEX observation file (2.10/2.11 or 3.0x; gzip accepted) or u-blox UBX log
+    /// (RXM-RAWX).
     #[arg(long)]
     pub obs: PathBuf,
-    /// RINEX navigation file(s) (repeat the option or separate with commas).
-    #[arg(long, required = true, value_delimiter = ',')]
+    /// RINEX navigation file(s) (repeat the option or separate with commas); without one, the
+    /// ephemerides of the UBX log's RXM-SFRBX.
+    #[arg(long, value_delimiter = ',')]
     pub nav: Vec<PathBuf>,
     /// Constellations to use, as RINEX letters (G GPS, R GLONASS, E Galileo, C BeiDou, J QZSS,
     /// I IRNSS).

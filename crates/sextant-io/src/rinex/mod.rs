@@ -6,6 +6,7 @@
 //!   QZSS, IRNSS Keplerian records, GLONASS state vectors; SBAS records are reported as
 //!   skipped), plus the
 //!   Klobuchar coefficients and leap seconds of the header.
+//! - [`write`]: RINEX 3.04 observation and navigation writers.
 //!
 //! Files may be gzip-compressed (detected from the magic bytes, any file name) and observation
 //! files Hatanaka-compressed (Compact RINEX 1.0 / 3.0, detected from the first line; decoded
@@ -15,6 +16,7 @@ mod hatanaka;
 pub mod measure;
 pub mod nav;
 pub mod obs;
+pub mod write;
 
 use std::fmt;
 use std::fs::File;
@@ -26,6 +28,7 @@ use crate::line::{read_line, too_long, LineError, LineTooLong};
 pub use measure::measurements;
 pub use nav::{read_nav, read_nav_from, NavData};
 pub use obs::{ObsEpoch, ObsHeader, ObsReader, SatObs};
+pub use write::{write_nav, write_obs_epoch, write_obs_header};
 
 /// A RINEX error with its location: file (source name) and 1-based line (0: not line-bound).
 #[derive(Debug)]

@@ -28,10 +28,14 @@
 //! from the sensor clock — VectorNav `TimeStartup`, UBX `timeTag` — or a given rate for
 //! untimed ASCII messages). Positions (VectorNav INS/GPS/ISL, binary INS/GNSS/common, NMEA GGA
 //! (RMC if no GGA), UBX NAV-PVT) become navigation points ([`NavPoint`]) with GPS time.
+//!
+//! **To RINEX** ([`to_rinex`]): a UBX log's RXM-RAWX and RXM-SFRBX become RINEX 3.04
+//! observation and navigation files (an output named `.rnx`, `.obs` or `.YYo`).
 
 mod extract;
 mod read;
 mod read_nav;
+mod rinex_out;
 mod ros;
 mod write;
 
@@ -43,6 +47,7 @@ use sextant_io::stream::Counters;
 
 pub use extract::{read_raw, Extractor, RawContent};
 pub use read::{infer_input, infer_output, read_input, ReadOptions};
+pub use rinex_out::{is_rinex_output, nav_path_for, to_rinex, RinexReport};
 /// The EGM96 geoid (primer §2.2.1) behind the sea-level heights of GPX, KML and NMEA.
 pub use sextant::earth::geoid::{ellipsoidal_height, msl_height, undulation};
 pub use sextant_io::nav_input::{GeoidSeparation, PosHeight};

@@ -29,7 +29,7 @@ pub enum Iono {
 /// A base station for DGPS.
 #[derive(Clone, Debug, PartialEq)]
 pub struct BaseStation {
-    /// Its RINEX observation file.
+    /// Its RINEX observation file or UBX log.
     pub obs: PathBuf,
     /// Its known position, ECEF metres.
     pub position_ecef_m: [f64; 3],
@@ -38,9 +38,9 @@ pub struct BaseStation {
 /// An SPP or DGPS run.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SppConfig {
-    /// Rover RINEX observation file (2.10/2.11 or 3.0x; gzip accepted).
+    /// Rover RINEX observation file (2.10/2.11 or 3.0x; gzip accepted) or UBX log.
     pub obs: PathBuf,
-    /// RINEX navigation files.
+    /// RINEX navigation files; empty: the broadcast ephemerides of the UBX log(s).
     pub nav: Vec<PathBuf>,
     /// Constellations to use (see [`constellations_from_letters`]).
     pub constellations: Vec<Constellation>,

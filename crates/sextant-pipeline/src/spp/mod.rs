@@ -1,7 +1,9 @@
-//! Single-point positioning and DGPS runs over RINEX observation and navigation files.
+//! Single-point positioning and DGPS runs over RINEX observation and navigation files or
+//! u-blox UBX logs.
 //!
-//! [`Spp::open`] reads the navigation files into an ephemeris store, opens the rover (and the
-//! base station's) observation file and sets up the carrier smoothing of the pseudoranges
+//! [`Spp::open`] opens the rover (and the base station's) observations and reads the
+//! navigation data into an ephemeris store (both through [`crate::gnss_input`]: RINEX or UBX,
+//! and without navigation files a UBX log's own broadcast ephemerides) and sets up the carrier smoothing of the pseudoranges
 //! (Hatch filter); [`Spp::next_epoch`] then solves one rover epoch after the other, by least
 //! squares with RAIM (single point) or with the base's pseudorange corrections (DGPS), each
 //! fix seeding the next. Every epoch comes back as an [`EpochSolution`], fix or not; the
@@ -20,7 +22,9 @@ use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::smoothing::HatchFilter;
 use sextant::gnss::spp::{solve, IonoModel, Measurement, RaimOptions, SppOptions, SppSolution};
 use sextant::gnss::{Constellation, GnssError, SPEED_OF_LIGHT_M_S};
-use sextant_io::rinex::{measurements, read_nav, ObsEpoch, ObsReader};
+use sextant_io::rinex::{measurements, ObsEpoch};
+
+use crate::gnss_input::{navigation, ObsSource};
 
 pub use config::{
     constellations_from_letters, BaseStation, Iono, SppConfig, DEFAULT_CONSTELLATIONS,
@@ -61,8 +65,8 @@ pub struct Spp {
     options: SppOptions,
     systems: Vec<Constellation>,
     iflc: bool,
-    rover: ObsReader,
-    base: Option<(ObsReader, Ecef)>,
+    rover: ObsSource,
+    base: Option<(ObsSource, Ecef)>,
     base_epoch: Option<ObsEpoch>,
     rover_smoother: Option<HatchFilter>,
     base_smoother: Option<HatchFilter>,
@@ -88,12 +92,25 @@ impl Spp {
                 config.elevation_mask_deg
             );
         }
+        let mut rover = ObsSource::open(&config.obs)?;
+        let mut base = match &config.base {
+            Some(station) => {
+                let p = station.position_ecef_m;
+                if !p.iter().all(|c| c.is_finite()) {
+                    bail!("the base position must be finite ECEF metres; got {p:?}");
+                }
+                Some((ObsSource::open(&station.obs)?, Ecef::new(p[0], p[1], p[2])))
+            }
+            None => None,
+        };
         let mut store = EphemerisStore::new();
         let mut klobuchar = None;
         let mut nav_first: Option<(String, u64)> = None;
         let mut glonass_channels = Vec::new();
-        for path in &config.nav {
-            let nav = read_nav(path)?;
+        let sources: Vec<&ObsSource> = std::iter::once(&rover)
+            .chain(base.as_ref().map(|(b, _)| b))
+            .collect();
+        for (path, nav) in navigation(&config.nav, &sources)? {
             for msg in nav.skipped.iter().take(3) {
                 note(msg.clone());
             }
@@ -101,11 +118,11 @@ impl Spp {
                 note(format!(
                     "… {} records skipped in all in {}",
                     nav.skipped.len(),
-                    path.display()
+                    path
                 ));
             }
             klobuchar = klobuchar.or(nav.klobuchar);
-            nav_first.get_or_insert((path.display().to_string(), nav.first_record_line));
+            nav_first.get_or_insert((path, nav.first_record_line));
             nav.ephemerides.into_iter().for_each(|e| store.insert(e));
             for e in nav.glonass {
                 glonass_channels.push((e.sat.prn, e.channel));
@@ -139,20 +156,10 @@ impl Spp {
             max_gdop: config.max_gdop,
             ..SppOptions::default()
         };
-        let mut rover = ObsReader::open(&config.obs)?;
         rover.add_glonass_channels(glonass_channels.iter().copied());
-        let base = match &config.base {
-            Some(station) => {
-                let mut b = ObsReader::open(&station.obs)?;
-                b.add_glonass_channels(glonass_channels.iter().copied());
-                let p = station.position_ecef_m;
-                if !p.iter().all(|c| c.is_finite()) {
-                    bail!("the base position must be finite ECEF metres; got {p:?}");
-                }
-                Some((b, Ecef::new(p[0], p[1], p[2])))
-            }
-            None => None,
-        };
+        if let Some((b, _)) = base.as_mut() {
+            b.add_glonass_channels(glonass_channels.iter().copied());
+        }
         let window =
             config
                 .smooth_window
@@ -326,7 +333,7 @@ fn check_nav_span(
 
 /// Advances the base reader to the epoch nearest `t` (within 0.5 s), if any.
 fn advance_base<'a>(
-    reader: &mut ObsReader,
+    reader: &mut ObsSource,
     current: &'a mut Option<ObsEpoch>,
     t: &GpsTime,
 ) -> Result<Option<&'a ObsEpoch>> {
