@@ -1,13 +1,14 @@
 #!/usr/bin/env python3
-"""Compares an `sextant spp` solution CSV with the receiver's own standalone fixes (UBX
-NAV-PVT) of the same log, epoch by epoch (matched on GPS time of week to 1 ms).
+"""Compares SPP solutions with the receiver's own fixes (UBX NAV-PVT) of the same log, epoch
+by epoch (matched on the epoch rounded to 250 ms), and with each other.
 
-    python3 bench/ubx/navpvt_compare.py LOG.ubx SPP.csv
+    python3 bench/ubx/navpvt_compare.py LOG.ubx SOLUTION [SOLUTION…]
 
-Prints the number of matched epochs, the RMS and 95th percentile of the horizontal and
-vertical differences, the RMS of NAV-PVT's hAcc/vAcc, and the fraction of epochs whose
-horizontal (vertical) difference is within the combined 1-σ: sqrt(hAcc² + σ_N² + σ_E²)
-(sqrt(vAcc² + σ_D²)). Needs only the Python standard library.
+A SOLUTION is an `sextant spp` CSV or an RTKLIB `.pos` with latitude/longitude/height
+(GPST). For each it prints the matched epochs, the mean north/east/up difference from
+NAV-PVT, the RMS scatter about that mean, and NAV-PVT's hAcc/vAcc RMS; then, for each later
+solution, the RMS and largest north/east/up difference from the first. Needs only the Python
+standard library.
 """
 import csv
 import math
@@ -56,39 +57,64 @@ def enu_diff(lat, lon, h, lat0, lon0, h0):
     return dn, de, h - h0
 
 
+def read_solution(path):
+    """Epoch (ms of week, rounded to 250 ms) → (lat_deg, lon_deg, height_m)."""
+    out = {}
+    if path.endswith(".csv"):
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                if row["fix"] in ("", "0", "0.0"):
+                    continue
+                key = round(float(row["t_gps_s"]) * 4) * 250
+                out[key] = (float(row["lat_deg"]), float(row["lon_deg"]), float(row["alt_m"]))
+        return out
+    for line in open(path):
+        if line.startswith("%") or not line.strip():
+            continue
+        f = line.split()
+        if "/" in f[0]:  # calendar GPST: the log is inside one GPS week
+            y, mo, d = (int(x) for x in f[0].split("/"))
+            hh, mm, ss = f[1].split(":")
+            days = (datetime_days(y, mo, d) - datetime_days(1980, 1, 6)) % 7
+            sow = days * 86400 + int(hh) * 3600 + int(mm) * 60 + float(ss)
+        else:
+            sow = float(f[1])
+        out[round(sow * 4) * 250] = (float(f[2]), float(f[3]), float(f[4]))
+    return out
+
+
+def datetime_days(y, m, d):
+    import datetime
+    return datetime.date(y, m, d).toordinal()
+
+
+def stats(pairs):
+    n = len(pairs)
+    mean = [sum(p[k] for p in pairs) / n for k in range(3)]
+    scatter = [math.sqrt(sum((p[k] - mean[k]) ** 2 for p in pairs) / n) for k in range(3)]
+    rms = [math.sqrt(sum(p[k] ** 2 for p in pairs) / n) for k in range(3)]
+    worst = [max(abs(p[k]) for p in pairs) for k in range(3)]
+    return mean, scatter, rms, worst
+
+
 def main():
-    log, spp = sys.argv[1], sys.argv[2]
+    log, paths = sys.argv[1], sys.argv[2:]
     pvt = nav_pvt(log)
-    dh, dv, within_h, within_v, hacc, vacc = [], [], 0, 0, [], []
-    with open(spp) as f:
-        for row in csv.DictReader(f):
-            if row["fix"] in ("", "0", "0.0"):
-                continue
-            itow = round(float(row["t_gps_s"]) * 1000)
-            ref = pvt.get(itow)
-            if ref is None:
-                # NAV-PVT is tagged on the receiver's rounded epoch; RAWX carries the clock offset.
-                ref = pvt.get(round(float(row["t_gps_s"]) * 4) * 250)
-            if ref is None:
-                continue
-            n, e, u = enu_diff(float(row["lat_deg"]), float(row["lon_deg"]),
-                               float(row["alt_m"]), ref[0], ref[1], ref[2])
-            sh = math.sqrt(ref[3] ** 2 + float(row["sigma_n_m"]) ** 2 + float(row["sigma_e_m"]) ** 2)
-            sv = math.sqrt(ref[4] ** 2 + float(row["sigma_d_m"]) ** 2)
-            dh.append(math.hypot(n, e))
-            dv.append(abs(u))
-            within_h += math.hypot(n, e) <= sh
-            within_v += abs(u) <= sv
-            hacc.append(ref[3])
-            vacc.append(ref[4])
-    if not dh:
-        sys.exit("no matched epochs")
-    rms = lambda v: math.sqrt(sum(x * x for x in v) / len(v))
-    p95 = lambda v: sorted(v)[int(0.95 * (len(v) - 1))]
-    print(f"matched epochs {len(dh)}")
-    print(f"horizontal difference RMS {rms(dh):.3f} m, 95% {p95(dh):.3f} m; NAV-PVT hAcc RMS {rms(hacc):.3f} m")
-    print(f"vertical difference RMS {rms(dv):.3f} m, 95% {p95(dv):.3f} m; NAV-PVT vAcc RMS {rms(vacc):.3f} m")
-    print(f"within combined 1-sigma: horizontal {within_h / len(dh):.3f}, vertical {within_v / len(dv):.3f}")
+    sols = [read_solution(p) for p in paths]
+    hacc = math.sqrt(sum(v[3] ** 2 for v in pvt.values()) / len(pvt))
+    vacc = math.sqrt(sum(v[4] ** 2 for v in pvt.values()) / len(pvt))
+    print(f"NAV-PVT: {len(pvt)} fixes, hAcc RMS {hacc:.3f} m, vAcc RMS {vacc:.3f} m")
+    for path, sol in zip(paths, sols):
+        pairs = [enu_diff(*sol[k], *pvt[k][:3]) for k in sol if k in pvt]
+        mean, scatter, _, _ = stats(pairs)
+        print(f"{path}: {len(pairs)} epochs; minus NAV-PVT: mean N {mean[0]:.2f} E {mean[1]:.2f} "
+              f"U {mean[2]:.2f} m (horizontal {math.hypot(mean[0], mean[1]):.2f} m); scatter "
+              f"N {scatter[0]:.2f} E {scatter[1]:.2f} U {scatter[2]:.2f} m")
+    for path, sol in zip(paths[1:], sols[1:]):
+        pairs = [enu_diff(*sol[k], *sols[0][k]) for k in sol if k in sols[0]]
+        _, _, rms, worst = stats(pairs)
+        print(f"{path} minus {paths[0]}: {len(pairs)} epochs; RMS N {rms[0]:.3f} E {rms[1]:.3f} "
+              f"U {rms[2]:.3f} m; largest N {worst[0]:.3f} E {worst[1]:.3f} U {worst[2]:.3f} m")
 
 
 if __name__ == "__main__":
