@@ -14,7 +14,7 @@ seed() { # seed TARGET NAME SELECTOR(octal or '') FILE LINES
     { [ -n "$3" ] && printf "\\$3"; rows "$5" "$4"; } >"$c/$1/$2"
 }
 for t in sensor_csv nav_csv rtklib_pos track convert_read rinex_obs rinex_nav kf_gins \
-    gnss_ins_sim toml_config replay; do
+    gnss_ins_sim toml_config replay ubx_obs ubx_sfrbx; do
     # Inputs that made a target fail once (`found_*`, each with a regression test) stay.
     [ -d "$c/$t" ] && find "$c/$t" -type f ! -name 'found_*' -delete
 done
@@ -106,3 +106,28 @@ head -c 4000 "$shared/protocols/vectornav/mixed_stream.bin" >"$c/replay/vn_mixed
     printf '\000\312\232\073\000\000\000\000\006\000\000\000$GPGGA'
     printf '\000\224\065\167\000\000\000\000\003\000\000\000,,*'
 } >"$c/replay/recording"
+
+# UBX observation logs: the walk's first 16 kB (RXM-RAWX, RXM-SFRBX, NAV-PVT frames).
+mkdir -p "$c/ubx_obs"
+head -c 16000 "$shared/real/rtklibexplorer-walk_0827/gnss_1730.ubx" >"$c/ubx_obs/walk_head"
+# RXM-SFRBX payloads of the walk, after a week-hint byte (2300 + 81): G32's LNAV subframes
+# and E07's I/NAV pages, each satellite's in log order.
+mkdir -p "$c/ubx_sfrbx"
+python3 - "$shared/real/rtklibexplorer-walk_0827/gnss_1730.ubx" "$c/ubx_sfrbx" <<'PY'
+import struct, sys
+data, out = open(sys.argv[1], "rb").read(), sys.argv[2]
+seeds = {(0, 32, 0): "gps_g32", (2, 7, 1): "galileo_e07"}
+found = {k: bytearray([81]) for k in seeds}
+i = 0
+while i + 8 <= len(data):
+    if data[i] != 0xB5 or data[i + 1] != 0x62:
+        i += 1
+        continue
+    n = struct.unpack_from("<H", data, i + 4)[0]
+    p = data[i + 6:i + 6 + n]
+    if (data[i + 2], data[i + 3]) == (0x02, 0x13) and (p[0], p[1], p[2]) in found:
+        found[(p[0], p[1], p[2])] += p
+    i += 8 + n
+for k, name in seeds.items():
+    open(f"{out}/{name}", "wb").write(bytes(found[k]))
+PY
