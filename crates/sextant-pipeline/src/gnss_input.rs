@@ -16,7 +16,7 @@ use sextant_io::ubx::{UbxObsReader, SYNC};
 #[derive(Debug)]
 pub enum ObsSource {
     /// RINEX observation file.
-    Rinex(ObsReader),
+    Rinex(Box<ObsReader>),
     /// u-blox UBX log.
     Ubx(Box<UbxObsReader>),
 }
@@ -28,7 +28,7 @@ impl ObsSource {
         if is_ubx(path) {
             Ok(Self::Ubx(Box::new(UbxObsReader::open(path)?)))
         } else {
-            Ok(Self::Rinex(ObsReader::open(path)?))
+            Ok(Self::Rinex(Box::new(ObsReader::open(path)?)))
         }
     }
 

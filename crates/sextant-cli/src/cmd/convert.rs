@@ -76,7 +76,8 @@ pub enum To {
 pub struct Args {
     /// Input file.
     pub input: PathBuf,
-    /// Output file.
+    /// Output file (`.rnx`, `.obs` or `.YYo` from a raw GNSS log: RINEX 3.04 observations, and
+    /// the log's ephemerides in the same name with `.nav`).
     #[arg(short, long)]
     pub output: PathBuf,
     /// Input format (default: from the extension and content).
@@ -157,13 +158,18 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     };
     if pipeline::is_rinex_output(&args.output) && args.to.is_none() {
         let r = pipeline::to_rinex(&args.input, &args.output)?;
-        if !args.quiet {
-            let nav = r.nav_path.as_ref().map(|p| p.display().to_string());
+        let nav = r.nav_path.as_ref().map(|p| p.display().to_string());
+        if args.json {
+            let json = serde_json::json!({"input": args.input.display().to_string(),
+                "output": r.obs_path.display().to_string(), "epochs": r.epochs,
+                "nav_output": nav, "ephemerides": r.ephemerides});
+            println!("{}", serde_json::to_string_pretty(&json)?);
+        } else if !args.quiet {
+            let nav = nav.as_deref().unwrap_or("no navigation file");
             eprintln!(
-                "wrote {} ({} epochs) and {} ({} ephemerides)",
+                "wrote {} ({} epochs) and {nav} ({} ephemerides)",
                 r.obs_path.display(),
                 r.epochs,
-                nav.as_deref().unwrap_or("no navigation file"),
                 r.ephemerides
             );
         }

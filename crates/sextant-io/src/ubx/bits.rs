@@ -2,7 +2,9 @@
 //! and the CRC-24Q of Galileo I/NAV pages.
 
 /// π as the GPS and Galileo ICDs define it for semicircle → radian conversions
-/// (IS-GPS-200 §20.3.3.4.3; Galileo OS-SIS-ICD §5.1.1).
+/// (IS-GPS-200 §20.3.3.4.3; Galileo OS-SIS-ICD §5.1.1): the ICDs' 3.1415926535898, not
+/// `f64::consts::PI`, so that decoded angles equal those other decoders write to RINEX.
+#[allow(clippy::approx_constant)]
 pub(crate) const SEMICIRCLE_RAD: f64 = 3.141_592_653_589_8;
 
 /// The unsigned field of `len` ≤ 64 bits at bit `pos`; bits past the end of `buf` read as 0.
