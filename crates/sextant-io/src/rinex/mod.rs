@@ -6,7 +6,7 @@
 //!   QZSS, IRNSS Keplerian records, GLONASS state vectors; SBAS records are reported as
 //!   skipped), plus the
 //!   Klobuchar coefficients and leap seconds of the header.
-//! - [`write`]: RINEX 3.04 observation and navigation writers.
+//! - [`mod@write`]: RINEX 3.04 observation and navigation writers.
 //!
 //! Files may be gzip-compressed (detected from the magic bytes, any file name) and observation
 //! files Hatanaka-compressed (Compact RINEX 1.0 / 3.0, detected from the first line; decoded
