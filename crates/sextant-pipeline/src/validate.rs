@@ -246,6 +246,16 @@ pub fn ins_param_ranges(p: &InsParams) -> Vec<(&'static str, Range, f64)> {
             p.auto_mounting_min_dv_m_s,
         ),
         ("fix_velocity_window_s", DURATION_S, p.fix_velocity_window_s),
+        (
+            "gnss_error_corr_time_s",
+            Range::closed(0.0, 1e9, "s"),
+            p.gnss_error_corr_time_s,
+        ),
+        (
+            "gnss_error_share",
+            Range::closed(0.0, 0.99, ""),
+            p.gnss_error_share,
+        ),
         ("covariance_interval_s", DURATION_S, p.covariance_interval_s),
         ("max_delay_s", DURATION_S, p.max_delay_s),
         ("gnss_latency_s", LATENCY_S, p.gnss_latency_s),

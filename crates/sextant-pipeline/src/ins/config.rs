@@ -183,6 +183,8 @@ overlay! {
         initial_vel_sigma_m_s: f64,
         initial_tilt_sigma_deg: f64,
         initial_yaw_sigma_deg: f64,
+        gnss_error_corr_time_s: f64,
+        gnss_error_share: f64,
     }
     extra {
         magnetometer: String,

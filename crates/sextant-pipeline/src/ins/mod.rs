@@ -40,6 +40,10 @@ macro_rules! with_state_dimension {
                 const $n: usize = 27;
                 $body
             }
+            30 => {
+                const $n: usize = 30;
+                $body
+            }
             other => anyhow::bail!("internal: unsupported error-state dimension {other}"),
         }
     };

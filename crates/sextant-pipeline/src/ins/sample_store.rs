@@ -221,6 +221,7 @@ mod tests {
             accel_scale: None,
             lever_arm: Some(15),
             mounting: None,
+            gnss_error: None,
         };
         let mut state = NominalState::new(
             12.5,

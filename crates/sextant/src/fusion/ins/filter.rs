@@ -12,6 +12,7 @@ use super::gating::{
 };
 use super::history::{History, Snapshot};
 use super::measurement::gnss::GnssMeasurement;
+use super::measurement::gnss_error::GnssErrorModel;
 use super::measurement::heading::HeadingMeasurement;
 use super::measurement::zupt::StaticDetector;
 use super::measurement::{baro, gnss, heading, magnetometer, nhc, zupt};
@@ -149,6 +150,7 @@ pub struct GnssIns<const N: usize> {
     last_nhc_t: f64,
     node_pending: Option<(RtsNode<N>, NominalState)>,
     node_ready: Option<(RtsNode<N>, NominalState)>,
+    gnss_error: GnssErrorModel,
 }
 
 /// Largest 1-σ yaw of a velocity match that starts the navigation (2 σ_v / Δv), rad (8.6°:
@@ -263,6 +265,11 @@ impl<const N: usize> GnssIns<N> {
             last_nhc_t: f64::NEG_INFINITY,
             node_pending: None,
             node_ready: None,
+            gnss_error: GnssErrorModel::new(
+                &layout,
+                params.gnss_error_corr_time_s,
+                params.gnss_error_share,
+            ),
             params,
         })
     }
@@ -470,6 +477,7 @@ impl<const N: usize> GnssIns<N> {
         set(self.layout.accel_scale, self.si.accel_sf_sigma);
         set(self.layout.lever_arm, self.params.lever_arm_sigma_m);
         set(self.layout.mounting, self.si.mounting_sigma_rad);
+        self.gnss_error.start(&mut p);
         if self.layout.lever_arm.is_none() || state.lever_arm_b_m == Vector3::zeros() {
             state.lever_arm_b_m = self.params.gnss_lever_arm_b_m;
         }
@@ -836,15 +844,17 @@ impl<const N: usize> GnssIns<N> {
         if t <= 0.0 {
             return;
         }
-        let f: SMatrix<f64, N, N> = system_matrix(
+        let mut f: SMatrix<f64, N, N> = system_matrix(
             &self.layout,
             self.tau,
             &self.state.lla,
             &self.state.v_ned_m_s,
             &self.sums,
         );
+        self.gnss_error.dynamics(&mut f);
         let mut phi = transition(&f, t);
         propagate_covariance(&mut self.p, &phi, &self.q_diag, t);
+        self.gnss_error.decay(&phi);
         if let Some(r) = self.rebase_mounting() {
             rotate_body_blocks(&mut phi, &r, &self.layout, true);
         }
@@ -919,6 +929,7 @@ impl<const N: usize> GnssIns<N> {
     /// Injects `dx` into the nominal state and the history (error-state reset).
     fn feed_back(&mut self, dx: &SVector<f64, N>) {
         self.state = self.state.inject(dx);
+        self.gnss_error.inject(dx);
         let v3 = |i: usize| Vector3::new(dx[i], dx[i + 1], dx[i + 2]);
         self.history.correct(&v3(POS), &v3(VEL), &v3(ATT));
         if let Some((node, st)) = self.node_pending.as_mut() {
@@ -972,7 +983,9 @@ impl<const N: usize> GnssIns<N> {
         };
         let lever = self.state.lever_arm_b_m;
         let force = self.rejections.gnss_pos >= self.params.max_consecutive_rejections;
-        let pos = self.update(gnss::position(&self.layout, &snap, &lever, m), delay, force);
+        let lin = gnss::position(&self.layout, &snap, &lever, m);
+        let lin = self.gnss_error.position(lin, m, &mut self.q_diag);
+        let pos = self.update(lin, delay, force);
         Self::count(&mut self.rejections.gnss_pos, &pos);
         let vel = m.v_ned_m_s.map(|v| {
             if !m.velocity_valid() {

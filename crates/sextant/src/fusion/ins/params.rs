@@ -77,6 +77,12 @@ pub struct InsParams {
     /// Window of the velocity from successive position fixes when the receiver gives none, s
     /// (default 2; at least three fixes).
     pub fix_velocity_window_s: f64,
+    /// Correlation time of the GNSS position error, s (default 0: white errors). Above 0, three
+    /// first-order Gauss–Markov states carry the correlated part (`measurement::gnss_error`).
+    pub gnss_error_corr_time_s: f64,
+    /// Share of each fix's reported position variance that is time-correlated, in [0, 0.99]
+    /// (default 0.8; used when `gnss_error_corr_time_s` > 0).
+    pub gnss_error_share: f64,
     // --- timing ---
     /// Longest covariance propagation interval, s (default 0.1). Measurements also close an
     /// interval.
@@ -183,6 +189,8 @@ impl Default for InsParams {
             auto_mounting: false,
             auto_mounting_min_dv_m_s: 1.0,
             fix_velocity_window_s: 2.0,
+            gnss_error_corr_time_s: 0.0,
+            gnss_error_share: 0.8,
             covariance_interval_s: 0.1,
             max_delay_s: 0.5,
             gnss_latency_s: 0.0,
@@ -220,7 +228,7 @@ impl Default for InsParams {
 
 /// Where each block of the error state sits: position 0–2, velocity 3–5, attitude 6–8, gyro
 /// bias 9–11, accelerometer bias 12–14, then the enabled optional blocks in the order gyro
-/// scale factor, accelerometer scale factor, lever arm, mounting.
+/// scale factor, accelerometer scale factor, lever arm, mounting, GNSS position error.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {
     /// Total dimension.
@@ -233,6 +241,8 @@ pub struct StateLayout {
     pub lever_arm: Option<usize>,
     /// First index of the mounting-angle block.
     pub mounting: Option<usize>,
+    /// First index of the correlated GNSS position error block (NED, m).
+    pub gnss_error: Option<usize>,
 }
 
 /// Index of the position error δr (NED, m: true − estimate).
@@ -260,12 +270,14 @@ impl StateLayout {
         let accel_scale = take(p.estimate_scale_factors);
         let lever_arm = take(p.estimate_lever_arm);
         let mounting = take(p.estimate_mounting);
+        let gnss_error = take(p.gnss_error_corr_time_s > 0.0);
         Self {
             n,
             gyro_scale,
             accel_scale,
             lever_arm,
             mounting,
+            gnss_error,
         }
     }
 }
@@ -364,6 +376,7 @@ impl InsParams {
             ),
             ("magnetic_decimal_year", self.magnetic_decimal_year),
             ("mag_min_interval_s", self.mag_min_interval_s),
+            ("gnss_error_corr_time_s", self.gnss_error_corr_time_s),
         ] {
             check(name, v, v >= 0.0, nonneg)?;
         }
@@ -392,6 +405,12 @@ impl InsParams {
         if let Some(d) = self.magnetic_declination_deg {
             check("magnetic_declination_deg", d, true, "a finite value")?;
         }
+        check(
+            "gnss_error_share",
+            self.gnss_error_share,
+            (0.0..=0.99).contains(&self.gnss_error_share),
+            "a share in [0, 0.99]",
+        )?;
         let prob = "a probability in (0, 1)";
         check(
             "gate_probability",

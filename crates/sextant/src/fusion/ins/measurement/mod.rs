@@ -4,6 +4,7 @@
 
 pub mod baro;
 pub mod gnss;
+pub(crate) mod gnss_error;
 pub mod heading;
 pub mod magnetometer;
 pub mod nhc;
