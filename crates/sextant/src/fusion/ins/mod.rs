@@ -12,8 +12,10 @@
 //!   rejected, with its NIS).
 //! * [`NominalState`] and its ⊕ ([`NominalState::inject`]); smoother nodes
 //!   ([`crate::estimate::RtsNode`]).
+//! * `TimeOffsetEstimator` (with `alloc`): the IMU–GNSS time offset of a record from its
+//!   turns.
 //!
-//! No heap, `no_std`.
+//! The filter has no heap and is `no_std`.
 
 mod alignment;
 mod coarse;
@@ -25,6 +27,8 @@ pub mod measurement;
 mod params;
 mod process;
 mod state;
+#[cfg(feature = "alloc")]
+mod time_offset;
 
 pub use alignment::HeadingSource;
 pub use coarse::Mounting;
@@ -35,6 +39,8 @@ pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
 pub use params::{InsParams, MagnetometerUse, StateLayout, ATT, BA, BG, POS, VEL};
 pub use state::NominalState;
+#[cfg(feature = "alloc")]
+pub use time_offset::{TimeOffset, TimeOffsetEstimator};
 
 /// The 15-state filter (position, velocity, attitude, gyro bias, accelerometer bias).
 pub type GnssIns15 = GnssIns<15>;
