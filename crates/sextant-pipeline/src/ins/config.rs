@@ -57,6 +57,9 @@ pub struct Settings {
     pub smoother_store: SmootherStore,
     /// Dual-antenna baseline (primary → secondary antenna) in the body frame, m.
     pub heading_baseline_b_m: nalgebra::Vector3<f64>,
+    /// Estimate the IMU–GNSS time offset from the record's turns before the run and apply it
+    /// to the GNSS time tags ([`super::time_offset`]).
+    pub estimate_time_offset: bool,
 }
 
 impl Default for Settings {
@@ -72,6 +75,7 @@ impl Default for Settings {
             use_float_fixes: true,
             smoother_store: SmootherStore::Memory,
             heading_baseline_b_m: nalgebra::Vector3::x(),
+            estimate_time_offset: false,
         }
     }
 }
@@ -199,6 +203,7 @@ overlay! {
         use_float_fixes: bool,
         smoother_store: SmootherStore,
         heading_baseline_b_m: [f64; 3],
+        estimate_time_offset: bool,
         profile: String,
         imu_grade: String,
         auto_mounting: bool,
@@ -400,6 +405,9 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         heading_baseline_b_m: file
             .heading_baseline_b_m
             .map_or(defaults.heading_baseline_b_m, nalgebra::Vector3::from),
+        estimate_time_offset: file
+            .estimate_time_offset
+            .unwrap_or(defaults.estimate_time_offset),
     };
     Ok(Config {
         params,

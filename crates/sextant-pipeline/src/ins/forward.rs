@@ -77,6 +77,8 @@ struct Forward<'a, const N: usize> {
     max_consecutive_rejections: u32,
     /// When the last GNSS position was used, s.
     last_pos_used_s: f64,
+    /// Added to every GNSS time tag (the IMU–GNSS time offset), s.
+    time_offset_s: f64,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -89,6 +91,7 @@ pub(super) fn run<const N: usize>(
     settings: &Settings,
     params: InsParams,
     inputs: Inputs,
+    time_offset_s: f64,
 ) -> anyhow::Result<(Report, Outputs)> {
     let Inputs {
         mut imu,
@@ -146,6 +149,7 @@ pub(super) fn run<const N: usize>(
         pos_rejections: 0,
         max_consecutive_rejections: params.max_consecutive_rejections,
         last_pos_used_s: f64::NAN,
+        time_offset_s,
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -225,10 +229,12 @@ impl<const N: usize> Forward<'_, N> {
     /// Hands the filter every GNSS fix that has arrived by `t_s`.
     fn deliver_gnss(&mut self, t_s: f64) -> anyhow::Result<()> {
         let latency = self.latency_s;
-        while let Some(g) = self.next_gnss {
-            if g.t_s + latency > t_s {
+        while let Some(mut g) = self.next_gnss {
+            if g.t_s + self.time_offset_s + latency > t_s {
                 break;
             }
+            let dropped = self.job.drop_gnss.iter().any(|w| w.contains(g.t_s));
+            g.t_s += self.time_offset_s;
             if let Some(v) = g.v_ned_m_s {
                 let speed = v.x.hypot(v.y);
                 let max = self.report.gnss_max_speed_m_s.get_or_insert(speed);
@@ -236,7 +242,7 @@ impl<const N: usize> Forward<'_, N> {
             }
             self.report.gnss.read += 1;
             let counts = &mut self.report.gnss;
-            if self.job.drop_gnss.iter().any(|w| w.contains(g.t_s)) {
+            if dropped {
                 counts.dropped += 1;
             } else if !self.settings.use_float_fixes
                 && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown)

@@ -12,6 +12,7 @@
 //! - [`output`]: the navigation CSV rows and the thread that formats and writes them;
 //!   [`track`]: the KML track.
 //! - [`errors`], [`truth`]: the error table against a reference trajectory.
+//! - [`time_offset`]: the IMU–GNSS time offset of the inputs, estimated before the run.
 
 /// Evaluates `$body` with the const `$n` bound to the filter's error-state dimension `$dim`
 /// (15, plus 3 per enabled optional block: [`sextant::fusion::ins::StateLayout`]), so that
@@ -60,6 +61,7 @@ pub mod run;
 mod sample_store;
 mod smoother;
 pub mod sources;
+pub mod time_offset;
 pub mod track;
 pub mod truth;
 
@@ -71,5 +73,5 @@ pub use run::{
     gnss_measurement, initial_state, run, ChiSquareGates, Counts, Event, EventKind, GnssUpdate,
     Job, PartCounts, Report, RowCounts, Window, MIN_SOLUTION_SHARE,
 };
-pub use sextant::fusion::ins::Mounting;
+pub use sextant::fusion::ins::{Mounting, TimeOffset};
 pub use sources::{Source, Truth};

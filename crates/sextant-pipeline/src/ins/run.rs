@@ -261,6 +261,9 @@ pub struct Report {
     /// The IMU-to-vehicle mounting at the end of the forward pass (configured or found, with
     /// its 1-σ), once aligned.
     pub mounting: Option<sextant::fusion::ins::Mounting>,
+    /// The IMU–GNSS time offset applied to the GNSS time tags, when
+    /// [`Settings::estimate_time_offset`] asked for it and the record's turns gave one.
+    pub time_offset: Option<sextant::fusion::ins::TimeOffset>,
     /// Wall-clock time of the whole run, s.
     pub run_time_s: f64,
     /// Error tables against [`Job::truth`]: `"filter"`, then `"smoother"` when smoothing.
@@ -455,10 +458,17 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
             bail!("output rate {r} Hz: expected a finite positive rate");
         }
     }
+    let time_offset = if cfg.settings.estimate_time_offset {
+        super::time_offset::estimate(&job.source)?
+    } else {
+        None
+    };
+    let offset_s = time_offset.map_or(0.0, |t| t.offset_s);
     let layout = StateLayout::from_params(&params);
     let (mut report, mut outputs) = crate::with_state_dimension!(layout.n, N => {
-        super::forward::run::<N>(job, &cfg.settings, params, inputs)?
+        super::forward::run::<N>(job, &cfg.settings, params, inputs, offset_s)?
     });
+    report.time_offset = time_offset;
     report.run_time_s = start.elapsed().as_secs_f64();
     if let Some(path) = &job.events {
         write_events(&mut outputs, path, &report.events)?;

@@ -43,7 +43,7 @@ fn navigate(files: &Files) -> anyhow::Result<()> {
     .context("simulating the demo scenario")?;
     let outcome = car::navigate(files)?;
     let (filter, smoother) = (&outcome.filter, &outcome.smoother);
-    print!("{}", summary(&outcome.report));
+    print!("{}", summary(&outcome.report, false));
     println!();
     print!(
         "{}",

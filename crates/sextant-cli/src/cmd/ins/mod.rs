@@ -129,6 +129,10 @@ pub struct Args {
     /// NIS against the gate, biases, mounting, events) here.
     #[arg(long, value_name = "REPORT.html")]
     pub html: Option<PathBuf>,
+    /// Estimate the IMU–GNSS time offset from the record's turns before the run and apply it
+    /// to the GNSS time tags (the `estimate_time_offset` key; docs/gnss_ins.md).
+    #[arg(long)]
+    pub estimate_time_offset: bool,
 }
 
 fn parse_lever_arm(s: &str) -> Result<[f64; 3], String> {
@@ -204,8 +208,10 @@ impl Args {
 
 /// Runs `sextant ins`.
 pub fn run(args: &Args) -> anyhow::Result<()> {
-    let cfg = sextant_pipeline::ins::config::load_with(args.config.as_deref(), &args.overrides())
-        .context("--config")?;
+    let mut cfg =
+        sextant_pipeline::ins::config::load_with(args.config.as_deref(), &args.overrides())
+            .context("--config")?;
+    cfg.settings.estimate_time_offset |= args.estimate_time_offset;
     let job = args.job()?;
     let report = sextant_pipeline::ins::run(&job, &cfg)?;
     if let Some(path) = &args.html {
@@ -219,7 +225,10 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&output::json(&report))?);
     } else {
         if !args.quiet {
-            eprint!("{}", output::summary(&report));
+            eprint!(
+            "{}",
+            output::summary(&report, cfg.settings.estimate_time_offset)
+        );
         }
         if !report.tables.is_empty() {
             println!("{}", output::markdown(&report.tables));

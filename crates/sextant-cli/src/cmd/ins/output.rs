@@ -2,8 +2,9 @@
 
 use sextant_pipeline::ins::{ErrorTable, PartCounts, Report};
 
-/// A few lines for the terminal: counts, alignment, run time.
-pub fn summary(report: &Report) -> String {
+/// A few lines for the terminal: counts, alignment, run time; the time offset when
+/// `time_offset_asked`.
+pub fn summary(report: &Report, time_offset_asked: bool) -> String {
     let g = &report.gnss;
     let mut s = format!(
         "{}: {} IMU samples in {:.3} s ({:.2} M samples/s)\nGNSS: {} fixes, {} used ({} down-weighted), {} rejected, {} dropped (--drop-gnss), {} skipped (quality)\n",
@@ -38,6 +39,20 @@ pub fn summary(report: &Report) -> String {
             m.off_arrangement_deg,
         );
     }
+    match (&report.time_offset, time_offset_asked) {
+        (Some(t), _) => {
+            s += &format!(
+                "IMU–GNSS time offset: {:.1} ms (1-σ {:.1} ms, {} fixes), added to the GNSS time tags\n",
+                t.offset_s * 1e3,
+                t.sigma_s * 1e3,
+                t.epochs
+            )
+        }
+        (None, true) => {
+            s += "IMU–GNSS time offset: not observable (too few turns at speed), none applied\n"
+        }
+        (None, false) => {}
+    }
     s
 }
 
@@ -70,7 +85,7 @@ pub fn json(report: &Report) -> serde_json::Value {
             )
         })
         .collect();
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "name": report.name,
         "imu_samples": report.imu_samples,
         "run_time_s": report.run_time_s,
@@ -90,7 +105,13 @@ pub fn json(report: &Report) -> serde_json::Value {
             "estimated": m.estimated,
         })),
         "tables": tables,
-    })
+    });
+    if let Some(t) = &report.time_offset {
+        v["time_offset"] = serde_json::json!({
+            "offset_s": t.offset_s, "sigma_s": t.sigma_s, "fixes": t.epochs,
+        });
+    }
+    v
 }
 
 /// Formats error tables as a Markdown table, one row per named solution.

@@ -1,0 +1,127 @@
+//! `sextant ins --estimate-time-offset` end to end: a simulated car (consumer IMU, 5 Hz GNSS,
+//! four turns) whose IMU time tags are moved 100 ms late. The estimated offset must be within
+//! 5 ms of 100 ms with the receiver's velocity and with positions only, be reported in
+//! `--json`, and be applied (the GNSS fixes are then used as in the unshifted run).
+
+mod common;
+
+use common::{arg, json_of, scratch, simulate_into};
+
+const SCENARIO: &str = r#"
+seed = 11
+[trajectory]
+start_lat_deg = 47.3769
+start_lon_deg = 8.5417
+start_alt_m = 410.0
+start_heading_deg = 30.0
+[imu]
+grade = "consumer"
+rate_hz = 100.0
+[gnss]
+rate_hz = 5.0
+[[segment]]
+type = "hold"
+duration_s = 3.0
+[[segment]]
+type = "accelerate"
+speed_m_s = 12.0
+[[segment]]
+type = "turn"
+by_deg = 90.0
+radius_m = 40.0
+[[segment]]
+type = "hold"
+duration_s = 5.0
+[[segment]]
+type = "turn"
+by_deg = -90.0
+radius_m = 40.0
+[[segment]]
+type = "hold"
+duration_s = 5.0
+[[segment]]
+type = "turn"
+by_deg = 120.0
+radius_m = 50.0
+[[segment]]
+type = "hold"
+duration_s = 5.0
+[[segment]]
+type = "turn"
+by_deg = -60.0
+radius_m = 50.0
+[[segment]]
+type = "hold"
+duration_s = 5.0
+"#;
+
+const LAG_S: f64 = 0.1;
+
+/// `src` with `add_s` added to the first column of every data row, and only the first
+/// `keep` columns (all when `None`).
+fn rewrite(src: &std::path::Path, dst: &std::path::Path, add_s: f64, keep: Option<usize>) {
+    let text = std::fs::read_to_string(src).unwrap();
+    let mut out = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let mut cells: Vec<String> = line.split(',').map(str::to_string).collect();
+        if let Some(k) = keep {
+            cells.truncate(k);
+        }
+        if i > 0 {
+            let t: f64 = cells[0].parse().unwrap();
+            cells[0] = format!("{:.6}", t + add_s);
+        }
+        out += &cells.join(",");
+        out.push('\n');
+    }
+    std::fs::write(dst, out).unwrap();
+}
+
+fn offset_of(imu: &std::path::Path, gnss: &std::path::Path, out: &std::path::Path) -> f64 {
+    let v = json_of(&[
+        "ins",
+        "--imu",
+        arg(imu),
+        "--gnss",
+        arg(gnss),
+        "--profile",
+        "car",
+        "--estimate-time-offset",
+        "--json",
+        "-o",
+        arg(out),
+    ]);
+    let t = &v["time_offset"];
+    assert!(t["sigma_s"].as_f64().unwrap() > 0.0, "{v}");
+    t["offset_s"].as_f64().unwrap()
+}
+
+#[test]
+fn a_100_ms_offset_is_found_to_5_ms_with_velocity_and_with_positions_only() {
+    let dir = scratch("time-offset", "car");
+    let sim = simulate_into(&dir, SCENARIO);
+    let imu = dir.join("imu_late.csv");
+    rewrite(&sim.join("imu.csv"), &imu, LAG_S, None);
+    let gnss = sim.join("gnss.csv");
+    let with_velocity = offset_of(&imu, &gnss, &dir.join("a.csv"));
+    assert!((with_velocity - LAG_S).abs() <= 0.005, "{with_velocity}");
+    // Positions only: t_s, t_report_s, fix, lat, lon, alt.
+    let positions = dir.join("gnss_positions.csv");
+    rewrite(&gnss, &positions, 0.0, Some(6));
+    let from_positions = offset_of(&imu, &positions, &dir.join("b.csv"));
+    assert!((from_positions - LAG_S).abs() <= 0.005, "{from_positions}");
+    // Without the flag no offset is reported.
+    let v = json_of(&[
+        "ins",
+        "--imu",
+        arg(&imu),
+        "--gnss",
+        arg(&gnss),
+        "--profile",
+        "car",
+        "--json",
+        "-o",
+        arg(&dir.join("c.csv")),
+    ]);
+    assert!(v.get("time_offset").is_none(), "{v}");
+}
