@@ -15,8 +15,17 @@ With --datasheet the run has no configuration file at all: only `--profile pedes
 README's datasheet noise (`--gyro-noise 0.0038deg/s/rtHz --accel-noise 70ug/rtHz`) and the lever
 arm (`--lever-arm-m=0,0,0`, antenna at the IMU); the mounting is found by the filter.
 
+Each solution's consistency against the same reference: the position NEES
+Σ (e_i / σ_i)² over north, east and down at the RTK fixed epochs (σ the solution's own 1-σ
+columns, cross-covariances not in the output), as its mean and the share of epochs above the
+95 % point of χ²(3) (7.81; 5 % for a consistent filter), inside the windows and outside them.
+
+`--set KEY=VALUE` adds configuration keys (with --datasheet: a configuration file of only
+these keys beside the flags), `--ins-arg ARG` passes an argument to `sextant ins` as it is.
+
 Usage: python3 bench/gnss-ins/walk.py [--data DIR] [--sextant PATH] [--window 15] [--period 30]
-                                      [--lead 20] [--datasheet] [--json OUT.json]
+                                      [--lead 20] [--datasheet] [--set KEY=VALUE ...]
+                                      [--ins-arg ARG ...] [--json OUT.json]
 
 Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
@@ -63,6 +72,8 @@ def main():
     ap.add_argument("--period", type=float, default=30.0)
     ap.add_argument("--lead", type=float, default=20.0)
     ap.add_argument("--datasheet", action="store_true", help="no configuration: profile, datasheet noise and lever arm only")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="add a configuration key")
+    ap.add_argument("--ins-arg", action="append", default=[], metavar="ARG", help="pass an argument to sextant ins")
     ap.add_argument("--json")
     args = ap.parse_args()
     if not os.path.exists(args.sextant):
@@ -81,21 +92,27 @@ def main():
     results = {"windows": [(a - t0, b - t0) for a, b in windows]}
     with tempfile.TemporaryDirectory() as tmp:
         cfg = os.path.join(tmp, "walk.toml")
+        keys = "".join(f"{kv.split('=', 1)[0].strip()} = {kv.split('=', 1)[1].strip()}\n" for kv in args.set)
         with open(cfg, "w") as f:
-            f.write(CONFIG)
+            f.write(keys if args.datasheet else CONFIG + keys)
         drops = sum((["--drop-gnss", f"{a:.3f}:{b:.3f}"] for a, b in windows), [])
         if args.datasheet:
             setup = ["--profile", "pedestrian", "--gyro-noise", "0.0038deg/s/rtHz", "--accel-noise", "70ug/rtHz", "--lever-arm-m=0,0,0"]
+            if args.set:
+                setup += ["--config", cfg]
         else:
             setup = ["--config", cfg]
-        base = [args.sextant, "ins", "--imu", imu, "--gnss", gnss] + setup + drops
+        base = [args.sextant, "ins", "--imu", imu, "--gnss", gnss] + setup + args.ins_arg + drops
         for name, extra in (("filter", []), ("smoother", ["--smooth"])):
             out = os.path.join(tmp, f"{name}.csv")
             r = subprocess.run(base + ["-o", out] + extra, capture_output=True, text=True)
             if r.returncode != 0:
                 sys.exit(f"failed: {' '.join(base)}\n{r.stderr}")
+            nav = score.read_table(out)
             e = score.errors(score.nav_csv(out), ref)
             hor = np.hypot(e["n_m"], e["e_m"])
+            sig = score.interpolate({k: nav[k] for k in ("t_s", "lat_deg", "lon_deg", "sigma_n_m", "sigma_e_m", "sigma_d_m")}, e["t_s"])
+            nees = (e["n_m"] / sig["sigma_n_m"]) ** 2 + (e["e_m"] / sig["sigma_e_m"]) ** 2 + (e["d_m"] / sig["sigma_d_m"]) ** 2
             per = []
             for a, b in windows:
                 m = (e["t_s"] >= a) & (e["t_s"] <= b) & np.isfinite(hor)
@@ -110,6 +127,10 @@ def main():
                 "bridged_max_m": float(hor[inside].max()),
                 "aided_rms_m": float(np.sqrt(np.mean(hor[~inside & np.isfinite(hor)] ** 2))),
             }
+            aided = ~inside & np.isfinite(nees)
+            for part, m in (("bridged", inside & np.isfinite(nees)), ("aided", aided)):
+                results[name][f"{part}_nees_mean"] = float(np.mean(nees[m]))
+                results[name][f"{part}_nees_above_95_share"] = float(np.mean(nees[m] > 7.815))
     print(f"walk: {len(windows)} GNSS drops of {args.window:.0f} s; reference = RTK fixed epochs inside them\n")
     print("| solution | " + " | ".join(f"window {a - t0:.0f}–{b - t0:.0f} s RMS / max m" for a, b in windows) + " | all windows RMS m | max m |")
     print("|---|" + "---|" * (len(windows) + 2))
@@ -117,6 +138,10 @@ def main():
         r = results[name]
         cells = " | ".join(f"{x:.2f} / {y:.2f}" if x == x else "no RTK fix" for x, y in r["per_window"])
         print(f"| {name} | {cells} | {r['bridged_rms_m']:.2f} | {r['bridged_max_m']:.2f} |")
+    print("\n| solution | position NEES in the windows (mean, share > 7.81) | outside them |\n|---|---|---|")
+    for name in ("filter", "smoother"):
+        r = results[name]
+        print(f"| {name} | {r['bridged_nees_mean']:.1f}, {100 * r['bridged_nees_above_95_share']:.0f} % | {r['aided_nees_mean']:.1f}, {100 * r['aided_nees_above_95_share']:.0f} % |")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1)

@@ -7,53 +7,19 @@ mod common;
 
 use common::{arg, json_of, scratch, simulate_into};
 
-const SCENARIO: &str = r#"
-seed = 11
-[trajectory]
-start_lat_deg = 47.3769
-start_lon_deg = 8.5417
-start_alt_m = 410.0
-start_heading_deg = 30.0
-[imu]
-grade = "consumer"
-rate_hz = 100.0
-[gnss]
-rate_hz = 5.0
-[[segment]]
-type = "hold"
-duration_s = 3.0
-[[segment]]
-type = "accelerate"
-speed_m_s = 12.0
-[[segment]]
-type = "turn"
-by_deg = 90.0
-radius_m = 40.0
-[[segment]]
-type = "hold"
-duration_s = 5.0
-[[segment]]
-type = "turn"
-by_deg = -90.0
-radius_m = 40.0
-[[segment]]
-type = "hold"
-duration_s = 5.0
-[[segment]]
-type = "turn"
-by_deg = 120.0
-radius_m = 50.0
-[[segment]]
-type = "hold"
-duration_s = 5.0
-[[segment]]
-type = "turn"
-by_deg = -60.0
-radius_m = 50.0
-[[segment]]
-type = "hold"
-duration_s = 5.0
-"#;
+/// The common drive (3 s at rest, 10 m/s, a 90° turn) with a consumer IMU, 5 Hz GNSS and three
+/// more turns, left and right.
+fn scenario() -> String {
+    let mut s =
+        common::drive_scenario(11, "rate_hz = 5.0", true, 5.0).replace("industrial", "consumer");
+    for by_deg in [-90.0, 120.0, -60.0] {
+        s += &format!(
+            "[[segment]]\ntype = \"turn\"\nby_deg = {by_deg:?}\nradius_m = 50.0\n\
+             [[segment]]\ntype = \"hold\"\nduration_s = 5.0\n"
+        );
+    }
+    s
+}
 
 const LAG_S: f64 = 0.1;
 
@@ -99,7 +65,7 @@ fn offset_of(imu: &std::path::Path, gnss: &std::path::Path, out: &std::path::Pat
 #[test]
 fn a_100_ms_offset_is_found_to_5_ms_with_velocity_and_with_positions_only() {
     let dir = scratch("time-offset", "car");
-    let sim = simulate_into(&dir, SCENARIO);
+    let sim = simulate_into(&dir, &scenario());
     let imu = dir.join("imu_late.csv");
     rewrite(&sim.join("imu.csv"), &imu, LAG_S, None);
     let gnss = sim.join("gnss.csv");

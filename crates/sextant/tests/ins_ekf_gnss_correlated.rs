@@ -13,8 +13,7 @@ use ins_ekf_support::*;
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 use sextant::earth::Radii;
 use sextant::fusion::ins::{
-    GnssIns, GnssMeasurement, InsParams, MagnetometerUse, NominalState, StateLayout, ATT, POS,
-    VEL,
+    GnssIns, GnssMeasurement, InsParams, MagnetometerUse, NominalState, StateLayout, ATT, POS, VEL,
 };
 use sextant::sim::rng::SimRng;
 use sextant::stats::chi_square_quantile;
@@ -89,8 +88,7 @@ fn monte_carlo<const N: usize>(p: InsParams, truth: &[Sample]) -> [(f64, f64); 3
             if k % GNSS_EVERY != 0 || k == 0 {
                 continue;
             }
-            b = b * phi
-                + rng.normal3(&Vector3::repeat(SIGMA_CORR_M * (1.0 - phi * phi).sqrt()));
+            b = b * phi + rng.normal3(&Vector3::repeat(SIGMA_CORR_M * (1.0 - phi * phi).sqrt()));
             let e = b + rng.normal3(&Vector3::repeat(SIGMA_WHITE_M));
             f.gnss(&fix_with_error(s, &e, &mut rng));
             if s.t_s < 10.0 {

@@ -226,9 +226,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     } else {
         if !args.quiet {
             eprint!(
-            "{}",
-            output::summary(&report, cfg.settings.estimate_time_offset)
-        );
+                "{}",
+                output::summary(&report, cfg.settings.estimate_time_offset)
+            );
         }
         if !report.tables.is_empty() {
             println!("{}", output::markdown(&report.tables));

@@ -267,7 +267,8 @@ mod tests {
         for k in 1..=12_000 {
             let t = k as f64 * 0.01;
             // Sensor y is up: a rate about down r reads −r on y; specific force +g on y.
-            let gyro = Vector3::new(0.0, -rate(t - 0.005), 0.0) + rng.normal3(&Vector3::repeat(0.002));
+            let gyro =
+                Vector3::new(0.0, -rate(t - 0.005), 0.0) + rng.normal3(&Vector3::repeat(0.002));
             let acc = Vector3::new(0.0, 9.81, 0.0) + rng.normal3(&Vector3::repeat(0.05));
             est.push_imu(t + lag_s, &gyro, &acc);
         }
@@ -296,7 +297,11 @@ mod tests {
     fn straight_driving_or_too_few_fixes_give_no_estimate() {
         let mut est = TimeOffsetEstimator::new();
         for k in 1..=1000 {
-            est.push_imu(k as f64 * 0.01, &Vector3::zeros(), &Vector3::new(0.0, 0.0, -9.81));
+            est.push_imu(
+                k as f64 * 0.01,
+                &Vector3::zeros(),
+                &Vector3::new(0.0, 0.0, -9.81),
+            );
         }
         for k in 0..50 {
             est.push_gnss(k as f64 * 0.2, &Vector3::new(10.0, 0.0, 0.0));
