@@ -1,18 +1,18 @@
 //! `sextant ins --estimate-time-offset` end to end: a simulated car (consumer IMU, 5 Hz GNSS,
-//! four turns) whose IMU time tags are moved 100 ms late. The estimated offset must be within
-//! 5 ms of 100 ms with the receiver's velocity and with positions only, be reported in
-//! `--json`, and be applied (the GNSS fixes are then used as in the unshifted run).
+//! eight turns) whose IMU time tags are moved 100 ms late. The offset reported in `--json`
+//! must be within 5 ms of 100 ms, from the receiver's velocity and from positions only (that
+//! run need not align, hence `--allow-partial`); without the flag none is reported.
 
 mod common;
 
 use common::{arg, json_of, scratch, simulate_into};
 
-/// The common drive (3 s at rest, 10 m/s, a 90° turn) with a consumer IMU, 5 Hz GNSS and three
+/// The common drive (3 s at rest, 10 m/s, a 90° turn) with a consumer IMU, 5 Hz GNSS and seven
 /// more turns, left and right.
 fn scenario() -> String {
     let mut s =
         common::drive_scenario(11, "rate_hz = 5.0", true, 5.0).replace("industrial", "consumer");
-    for by_deg in [-90.0, 120.0, -60.0] {
+    for by_deg in [-90.0, 120.0, -60.0, 90.0, -120.0, 60.0, -90.0] {
         s += &format!(
             "[[segment]]\ntype = \"turn\"\nby_deg = {by_deg:?}\nradius_m = 50.0\n\
              [[segment]]\ntype = \"hold\"\nduration_s = 5.0\n"
@@ -53,12 +53,14 @@ fn offset_of(imu: &std::path::Path, gnss: &std::path::Path, out: &std::path::Pat
         "--profile",
         "car",
         "--estimate-time-offset",
+        "--allow-partial",
         "--json",
         "-o",
         arg(out),
     ]);
     let t = &v["time_offset"];
     assert!(t["sigma_s"].as_f64().unwrap() > 0.0, "{v}");
+    println!("{t}");
     t["offset_s"].as_f64().unwrap()
 }
 

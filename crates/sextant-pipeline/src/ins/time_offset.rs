@@ -31,8 +31,13 @@ fn velocity_between(a: &GnssRecord, b: &GnssRecord) -> Option<Vector3<f64>> {
     ))
 }
 
+/// Half the span of the fixes whose position difference gives the velocity of a receiver
+/// without one, s (a central difference: no lag; its noise falls with the span).
+const POSITION_VELOCITY_HALF_SPAN_S: f64 = 1.0;
+
 /// The offset of `source`'s records (`None` when the record has too few turns at speed).
-/// GNSS velocity comes from the receiver, or from the two neighbouring fixes when it has none.
+/// GNSS velocity comes from the receiver, or, when it has none, from the positions
+/// [`POSITION_VELOCITY_HALF_SPAN_S`] before and after each fix.
 pub fn estimate(source: &Source) -> anyhow::Result<Option<TimeOffset>> {
     let mut inputs = sources::open(source, None)?;
     let mut est = TimeOffsetEstimator::new();
@@ -52,16 +57,34 @@ pub fn estimate(source: &Source) -> anyhow::Result<Option<TimeOffset>> {
         }
     }
     if let Some(gnss) = inputs.gnss.as_mut() {
-        let mut last: [Option<GnssRecord>; 2] = [None, None];
+        // Fixes of the last 2 × half span, for receivers without velocity.
+        let mut recent: std::collections::VecDeque<GnssRecord> = Default::default();
+        let mut last_pushed_s = f64::NEG_INFINITY;
         while let Some(g) = gnss.next_record()? {
             if let Some(v) = g.v_ned_m_s {
                 est.push_gnss(g.t_s, &v);
-            } else if let [Some(a), Some(b)] = &last {
-                if let Some(v) = velocity_between(a, &g) {
-                    est.push_gnss(b.t_s, &v);
+                continue;
+            }
+            while recent
+                .front()
+                .is_some_and(|a| g.t_s - a.t_s > 2.0 * POSITION_VELOCITY_HALF_SPAN_S)
+            {
+                recent.pop_front();
+            }
+            // The fix nearest the middle of the span gets the velocity from its ends.
+            if let Some(a) = recent.front() {
+                let mid = 0.5 * (a.t_s + g.t_s);
+                let centre = recent
+                    .iter()
+                    .min_by(|x, y| (x.t_s - mid).abs().total_cmp(&(y.t_s - mid).abs()));
+                if let (Some(c), Some(v)) = (centre, velocity_between(a, &g)) {
+                    if g.t_s - a.t_s >= POSITION_VELOCITY_HALF_SPAN_S && c.t_s > last_pushed_s {
+                        est.push_gnss(c.t_s, &v);
+                        last_pushed_s = c.t_s;
+                    }
                 }
             }
-            last = [last[1], Some(g)];
+            recent.push_back(g);
         }
     }
     Ok(est.estimate(MAX_OFFSET_S, MIN_SPEED_M_S))

@@ -35,6 +35,8 @@ const MIN_EPOCHS: usize = 20;
 /// Longest window of the heading match, s (its heading offset, gyro bias and scale factor
 /// are fitted per window, so gyro drift and scale errors do not accumulate).
 const WINDOW_S: f64 = 30.0;
+/// Speed from which a fix's course gets the full weight, m/s.
+const FULL_WEIGHT_SPEED_M_S: f64 = 10.0;
 /// Fewest epochs in a window.
 const MIN_WINDOW_EPOCHS: usize = 10;
 /// Least RMS course rate (rad/s, 1.7 °/s) for the offset to be observable.
@@ -122,11 +124,13 @@ impl TimeOffsetEstimator {
 
     /// Windows of GNSS epochs for the match: runs of fixes faster than `min_speed_m_s` at most
     /// 1 s apart, the course unwrapped, cut into pieces of at most [`WINDOW_S`] with at least
-    /// [`MIN_WINDOW_EPOCHS`] each. Each epoch is (time, unwrapped course).
-    fn windows(&self, min_speed_m_s: f64) -> Vec<Vec<(f64, f64)>> {
-        let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
-        let mut cur: Vec<(f64, f64)> = Vec::new();
-        let mut flush = |cur: &mut Vec<(f64, f64)>| {
+    /// [`MIN_WINDOW_EPOCHS`] each. Each epoch is (time, unwrapped course, weight): the course
+    /// noise is the velocity noise over the speed, so the weight is the speed² (capped at
+    /// [`FULL_WEIGHT_SPEED_M_S`], above which slip rather than noise limits the course).
+    fn windows(&self, min_speed_m_s: f64) -> Vec<Vec<(f64, f64, f64)>> {
+        let mut out: Vec<Vec<(f64, f64, f64)>> = Vec::new();
+        let mut cur: Vec<(f64, f64, f64)> = Vec::new();
+        let mut flush = |cur: &mut Vec<(f64, f64, f64)>| {
             if cur.len() >= MIN_WINDOW_EPOCHS {
                 out.push(core::mem::take(cur));
             }
@@ -137,16 +141,17 @@ impl TimeOffsetEstimator {
                 flush(&mut cur);
                 continue;
             }
+            let w = speed.min(FULL_WEIGHT_SPEED_M_S).powi(2);
             match cur.last() {
-                Some(&(t0, c0)) if t - t0 <= 1.0 && t > t0 => {
+                Some(&(t0, c0, _)) if t - t0 <= 1.0 && t > t0 => {
                     if t - cur[0].0 > WINDOW_S {
                         flush(&mut cur);
                     }
-                    cur.push((t, c0 + wrap_pi(course - c0)));
+                    cur.push((t, c0 + wrap_pi(course - c0), w));
                 }
                 _ => {
                     flush(&mut cur);
-                    cur.push((t, course));
+                    cur.push((t, course, w));
                 }
             }
         }
@@ -154,25 +159,25 @@ impl TimeOffsetEstimator {
         out
     }
 
-    /// `J(δ)` and its degrees of freedom: the sum over the windows of the least-squares
-    /// residual of `χ_k + Ψ(t_k + δ)` on `[1, t_k − t_0, Ψ(t_k + δ)]` (heading offset, gyro
+    /// `J(δ)` and its degrees of freedom: the sum over the windows of the weighted
+    /// least-squares residual of `χ_k + Ψ(t_k + δ)` on `[1, t_k − t_0, Ψ(t_k + δ)]` (heading offset, gyro
     /// bias, scale factor per window).
-    fn cost(&self, windows: &[Vec<(f64, f64)>], delta_s: f64) -> (f64, usize) {
+    fn cost(&self, windows: &[Vec<(f64, f64, f64)>], delta_s: f64) -> (f64, usize) {
         let mut j = 0.0;
         let mut dof = 0usize;
         'windows: for w in windows {
             let mut ata = Matrix3::<f64>::zeros();
             let mut atb = Vector3::<f64>::zeros();
             let mut btb = 0.0;
-            for &(t, chi) in w {
+            for &(t, chi, wt) in w {
                 let Some(psi) = self.angle_at(t + delta_s) else {
                     continue 'windows;
                 };
                 let a = Vector3::new(1.0, t - w[0].0, psi);
                 let y = chi + psi;
-                ata += a * a.transpose();
-                atb += a * y;
-                btb += y * y;
+                ata += a * a.transpose() * wt;
+                atb += a * (y * wt);
+                btb += y * y * wt;
             }
             let Some(ch) = ata.cholesky() else {
                 continue;
