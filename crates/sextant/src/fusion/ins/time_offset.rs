@@ -3,7 +3,7 @@
 //!
 //! Both sides see the same turns whatever the IMU's mounting: the rate about the vertical is
 //! the gyro vector projected on the sensor-frame up direction (the specific force low-passed
-//! with a 1 s time constant: gravity's reaction plus what accelerations leave), and the GNSS
+//! with a 30 s time constant: gravity's reaction, the accelerations averaged out), and the GNSS
 //! course `χ = atan2(v_E, v_N)` turns with the vehicle's heading when it does not slip. With
 //! the integrated rate about up `Ψ(t) = ∫ ω_b · u_b dt` and a trial offset δ (a GNSS time
 //! tag `t` is the instant of IMU time tag `t + δ`), the course of each moving epoch `k` of a
@@ -24,8 +24,10 @@ use crate::math::{atan2, hypot, sqrt, wrap_pi};
 use alloc::vec::Vec;
 use nalgebra::{Matrix3, Vector3};
 
-/// Time constant of the low-pass that finds the sensor-frame up direction, s.
-const UP_TAU_S: f64 = 1.0;
+/// Time constant of the low-pass that finds the sensor-frame up direction, s: long, so that
+/// the centripetal tilt of the specific force in a turn averages out (a lagging tilt would
+/// scale the rate differently entering and leaving the turn, which biases the offset).
+const UP_TAU_S: f64 = 30.0;
 /// Grid step of the offset search, s.
 const GRID_S: f64 = 0.001;
 /// The coarse search steps this many grid steps (10 ms; `J` is smooth at that scale).
