@@ -18,7 +18,7 @@ pub const MIN_SPEED_M_S: f64 = 1.0;
 /// The NED velocity between two fixes, m/s (`None` for a zero or negative interval).
 fn velocity_between(a: &GnssRecord, b: &GnssRecord) -> Option<Vector3<f64>> {
     let dt = b.t_s - a.t_s;
-    if !(dt > 0.0) {
+    if dt.is_nan() || dt <= 0.0 {
         return None;
     }
     let lla = Lla::from_degrees(a.lat_deg, a.lon_deg, a.alt_m).ok()?;
@@ -33,7 +33,7 @@ fn velocity_between(a: &GnssRecord, b: &GnssRecord) -> Option<Vector3<f64>> {
 
 /// Half the span of the fixes whose position difference gives the velocity of a receiver
 /// without one, s (a central difference: no lag; its noise falls with the span).
-const POSITION_VELOCITY_HALF_SPAN_S: f64 = 1.0;
+pub const POSITION_VELOCITY_HALF_SPAN_S: f64 = 1.0;
 
 /// The offset of `source`'s records (`None` when the record has too few turns at speed).
 /// GNSS velocity comes from the receiver, or, when it has none, from the positions

@@ -206,7 +206,7 @@ impl TimeOffsetEstimator {
             w[0].0 - max_offset_s >= t_first && w[w.len() - 1].0 + max_offset_s <= t_last
         });
         let epochs: usize = windows.iter().map(Vec::len).sum();
-        if epochs < MIN_EPOCHS || !(max_offset_s > 0.0) {
+        if epochs < MIN_EPOCHS || max_offset_s.is_nan() || max_offset_s <= 0.0 {
             return None;
         }
         let (mut turn2, mut n_rates) = (0.0, 0usize);
@@ -244,7 +244,7 @@ impl TimeOffsetEstimator {
         }
         let (jm, jp) = (j(k - 1).0, j(k + 1).0);
         let second = jp - 2.0 * j0 + jm;
-        if !(second > 0.0) {
+        if second.is_nan() || second <= 0.0 {
             return None;
         }
         let shift = (0.5 * (jm - jp) / second).clamp(-1.0, 1.0);
