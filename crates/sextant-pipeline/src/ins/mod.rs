@@ -12,6 +12,7 @@
 //! - [`output`]: the navigation CSV rows and the thread that formats and writes them;
 //!   [`track`]: the KML track.
 //! - [`errors`], [`truth`]: the error table against a reference trajectory.
+//! - [`time_offset`]: the IMU–GNSS time offset of the inputs, estimated before the run.
 
 /// Evaluates `$body` with the const `$n` bound to the filter's error-state dimension `$dim`
 /// (15, plus 3 per enabled optional block: [`sextant::fusion::ins::StateLayout`]), so that
@@ -40,6 +41,10 @@ macro_rules! with_state_dimension {
                 const $n: usize = 27;
                 $body
             }
+            30 => {
+                const $n: usize = 30;
+                $body
+            }
             other => anyhow::bail!("internal: unsupported error-state dimension {other}"),
         }
     };
@@ -57,6 +62,7 @@ pub mod run;
 mod sample_store;
 mod smoother;
 pub mod sources;
+pub mod time_offset;
 pub mod track;
 pub mod truth;
 
@@ -68,5 +74,5 @@ pub use run::{
     gnss_measurement, initial_state, run, ChiSquareGates, Counts, Event, EventKind, GnssUpdate,
     Job, PartCounts, Report, RowCounts, Window, MIN_SOLUTION_SHARE,
 };
-pub use sextant::fusion::ins::Mounting;
+pub use sextant::fusion::ins::{Mounting, TimeOffset};
 pub use sources::{Source, Truth};
