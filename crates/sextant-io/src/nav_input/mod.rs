@@ -14,7 +14,8 @@
 //! | RTKLIB | – | [`RtklibPosReader`] (`.pos`) | – |
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
 //!
-//! Dual-antenna headings: [`HeadingCsvReader`].
+//! Dual-antenna headings: [`HeadingCsvReader`]. Raw GNSS epochs for tight coupling:
+//! [`ObservationEpoch`], from `sextant simulate`'s `gnss_raw.csv` by [`GnssRawCsvReader`].
 //!
 //! [`open_imu`], [`open_gnss`] and [`open_truth`] pick the reader from the path (folder or
 //! extension) and return a boxed [`RecordSource`].
@@ -26,6 +27,7 @@ mod heading_csv;
 mod imu_csv;
 mod kf_gins;
 mod named_csv;
+mod observations;
 mod open;
 mod records;
 mod rtklib_pos;
@@ -42,6 +44,7 @@ pub use imu_csv::{ImuCsvReader, INCREMENTS};
 pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
+pub use observations::{GnssRawCsvReader, ObservationEpoch};
 pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{GeoidSeparation, PosFormat, PosHeight, PosTimeScale, RtklibPosReader};

@@ -57,6 +57,8 @@ pub struct Settings {
     pub smoother_store: SmootherStore,
     /// Dual-antenna baseline (primary → secondary antenna) in the body frame, m.
     pub heading_baseline_b_m: nalgebra::Vector3<f64>,
+    /// Zenith 1-σ of a Doppler range rate of raw GNSS (scaled by 1/sin E), m/s.
+    pub range_rate_sigma_m_s: f64,
 }
 
 impl Default for Settings {
@@ -72,6 +74,7 @@ impl Default for Settings {
             use_float_fixes: true,
             smoother_store: SmootherStore::Memory,
             heading_baseline_b_m: nalgebra::Vector3::x(),
+            range_rate_sigma_m_s: super::raw::DEFAULT_RANGE_RATE_SIGMA_M_S,
         }
     }
 }
@@ -183,6 +186,8 @@ overlay! {
         initial_vel_sigma_m_s: f64,
         initial_tilt_sigma_deg: f64,
         initial_yaw_sigma_deg: f64,
+        clock_h0_s: f64,
+        clock_h_minus2_per_s: f64,
     }
     extra {
         magnetometer: String,
@@ -209,6 +214,7 @@ overlay! {
         gyro_turn_on_bias: String,
         accel_turn_on_bias: String,
         imu: ImuNoiseSection,
+        range_rate_sigma_m_s: f64,
     }
 }
 
@@ -398,6 +404,12 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         heading_baseline_b_m: file
             .heading_baseline_b_m
             .map_or(defaults.heading_baseline_b_m, nalgebra::Vector3::from),
+        range_rate_sigma_m_s: sigma(
+            "range_rate_sigma_m_s",
+            validate::SIGMA_VELOCITY_M_S,
+            file.range_rate_sigma_m_s,
+        )?
+        .unwrap_or(defaults.range_rate_sigma_m_s),
     };
     Ok(Config {
         params,

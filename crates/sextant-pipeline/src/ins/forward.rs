@@ -28,6 +28,8 @@ use super::track::TrackCollector;
 use super::truth::{pose_from, TruthCursor};
 use crate::atomic::Outputs;
 
+mod raw_delivery;
+
 /// The next record of an optional input (`None` without one or at its end).
 fn next_of<T>(stream: &mut Option<Stream<T>>) -> anyhow::Result<Option<T>> {
     Ok(match stream.as_mut() {
@@ -77,6 +79,8 @@ struct Forward<'a, const N: usize> {
     max_consecutive_rejections: u32,
     /// When the last GNSS position was used, s.
     last_pos_used_s: f64,
+    /// Raw GNSS observations and the next epoch.
+    raw: Option<raw_delivery::RawFeed>,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -89,6 +93,7 @@ pub(super) fn run<const N: usize>(
     settings: &Settings,
     params: InsParams,
     inputs: Inputs,
+    raw: Option<super::raw::RawGnss>,
 ) -> anyhow::Result<(Report, Outputs)> {
     let Inputs {
         mut imu,
@@ -146,6 +151,7 @@ pub(super) fn run<const N: usize>(
         pos_rejections: 0,
         max_consecutive_rejections: params.max_consecutive_rejections,
         last_pos_used_s: f64::NAN,
+        raw: raw.map(raw_delivery::RawFeed::new),
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -218,6 +224,7 @@ impl<const N: usize> Forward<'_, N> {
             }
         }
         self.deliver_gnss(rec.t_s)?;
+        self.deliver_raw(rec.t_s)?;
         self.deliver_headings(rec.t_s)?;
         self.output(rec.t_s)
     }
@@ -243,40 +250,46 @@ impl<const N: usize> Forward<'_, N> {
             {
                 counts.skipped += 1;
             } else {
-                let before = self.ekf.solution();
-                let o = self.ekf.gnss(&gnss_measurement(
-                    &g,
-                    g.t_s + latency,
-                    &self.implied_sigmas,
-                    self.settings,
-                ));
-                self.report
-                    .gnss_position
-                    .count(o.main.verdict, &mut self.pending.gnss_pos);
-                if let Some(v) = o.second {
-                    self.report
-                        .gnss_velocity
-                        .count(v.verdict, &mut self.pending.gnss_vel);
-                }
-                self.gnss_events(t_s, &before, &o);
-                self.report
-                    .gnss_updates
-                    .push(GnssUpdate::new(&o, &self.gates));
-                let counts = &mut self.report.gnss;
-                if o.used() {
-                    counts.used += 1;
-                    self.pending.gnss_used = true;
-                    if o.main.r_scale > 1.0 {
-                        counts.down_weighted += 1;
-                    }
-                } else if o.rejected() {
-                    counts.rejected += 1;
-                    self.pending.gnss_rejected = true;
-                }
+                self.apply_fix(t_s, &g, latency);
             }
             self.next_gnss = self.next_gnss_record()?;
         }
         Ok(())
+    }
+
+    /// Applies the fix `g` at `t_s` (arrived `latency` s after its time of validity) and
+    /// counts its outcome.
+    fn apply_fix(&mut self, t_s: f64, g: &GnssRecord, latency: f64) {
+        let before = self.ekf.solution();
+        let o = self.ekf.gnss(&gnss_measurement(
+            g,
+            g.t_s + latency,
+            &self.implied_sigmas,
+            self.settings,
+        ));
+        self.report
+            .gnss_position
+            .count(o.main.verdict, &mut self.pending.gnss_pos);
+        if let Some(v) = o.second {
+            self.report
+                .gnss_velocity
+                .count(v.verdict, &mut self.pending.gnss_vel);
+        }
+        self.gnss_events(t_s, &before, &o);
+        self.report
+            .gnss_updates
+            .push(GnssUpdate::new(&o, &self.gates));
+        let counts = &mut self.report.gnss;
+        if o.used() {
+            counts.used += 1;
+            self.pending.gnss_used = true;
+            if o.main.r_scale > 1.0 {
+                counts.down_weighted += 1;
+            }
+        } else if o.rejected() {
+            counts.rejected += 1;
+            self.pending.gnss_rejected = true;
+        }
     }
 
     /// The events of one GNSS fix applied at `t_s` (`before`: the solution before it): a

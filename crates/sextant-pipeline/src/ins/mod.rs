@@ -52,6 +52,7 @@ mod forward;
 pub mod output;
 pub mod plot;
 pub mod profile;
+pub mod raw;
 pub mod run;
 mod sample_store;
 mod smoother;

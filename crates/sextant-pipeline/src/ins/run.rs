@@ -90,6 +90,9 @@ pub struct Job {
     /// Commit the outputs of a run whose solution falls short
     /// ([`Report::coverage_problem`]); without it they are not written.
     pub allow_partial: bool,
+    /// Raw GNSS observations with their ephemerides (instead of GNSS fixes), loosely or
+    /// tightly coupled.
+    pub raw: Option<super::raw::RawGnssInput>,
 }
 
 impl Job {
@@ -108,6 +111,7 @@ impl Job {
             no_mag: false,
             allow_partial: false,
             events: None,
+            raw: None,
         }
     }
 
@@ -135,6 +139,10 @@ impl Job {
             v.extend([k.imu_path.as_path(), k.gnss_path.as_path()]);
         }
         v.extend(self.heading.as_deref());
+        if let Some(r) = &self.raw {
+            v.push(r.observations.path());
+            v.extend(r.nav.iter().map(PathBuf::as_path));
+        }
         match &self.truth {
             Some(Truth::Csv(p)) | Some(Truth::GnssInsSim(p)) => v.push(p.as_path()),
             None => {}
@@ -277,6 +285,8 @@ pub struct Report {
     /// Every GNSS fix the filter was handed, with its normalized innovations squared and
     /// their χ² gates (what the HTML report draws; one entry per fix, not per IMU sample).
     pub gnss_updates: Vec<GnssUpdate>,
+    /// Raw GNSS epochs (with [`Job::raw`]).
+    pub raw: Option<super::raw::RawSummary>,
 }
 
 /// What the filter made of one GNSS fix: the NIS of its position and velocity parts (NaN
@@ -455,10 +465,22 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
             bail!("output rate {r} Hz: expected a finite positive rate");
         }
     }
+    let (raw, notes) = open_raw(job, &inputs, &cfg.settings, &mut params)?;
     let layout = StateLayout::from_params(&params);
+    if layout.n > 27 {
+        bail!(
+            "tight coupling adds 3 receiver-clock states; with scale factors, lever arm and \
+             mounting all estimated that makes {} states, more than the 27 supported: turn one \
+             of them off",
+            layout.n
+        );
+    }
     let (mut report, mut outputs) = crate::with_state_dimension!(layout.n, N => {
-        super::forward::run::<N>(job, &cfg.settings, params, inputs)?
+        super::forward::run::<N>(job, &cfg.settings, params, inputs, raw)?
     });
+    if let Some(s) = report.raw.as_mut() {
+        s.notes = notes;
+    }
     report.run_time_s = start.elapsed().as_secs_f64();
     if let Some(path) = &job.events {
         write_events(&mut outputs, path, &report.events)?;
@@ -468,6 +490,27 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
         outputs.commit()?;
     }
     Ok(report)
+}
+
+/// Opens the job's raw GNSS (if any; refused beside GNSS fixes) and switches the receiver
+/// clock states on for a tightly coupled run; the notes on its inputs.
+fn open_raw(
+    job: &Job,
+    inputs: &sources::Inputs,
+    settings: &Settings,
+    params: &mut InsParams,
+) -> anyhow::Result<(Option<super::raw::RawGnss>, Vec<String>)> {
+    let Some(r) = &job.raw else {
+        return Ok((None, Vec::new()));
+    };
+    if inputs.gnss.is_some() {
+        bail!("give GNSS fixes or raw observations, not both");
+    }
+    let mut notes = Vec::new();
+    let sigma = settings.range_rate_sigma_m_s;
+    let raw = super::raw::RawGnss::open(r, sigma, &mut |n| notes.push(n))?;
+    params.estimate_receiver_clock = r.coupling == super::raw::Coupling::Tight;
+    Ok((Some(raw), notes))
 }
 
 /// Starts the events CSV `path` in `outputs`: one row per event, `value` and `sigmas` as

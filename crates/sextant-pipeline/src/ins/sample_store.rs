@@ -113,6 +113,8 @@ fn unpack(v: &[f64; VALUES], layout: StateLayout) -> anyhow::Result<StoredSample
         accel_scale: vec3(21),
         lever_arm_b_m: vec3(24),
         mounting_rad: vec3(27),
+        // The receiver clock (tight coupling) is in no output row, so it is not stored.
+        clock: Default::default(),
         layout,
     };
     Ok(StoredSample {

@@ -12,9 +12,11 @@ mod output;
 pub mod plot;
 
 use std::collections::BTreeMap;
+use std::path::PathBuf;
 
 use anyhow::{bail, Result};
 use sextant::earth::Ecef;
+use sextant::gnss::atmosphere::KlobucharParams;
 use sextant::gnss::dgps::{corrections, solve_dgps};
 use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::smoothing::HatchFilter;
@@ -88,33 +90,12 @@ impl Spp {
                 config.elevation_mask_deg
             );
         }
-        let mut store = EphemerisStore::new();
-        let mut klobuchar = None;
-        let mut nav_first: Option<(String, u64)> = None;
-        let mut glonass_channels = Vec::new();
-        for path in &config.nav {
-            let nav = read_nav(path)?;
-            for msg in nav.skipped.iter().take(3) {
-                note(msg.clone());
-            }
-            if nav.skipped.len() > 3 {
-                note(format!(
-                    "… {} records skipped in all in {}",
-                    nav.skipped.len(),
-                    path.display()
-                ));
-            }
-            klobuchar = klobuchar.or(nav.klobuchar);
-            nav_first.get_or_insert((path.display().to_string(), nav.first_record_line));
-            nav.ephemerides.into_iter().for_each(|e| store.insert(e));
-            for e in nav.glonass {
-                glonass_channels.push((e.sat.prn, e.channel));
-                store.insert(e);
-            }
-        }
-        if store.is_empty() {
-            bail!("no usable ephemerides in {:?}", config.nav);
-        }
+        let NavData {
+            store,
+            klobuchar,
+            glonass_channels,
+            first: nav_first,
+        } = read_navigation(&config.nav, note)?;
         let iono = match config.iono {
             Iono::Klobuchar => match klobuchar {
                 Some(k) if k.is_set() => IonoModel::Klobuchar(k),
@@ -282,6 +263,55 @@ impl Spp {
             skipped: self.rover.skipped().to_vec(),
         }
     }
+}
+
+/// The broadcast ephemerides of a set of navigation files.
+pub(crate) struct NavData {
+    /// Every usable ephemeris.
+    pub store: EphemerisStore,
+    /// The first file's Klobuchar coefficients, if any.
+    pub klobuchar: Option<KlobucharParams>,
+    /// GLONASS slot → frequency channel.
+    pub glonass_channels: Vec<(u8, i8)>,
+    /// The first file and its first record's line, for the span check.
+    pub first: Option<(String, u64)>,
+}
+
+/// Reads the navigation files `paths` (`note` receives their skipped records).
+pub(crate) fn read_navigation(paths: &[PathBuf], note: &mut dyn FnMut(String)) -> Result<NavData> {
+    let mut store = EphemerisStore::new();
+    let mut klobuchar = None;
+    let mut nav_first: Option<(String, u64)> = None;
+    let mut glonass_channels = Vec::new();
+    for path in paths {
+        let nav = read_nav(path)?;
+        for msg in nav.skipped.iter().take(3) {
+            note(msg.clone());
+        }
+        if nav.skipped.len() > 3 {
+            note(format!(
+                "… {} records skipped in all in {}",
+                nav.skipped.len(),
+                path.display()
+            ));
+        }
+        klobuchar = klobuchar.or(nav.klobuchar);
+        nav_first.get_or_insert((path.display().to_string(), nav.first_record_line));
+        nav.ephemerides.into_iter().for_each(|e| store.insert(e));
+        for e in nav.glonass {
+            glonass_channels.push((e.sat.prn, e.channel));
+            store.insert(e);
+        }
+    }
+    if store.is_empty() {
+        bail!("no usable ephemerides in {paths:?}");
+    }
+    Ok(NavData {
+        store,
+        klobuchar,
+        glonass_channels,
+        first: nav_first,
+    })
 }
 
 /// Replaces each pseudorange by its carrier-smoothed value (when smoothing is on).

@@ -9,6 +9,7 @@
 //! * [`atmosphere`]: Klobuchar, ionosphere-free combination, Saastamoinen.
 //! * [`dop`]: DOP from line-of-sight geometry.
 //! * [`raim`]: chi-square test statistic and threshold.
+//! * [`ranging`]: a satellite's corrected pseudorange and range rate for a filter.
 //! * `spp` (feature `alloc`): the per-epoch position / clock / velocity solution.
 //! * `dgps` (feature `alloc`): base-station pseudorange corrections.
 //! * `smoothing` (feature `alloc`): Hatch carrier-smoothing of code.
@@ -23,6 +24,7 @@ pub mod ephemeris;
 pub mod error;
 pub mod glonass;
 pub mod raim;
+pub mod ranging;
 pub mod signals;
 #[cfg(feature = "alloc")]
 pub mod smoothing;

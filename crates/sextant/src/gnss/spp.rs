@@ -22,11 +22,12 @@ use super::dop::{dop, Dop};
 use super::ephemeris::{geometric_range, orbit_constants, transmit_state, EphemerisStore};
 use super::error::GnssError;
 use super::raim::chi_square_threshold;
+use super::ranging::SatelliteRange;
 use super::signals::{Constellation, SatId, SPEED_OF_LIGHT_M_S};
 use super::time::GpsTime;
 use crate::earth::{c_ne, Ecef, Lla};
 use crate::estimate::{gauss_newton, weighted_ls, FnModel, GaussNewtonOptions, Weighting};
-use crate::math::{asin, atan2, sin};
+use crate::math::{asin, atan2, sin, sqrt};
 
 /// Which signal a pseudorange is.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -641,7 +642,7 @@ pub fn solve(
             .map(|(k, s)| (*s, x[3 + k]))
             .collect(),
         covariance_ned_m2,
-        clock_sigma_m: crate::math::sqrt(p[(3, 3)].max(0.0)),
+        clock_sigma_m: sqrt(p[(3, 3)].max(0.0)),
         dop,
         n_used: used.len(),
         satellites: reports,
@@ -778,16 +779,19 @@ fn doppler_velocity(
     Some((Vector3::new(sol.x[0], sol.x[1], sol.x[2]), sol.x[3]))
 }
 
-/// Pseudorange residuals ỹ − (ρ + I + T) of every satellite at a fixed, known receiver position
-/// `rx` (no clock estimated: the receiver clock remains in every residual). Satellites below
-/// the mask or without ephemeris get their status and a NaN residual.
-pub fn residuals_at(
+/// A measurement above the mask seen from a known receiver position: the prepared satellite,
+/// its elevation (rad) and ionospheric and tropospheric delays (m).
+type Seen = (Prepared, f64, f64, f64);
+
+/// Every measurement's report (direction and status) seen from the fixed receiver position
+/// `rx`, and the prepared satellites above the mask with their atmosphere ([`atmosphere_m`]).
+fn seen_from(
     t: &GpsTime,
     measurements: &[Measurement],
     eph: &EphemerisStore,
     options: &SppOptions,
     rx: &Ecef,
-) -> Result<Vec<SatReport>, GnssError> {
+) -> Result<(Vec<SatReport>, Vec<Seen>), GnssError> {
     let lla = rx.to_lla().map_err(|_| GnssError::InvalidValue {
         what: "known receiver position norm",
         value: rx.norm(),
@@ -803,6 +807,7 @@ pub fn residuals_at(
             residual_m: f64::NAN,
         })
         .collect();
+    let mut seen = Vec::with_capacity(measurements.len());
     for p in prepare(t, measurements, eph, &mut reports) {
         let (az, el) = az_el(rx, &lla, &p.sat_pos);
         let r = &mut reports[p.index];
@@ -812,9 +817,68 @@ pub fn residuals_at(
             r.status = SatStatus::BelowMask;
             continue;
         }
-        let (rho, _) = geometric_range(&p.sat_pos, rx, p.omega_e);
         let (iono, tropo) = atmosphere_m(&p, rx, Some(&lla), t, options);
-        r.residual_m = p.y_m - (rho + iono + tropo);
+        seen.push((p, el, iono, tropo));
+    }
+    Ok((reports, seen))
+}
+
+/// Pseudorange residuals ỹ − (ρ + I + T) of every satellite at a fixed, known receiver position
+/// `rx` (no clock estimated: the receiver clock remains in every residual). Satellites below
+/// the mask or without ephemeris get their status and a NaN residual.
+pub fn residuals_at(
+    t: &GpsTime,
+    measurements: &[Measurement],
+    eph: &EphemerisStore,
+    options: &SppOptions,
+    rx: &Ecef,
+) -> Result<Vec<SatReport>, GnssError> {
+    let (mut reports, seen) = seen_from(t, measurements, eph, options, rx)?;
+    for (p, _, iono, tropo) in seen {
+        let (rho, _) = geometric_range(&p.sat_pos, rx, p.omega_e);
+        reports[p.index].residual_m = p.y_m - (rho + iono + tropo);
     }
     Ok(reports)
+}
+
+/// The measurements of the constellations `systems` (the first is the clock reference, the
+/// second gets an inter-system bias; others are left out) as corrected ranges for a filter
+/// ([`SatelliteRange`]): satellite state, clock, group delay and the atmosphere at the
+/// predicted receiver position `rx` removed exactly as [`solve`] removes them, the pseudorange
+/// σ of [`solve`]'s weights, the range rate `−λ·D + c·δṫ_sv` with 1-σ
+/// `range_rate_sigma_m_s / sin E`. Also every measurement's report, as [`residuals_at`] gives.
+///
+/// Errors: [`GnssError::InvalidValue`] when `rx` has no geodetic position.
+pub fn satellite_ranges(
+    t: &GpsTime,
+    measurements: &[Measurement],
+    eph: &EphemerisStore,
+    options: &SppOptions,
+    rx: &Ecef,
+    systems: &[Constellation],
+    range_rate_sigma_m_s: f64,
+) -> Result<(Vec<SatReport>, Vec<SatelliteRange>), GnssError> {
+    let (reports, seen) = seen_from(t, measurements, eph, options, rx)?;
+    let ranges = seen
+        .into_iter()
+        .filter_map(|(p, el, iono, tropo)| {
+            let slot = systems.iter().take(2).position(|s| *s == p.sat.system)?;
+            let lambda = SPEED_OF_LIGHT_M_S / p.frequency_hz;
+            Some(SatelliteRange {
+                sat: p.sat,
+                clock_slot: slot as u8,
+                sat_pos: p.sat_pos,
+                sat_vel_ecef_m_s: p.sat_vel,
+                omega_e_rad_s: p.omega_e,
+                pseudorange_m: p.y_m - iono - tropo,
+                sigma_pseudorange_m: sqrt(variance_m2(options, &p, el, iono)),
+                range_rate_m_s: p
+                    .doppler_hz
+                    .map(|d| -lambda * d + SPEED_OF_LIGHT_M_S * p.sat_clock_drift_s_s),
+                sigma_range_rate_m_s: range_rate_sigma_m_s / sin(el).max(0.1),
+                elevation_rad: el,
+            })
+        })
+        .collect();
+    Ok((reports, ranges))
 }

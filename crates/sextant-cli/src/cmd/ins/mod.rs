@@ -11,6 +11,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 
 use super::plot::draw_figure;
+use sextant_pipeline::ins::raw::{Coupling, Observations, RawGnssInput};
 use sextant_pipeline::ins::{Datasheet, Job, Overrides, Source, Truth, Window};
 
 /// Arguments of `sextant ins`.
@@ -129,6 +130,30 @@ pub struct Args {
     /// NIS against the gate, biases, mounting, events) here.
     #[arg(long, value_name = "REPORT.html")]
     pub html: Option<PathBuf>,
+    /// How GNSS aids the filter: `loose` (position and velocity fixes; from raw observations,
+    /// single-point fixes) or `tight` (each satellite's pseudorange and Doppler; needs --obs
+    /// or --gnss-raw). Default loose.
+    #[arg(long, value_name = "loose|tight", value_parser = parse_coupling)]
+    pub coupling: Option<Coupling>,
+    /// Raw GNSS: a RINEX observation file (with --nav; epoch times as GPST seconds since
+    /// 1970, the IMU's time base must be the same).
+    #[arg(long, value_name = "OBS", requires = "nav", conflicts_with_all = ["gnss", "gnss_raw"])]
+    pub obs: Option<PathBuf>,
+    /// Raw GNSS: `sextant simulate`'s gnss_raw.csv (with --nav, the scenario's navigation file).
+    #[arg(
+        long,
+        value_name = "gnss_raw.csv",
+        requires = "nav",
+        conflicts_with = "gnss"
+    )]
+    pub gnss_raw: Option<PathBuf>,
+    /// RINEX navigation file(s) of --obs or --gnss-raw (repeatable).
+    #[arg(long, value_name = "NAV")]
+    pub nav: Vec<PathBuf>,
+}
+
+fn parse_coupling(s: &str) -> Result<Coupling, String> {
+    s.parse()
 }
 
 fn parse_lever_arm(s: &str) -> Result<[f64; 3], String> {
@@ -185,7 +210,18 @@ impl Args {
                 bail!("--rate-hz {r}: expected a finite positive rate");
             }
         }
+        let coupling = self.coupling.unwrap_or_default();
+        let raw = match (&self.obs, &self.gnss_raw) {
+            (Some(obs), _) => Some(Observations::Rinex(obs.clone())),
+            (None, Some(csv)) => Some(Observations::SimulatedCsv(csv.clone())),
+            (None, None) if coupling == Coupling::Tight => bail!(
+                "--coupling tight needs raw observations: --obs OBS --nav NAV or --gnss-raw gnss_raw.csv --nav NAV"
+            ),
+            (None, None) => None,
+        }
+        .map(|o| RawGnssInput::new(o, self.nav.clone(), coupling));
         Ok(Job {
+            raw,
             source,
             heading: self.heading.clone(),
             output: self.output.clone(),

@@ -1,5 +1,6 @@
 //! What `sextant ins` prints: the run summary and the `--truth` error table (Markdown).
 
+use sextant_pipeline::ins::raw::RawSummary;
 use sextant_pipeline::ins::{ErrorTable, PartCounts, Report};
 
 /// A few lines for the terminal: counts, alignment, run time.
@@ -38,6 +39,32 @@ pub fn summary(report: &Report) -> String {
             m.off_arrangement_deg,
         );
     }
+    if let Some(r) = &report.raw {
+        s += &raw_summary(r);
+    }
+    s
+}
+
+/// The raw GNSS lines of the summary.
+fn raw_summary(r: &RawSummary) -> String {
+    let mut s = format!(
+        "raw GNSS: {} epochs, {} single-point fixes ({} epochs without), {} applied per satellite\n",
+        r.epochs, r.fixes, r.epochs_without_fix, r.tight_epochs
+    );
+    if r.tight_epochs > 0 {
+        let [n0, n1, n2, n3, n4] = r.epochs_by_satellites_used;
+        s += &format!(
+            "  pseudoranges {} used, {} excluded; Doppler {} used, {} excluded; epochs by satellites used: 0: {n0}, 1: {n1}, 2: {n2}, 3: {n3}, ≥4: {n4}; clock resets {}\n",
+            r.pseudoranges_used,
+            r.pseudoranges_excluded,
+            r.range_rates_used,
+            r.range_rates_excluded,
+            r.clock_resets
+        );
+    }
+    for n in &r.notes {
+        s += &format!("  note: {n}\n");
+    }
     s
 }
 
@@ -70,7 +97,7 @@ pub fn json(report: &Report) -> serde_json::Value {
             )
         })
         .collect();
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "name": report.name,
         "imu_samples": report.imu_samples,
         "run_time_s": report.run_time_s,
@@ -90,7 +117,11 @@ pub fn json(report: &Report) -> serde_json::Value {
             "estimated": m.estimated,
         })),
         "tables": tables,
-    })
+    });
+    if let Some(r) = &report.raw {
+        v["raw"] = serde_json::to_value(r).unwrap_or_default();
+    }
+    v
 }
 
 /// Formats error tables as a Markdown table, one row per named solution.

@@ -29,6 +29,9 @@ use crate::math::{atan2, hypot, sqrt};
 use core::f64::consts::PI;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
+mod tight;
+pub use tight::{RangeCounts, RangeEpochOutcome, CLOCK_JUMP_M, MAX_SATELLITES};
+
 /// Seconds without an accepted GNSS fix after which [`SolutionFlags::gnss_outage`] is set.
 pub const GNSS_OUTAGE_S: f64 = 2.0;
 
@@ -849,6 +852,7 @@ impl<const N: usize> GnssIns<N> {
             rotate_body_blocks(&mut phi, &r, &self.layout, true);
         }
         self.f_last = f;
+        self.propagate_clock(&mut phi, t);
         self.sums = IntervalSums::zero();
         if self.params.smoothing {
             self.node_ready = self.node_pending.take();

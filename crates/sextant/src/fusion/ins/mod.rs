@@ -29,10 +29,14 @@ mod state;
 pub use alignment::HeadingSource;
 pub use coarse::Mounting;
 pub use error::InsFilterError;
-pub use filter::{GnssIns, ImuStatus, Solution, SolutionFlags, GNSS_OUTAGE_S};
+pub use filter::{
+    GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution, SolutionFlags, CLOCK_JUMP_M,
+    GNSS_OUTAGE_S, MAX_SATELLITES,
+};
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
 pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
+pub use measurement::pseudorange::ReceiverClock;
 pub use params::{InsParams, MagnetometerUse, StateLayout, ATT, BA, BG, POS, VEL};
 pub use state::NominalState;
 

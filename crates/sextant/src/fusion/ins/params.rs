@@ -157,6 +157,13 @@ pub struct InsParams {
     pub initial_tilt_sigma_deg: f64,
     /// 1-σ of the yaw in the initial state, ° (default 2).
     pub initial_yaw_sigma_deg: f64,
+    /// Estimate the receiver clock (3 more states: bias, drift, one inter-system bias) for
+    /// pseudorange and Doppler updates, [`super::GnssIns::satellite_ranges`].
+    pub estimate_receiver_clock: bool,
+    /// Receiver clock white-frequency Allan coefficient h₀, s (default 2e-19, a TCXO).
+    pub clock_h0_s: f64,
+    /// Receiver clock random-walk-frequency Allan coefficient h₋₂, 1/s (default 2e-20).
+    pub clock_h_minus2_per_s: f64,
 }
 
 impl Default for InsParams {
@@ -214,13 +221,16 @@ impl Default for InsParams {
             initial_vel_sigma_m_s: 0.1,
             initial_tilt_sigma_deg: 2.0,
             initial_yaw_sigma_deg: 2.0,
+            estimate_receiver_clock: false,
+            clock_h0_s: 2e-19,
+            clock_h_minus2_per_s: 2e-20,
         }
     }
 }
 
 /// Where each block of the error state sits: position 0–2, velocity 3–5, attitude 6–8, gyro
 /// bias 9–11, accelerometer bias 12–14, then the enabled optional blocks in the order gyro
-/// scale factor, accelerometer scale factor, lever arm, mounting.
+/// scale factor, accelerometer scale factor, lever arm, mounting, receiver clock.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {
     /// Total dimension.
@@ -233,6 +243,8 @@ pub struct StateLayout {
     pub lever_arm: Option<usize>,
     /// First index of the mounting-angle block.
     pub mounting: Option<usize>,
+    /// First index of the receiver-clock block (bias, drift, inter-system bias).
+    pub clock: Option<usize>,
 }
 
 /// Index of the position error δr (NED, m: true − estimate).
@@ -260,12 +272,14 @@ impl StateLayout {
         let accel_scale = take(p.estimate_scale_factors);
         let lever_arm = take(p.estimate_lever_arm);
         let mounting = take(p.estimate_mounting);
+        let clock = take(p.estimate_receiver_clock);
         Self {
             n,
             gyro_scale,
             accel_scale,
             lever_arm,
             mounting,
+            clock,
         }
     }
 }
@@ -364,6 +378,8 @@ impl InsParams {
             ),
             ("magnetic_decimal_year", self.magnetic_decimal_year),
             ("mag_min_interval_s", self.mag_min_interval_s),
+            ("clock_h0_s", self.clock_h0_s),
+            ("clock_h_minus2_per_s", self.clock_h_minus2_per_s),
         ] {
             check(name, v, v >= 0.0, nonneg)?;
         }

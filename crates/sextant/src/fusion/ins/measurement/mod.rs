@@ -7,6 +7,7 @@ pub mod gnss;
 pub mod heading;
 pub mod magnetometer;
 pub mod nhc;
+pub mod pseudorange;
 pub mod zupt;
 
 use crate::math::{atan2, hypot};
