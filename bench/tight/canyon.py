@@ -5,6 +5,8 @@
                                              highest at START, then to END s the 2 highest
   canyon.py score NAV TRUTH START END        horizontal RMS and max error (m) of NAV against
                                              TRUTH for START <= t_s <= END, as "rms max"
+  canyon.py summary TABLE                    pooled RMS and per-run ratios of run.sh's table
+                                             (run, canyon loose, canyon tight, sky loose, sky tight)
 """
 import csv
 import math
@@ -61,10 +63,36 @@ def score(nav, truth, start, end):
     print(f"{math.sqrt(sq / n):.4f} {worst:.4f}")
 
 
+def summary(table):
+    rows = []
+    with open(table) as f:
+        for line in f:
+            cells = line.split()
+            if cells and cells[0].startswith("run") and len(cells) == 5 and cells[1] != "canyon_loose":
+                rows.append([float(c) for c in cells[1:]])
+    n = len(rows)
+    pooled = [math.sqrt(sum(r[i] ** 2 for r in rows) / n) for i in range(4)]
+    canyon = sorted(r[1] / r[0] for r in rows)
+    sky = sorted(r[3] / r[2] for r in rows)
+    median = lambda v: 0.5 * (v[(n - 1) // 2] + v[n // 2])
+    print(
+        f"pooled RMS over {n} runs, m: canyon loose {pooled[0]:.3f} tight {pooled[1]:.3f} "
+        f"(ratio {pooled[1] / pooled[0]:.3f}); full sky loose {pooled[2]:.3f} "
+        f"tight {pooled[3]:.3f} (ratio {pooled[3] / pooled[2]:.3f})"
+    )
+    print(
+        f"per run: canyon ratio median {median(canyon):.3f}, "
+        f"{sum(x <= 0.3 for x in canyon)} of {n} runs <= 0.3; full sky ratio median "
+        f"{median(sky):.3f}, worst {sky[-1]:.3f}, {sum(x <= 1.0 for x in sky)} of {n} runs <= 1"
+    )
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "cut":
         cut(sys.argv[2], sys.argv[3], *map(float, sys.argv[4:7]))
     elif sys.argv[1] == "score":
         score(sys.argv[2], sys.argv[3], *map(float, sys.argv[4:6]))
+    elif sys.argv[1] == "summary":
+        summary(sys.argv[2])
     else:
         sys.exit(__doc__)

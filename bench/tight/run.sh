@@ -39,9 +39,4 @@ for dir in "${dirs[@]}"; do
     done
     printf '%-8s %12s %12s %12s %12s\n' "$run" "${row[@]}"
 done | tee "$work/table.txt"
-awk '{ for (i = 2; i <= 5; i++) s[i] += $i * $i; n++ }
-     END {
-       for (i = 2; i <= 5; i++) r[i] = sqrt(s[i] / n);
-       printf "pooled RMS, m: canyon loose %.3f tight %.3f (ratio %.3f); full sky loose %.3f tight %.3f (ratio %.3f)\n",
-              r[2], r[3], r[3] / r[2], r[4], r[5], r[5] / r[4]
-     }' "$work/table.txt"
+python3 "$here/canyon.py" summary "$work/table.txt"
