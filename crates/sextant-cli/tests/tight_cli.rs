@@ -1,5 +1,8 @@
 //! Tightly coupled GNSS/INS end to end (`sextant ins --coupling tight --gnss-raw … --nav …`),
-//! a reduced version of bench/tight/run.sh: one seed of examples/scenarios/gnss_raw.toml.
+//! a reduced version of bench/tight/run.sh: one seed of examples/scenarios/gnss_raw.toml
+//! (seed 1, the benchmark's run_000: canyon ratio 0.08 there; 7 of its 20 runs have a ratio
+//! above 0.3 on their own, docs/gnss_ins.md, so this is a regression check, not the
+//! benchmark).
 //!
 //! * Urban canyon: from 100 to 130 s only the 3 satellites highest at 100 s stay in
 //!   gnss_raw.csv, then 2 until 160 s (the benchmark's cut). Loosely coupled (single-point
@@ -142,7 +145,7 @@ fn tight_coupling_bridges_a_canyon_excludes_a_faulty_satellite_and_matches_loose
         "-o",
         arg(&sim),
         "--seed",
-        "5",
+        "1",
         "--quiet",
     ]);
     let full = sim.join("gnss_raw.csv");

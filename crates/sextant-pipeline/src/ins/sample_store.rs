@@ -223,6 +223,7 @@ mod tests {
             accel_scale: None,
             lever_arm: Some(15),
             mounting: None,
+            clock: None,
         };
         let mut state = NominalState::new(
             12.5,

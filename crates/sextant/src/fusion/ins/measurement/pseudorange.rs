@@ -134,3 +134,131 @@ pub(crate) fn range_rate<const N: usize>(
         r: SVector::<f64, 1>::new(m.sigma_range_rate_m_s * m.sigma_range_rate_m_s),
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::super::params::InsParams;
+    use super::super::super::state::NominalState;
+    use super::*;
+    use crate::earth::Lla;
+    use crate::gnss::{Constellation, SatId};
+    use nalgebra::UnitQuaternion;
+
+    /// 15 states, lever arm (15–17), receiver clock (18–20).
+    const N: usize = 21;
+
+    fn layout() -> StateLayout {
+        StateLayout::from_params(&InsParams {
+            estimate_lever_arm: true,
+            estimate_receiver_clock: true,
+            ..InsParams::default()
+        })
+    }
+
+    fn nominal() -> NominalState {
+        let mut s = NominalState::new(
+            0.0,
+            Lla::from_degrees(35.17, 139.61, 70.0).unwrap(),
+            Vector3::new(12.0, -7.0, 0.8),
+            UnitQuaternion::from_euler_angles(0.1, -0.2, 2.2),
+            layout(),
+        );
+        s.gyro_bias_rad_s = Vector3::new(1e-4, -2e-4, 5e-5);
+        s.lever_arm_b_m = Vector3::new(1.2, -0.4, -1.5);
+        s.clock = ReceiverClock {
+            bias_m: 3.0e4,
+            drift_m_s: 15.0,
+            inter_system_bias_m: 7.0,
+        };
+        s
+    }
+
+    fn snap(s: &NominalState) -> Snapshot {
+        Snapshot {
+            t_s: 0.0,
+            lla: s.lla,
+            v: s.v_ned_m_s,
+            q_nb: s.q_nb,
+            omega_ib_b: Vector3::new(0.05, -0.1, 0.3) - s.gyro_bias_rad_s,
+        }
+    }
+
+    fn sat(slot: u8) -> SatelliteRange {
+        let rx = nominal().lla.to_ecef().vector();
+        let up = rx.normalize();
+        let east = Vector3::z().cross(&up).normalize();
+        let pos = rx + (up * 0.8 + east * 0.6) * 2.1e7;
+        SatelliteRange {
+            sat: SatId {
+                system: Constellation::Gps,
+                prn: 9,
+            },
+            clock_slot: slot,
+            sat_pos: Ecef::from(pos),
+            sat_vel_ecef_m_s: Vector3::new(-1500.0, 2600.0, 900.0),
+            omega_e_rad_s: 7.292_115_146_7e-5,
+            pseudorange_m: 2.1e7,
+            sigma_pseudorange_m: 3.0,
+            range_rate_m_s: Some(-250.0),
+            sigma_range_rate_m_s: 0.05,
+            elevation_rad: 0.9,
+        }
+    }
+
+    /// Each Jacobian column against central differences of the innovation through ⊕ (the
+    /// innovation is z − h, so its derivative is −h's).
+    fn check(name: &str, model: &dyn Fn(&NominalState) -> f64, h: &SVector<f64, N>, tol: f64) {
+        let x0 = nominal();
+        let eps = [
+            1.0, 1.0, 1.0, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5,
+        ];
+        for j in 0..N {
+            let e = if j < 12 { eps[j] } else { 1e-3 };
+            let mut d = SVector::<f64, N>::zeros();
+            d[j] = e;
+            let num = (model(&x0.inject(&(-d))) - model(&x0.inject(&d))) / (2.0 * e);
+            assert!(
+                (num - h[j]).abs() <= tol * h.amax(),
+                "{name}: column {j}: numerical {num:.6e} vs model {:.6e}",
+                h[j]
+            );
+        }
+    }
+
+    #[test]
+    fn pseudorange_and_range_rate_jacobians_match_central_differences() {
+        let l = layout();
+        let k = l.clock.unwrap();
+        for slot in [0, 1] {
+            let m = sat(slot);
+            let pr = |x: &NominalState| {
+                pseudorange::<N>(&l, &snap(x), &x.lever_arm_b_m, (k, &x.clock, 0.0), &m).y[0]
+            };
+            let lin = pseudorange::<N>(
+                &l,
+                &snap(&nominal()),
+                &nominal().lever_arm_b_m,
+                (k, &nominal().clock, 0.0),
+                &m,
+            );
+            check("pseudorange", &pr, &lin.h[0], 1e-6);
+            assert_eq!(lin.h[0][k + CLOCK_ISB], f64::from(slot));
+            let rr = |x: &NominalState| {
+                range_rate::<N>(&l, &snap(x), &x.lever_arm_b_m, (k, &x.clock), &m)
+                    .unwrap()
+                    .y[0]
+            };
+            let lin = range_rate::<N>(
+                &l,
+                &snap(&nominal()),
+                &nominal().lever_arm_b_m,
+                (k, &nominal().clock),
+                &m,
+            )
+            .unwrap();
+            // The range rate's dependence on position (through the line of sight) is left out
+            // of the model: 1.5e-4 relative (v / ρ per metre).
+            check("range rate", &rr, &lin.h[0], 3e-4);
+        }
+    }
+}
