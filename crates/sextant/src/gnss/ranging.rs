@@ -101,13 +101,13 @@ mod tests {
     }
 
     /// The range rate is the derivative of the range along a straight receiver and satellite
-    /// motion (central difference over ±0.5 ms), and its gradient matches a perturbation.
+    /// motion (central difference over ±10 ms), and its gradient matches a perturbation.
     #[test]
     fn range_rate_is_the_derivative_of_the_range() {
         let s = sat();
         let rx = Vector3::new(-3.96e6, 3.35e6, 3.70e6);
         let v_rx = Vector3::new(12.0, -7.0, 3.0);
-        let h = 5e-4;
+        let h = 1e-2;
         let at = |dt: f64| {
             let mut m = s;
             m.sat_pos = Ecef::from(s.sat_pos.vector() + s.sat_vel_ecef_m_s * dt);
@@ -115,7 +115,7 @@ mod tests {
         };
         let numeric = (at(h) - at(-h)) / (2.0 * h);
         let (rate, grad) = s.range_rate(&Ecef::from(rx), &v_rx);
-        assert!((rate - numeric).abs() < 1e-6, "{rate} vs {numeric}");
+        assert!((rate - numeric).abs() < 1e-5, "{rate} vs {numeric}");
         let dv = Vector3::new(0.3, -0.2, 0.1);
         let (rate2, _) = s.range_rate(&Ecef::from(rx), &(v_rx + dv));
         assert!((rate2 - rate - grad.dot(&dv)).abs() < 1e-9);

@@ -206,14 +206,15 @@ mod tests {
     }
 
     /// Each Jacobian column against central differences of the innovation through ⊕ (the
-    /// innovation is z − h, so its derivative is −h's).
+    /// innovation is z − h, so its derivative is −h's); steps large enough that the rounding
+    /// of a 2·10⁷ m range (4 nm) stays below 1e-5 of the column.
     fn check(name: &str, model: &dyn Fn(&NominalState) -> f64, h: &SVector<f64, N>, tol: f64) {
         let x0 = nominal();
         let eps = [
-            1.0, 1.0, 1.0, 0.01, 0.01, 0.01, 1e-4, 1e-4, 1e-4, 1e-5, 1e-5, 1e-5,
+            1.0, 1.0, 1.0, 0.01, 0.01, 0.01, 1e-3, 1e-3, 1e-3, 1e-5, 1e-5, 1e-5,
         ];
         for j in 0..N {
-            let e = if j < 12 { eps[j] } else { 1e-3 };
+            let e = if j < 12 { eps[j] } else { 1e-2 };
             let mut d = SVector::<f64, N>::zeros();
             d[j] = e;
             let num = (model(&x0.inject(&(-d))) - model(&x0.inject(&d))) / (2.0 * e);
@@ -241,7 +242,8 @@ mod tests {
                 (k, &nominal().clock, 0.0),
                 &m,
             );
-            check("pseudorange", &pr, &lin.h[0], 1e-6);
+            // The Sagnac term's gradient (Ω_e/c · |r_s| ≈ 6e-6 per metre) is left out, as in SPP.
+            check("pseudorange", &pr, &lin.h[0], 1e-5);
             assert_eq!(lin.h[0][k + CLOCK_ISB], f64::from(slot));
             let rr = |x: &NominalState| {
                 range_rate::<N>(&l, &snap(x), &x.lever_arm_b_m, (k, &x.clock), &m)
