@@ -15,7 +15,8 @@
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
 //! | MCAP / ROS 2 bag | [`McapImuReader`] (`sensor_msgs/Imu`) | [`McapGnssReader`] (`sensor_msgs/NavSatFix`) | – |
 //!
-//! Dual-antenna headings: [`HeadingCsvReader`].
+//! Dual-antenna headings: [`HeadingCsvReader`]. Raw GNSS epochs for tight coupling:
+//! [`ObservationEpoch`], from `sextant simulate`'s `gnss_raw.csv` by [`GnssRawCsvReader`].
 //!
 //! [`open_imu`], [`open_gnss`] and [`open_truth`] pick the reader from the path (folder or
 //! extension) and return a boxed [`RecordSource`].
@@ -28,6 +29,7 @@ mod imu_csv;
 mod kf_gins;
 mod mcap;
 mod named_csv;
+mod observations;
 mod open;
 mod records;
 mod rtklib_pos;
@@ -45,6 +47,7 @@ pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
 pub use mcap::{is_ros2_bag, mcap_files, nav_sat_fix_sigma_ned_m, McapGnssReader, McapImuReader};
+pub use observations::{GnssRawCsvReader, ObservationEpoch};
 pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{GeoidSeparation, PosFormat, PosHeight, PosTimeScale, RtklibPosReader};

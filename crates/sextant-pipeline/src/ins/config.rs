@@ -60,6 +60,8 @@ pub struct Settings {
     /// Estimate the IMU–GNSS time offset from the record's turns before the run and apply it
     /// to the GNSS time tags ([`super::time_offset`]).
     pub estimate_time_offset: bool,
+    /// Zenith 1-σ of a Doppler range rate of raw GNSS (scaled by 1/sin E), m/s.
+    pub range_rate_sigma_m_s: f64,
 }
 
 impl Default for Settings {
@@ -76,6 +78,7 @@ impl Default for Settings {
             smoother_store: SmootherStore::Memory,
             heading_baseline_b_m: nalgebra::Vector3::x(),
             estimate_time_offset: false,
+            range_rate_sigma_m_s: super::raw::DEFAULT_RANGE_RATE_SIGMA_M_S,
         }
     }
 }
@@ -189,6 +192,8 @@ overlay! {
         initial_yaw_sigma_deg: f64,
         gnss_error_corr_time_s: f64,
         gnss_error_share: f64,
+        clock_h0_s: f64,
+        clock_h_minus2_per_s: f64,
     }
     extra {
         magnetometer: String,
@@ -216,6 +221,7 @@ overlay! {
         gyro_turn_on_bias: String,
         accel_turn_on_bias: String,
         imu: ImuNoiseSection,
+        range_rate_sigma_m_s: f64,
     }
 }
 
@@ -411,6 +417,12 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         estimate_time_offset: file
             .estimate_time_offset
             .unwrap_or(defaults.estimate_time_offset),
+        range_rate_sigma_m_s: sigma(
+            "range_rate_sigma_m_s",
+            validate::SIGMA_VELOCITY_M_S,
+            file.range_rate_sigma_m_s,
+        )?
+        .unwrap_or(defaults.range_rate_sigma_m_s),
     };
     Ok(Config {
         params,

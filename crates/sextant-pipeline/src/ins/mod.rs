@@ -58,6 +58,7 @@ mod forward;
 pub mod output;
 pub mod plot;
 pub mod profile;
+pub mod raw;
 pub mod run;
 mod sample_store;
 mod smoother;

@@ -17,12 +17,13 @@ use std::collections::BTreeMap;
 
 use anyhow::{bail, Result};
 use sextant::earth::Ecef;
+use sextant::gnss::atmosphere::KlobucharParams;
 use sextant::gnss::dgps::{corrections, solve_dgps};
 use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::smoothing::HatchFilter;
 use sextant::gnss::spp::{solve, IonoModel, Measurement, RaimOptions, SppOptions, SppSolution};
 use sextant::gnss::{Constellation, GnssError, SPEED_OF_LIGHT_M_S};
-use sextant_io::rinex::{measurements, ObsEpoch};
+use sextant_io::rinex::{measurements, NavData, ObsEpoch};
 
 use crate::gnss_input::{navigation, ObsSource};
 
@@ -103,35 +104,15 @@ impl Spp {
             }
             None => None,
         };
-        let mut store = EphemerisStore::new();
-        let mut klobuchar = None;
-        let mut nav_first: Option<(String, u64)> = None;
-        let mut glonass_channels = Vec::new();
         let sources: Vec<&ObsSource> = std::iter::once(&rover)
             .chain(base.as_ref().map(|(b, _)| b))
             .collect();
-        for (path, nav) in navigation(&config.nav, &sources)? {
-            for msg in nav.skipped.iter().take(3) {
-                note(msg.clone());
-            }
-            if nav.skipped.len() > 3 {
-                note(format!(
-                    "… {} records skipped in all in {}",
-                    nav.skipped.len(),
-                    path
-                ));
-            }
-            klobuchar = klobuchar.or(nav.klobuchar);
-            nav_first.get_or_insert((path, nav.first_record_line));
-            nav.ephemerides.into_iter().for_each(|e| store.insert(e));
-            for e in nav.glonass {
-                glonass_channels.push((e.sat.prn, e.channel));
-                store.insert(e);
-            }
-        }
-        if store.is_empty() {
-            bail!("no usable ephemerides in {:?}", config.nav);
-        }
+        let Navigation {
+            store,
+            klobuchar,
+            glonass_channels,
+            first: nav_first,
+        } = collect_navigation(navigation(&config.nav, &sources)?, note)?;
         let iono = match config.iono {
             Iono::Klobuchar => match klobuchar {
                 Some(k) if k.is_set() => IonoModel::Klobuchar(k),
@@ -289,6 +270,59 @@ impl Spp {
             skipped: self.rover.skipped().to_vec(),
         }
     }
+}
+
+/// The broadcast ephemerides of a run, gathered from its navigation data.
+pub(crate) struct Navigation {
+    /// Every usable ephemeris.
+    pub store: EphemerisStore,
+    /// The first source's Klobuchar coefficients, if any.
+    pub klobuchar: Option<KlobucharParams>,
+    /// GLONASS slot → frequency channel.
+    pub glonass_channels: Vec<(u8, i8)>,
+    /// The first source and its first record's line, for the span check.
+    pub first: Option<(String, u64)>,
+}
+
+/// Gathers the navigation data `navs` (each with its source's name, from
+/// [`crate::gnss_input::navigation`]) into one ephemeris store; `note` receives their skipped
+/// records. Errors when none is usable.
+pub(crate) fn collect_navigation(
+    navs: Vec<(String, NavData)>,
+    note: &mut dyn FnMut(String),
+) -> Result<Navigation> {
+    let mut store = EphemerisStore::new();
+    let mut klobuchar = None;
+    let mut nav_first: Option<(String, u64)> = None;
+    let mut glonass_channels = Vec::new();
+    let names: Vec<String> = navs.iter().map(|(n, _)| n.clone()).collect();
+    for (path, nav) in navs {
+        for msg in nav.skipped.iter().take(3) {
+            note(msg.clone());
+        }
+        if nav.skipped.len() > 3 {
+            note(format!(
+                "… {} records skipped in all in {path}",
+                nav.skipped.len()
+            ));
+        }
+        klobuchar = klobuchar.or(nav.klobuchar);
+        nav_first.get_or_insert((path, nav.first_record_line));
+        nav.ephemerides.into_iter().for_each(|e| store.insert(e));
+        for e in nav.glonass {
+            glonass_channels.push((e.sat.prn, e.channel));
+            store.insert(e);
+        }
+    }
+    if store.is_empty() {
+        bail!("no usable ephemerides in {names:?}");
+    }
+    Ok(Navigation {
+        store,
+        klobuchar,
+        glonass_channels,
+        first: nav_first,
+    })
 }
 
 /// Replaces each pseudorange by its carrier-smoothed value (when smoothing is on).

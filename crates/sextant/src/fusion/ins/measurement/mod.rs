@@ -8,6 +8,7 @@ pub(crate) mod gnss_error;
 pub mod heading;
 pub mod magnetometer;
 pub mod nhc;
+pub mod pseudorange;
 pub mod zupt;
 
 use crate::math::{atan2, hypot};
