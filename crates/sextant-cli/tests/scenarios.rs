@@ -13,7 +13,8 @@ use std::path::{Path, PathBuf};
 
 use common::sextant;
 
-/// Scenarios without GNSS, made for a calibration command, and why no INS config ships.
+/// Scenarios without GNSS, made for a calibration command, or navigated by the aiding
+/// benchmark (its configurations in bench/aiding/), and why no INS config ships here.
 const NOT_NAVIGATED: &[(&str, &str)] = &[
     (
         "static_2h",
@@ -22,6 +23,18 @@ const NOT_NAVIGATED: &[(&str, &str)] = &[
     (
         "mag_calibration",
         "rotations in place without GNSS, for sextant calibrate mag",
+    ),
+    (
+        "car_odometer",
+        "aiding benchmark with a GNSS outage: bench/aiding/run.sh",
+    ),
+    (
+        "uav_wind",
+        "aiding benchmark with a GNSS outage: bench/aiding/run.sh",
+    ),
+    (
+        "auv_dvl",
+        "aiding benchmark with a GNSS outage: bench/aiding/run.sh",
     ),
 ];
 

@@ -14,11 +14,13 @@
 //! | RTKLIB | – | [`RtklibPosReader`] (`.pos`) | – |
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
 //!
-//! Dual-antenna headings: [`HeadingCsvReader`].
+//! Dual-antenna headings: [`HeadingCsvReader`]; odometer, airspeed, DVL and barometer:
+//! [`AidingCsvReader`].
 //!
 //! [`open_imu`], [`open_gnss`] and [`open_truth`] pick the reader from the path (folder or
 //! extension) and return a boxed [`RecordSource`].
 
+mod aiding_csv;
 mod error;
 mod gnss_csv;
 mod gnss_ins_sim;
@@ -32,6 +34,7 @@ mod rtklib_pos;
 mod text;
 mod truth;
 
+pub use aiding_csv::{AidingCsvReader, AidingRecord};
 pub use error::{NavInputError, NavInputErrorKind};
 pub use gnss_csv::GnssCsvReader;
 pub use gnss_ins_sim::{

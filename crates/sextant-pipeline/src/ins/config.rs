@@ -209,6 +209,7 @@ overlay! {
         gyro_turn_on_bias: String,
         accel_turn_on_bias: String,
         imu: ImuNoiseSection,
+        aiding: super::aiding::AidingSection,
     }
 }
 
@@ -304,6 +305,9 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         apply_noise_table(t, &mut params);
     }
     file.apply(&mut params);
+    if let Some(a) = &file.aiding {
+        a.apply(&mut params.aiding);
+    }
     if file.imu_mounting_rpy_deg.is_some() {
         params.auto_mounting = false;
     }

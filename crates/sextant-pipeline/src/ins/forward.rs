@@ -3,7 +3,8 @@
 //! One filter step per IMU sample, in time order. After each step, every GNSS fix (and
 //! dual-antenna heading) whose arrival time — time of validity plus the configured receiver
 //! latency — has passed is handed to the filter, which applies it at its time of validity
-//! (primer section 2.10.2). Magnetometer samples ride with the IMU samples. One output row per
+//! (primer section 2.10.2), and so is every aiding record (odometer, airspeed, DVL,
+//! barometer) valid by then. Magnetometer samples ride with the IMU samples. One output row per
 //! IMU sample (or at the job's output rate).
 //!
 //! When smoothing, the pass also records every sample's nominal state and the filter's smoother
@@ -18,6 +19,7 @@ use sextant::fusion::ins::{
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
 
+use super::aiding::AidingFeed;
 use super::config::Settings;
 use super::errors::TrajectoryErrors;
 use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
@@ -54,6 +56,7 @@ struct Forward<'a, const N: usize> {
     ekf: GnssIns<N>,
     gnss: Option<Stream<GnssRecord>>,
     heading: Option<Stream<HeadingRecord>>,
+    aiding: Option<AidingFeed>,
     implied_sigmas: ImpliedSigmas,
     gnss_name: String,
     report: Report,
@@ -94,6 +97,7 @@ pub(super) fn run<const N: usize>(
         mut imu,
         gnss,
         heading,
+        aiding,
         implied_sigmas,
         name,
         gnss_name,
@@ -127,6 +131,9 @@ pub(super) fn run<const N: usize>(
         ekf,
         gnss,
         heading,
+        aiding: aiding
+            .map(|s| AidingFeed::new(s, &params.aiding))
+            .transpose()?,
         implied_sigmas,
         gnss_name,
         report,
@@ -219,6 +226,14 @@ impl<const N: usize> Forward<'_, N> {
         }
         self.deliver_gnss(rec.t_s)?;
         self.deliver_headings(rec.t_s)?;
+        if let Some(a) = self.aiding.as_mut() {
+            a.deliver(
+                &mut self.ekf,
+                rec.t_s,
+                &mut self.report.aiding,
+                &mut self.pending.aiding,
+            )?;
+        }
         self.output(rec.t_s)
     }
 
@@ -417,6 +432,7 @@ impl<const N: usize> Forward<'_, N> {
         if self.ekf.is_aligned() {
             report.mounting = Some(self.ekf.mounting());
         }
+        report.aiding.estimates = self.ekf.aiding_estimates();
         if report.imu_samples == 0 {
             bail!("{}: no IMU samples", report.name);
         }

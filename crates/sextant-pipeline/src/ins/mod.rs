@@ -9,12 +9,15 @@
 //!   ([`Report`]).
 //! - `forward`, `smoother`: the forward pass (one filter step per IMU sample, measurements at
 //!   their time of validity) and the smoother's backward and output passes.
+//! - [`aiding`]: the odometer, airspeed, DVL and barometer records of `--aiding`, their
+//!   `[aiding]` configuration and counts.
 //! - [`output`]: the navigation CSV rows and the thread that formats and writes them;
 //!   [`track`]: the KML track.
 //! - [`errors`], [`truth`]: the error table against a reference trajectory.
 
 /// Evaluates `$body` with the const `$n` bound to the filter's error-state dimension `$dim`
-/// (15, plus 3 per enabled optional block: [`sextant::fusion::ins::StateLayout`]), so that
+/// (15, plus 3 per enabled optional block and 6 for the aiding block:
+/// [`sextant::fusion::ins::StateLayout`]), so that
 /// `GnssIns::<$n>` can be named; an unknown dimension is an error (`anyhow`).
 #[macro_export]
 macro_rules! with_state_dimension {
@@ -40,11 +43,20 @@ macro_rules! with_state_dimension {
                 const $n: usize = 27;
                 $body
             }
+            30 => {
+                const $n: usize = 30;
+                $body
+            }
+            33 => {
+                const $n: usize = 33;
+                $body
+            }
             other => anyhow::bail!("internal: unsupported error-state dimension {other}"),
         }
     };
 }
 
+pub mod aiding;
 pub mod config;
 pub mod datasheet;
 pub mod errors;

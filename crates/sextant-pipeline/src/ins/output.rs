@@ -5,7 +5,10 @@
 //! the estimated gyroscope (°/h) and accelerometer (mg) biases with their 1-σ; flags (0/1):
 //! `aligned`, `gnss_used` and `gnss_rejected` (a GNSS fix accepted / rejected since the
 //! previous row), `gnss_outage`, `zupt` (a zero-velocity update since the previous row),
-//! `static`, `heading_observable`. Rows before the alignment completes carry NaN (empty)
+//! `static`, `heading_observable`, the GNSS position and velocity parts' `used`, `downweighted`,
+//! `rejected`, then the same three for the aiding sensors (`odometer_`, `airspeed_`, `dvl_`,
+//! `baro_`: a measurement of that sensor used / down-weighted / rejected since the previous
+//! row). Rows before the alignment completes carry NaN (empty)
 //! navigation fields and `aligned` = 0, so that there is one row per output epoch.
 //!
 //! Position is that of `output_point` (the IMU, or the GNSS antenna); velocity is the IMU's
@@ -27,7 +30,7 @@ use crate::atomic::OutputFile;
 use super::config::OutputPoint;
 
 /// Output column names, in order.
-pub const COLUMNS: [&str; 44] = [
+pub const COLUMNS: [&str; 56] = [
     "t_s",
     "lat_deg",
     "lon_deg",
@@ -72,15 +75,27 @@ pub const COLUMNS: [&str; 44] = [
     "gnss_vel_used",
     "gnss_vel_downweighted",
     "gnss_vel_rejected",
+    "odometer_used",
+    "odometer_downweighted",
+    "odometer_rejected",
+    "airspeed_used",
+    "airspeed_downweighted",
+    "airspeed_rejected",
+    "dvl_used",
+    "dvl_downweighted",
+    "dvl_rejected",
+    "baro_used",
+    "baro_downweighted",
+    "baro_rejected",
 ];
 
 /// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-8° (about 1 mm), height to
 /// 1 mm, velocity to 1 mm/s, angles to 1e-4° (0.4″); σ to the same resolution, biases to
 /// 0.001 °/h and 1 µg. Enough for any navigation-grade solution, and each digit fewer is
 /// formatting time saved (the CSV is the largest cost of a run).
-const DECIMALS: [usize; 44] = [
+const DECIMALS: [usize; 56] = [
     4, 8, 8, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
 ];
 
 const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
@@ -107,6 +122,21 @@ pub struct RowFlags {
     pub gnss_pos: PartFlags,
     /// What became of the GNSS velocities since the previous row.
     pub gnss_vel: PartFlags,
+    /// What became of the aiding measurements since the previous row.
+    pub aiding: AidingFlags,
+}
+
+/// What became of each aiding sensor's measurements since the previous row.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct AidingFlags {
+    /// Wheel odometer.
+    pub odometer: PartFlags,
+    /// Airspeed.
+    pub airspeed: PartFlags,
+    /// DVL.
+    pub dvl: PartFlags,
+    /// Barometer.
+    pub baro: PartFlags,
 }
 
 /// What became of one part of the GNSS fixes (position or velocity) since the previous row;
@@ -122,9 +152,12 @@ pub struct PartFlags {
 }
 
 impl RowFlags {
-    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_vel_rejected`).
-    pub(super) fn columns(self) -> [bool; 13] {
+    /// The flag columns, in [`COLUMNS`] order (`aligned` … `baro_rejected`).
+    pub(super) fn columns(self) -> [bool; 25] {
         let (p, v) = (self.gnss_pos, self.gnss_vel);
+        let a = self.aiding;
+        let part = |f: PartFlags| [f.used, f.down_weighted, f.rejected];
+        let [o, s, d, b] = [a.odometer, a.airspeed, a.dvl, a.baro].map(part);
         [
             self.aligned,
             self.gnss_used,
@@ -139,6 +172,18 @@ impl RowFlags {
             v.used,
             v.down_weighted,
             v.rejected,
+            o[0],
+            o[1],
+            o[2],
+            s[0],
+            s[1],
+            s[2],
+            d[0],
+            d[1],
+            d[2],
+            b[0],
+            b[1],
+            b[2],
         ]
     }
 }
@@ -258,8 +303,8 @@ struct NavFields {
 
 impl NavSample {
     /// The row in [`COLUMNS`] order and units.
-    fn columns(&self) -> [f64; 44] {
-        let mut r = [f64::NAN; 44];
+    fn columns(&self) -> [f64; 56] {
+        let mut r = [f64::NAN; 56];
         r[0] = self.t_s;
         if let Some(n) = &self.nav {
             let e = Euler321::from_quat(&n.q_nb);

@@ -68,6 +68,9 @@ pub struct Job {
     /// Dual-antenna heading CSV (`t_s, heading_deg, sigma_heading_deg`, optional `valid`,
     /// `pitch_deg`, `sigma_pitch_deg`).
     pub heading: Option<PathBuf>,
+    /// Aiding CSV (`t_s, odometer_m_s, airspeed_m_s, dvl_{x,y,z}_m_s, baro_alt_m`): adds the
+    /// aiding states to the filter.
+    pub aiding: Option<PathBuf>,
     /// The navigation CSV: the smoothed solution when smoothing, else the filter's.
     pub output: PathBuf,
     /// Post-process with the RTS smoother.
@@ -98,6 +101,7 @@ impl Job {
         Self {
             source,
             heading: None,
+            aiding: None,
             output: output.into(),
             smooth: false,
             filter_output: None,
@@ -135,6 +139,7 @@ impl Job {
             v.extend([k.imu_path.as_path(), k.gnss_path.as_path()]);
         }
         v.extend(self.heading.as_deref());
+        v.extend(self.aiding.as_deref());
         match &self.truth {
             Some(Truth::Csv(p)) | Some(Truth::GnssInsSim(p)) => v.push(p.as_path()),
             None => {}
@@ -277,6 +282,8 @@ pub struct Report {
     /// Every GNSS fix the filter was handed, with its normalized innovations squared and
     /// their χ² gates (what the HTML report draws; one entry per fix, not per IMU sample).
     pub gnss_updates: Vec<GnssUpdate>,
+    /// What became of the aiding measurements, and the aiding states at the end.
+    pub aiding: super::aiding::AidingReport,
 }
 
 /// What the filter made of one GNSS fix: the NIS of its position and velocity parts (NaN
@@ -430,7 +437,7 @@ impl Report {
 pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
     let start = Instant::now();
     crate::atomic::refuse_overwriting(&job.inputs(None), &job.outputs())?;
-    let inputs = sources::open(&job.source, job.heading.as_deref())?;
+    let inputs = sources::open(&job.source, job.heading.as_deref(), job.aiding.as_deref())?;
     crate::atomic::refuse_overwriting(&job.inputs(inputs.kf_gins.as_ref()), &job.outputs())?;
     let mut params = cfg.params;
     if let Some(k) = &inputs.kf_gins {
@@ -447,6 +454,7 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
         params.magnetometer = MagnetometerUse::Off;
     }
     params.smoothing = job.smooth;
+    params.aiding.estimate_states |= job.aiding.is_some();
     if let Some(init) = &cfg.initial_state {
         params.initial_state = Some(initial_state(init, &params)?);
     }

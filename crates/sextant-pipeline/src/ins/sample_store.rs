@@ -8,9 +8,10 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use sextant::earth::Lla;
-use sextant::fusion::ins::{NominalState, StateLayout};
+use sextant::fusion::ins::aiding::AIDING_STATES;
+use sextant::fusion::ins::{AidingStates, NominalState, StateLayout};
 
-use super::output::{PartFlags, RowFlags};
+use super::output::{AidingFlags, PartFlags, RowFlags};
 
 /// One stored sample of the forward pass, for the smoother's output pass.
 pub(super) struct StoredSample {
@@ -21,8 +22,11 @@ pub(super) struct StoredSample {
 
 /// Values of one packed sample: t_s, state time, latitude, longitude, height, velocity (3),
 /// quaternion (4), gyro and accelerometer bias, scale factors, lever arm, mounting (3 each),
-/// and the flag bits.
-const VALUES: usize = 1 + 1 + 3 + 3 + 4 + 6 * 3 + 1;
+/// the aiding states, and the flag bits.
+const VALUES: usize = 1 + 1 + 3 + 3 + 4 + 6 * 3 + AIDING_STATES + 1;
+
+/// First value of the aiding states.
+const AIDING_AT: usize = 12 + 6 * 3;
 
 /// Buffer of the file's writer and reader, bytes.
 const BUFFER_BYTES: usize = 1 << 20;
@@ -48,6 +52,11 @@ fn flag_bits(f: &RowFlags) -> u32 {
 /// The flags of [`flag_bits`] (bit i: column i of [`RowFlags::columns`]).
 fn flags_of(bits: u32) -> RowFlags {
     let b = |i: u32| bits & (1 << i) != 0;
+    let part = |i: u32| PartFlags {
+        used: b(i),
+        down_weighted: b(i + 1),
+        rejected: b(i + 2),
+    };
     RowFlags {
         aligned: b(0),
         gnss_used: b(1),
@@ -65,6 +74,12 @@ fn flags_of(bits: u32) -> RowFlags {
             used: b(10),
             down_weighted: b(11),
             rejected: b(12),
+        },
+        aiding: AidingFlags {
+            odometer: part(13),
+            airspeed: part(16),
+            dvl: part(19),
+            baro: part(22),
         },
     }
 }
@@ -93,6 +108,7 @@ fn pack(s: &StoredSample) -> [f64; VALUES] {
     {
         v[12 + 3 * k..15 + 3 * k].copy_from_slice(x.as_slice());
     }
+    v[AIDING_AT..AIDING_AT + AIDING_STATES].copy_from_slice(&st.aiding.to_array());
     v[VALUES - 1] = f64::from(flag_bits(&s.flags));
     v
 }
@@ -113,6 +129,7 @@ fn unpack(v: &[f64; VALUES], layout: StateLayout) -> anyhow::Result<StoredSample
         accel_scale: vec3(21),
         lever_arm_b_m: vec3(24),
         mounting_rad: vec3(27),
+        aiding: AidingStates::from_array(&std::array::from_fn(|i| v[AIDING_AT + i])),
         layout,
     };
     Ok(StoredSample {
@@ -221,6 +238,7 @@ mod tests {
             accel_scale: None,
             lever_arm: Some(15),
             mounting: None,
+            aiding: None,
         };
         let mut state = NominalState::new(
             12.5,

@@ -3,8 +3,9 @@
 use std::path::{Path, PathBuf};
 
 use sextant_io::nav_input::{
-    self as nav_input, open_gnss, open_imu, GnssInsSim, GnssRecord, HeadingCsvReader,
-    HeadingRecord, ImuRecord, KfGinsConfig, NavInputError, RecordSource, TruthRecord,
+    self as nav_input, open_gnss, open_imu, AidingCsvReader, AidingRecord, GnssInsSim, GnssRecord,
+    HeadingCsvReader, HeadingRecord, ImuRecord, KfGinsConfig, NavInputError, RecordSource,
+    TruthRecord,
 };
 
 /// Where a run's IMU samples and GNSS fixes come from.
@@ -78,6 +79,8 @@ pub struct Inputs {
     pub gnss: Option<Stream<GnssRecord>>,
     /// Dual-antenna headings.
     pub heading: Option<Stream<HeadingRecord>>,
+    /// Odometer, airspeed, DVL and barometer records.
+    pub aiding: Option<Stream<AidingRecord>>,
     /// σ used for GNSS records without their own.
     pub implied_sigmas: ImpliedSigmas,
     /// A KF-GINS configuration, when the input came from one.
@@ -223,10 +226,19 @@ pub fn open_truth(truth: Option<&Truth>) -> anyhow::Result<Option<Stream<TruthRe
     })
 }
 
-/// Opens `source` and the dual-antenna `heading` CSV; the IMU is read on its own thread.
-pub fn open(source: &Source, heading: Option<&Path>) -> anyhow::Result<Inputs> {
+/// Opens `source`, the dual-antenna `heading` CSV and the `aiding` CSV; the IMU is read on
+/// its own thread.
+pub fn open(
+    source: &Source,
+    heading: Option<&Path>,
+    aiding: Option<&Path>,
+) -> anyhow::Result<Inputs> {
     let heading = match heading {
         Some(p) => Some(boxed(HeadingCsvReader::open(p)?)),
+        None => None,
+    };
+    let aiding = match aiding {
+        Some(p) => Some(boxed(AidingCsvReader::open(p)?)),
         None => None,
     };
     Ok(match source {
@@ -237,6 +249,7 @@ pub fn open(source: &Source, heading: Option<&Path>) -> anyhow::Result<Inputs> {
                 imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu()?)))),
                 gnss: Some(boxed(sim.gnss()?)),
                 heading,
+                aiding,
                 implied_sigmas: GNSS_INS_SIM_SIGMAS,
                 kf_gins: None,
                 name: dir.display().to_string(),
@@ -250,6 +263,7 @@ pub fn open(source: &Source, heading: Option<&Path>) -> anyhow::Result<Inputs> {
                 imu: boxed(ThreadedImu::spawn(move || Ok(boxed(reader.imu_reader()?)))),
                 gnss: Some(boxed(cfg.gnss_reader()?)),
                 heading,
+                aiding,
                 implied_sigmas: GENERIC_SIGMAS,
                 name: config.display().to_string(),
                 gnss_name: cfg.gnss_path.display().to_string(),
@@ -263,6 +277,7 @@ pub fn open(source: &Source, heading: Option<&Path>) -> anyhow::Result<Inputs> {
             },
             gnss: gnss.as_deref().map(open_gnss).transpose()?,
             heading,
+            aiding,
             implied_sigmas: GENERIC_SIGMAS,
             kf_gins: None,
             name: imu.display().to_string(),

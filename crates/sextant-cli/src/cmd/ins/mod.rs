@@ -27,6 +27,11 @@ pub struct Args {
     /// `pitch_deg`, `sigma_pitch_deg`), e.g. `sextant simulate`'s dual_antenna.csv.
     #[arg(long)]
     pub heading: Option<PathBuf>,
+    /// Aiding CSV (`t_s, odometer_m_s, airspeed_m_s, dvl_{x,y,z}_m_s, baro_alt_m`, NaN where
+    /// absent), e.g. `sextant simulate`'s aiding.csv; noise, lever arms and the DVL mounting
+    /// are the `[aiding]` keys of --config (docs/ins_inputs.md).
+    #[arg(long, value_name = "AIDING.csv")]
+    pub aiding: Option<PathBuf>,
     /// A gnss-ins-sim output folder (time.csv, gyro-0.csv, accel-0.csv, mag-0.csv, gps-0.csv,
     /// gps_time.csv, gps_visibility.csv).
     #[arg(long, value_name = "DIR")]
@@ -188,6 +193,7 @@ impl Args {
         Ok(Job {
             source,
             heading: self.heading.clone(),
+            aiding: self.aiding.clone(),
             output: self.output.clone(),
             smooth: self.smooth,
             filter_output: self.filter_output.clone(),

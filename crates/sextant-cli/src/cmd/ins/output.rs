@@ -1,5 +1,6 @@
 //! What `sextant ins` prints: the run summary and the `--truth` error table (Markdown).
 
+use sextant_pipeline::ins::aiding::AidingReport;
 use sextant_pipeline::ins::{ErrorTable, PartCounts, Report};
 
 /// A few lines for the terminal: counts, alignment, run time.
@@ -25,6 +26,7 @@ pub fn summary(report: &Report) -> String {
             h.read, h.used, h.rejected
         );
     }
+    s += &aiding_summary(&report.aiding);
     match &report.aligned {
         Some((t, how)) => s += &format!("aligned at t = {t:.3} s ({how})\n"),
         None => s += "never aligned (not enough static time, speed or heading information)\n",
@@ -39,6 +41,59 @@ pub fn summary(report: &Report) -> String {
         );
     }
     s
+}
+
+/// The aiding sensors' counts and the estimated wind, scale factors and barometer bias (empty
+/// without aiding input).
+fn aiding_summary(a: &AidingReport) -> String {
+    if a.rows == 0 {
+        return String::new();
+    }
+    let mut s = String::new();
+    for (name, c) in [
+        ("odometer", &a.odometer),
+        ("airspeed", &a.airspeed),
+        ("DVL", &a.dvl),
+        ("baro", &a.baro),
+    ] {
+        if c.delivered > 0 {
+            s += &format!(
+                "{name}: {} delivered, {} used ({} down-weighted), {} rejected, {} not applied\n",
+                c.delivered, c.used, c.down_weighted, c.rejected, c.not_applied
+            );
+        }
+    }
+    if let Some(e) = &a.estimates {
+        let (x, sd) = (&e.states, &e.sigma);
+        s += &format!(
+            "aiding states: odometer scale {:+.0} ± {:.0} ppm, airspeed scale {:+.0} ± {:.0} ppm, DVL scale {:+.0} ± {:.0} ppm, wind N {:+.2} ± {:.2} E {:+.2} ± {:.2} m/s, baro bias {:+.2} ± {:.2} m\n",
+            x.odometer_scale * 1e6, sd[0] * 1e6, x.airspeed_scale * 1e6, sd[1] * 1e6,
+            x.dvl_scale * 1e6, sd[2] * 1e6, x.wind_ne_m_s[0], sd[3], x.wind_ne_m_s[1], sd[4],
+            x.baro_bias_m, sd[5],
+        );
+    }
+    s
+}
+
+/// The aiding section of the JSON summary (`None` without aiding input).
+fn aiding_json(a: &AidingReport) -> Option<serde_json::Value> {
+    (a.rows > 0).then(|| {
+        serde_json::json!({
+            "rows": a.rows,
+            "odometer": parts(&a.odometer),
+            "airspeed": parts(&a.airspeed),
+            "dvl": parts(&a.dvl),
+            "baro": parts(&a.baro),
+            "estimates": a.estimates.map(|e| serde_json::json!({
+                "odometer_scale": e.states.odometer_scale,
+                "airspeed_scale": e.states.airspeed_scale,
+                "dvl_scale": e.states.dvl_scale,
+                "wind_ne_m_s": e.states.wind_ne_m_s,
+                "baro_bias_m": e.states.baro_bias_m,
+                "sigma": e.sigma,
+            })),
+        })
+    })
 }
 
 /// The counts of one GNSS part as JSON.
@@ -70,7 +125,7 @@ pub fn json(report: &Report) -> serde_json::Value {
             )
         })
         .collect();
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "name": report.name,
         "imu_samples": report.imu_samples,
         "run_time_s": report.run_time_s,
@@ -90,7 +145,11 @@ pub fn json(report: &Report) -> serde_json::Value {
             "estimated": m.estimated,
         })),
         "tables": tables,
-    })
+    });
+    if let Some(a) = aiding_json(&report.aiding) {
+        v["aiding"] = a;
+    }
+    v
 }
 
 /// Formats error tables as a Markdown table, one row per named solution.

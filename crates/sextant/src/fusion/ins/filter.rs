@@ -2,6 +2,8 @@
 //! 2.8–2.10): strapdown mechanization at every IMU sample, covariance propagation in blocks,
 //! sequential scalar Joseph updates, feedback of every correction into the nominal state.
 
+mod aiding;
+
 use super::alignment::{
     attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,
 };
@@ -147,6 +149,8 @@ pub struct GnssIns<const N: usize> {
     last_mag_t: f64,
     /// Time of the last non-holonomic constraint, s.
     last_nhc_t: f64,
+    /// Consecutive rejections of the odometer, airspeed and DVL.
+    aiding_rejections: aiding::Rejections,
     node_pending: Option<(RtsNode<N>, NominalState)>,
     node_ready: Option<(RtsNode<N>, NominalState)>,
 }
@@ -261,6 +265,7 @@ impl<const N: usize> GnssIns<N> {
             last_excitation_t: f64::NEG_INFINITY,
             last_mag_t: f64::NEG_INFINITY,
             last_nhc_t: f64::NEG_INFINITY,
+            aiding_rejections: aiding::Rejections::default(),
             node_pending: None,
             node_ready: None,
             params,
@@ -470,6 +475,11 @@ impl<const N: usize> GnssIns<N> {
         set(self.layout.accel_scale, self.si.accel_sf_sigma);
         set(self.layout.lever_arm, self.params.lever_arm_sigma_m);
         set(self.layout.mounting, self.si.mounting_sigma_rad);
+        if let Some(k) = self.layout.aiding {
+            for (i, v) in self.si.aiding.p0.iter().enumerate() {
+                p[(k + i, k + i)] = *v;
+            }
+        }
         if self.layout.lever_arm.is_none() || state.lever_arm_b_m == Vector3::zeros() {
             state.lever_arm_b_m = self.params.gnss_lever_arm_b_m;
         }
@@ -1115,7 +1125,8 @@ impl<const N: usize> GnssIns<N> {
         }
     }
 
-    /// A barometric altitude (converted to ellipsoidal height by the caller), m, with 1-σ.
+    /// A barometric altitude (converted to ellipsoidal height by the caller), m, with 1-σ;
+    /// less the estimated bias when the aiding block is present.
     pub fn baro(&mut self, t_s: f64, alt_m: f64, sigma_m: f64) -> MeasurementOutcome {
         let out = |v: Verdict| MeasurementOutcome::all(MeasurementKind::Baro, t_s, v, 1, None);
         if !(alt_m.is_finite() && sigma_m.is_finite() && sigma_m > 0.0) {
@@ -1126,7 +1137,8 @@ impl<const N: usize> GnssIns<N> {
             Err(v) => return out(v),
         };
         let force = self.rejections.baro >= self.params.max_consecutive_rejections;
-        let main = self.update(baro::baro(&snap, alt_m, sigma_m), delay, force);
+        let m = baro::baro(&self.layout, &snap, &self.state.aiding, alt_m, sigma_m);
+        let main = self.update(m, delay, force);
         Self::count(&mut self.rejections.baro, &main);
         MeasurementOutcome {
             kind: MeasurementKind::Baro,

@@ -88,6 +88,12 @@ pub enum MeasurementKind {
     Zupt,
     /// Non-holonomic constraint.
     Nhc,
+    /// Wheel odometer forward speed.
+    Odometer,
+    /// True airspeed.
+    Airspeed,
+    /// DVL body-frame velocity.
+    Dvl,
 }
 
 /// The report of one measurement call: every rejection is visible here.

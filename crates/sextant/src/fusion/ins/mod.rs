@@ -7,6 +7,8 @@
 //!   order and measurements as they arrive ([`GnssIns::gnss`], [`GnssIns::heading`],
 //!   [`GnssIns::magnetometer`], [`GnssIns::baro`]; ZUPT/ZARU and the non-holonomic constraint
 //!   run internally).
+//! * Aiding sensors ([`aiding`]): [`GnssIns::odometer`], [`GnssIns::airspeed`],
+//!   [`GnssIns::dvl`] and the barometer bias, with their states.
 //! * [`InsParams`]: every tunable, datasheet units in the field names.
 //! * [`MeasurementOutcome`]: what became of each measurement (accepted, down-weighted,
 //!   rejected, with its NIS).
@@ -15,6 +17,7 @@
 //!
 //! No heap, `no_std`.
 
+pub mod aiding;
 mod alignment;
 mod coarse;
 mod error;
@@ -26,6 +29,7 @@ mod params;
 mod process;
 mod state;
 
+pub use aiding::{AidingEstimates, AidingParams, AidingStates};
 pub use alignment::HeadingSource;
 pub use coarse::Mounting;
 pub use error::InsFilterError;

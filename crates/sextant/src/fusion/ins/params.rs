@@ -1,6 +1,7 @@
 //! Filter parameters in datasheet units (units in every field name), their SI conversions and
 //! the resulting error-state layout.
 
+use super::aiding::{AidingParams, AidingSi, AIDING_STATES};
 use super::error::InsFilterError;
 use super::state::NominalState;
 use crate::ins::Compensation;
@@ -157,6 +158,8 @@ pub struct InsParams {
     pub initial_tilt_sigma_deg: f64,
     /// 1-σ of the yaw in the initial state, ° (default 2).
     pub initial_yaw_sigma_deg: f64,
+    /// Odometer, airspeed, DVL and barometer noise, mountings and states.
+    pub aiding: AidingParams,
 }
 
 impl Default for InsParams {
@@ -214,13 +217,14 @@ impl Default for InsParams {
             initial_vel_sigma_m_s: 0.1,
             initial_tilt_sigma_deg: 2.0,
             initial_yaw_sigma_deg: 2.0,
+            aiding: AidingParams::default(),
         }
     }
 }
 
 /// Where each block of the error state sits: position 0–2, velocity 3–5, attitude 6–8, gyro
 /// bias 9–11, accelerometer bias 12–14, then the enabled optional blocks in the order gyro
-/// scale factor, accelerometer scale factor, lever arm, mounting.
+/// scale factor, accelerometer scale factor, lever arm, mounting, aiding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {
     /// Total dimension.
@@ -233,6 +237,8 @@ pub struct StateLayout {
     pub lever_arm: Option<usize>,
     /// First index of the mounting-angle block.
     pub mounting: Option<usize>,
+    /// First index of the aiding block ([`super::aiding`], 6 states).
+    pub aiding: Option<usize>,
 }
 
 /// Index of the position error δr (NED, m: true − estimate).
@@ -260,12 +266,15 @@ impl StateLayout {
         let accel_scale = take(p.estimate_scale_factors);
         let lever_arm = take(p.estimate_lever_arm);
         let mounting = take(p.estimate_mounting);
+        let aiding = p.aiding.estimate_states.then_some(n);
+        n += aiding.map_or(0, |_| AIDING_STATES);
         Self {
             n,
             gyro_scale,
             accel_scale,
             lever_arm,
             mounting,
+            aiding,
         }
     }
 }
@@ -290,9 +299,10 @@ pub(crate) struct SiParams {
     pub initial_yaw_sigma_rad: f64,
     pub gate_nis: [f64; 3],
     pub downweight_nis: [f64; 3],
+    pub aiding: AidingSi,
 }
 
-fn check(
+pub(super) fn check(
     name: &'static str,
     value: f64,
     ok: bool,
@@ -428,6 +438,7 @@ impl InsParams {
             initial_yaw_sigma_rad: self.initial_yaw_sigma_deg * DEG,
             gate_nis: quantiles(self.gate_probability),
             downweight_nis: quantiles(self.downweight_probability),
+            aiding: self.aiding.si_units()?,
         })
     }
 }

@@ -11,7 +11,8 @@
 //! * `δṙ = δv` plus the curvature terms of the geodetic position rate (eq. 2.27);
 //! * `δv̇ = −[f^n×] ψ − [(2ω_ie + ω_en)×] δv + [v×](2 δω_ie + δω_en) + δg − C δb_a − C diag(f) δs_a`;
 //! * `ψ̇ = −[ω_in×] ψ − δω_in − C δb_g − C diag(ω) δs_g`;
-//! * biases and scale factors: first-order Gauss–Markov `−x/τ`; lever arm, mounting: constant.
+//! * biases and scale factors: first-order Gauss–Markov `−x/τ`; lever arm, mounting: constant;
+//!   aiding states: random walks.
 //!
 //! `C`, `C diag(f)`, `C diag(ω)` and `f^n` are averaged over the interval sample by sample
 //! (cheap sums); the rest is evaluated at the interval's end.
@@ -208,6 +209,9 @@ pub(crate) fn process_noise_diag<const N: usize>(
             q[sg + i] = 2.0 * si.gyro_sf_sigma * si.gyro_sf_sigma / tau_s;
             q[sa + i] = 2.0 * si.accel_sf_sigma * si.accel_sf_sigma / tau_s;
         }
+    }
+    if let Some(k) = layout.aiding {
+        q.as_mut_slice()[k..k + si.aiding.q.len()].copy_from_slice(&si.aiding.q);
     }
     q
 }

@@ -1,5 +1,6 @@
 //! The nominal (total) state of the error-state filter and the injection ⊕ of an error state.
 
+use super::aiding::{AidingStates, AIDING_STATES};
 use super::params::{StateLayout, ATT, BA, BG, POS, VEL};
 use crate::earth::{Lla, Radii};
 use crate::math::cos;
@@ -29,6 +30,8 @@ pub struct NominalState {
     /// Residual rotation from the body to the vehicle frame of the non-holonomic constraint
     /// (small angles about x, y, z: `C_vb = I − [m×]`), rad.
     pub mounting_rad: Vector3<f64>,
+    /// Odometer, airspeed and DVL scale factors, wind, barometer bias.
+    pub aiding: AidingStates,
     /// Which error-state blocks exist (needed by [`NominalState::inject`]).
     pub layout: StateLayout,
 }
@@ -69,6 +72,7 @@ impl NominalState {
             accel_scale: Vector3::zeros(),
             lever_arm_b_m: Vector3::zeros(),
             mounting_rad: Vector3::zeros(),
+            aiding: AidingStates::default(),
             layout,
         }
     }
@@ -107,6 +111,9 @@ impl NominalState {
                     *target += v3(i);
                 }
             }
+        }
+        if let Some(i) = l.aiding.filter(|i| i + AIDING_STATES <= N) {
+            s.aiding.add(&dx.as_slice()[i..i + AIDING_STATES]);
         }
         s
     }

@@ -2,11 +2,14 @@
 //! into an innovation `y = z − h(x̂)`, Jacobian rows w.r.t. the error state and noise
 //! variances (the filter gates and applies them).
 
+pub mod airspeed;
 pub mod baro;
+pub mod dvl;
 pub mod gnss;
 pub mod heading;
 pub mod magnetometer;
 pub mod nhc;
+pub mod odometer;
 pub mod zupt;
 
 use crate::math::{atan2, hypot};
