@@ -1,10 +1,11 @@
 //! Numerical Jacobian checks of every measurement model and of the process model `F`
 //! (central differences of the nonlinear models through the injection ⊕).
 
+use super::aiding::{AidingParams, AidingStates};
 use super::gating::Linearized;
 use super::history::Snapshot;
 use super::measurement::gnss::GnssMeasurement;
-use super::measurement::{baro, gnss, heading, magnetometer, nhc, zupt};
+use super::measurement::{airspeed, baro, dvl, gnss, heading, magnetometer, nhc, odometer, zupt};
 use super::params::{InsParams, StateLayout, ATT, BG};
 use super::process::{system_matrix, transition, IntervalSums};
 use super::state::NominalState;
@@ -12,13 +13,17 @@ use crate::earth::{Lla, Radii};
 use crate::ins::{Compensation, ImuIncrement, InsState, Mechanization};
 use nalgebra::{SMatrix, SVector, UnitQuaternion, Vector3};
 
-const N: usize = 27;
+const N: usize = 33;
 
 fn layout() -> StateLayout {
     StateLayout::from_params(&InsParams {
         estimate_scale_factors: true,
         estimate_lever_arm: true,
         estimate_mounting: true,
+        aiding: AidingParams {
+            estimate_states: true,
+            ..AidingParams::default()
+        },
         ..InsParams::default()
     })
 }
@@ -37,6 +42,7 @@ fn nominal() -> NominalState {
     s.accel_scale = Vector3::new(-1e-3, 2e-3, 1e-3);
     s.lever_arm_b_m = Vector3::new(1.2, -0.4, -1.5);
     s.mounting_rad = Vector3::new(0.01, -0.02, 0.03);
+    s.aiding = AidingStates::from_array(&[3e-3, -2e-3, 1e-3, 2.5, -4.0, 1.5]);
     s
 }
 
@@ -57,12 +63,16 @@ fn snap(s: &NominalState) -> Snapshot {
     }
 }
 
+/// Step sizes per block of 3; the aiding block (scale factors, wind, baro bias) last.
 fn steps(sizes: [f64; 9]) -> SVector<f64, N> {
     let mut e = SVector::<f64, N>::zeros();
     for (b, s) in sizes.iter().enumerate() {
         for i in 0..3 {
             e[3 * b + i] = *s;
         }
+    }
+    for (i, s) in [1e-4, 1e-4, 1e-4, 1e-2, 1e-2, 1e-2].iter().enumerate() {
+        e[27 + i] = *s;
     }
     e
 }
@@ -148,7 +158,35 @@ fn measurement_jacobians_match_central_differences() {
         &|x| nhc::nhc(&l, &snap(x), &x.mounting_rad, 0.1),
         2e-3,
     );
-    check::<1>("baro", &|x| baro::baro(&snap(x), 430.0, 1.0), 1e-6);
+    check::<1>(
+        "baro",
+        &|x| baro::baro(&l, &snap(x), &x.aiding, 430.0, 1.0),
+        1e-6,
+    );
+    let arm = Vector3::new(-1.0, 0.3, 0.6);
+    check::<1>(
+        "odometer",
+        &|x| {
+            let k = x.aiding.odometer_scale;
+            odometer::odometer(&l, &snap(x), &x.mounting_rad, k, &arm, 14.0, 0.05)
+        },
+        2e-3,
+    );
+    check::<1>(
+        "airspeed",
+        &|x| airspeed::airspeed(&l, &snap(x), &x.aiding, 15.0, 0.3, 3.0).unwrap(),
+        1e-5,
+    );
+    let c_db = *crate::attitude::Euler321::from_deg(2.0, -1.0, 0.5)
+        .unwrap()
+        .to_dcm()
+        .matrix();
+    let v_d = Vector3::new(13.0, -6.0, 1.0);
+    check::<3>(
+        "dvl",
+        &|x| dvl::dvl(&l, &snap(x), &c_db, x.aiding.dvl_scale, &arm, &v_d, 0.02),
+        3e-3,
+    );
     check::<3>("zupt", &|x| zupt::zupt(&snap(x), 0.01), 1e-6);
     check::<3>(
         "zaru",

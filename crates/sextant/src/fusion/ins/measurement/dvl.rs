@@ -5,12 +5,13 @@
 use super::super::aiding::DVL_SCALE;
 use super::super::gating::Linearized;
 use super::super::history::Snapshot;
-use super::super::params::{StateLayout, ATT, VEL};
+use super::super::params::{StateLayout, ATT, BG, VEL};
 use super::super::process::skew;
 use nalgebra::{Matrix3, SVector, Vector3};
 
-/// Innovations `z − ẑ` per DVL axis and rows `(1 + s)[C_db C_bn, C_db C_bn [v×]]`, plus
-/// `C_db w` on the scale factor, with `w = C_bn v + ω × l`.
+/// Innovations `z − ẑ` per DVL axis and rows `(1 + s)[C_db C_bn, C_db C_bn [v×], C_db [l×]
+/// (gyro bias), C_db [l×] diag(ω) (gyro scale factors)]`, plus `C_db w` on the scale factor,
+/// with `w = C_bn v + ω × l`.
 pub(crate) fn dvl<const N: usize>(
     layout: &StateLayout,
     s: &Snapshot,
@@ -25,11 +26,17 @@ pub(crate) fn dvl<const N: usize>(
     let g = 1.0 + scale;
     let dv = c_db * c_bn * g;
     let dpsi = dv * skew(&s.v);
+    let dbg = c_db * skew(lever_arm_b_m) * g;
+    let dsg = dbg * Matrix3::from_diagonal(&s.omega_ib_b);
     let mut h = [SVector::<f64, N>::zeros(); 3];
     for (i, row) in h.iter_mut().enumerate() {
         for j in 0..3 {
             row[VEL + j] = dv[(i, j)];
             row[ATT + j] = dpsi[(i, j)];
+            row[BG + j] = dbg[(i, j)];
+            if let Some(sg) = layout.gyro_scale {
+                row[sg + j] = dsg[(i, j)];
+            }
         }
         if let Some(k) = layout.aiding {
             row[k + DVL_SCALE] = w_d[i];

@@ -5,13 +5,13 @@
 use super::super::aiding::ODOMETER_SCALE;
 use super::super::gating::Linearized;
 use super::super::history::Snapshot;
-use super::super::params::{StateLayout, ATT, VEL};
+use super::super::params::{StateLayout, ATT, BG, VEL};
 use super::super::process::skew;
 use nalgebra::{Matrix3, SVector, Vector1, Vector3};
 
-/// Innovation `z − ẑ` and the row `(1 + k)[C_vb C_bn, C_vb C_bn [v×], [w×] (mounting)]`, plus
-/// `e_xᵀ C_vb w` on the scale factor, with `w = C_bn v + ω × l` (the body rate's error
-/// through the lever arm is neglected).
+/// Innovation `z − ẑ` and the row `(1 + k)[C_vb C_bn, C_vb C_bn [v×], C_vb [l×] (gyro bias),
+/// C_vb [l×] diag(ω) (gyro scale factors), [w×] (mounting)]`, plus `e_xᵀ C_vb w` on the scale
+/// factor, with `w = C_bn v + ω × l`.
 pub(crate) fn odometer<const N: usize>(
     layout: &StateLayout,
     s: &Snapshot,
@@ -29,10 +29,16 @@ pub(crate) fn odometer<const N: usize>(
     let dv = c_vb * c_bn * g;
     let dpsi = dv * skew(&s.v);
     let dm = skew(&w) * g;
+    let dbg = c_vb * skew(lever_arm_b_m) * g;
+    let dsg = dbg * Matrix3::from_diagonal(&s.omega_ib_b);
     let mut h = SVector::<f64, N>::zeros();
     for j in 0..3 {
         h[VEL + j] = dv[(0, j)];
         h[ATT + j] = dpsi[(0, j)];
+        h[BG + j] = dbg[(0, j)];
+        if let Some(sg) = layout.gyro_scale {
+            h[sg + j] = dsg[(0, j)];
+        }
         if let Some(m) = layout.mounting {
             h[m + j] = dm[(0, j)];
         }
