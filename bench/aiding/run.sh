@@ -33,15 +33,5 @@ for c in "${cases[@]}"; do
     echo "$name seed $k: $line"
     results+=("$line")
   done
-  printf '%s\n' "${results[@]}" | python3 -c '
-import json, sys
-runs = [json.loads(l) for l in sys.stdin]
-name = sys.argv[1]
-pct = [r["error_percent_of_distance"] for r in runs]
-s = f"{name}: {len(runs)} seeds, outage {runs[0][\"outage_s\"]:.0f} s, error % of distance mean {sum(pct)/len(pct):.3f} max {max(pct):.3f}"
-if "wind_error_m_s" in runs[0]:
-    w = [r["wind_error_m_s"] for r in runs]
-    s += f", wind error mean {sum(w)/len(w):.3f} max {max(w):.3f} m/s"
-print(s)
-' "$name"
+  printf '%s\n' "${results[@]}" | python3 bench/aiding/score.py --summary "$name"
 done

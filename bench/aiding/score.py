@@ -2,6 +2,7 @@
 """Scores one `sextant ins --aiding` run over a GNSS outage against the simulator's truth.
 
 usage: score.py NAV.csv TRUTH.csv START_S END_S [SUMMARY.json SCENARIO.toml]
+       score.py --summary NAME   (the JSON lines of several runs on standard input)
 
 Prints one JSON object: the largest horizontal error inside the outage window (truth
 interpolated linearly to each nav.csv row, north/east on the local radii of WGS84), the
@@ -39,7 +40,23 @@ def rows(path, cols):
         return out
 
 
+def print_summary(name):
+    runs = [json.loads(line) for line in sys.stdin if line.strip()]
+    pct = [r["error_percent_of_distance"] for r in runs]
+    s = (
+        f"{name}: {len(runs)} seeds, outage {runs[0]['outage_s']:.0f} s, error % of distance "
+        f"mean {sum(pct) / len(pct):.3f} max {max(pct):.3f}"
+    )
+    if "wind_error_m_s" in runs[0]:
+        w = [r["wind_error_m_s"] for r in runs]
+        s += f", wind error mean {sum(w) / len(w):.3f} max {max(w):.3f} m/s"
+    print(s)
+
+
 def main():
+    if sys.argv[1] == "--summary":
+        print_summary(sys.argv[2])
+        return
     nav_path, truth_path, t0, t1 = sys.argv[1], sys.argv[2], float(sys.argv[3]), float(sys.argv[4])
     cols = ["t_s", "lat_deg", "lon_deg"]
     truth = rows(truth_path, cols)
