@@ -15,12 +15,14 @@
 //! | project CSV | [`ImuCsvReader`] | [`GnssCsvReader`] | [`TruthCsvReader`] |
 //! | MCAP / ROS 2 bag | [`McapImuReader`] (`sensor_msgs/Imu`) | [`McapGnssReader`] (`sensor_msgs/NavSatFix`) | – |
 //!
-//! Dual-antenna headings: [`HeadingCsvReader`]. Raw GNSS epochs for tight coupling:
-//! [`ObservationEpoch`], from `sextant simulate`'s `gnss_raw.csv` by [`GnssRawCsvReader`].
+//! Dual-antenna headings: [`HeadingCsvReader`]; odometer, airspeed, DVL and barometer:
+//! [`AidingCsvReader`]. Raw GNSS epochs for tight coupling: [`ObservationEpoch`], from
+//! `sextant simulate`'s `gnss_raw.csv` by [`GnssRawCsvReader`].
 //!
 //! [`open_imu`], [`open_gnss`] and [`open_truth`] pick the reader from the path (folder or
 //! extension) and return a boxed [`RecordSource`].
 
+mod aiding_csv;
 mod error;
 mod gnss_csv;
 mod gnss_ins_sim;
@@ -36,6 +38,7 @@ mod rtklib_pos;
 mod text;
 mod truth;
 
+pub use aiding_csv::{AidingCsvReader, AidingRecord};
 pub use error::{NavInputError, NavInputErrorKind};
 pub use gnss_csv::GnssCsvReader;
 pub use gnss_ins_sim::{

@@ -222,6 +222,7 @@ overlay! {
         accel_turn_on_bias: String,
         imu: ImuNoiseSection,
         range_rate_sigma_m_s: f64,
+        aiding: super::aiding::AidingSection,
     }
 }
 
@@ -320,6 +321,9 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         apply_noise_table(t, &mut params);
     }
     file.apply(&mut params);
+    if let Some(a) = &file.aiding {
+        a.apply(&mut params.aiding);
+    }
     if file.imu_mounting_rpy_deg.is_some() {
         params.auto_mounting = false;
     }

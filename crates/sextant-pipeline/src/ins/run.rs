@@ -68,6 +68,9 @@ pub struct Job {
     /// Dual-antenna heading CSV (`t_s, heading_deg, sigma_heading_deg`, optional `valid`,
     /// `pitch_deg`, `sigma_pitch_deg`).
     pub heading: Option<PathBuf>,
+    /// Aiding CSV (`t_s, odometer_m_s, airspeed_m_s, dvl_{x,y,z}_m_s, baro_alt_m`): adds the
+    /// aiding states to the filter.
+    pub aiding: Option<PathBuf>,
     /// The navigation CSV: the smoothed solution when smoothing, else the filter's.
     pub output: PathBuf,
     /// Post-process with the RTS smoother.
@@ -101,6 +104,7 @@ impl Job {
         Self {
             source,
             heading: None,
+            aiding: None,
             output: output.into(),
             smooth: false,
             filter_output: None,
@@ -143,6 +147,7 @@ impl Job {
             v.push(r.observations.path());
             v.extend(r.nav.iter().map(PathBuf::as_path));
         }
+        v.extend(self.aiding.as_deref());
         match &self.truth {
             Some(Truth::Csv(p)) | Some(Truth::GnssInsSim(p)) => v.push(p.as_path()),
             None => {}
@@ -290,6 +295,8 @@ pub struct Report {
     pub gnss_updates: Vec<GnssUpdate>,
     /// Raw GNSS epochs (with [`Job::raw`]).
     pub raw: Option<super::raw::RawSummary>,
+    /// What became of the aiding measurements, and the aiding states at the end.
+    pub aiding: super::aiding::AidingReport,
 }
 
 /// What the filter made of one GNSS fix: the NIS of its position and velocity parts (NaN
@@ -443,7 +450,7 @@ impl Report {
 pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
     let start = Instant::now();
     crate::atomic::refuse_overwriting(&job.inputs(None), &job.outputs())?;
-    let inputs = sources::open(&job.source, job.heading.as_deref())?;
+    let inputs = sources::open(&job.source, job.heading.as_deref(), job.aiding.as_deref())?;
     crate::atomic::refuse_overwriting(&job.inputs(inputs.kf_gins.as_ref()), &job.outputs())?;
     let mut params = cfg.params;
     if let Some(k) = &inputs.kf_gins {
@@ -460,6 +467,7 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
         params.magnetometer = MagnetometerUse::Off;
     }
     params.smoothing = job.smooth;
+    params.aiding.estimate_states |= job.aiding.is_some();
     if let Some(init) = &cfg.initial_state {
         params.initial_state = Some(initial_state(init, &params)?);
     }

@@ -39,7 +39,7 @@ pub const POSITION_VELOCITY_HALF_SPAN_S: f64 = 1.0;
 /// GNSS velocity comes from the receiver, or, when it has none, from the positions
 /// [`POSITION_VELOCITY_HALF_SPAN_S`] before and after each fix.
 pub fn estimate(source: &Source) -> anyhow::Result<Option<TimeOffset>> {
-    let mut inputs = sources::open(source, None)?;
+    let mut inputs = sources::open(source, None, None)?;
     let mut est = TimeOffsetEstimator::new();
     let mut prev_t: Option<f64> = None;
     while let Some(rec) = inputs.imu.next_record()? {

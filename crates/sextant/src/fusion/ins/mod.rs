@@ -7,6 +7,8 @@
 //!   order and measurements as they arrive ([`GnssIns::gnss`], [`GnssIns::heading`],
 //!   [`GnssIns::magnetometer`], [`GnssIns::baro`]; ZUPT/ZARU and the non-holonomic constraint
 //!   run internally).
+//! * Aiding sensors ([`aiding`]): [`GnssIns::odometer`], [`GnssIns::airspeed`],
+//!   [`GnssIns::dvl`] and the barometer bias, with their states.
 //! * [`InsParams`]: every tunable, datasheet units in the field names.
 //! * [`MeasurementOutcome`]: what became of each measurement (accepted, down-weighted,
 //!   rejected, with its NIS).
@@ -17,6 +19,7 @@
 //!
 //! The filter has no heap and is `no_std`.
 
+pub mod aiding;
 mod alignment;
 mod coarse;
 mod error;
@@ -30,6 +33,7 @@ mod state;
 #[cfg(feature = "alloc")]
 mod time_offset;
 
+pub use aiding::{AidingEstimates, AidingParams, AidingStates};
 pub use alignment::HeadingSource;
 pub use coarse::Mounting;
 pub use error::InsFilterError;

@@ -1,6 +1,7 @@
 //! Filter parameters in datasheet units (units in every field name), their SI conversions and
 //! the resulting error-state layout.
 
+use super::aiding::{AidingParams, AidingSi, AIDING_STATES};
 use super::error::InsFilterError;
 use super::state::NominalState;
 use crate::ins::Compensation;
@@ -170,6 +171,8 @@ pub struct InsParams {
     pub clock_h0_s: f64,
     /// Receiver clock random-walk-frequency Allan coefficient h₋₂, 1/s (default 2e-20).
     pub clock_h_minus2_per_s: f64,
+    /// Odometer, airspeed, DVL and barometer noise, mountings and states.
+    pub aiding: AidingParams,
 }
 
 impl Default for InsParams {
@@ -232,6 +235,7 @@ impl Default for InsParams {
             estimate_receiver_clock: false,
             clock_h0_s: 2e-19,
             clock_h_minus2_per_s: 2e-20,
+            aiding: AidingParams::default(),
         }
     }
 }
@@ -239,7 +243,7 @@ impl Default for InsParams {
 /// Where each block of the error state sits: position 0–2, velocity 3–5, attitude 6–8, gyro
 /// bias 9–11, accelerometer bias 12–14, then the enabled optional blocks in the order gyro
 /// scale factor, accelerometer scale factor, lever arm, mounting, GNSS position error,
-/// receiver clock.
+/// receiver clock, aiding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct StateLayout {
     /// Total dimension.
@@ -256,6 +260,8 @@ pub struct StateLayout {
     pub gnss_error: Option<usize>,
     /// First index of the receiver-clock block (bias, drift, inter-system bias).
     pub clock: Option<usize>,
+    /// First index of the aiding block ([`super::aiding`], 6 states).
+    pub aiding: Option<usize>,
 }
 
 /// Index of the position error δr (NED, m: true − estimate).
@@ -285,6 +291,8 @@ impl StateLayout {
         let mounting = take(p.estimate_mounting);
         let gnss_error = take(p.gnss_error_corr_time_s > 0.0);
         let clock = take(p.estimate_receiver_clock);
+        let aiding = p.aiding.estimate_states.then_some(n);
+        n += aiding.map_or(0, |_| AIDING_STATES);
         Self {
             n,
             gyro_scale,
@@ -293,6 +301,7 @@ impl StateLayout {
             mounting,
             gnss_error,
             clock,
+            aiding,
         }
     }
 }
@@ -317,9 +326,10 @@ pub(crate) struct SiParams {
     pub initial_yaw_sigma_rad: f64,
     pub gate_nis: [f64; 3],
     pub downweight_nis: [f64; 3],
+    pub aiding: AidingSi,
 }
 
-fn check(
+pub(super) fn check(
     name: &'static str,
     value: f64,
     ok: bool,
@@ -464,6 +474,7 @@ impl InsParams {
             initial_yaw_sigma_rad: self.initial_yaw_sigma_deg * DEG,
             gate_nis: quantiles(self.gate_probability),
             downweight_nis: quantiles(self.downweight_probability),
+            aiding: self.aiding.si_units()?,
         })
     }
 }

@@ -1,6 +1,7 @@
 //! The nominal (total) state of the error-state filter and the injection ⊕ of an error state.
 
 use super::measurement::pseudorange::ReceiverClock;
+use super::aiding::{AidingStates, AIDING_STATES};
 use super::params::{StateLayout, ATT, BA, BG, POS, VEL};
 use crate::earth::{Lla, Radii};
 use crate::math::cos;
@@ -32,6 +33,8 @@ pub struct NominalState {
     pub mounting_rad: Vector3<f64>,
     /// Receiver clock (tight coupling).
     pub clock: ReceiverClock,
+    /// Odometer, airspeed and DVL scale factors, wind, barometer bias.
+    pub aiding: AidingStates,
     /// Which error-state blocks exist (needed by [`NominalState::inject`]).
     pub layout: StateLayout,
 }
@@ -73,6 +76,7 @@ impl NominalState {
             lever_arm_b_m: Vector3::zeros(),
             mounting_rad: Vector3::zeros(),
             clock: ReceiverClock::default(),
+            aiding: AidingStates::default(),
             layout,
         }
     }
@@ -114,6 +118,9 @@ impl NominalState {
         }
         if let Some(i) = l.clock.filter(|i| i + 3 <= N) {
             s.clock.correct(&dx.as_slice()[i..i + 3]);
+        }
+        if let Some(i) = l.aiding.filter(|i| i + AIDING_STATES <= N) {
+            s.aiding.add(&dx.as_slice()[i..i + AIDING_STATES]);
         }
         s
     }
