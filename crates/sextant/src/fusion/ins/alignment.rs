@@ -1,7 +1,8 @@
 //! Self-alignment (primer sections 1.7.3 and 2.5): coarse leveling from the averaged
 //! specific force, then heading from (in this order of preference) a dual-antenna heading,
 //! the magnetometer with the WMM declination at the GNSS position, or, moving, the GNSS
-//! velocity course.
+//! velocity course; when configured, gyrocompassing from the Earth rate comes first
+//! ([`super::gyrocompass`]).
 
 use super::measurement::direction_of;
 use crate::attitude::Euler321;
@@ -19,6 +20,8 @@ pub enum HeadingSource {
     Magnetometer,
     /// The GNSS velocity course (in-motion alignment).
     Course,
+    /// Gyrocompassing: the Earth rate seen by the gyros at rest.
+    Gyrocompass,
     /// Velocity matching of the sensor frame with the course (in-motion alignment without a
     /// mounting, [`super::InsParams::auto_mounting`]).
     VelocityMatching,
@@ -79,6 +82,8 @@ pub(crate) fn yaw_for_azimuth(roll: f64, pitch: f64, b: &Vector3<f64>, azimuth_r
 pub(crate) struct AlignSums {
     pub static_time_s: f64,
     pub sum_f_b: Vector3<f64>,
+    /// Sum of the body rates of the static samples (for gyrocompassing).
+    pub sum_omega_b: Vector3<f64>,
     pub n: f64,
     pub sum_mag_b: Vector3<f64>,
     pub n_mag: f64,
@@ -95,6 +100,7 @@ impl AlignSums {
         Self {
             static_time_s: 0.0,
             sum_f_b: Vector3::zeros(),
+            sum_omega_b: Vector3::zeros(),
             n: 0.0,
             sum_mag_b: Vector3::zeros(),
             n_mag: 0.0,
@@ -129,6 +135,10 @@ impl AlignSums {
             .filter(|e| newest.0 - e.0 >= min_span_s)
             .max_by(|a, b| a.0.total_cmp(&b.0))?;
         Some((newest.1 - old.1) / (newest.0 - old.0))
+    }
+
+    pub fn mean_omega_b(&self) -> Option<Vector3<f64>> {
+        (self.n > 0.0).then(|| self.sum_omega_b / self.n)
     }
 
     pub fn mean_mag_b(&self) -> Option<Vector3<f64>> {

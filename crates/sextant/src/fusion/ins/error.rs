@@ -39,6 +39,16 @@ pub enum InsFilterError {
         /// The offending value.
         value: f64,
     },
+    /// Gyrocompassing was asked for, but its predicted heading σ is beyond the limit.
+    #[error("gyrocompassing refused: predicted heading 1-σ {sigma_deg:.2}° at latitude {lat_deg:.2}° exceeds gyrocompass_max_sigma_deg = {limit_deg}° (gyros too poor or latitude too high; align the heading another way)")]
+    GyrocompassRefused {
+        /// The predicted 1-σ, °.
+        sigma_deg: f64,
+        /// The limit, °.
+        limit_deg: f64,
+        /// The latitude, °.
+        lat_deg: f64,
+    },
     /// The mechanization rejected the sample or the propagated state.
     #[error("mechanization: {0}")]
     Mechanization(#[from] InsError),

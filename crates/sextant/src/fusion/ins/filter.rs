@@ -343,6 +343,7 @@ impl<const N: usize> GnssIns<N> {
                 self.sensor_align.imu(&dth, &dv);
             }
             self.align.sum_f_b += f_b;
+            self.align.sum_omega_b += omega_b;
             self.align.n += 1.0;
             self.align.static_time_s += dt;
             if let Some(w) = window {
@@ -360,7 +361,7 @@ impl<const N: usize> GnssIns<N> {
             self.t_s = Some(t_s);
             self.last_dt_s = dt;
             self.last_omega_b = omega_b;
-            if self.try_align(t_s) {
+            if self.try_align(t_s)? {
                 status.aligned = true;
                 status.just_aligned = true;
             }
@@ -539,22 +540,31 @@ impl<const N: usize> GnssIns<N> {
     }
 
     /// Tries to complete the alignment at `t_s`; true if it did.
-    fn try_align(&mut self, t_s: f64) -> bool {
+    ///
+    /// # Errors
+    /// [`InsFilterError::GyrocompassRefused`] when gyrocompassing is configured and cannot
+    /// reach `gyrocompass_max_sigma_deg`.
+    fn try_align(&mut self, t_s: f64) -> Result<bool, InsFilterError> {
         let Some(fix) = self.align_fix else {
-            return false;
+            return Ok(false);
         };
         let Ok(lla) = Lla::new(fix.lat_rad, fix.lon_rad, fix.alt_m) else {
-            return false;
+            return Ok(false);
         };
         let static_ready = self.align.static_time_s >= self.params.align_static_time_s
             && !self.params.auto_mounting;
         let tilt_sigma = (self.si.accel_bias_init_m_s2 / 9.8).max(0.05 * PI / 180.0);
         if static_ready {
-            let Some(f) = self.align.mean_f_b() else {
-                return false;
+            let (Some(f), Some(w)) = (self.align.mean_f_b(), self.align.mean_omega_b()) else {
+                return Ok(false);
             };
             let (roll, pitch) = level(&f);
-            let heading = if let Some(h) = self.align_heading {
+            let heading = if self.params.gyrocompass {
+                let (lat, time) = (lla.lat_rad(), self.align.static_time_s);
+                let (yaw, sy) =
+                    super::gyrocompass::align(&self.params, roll, pitch, &w, lat, time)?;
+                Some((yaw, sy, HeadingSource::Gyrocompass))
+            } else if let Some(h) = self.align_heading {
                 Some((
                     yaw_for_azimuth(roll, pitch, &h.baseline_b_m, h.heading_rad),
                     h.sigma_heading_rad,
@@ -597,25 +607,25 @@ impl<const N: usize> GnssIns<N> {
                 );
                 let noise = self.si.vrw_m_s_per_sqrt_s / sqrt(self.align.static_time_s) / 9.8;
                 self.correlate_leveling(noise.max(1e-5));
-                return true;
+                return Ok(true);
             }
         }
         // In-motion alignment from the GNSS course.
         let Some((v, sigma_v)) = self.align_v else {
-            return false;
+            return Ok(false);
         };
         let speed_h = hypot(v.x, v.y);
         if speed_h < self.params.align_min_speed_m_s || t_s - fix.t_s > 0.5 {
-            return false;
+            return Ok(false);
         }
         // The course's own 1-σ from the velocity's (σ_v / speed) bounds the heading's; a speed
         // under 5 σ_v may be noise (a Rayleigh tail of e^−12.5 per epoch at rest).
         if sigma_v * 5.0 > speed_h {
-            return false;
+            return Ok(false);
         }
         let course_sigma = self.si.align_course_sigma_rad.max(sigma_v / speed_h);
         if self.params.auto_mounting {
-            return self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma);
+            return Ok(self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma));
         }
         // Tilt from the last window's mean specific force against the GNSS acceleration
         // minus gravity; without them, the flight-path angle and no roll.
@@ -665,7 +675,7 @@ impl<const N: usize> GnssIns<N> {
             ]),
             HeadingSource::Course,
         );
-        true
+        Ok(true)
     }
 
     /// Feeds a fix to the alignment: its velocity (from the receiver, else from successive
@@ -954,7 +964,8 @@ impl<const N: usize> GnssIns<N> {
             self.align_fix = Some(*m);
             self.align_observe(m, t_valid);
             if let Some(t) = self.t_s {
-                self.try_align(t);
+                // A gyrocompass refusal comes back from the next IMU sample.
+                let _ = self.try_align(t);
             }
             return MeasurementOutcome::all(
                 MeasurementKind::Gnss,

@@ -10,6 +10,7 @@
 //! * [`InsParams`]: every tunable, datasheet units in the field names.
 //! * [`MeasurementOutcome`]: what became of each measurement (accepted, down-weighted,
 //!   rejected, with its NIS).
+//! * [`SpoofingMonitor`]: CUSUM of the GNSS innovations and position jumps (spoofing).
 //! * [`NominalState`] and its ⊕ ([`NominalState::inject`]); smoother nodes
 //!   ([`crate::estimate::RtsNode`]).
 //!
@@ -20,7 +21,9 @@ mod coarse;
 mod error;
 mod filter;
 mod gating;
+mod gyrocompass;
 mod history;
+mod integrity;
 pub mod measurement;
 mod params;
 mod process;
@@ -31,6 +34,8 @@ pub use coarse::Mounting;
 pub use error::InsFilterError;
 pub use filter::{GnssIns, ImuStatus, Solution, SolutionFlags, GNSS_OUTAGE_S};
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
+pub use gyrocompass::{gyrocompass_sigma_rad, gyrocompass_yaw_rad};
+pub use integrity::{IntegrityEvent, SpoofingMonitor, SpoofingParams};
 pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
 pub use params::{InsParams, MagnetometerUse, StateLayout, ATT, BA, BG, POS, VEL};

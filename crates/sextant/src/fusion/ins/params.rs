@@ -157,6 +157,12 @@ pub struct InsParams {
     pub initial_tilt_sigma_deg: f64,
     /// 1-σ of the yaw in the initial state, ° (default 2).
     pub initial_yaw_sigma_deg: f64,
+    /// Static alignment of the yaw from the Earth rate (gyrocompassing) before any other
+    /// heading source (default false).
+    pub gyrocompass: bool,
+    /// Largest predicted gyrocompass heading 1-σ accepted, ° (default 10); beyond it the
+    /// alignment is refused.
+    pub gyrocompass_max_sigma_deg: f64,
 }
 
 impl Default for InsParams {
@@ -214,6 +220,8 @@ impl Default for InsParams {
             initial_vel_sigma_m_s: 0.1,
             initial_tilt_sigma_deg: 2.0,
             initial_yaw_sigma_deg: 2.0,
+            gyrocompass: false,
+            gyrocompass_max_sigma_deg: 10.0,
         }
     }
 }
@@ -347,6 +355,7 @@ impl InsParams {
             ("initial_vel_sigma_m_s", self.initial_vel_sigma_m_s),
             ("initial_tilt_sigma_deg", self.initial_tilt_sigma_deg),
             ("initial_yaw_sigma_deg", self.initial_yaw_sigma_deg),
+            ("gyrocompass_max_sigma_deg", self.gyrocompass_max_sigma_deg),
         ] {
             check(name, v, v > 0.0, pos)?;
         }

@@ -1,0 +1,158 @@
+//! GNSS spoofing detection against the INS (primer sections 5.1–5.2): a spoofer leads the
+//! receiver off the truth smoothly enough to pass a per-epoch χ² gate, but the IMU did not
+//! feel the acceleration the false track implies, so the innovations of the INS prediction
+//! against GNSS stay biased for as long as the pull-off lasts.
+//!
+//! * A one-sided CUSUM (Page, "Continuous inspection schemes", Biometrika 41, 1954) of the
+//!   normalized innovations squared of each fix (position and velocity parts together, `d`
+//!   degrees of freedom): `g_k = max(0, g_{k−1} + min(NIS_k, c·d) − (1 + κ)·d)`. The expected
+//!   NIS of a consistent filter is `d`; `κ` is the slack per degree of freedom and the cap `c`
+//!   keeps one multipath outlier from raising the alarm alone. Spoofing is suspected while
+//!   `g` is above `h`, and cleared when it has fallen back to zero.
+//! * Position jumps between consecutive fixes: the change of position minus the distance the
+//!   fixes' own mean velocity explains, horizontally, beyond `position_jump_m`.
+
+use super::gating::MeasurementOutcome;
+use crate::earth::{Lla, Radii};
+use crate::math::{cos, hypot};
+use nalgebra::Vector3;
+
+/// The detector's tunables.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpoofingParams {
+    /// Slack κ per degree of freedom above the expected NIS (default 1).
+    pub cusum_slack_per_dof: f64,
+    /// Alarm threshold h of the CUSUM statistic (default 100).
+    pub cusum_threshold: f64,
+    /// Cap c of one fix's NIS per degree of freedom (default 20).
+    pub nis_cap_per_dof: f64,
+    /// Horizontal jump between consecutive fixes beyond their velocities, m (default 30).
+    pub position_jump_m: f64,
+}
+
+impl Default for SpoofingParams {
+    fn default() -> Self {
+        Self {
+            cusum_slack_per_dof: 1.0,
+            cusum_threshold: 100.0,
+            nis_cap_per_dof: 20.0,
+            position_jump_m: 30.0,
+        }
+    }
+}
+
+/// A change of the integrity state.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntegrityEvent {
+    /// The CUSUM crossed its threshold (value: the statistic).
+    SpoofingSuspected {
+        /// The CUSUM statistic, dimensionless.
+        statistic: f64,
+    },
+    /// The CUSUM came back to zero.
+    SpoofingCleared,
+    /// A fix jumped from the previous one.
+    PositionJump {
+        /// The horizontal jump beyond the velocities, m.
+        jump_m: f64,
+    },
+}
+
+/// The spoofing detector: feed it every GNSS fix's outcome and position in time order.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpoofingMonitor {
+    params: SpoofingParams,
+    statistic: f64,
+    suspected: bool,
+    /// The previous fix: time, NED offset from `origin`, velocity.
+    last_fix: Option<(f64, Vector3<f64>, Option<Vector3<f64>>)>,
+    /// Latitude, longitude, and the metres per radian north and east at the first fix.
+    origin: Option<(f64, f64, f64, f64)>,
+}
+
+impl SpoofingMonitor {
+    /// A detector with `params`; not suspecting.
+    pub fn new(params: SpoofingParams) -> Self {
+        Self {
+            params,
+            statistic: 0.0,
+            suspected: false,
+            last_fix: None,
+            origin: None,
+        }
+    }
+
+    /// Whether spoofing is suspected now.
+    pub fn suspected(&self) -> bool {
+        self.suspected
+    }
+
+    /// The CUSUM statistic.
+    pub fn statistic(&self) -> f64 {
+        self.statistic
+    }
+
+    /// One fix's innovation test `o` (the parts whose NIS was computed count, whatever
+    /// became of them): the CUSUM step, and the event if the state changed.
+    pub fn innovation(&mut self, o: &MeasurementOutcome) -> Option<IntegrityEvent> {
+        let (mut nis, mut dof) = (0.0, 0.0);
+        for part in core::iter::once(&o.main).chain(o.second.as_ref()) {
+            if part.nis.is_finite() {
+                let d = f64::from(part.dof);
+                nis += part.nis.min(self.params.nis_cap_per_dof * d);
+                dof += d;
+            }
+        }
+        if dof == 0.0 {
+            return None;
+        }
+        let p = &self.params;
+        self.statistic = (self.statistic + nis - (1.0 + p.cusum_slack_per_dof) * dof).max(0.0);
+        if !self.suspected && self.statistic > p.cusum_threshold {
+            self.suspected = true;
+            return Some(IntegrityEvent::SpoofingSuspected {
+                statistic: self.statistic,
+            });
+        }
+        if self.suspected && self.statistic == 0.0 {
+            self.suspected = false;
+            return Some(IntegrityEvent::SpoofingCleared);
+        }
+        None
+    }
+
+    /// One fix's position and velocity (NED, m/s) at `t_s`: a
+    /// [`IntegrityEvent::PositionJump`] when it jumped from the previous one.
+    pub fn position(
+        &mut self,
+        t_s: f64,
+        lla: &Lla,
+        v_ned_m_s: Option<Vector3<f64>>,
+    ) -> Option<IntegrityEvent> {
+        let (lat0, lon0, m_n, m_e) = *self.origin.get_or_insert_with(|| {
+            let r = Radii::at(lla);
+            (
+                lla.lat_rad(),
+                lla.lon_rad(),
+                r.meridian_m,
+                r.transverse_m * cos(lla.lat_rad()),
+            )
+        });
+        let p = Vector3::new(
+            (lla.lat_rad() - lat0) * m_n,
+            (lla.lon_rad() - lon0) * m_e,
+            -lla.alt_m(),
+        );
+        let previous = self.last_fix.replace((t_s, p, v_ned_m_s));
+        let (t0, p0, v0) = previous?;
+        let dt = t_s - t0;
+        let expected = match (v0, v_ned_m_s) {
+            (Some(a), Some(b)) => (a + b) * (0.5 * dt),
+            _ => return None,
+        };
+        let d = p - p0 - expected;
+        let jump_m = hypot(d.x, d.y);
+        (dt > 0.0 && jump_m > self.params.position_jump_m)
+            .then_some(IntegrityEvent::PositionJump { jump_m })
+    }
+}
