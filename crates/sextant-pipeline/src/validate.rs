@@ -322,6 +322,11 @@ pub fn ins_param_ranges(p: &InsParams) -> Vec<(&'static str, Range, f64)> {
             SIGMA_ANGLE_DEG,
             p.initial_yaw_sigma_deg,
         ),
+        (
+            "gyrocompass_max_sigma_deg",
+            SIGMA_ANGLE_DEG,
+            p.gyrocompass_max_sigma_deg,
+        ),
     ]
 }
 

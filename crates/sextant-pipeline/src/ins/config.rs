@@ -38,6 +38,36 @@ pub enum SmootherStore {
     File,
 }
 
+/// What a run does with GNSS while spoofing is suspected
+/// ([`sextant::fusion::ins::SpoofingMonitor`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SpoofingPolicy {
+    /// Flag the rows (`gnss_spoofing_suspected`) and keep using GNSS.
+    #[default]
+    Flag,
+    /// Flag the rows and hand the filter no GNSS until the suspicion clears (the fixes are
+    /// still tested against the INS prediction, without updating it).
+    Exclude,
+}
+
+impl std::str::FromStr for SpoofingPolicy {
+    type Err = anyhow::Error;
+
+    fn from_str(s: &str) -> anyhow::Result<Self> {
+        match s {
+            "flag" => Ok(Self::Flag),
+            "exclude" => Ok(Self::Exclude),
+            other => anyhow::bail!("spoofing policy \"{other}\": expected flag or exclude"),
+        }
+    }
+}
+
+/// Static time of a gyrocompass alignment unless `align_static_time_s` is configured, s: the
+/// Earth rate's averaging time (5 minutes: 0.19° of heading σ for a navigation-grade IMU at
+/// 45°, primer section 1.4.2).
+pub const GYROCOMPASS_STATIC_TIME_S: f64 = 300.0;
+
 /// The run's own settings (not filter parameters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
@@ -57,11 +87,13 @@ pub struct Settings {
     pub smoother_store: SmootherStore,
     /// Dual-antenna baseline (primary → secondary antenna) in the body frame, m.
     pub heading_baseline_b_m: nalgebra::Vector3<f64>,
+    /// What to do with GNSS while spoofing is suspected.
+    pub spoofing_policy: SpoofingPolicy,
 }
 
 impl Default for Settings {
     /// The IMU as output point, σ from the source, GNSS velocity and float fixes used, nodes
-    /// in memory, the heading baseline along the body x axis (1 m).
+    /// in memory, the heading baseline along the body x axis (1 m), spoofing flagged only.
     fn default() -> Self {
         Self {
             output_point: OutputPoint::Imu,
@@ -72,6 +104,7 @@ impl Default for Settings {
             use_float_fixes: true,
             smoother_store: SmootherStore::Memory,
             heading_baseline_b_m: nalgebra::Vector3::x(),
+            spoofing_policy: SpoofingPolicy::Flag,
         }
     }
 }
@@ -101,6 +134,10 @@ pub struct Overrides {
     pub datasheet: Datasheet,
     /// GNSS antenna lever arm, body frame, m (overrides `gnss_lever_arm_b_m`).
     pub lever_arm_b_m: Option<[f64; 3]>,
+    /// Align the heading by gyrocompassing (sets `gyrocompass`).
+    pub gyrocompass: bool,
+    /// What to do with GNSS while spoofing is suspected (overrides `spoofing_policy`).
+    pub spoofing_policy: Option<SpoofingPolicy>,
 }
 
 /// An initial state given in the configuration (degrees, metres, m/s).
@@ -183,6 +220,8 @@ overlay! {
         initial_vel_sigma_m_s: f64,
         initial_tilt_sigma_deg: f64,
         initial_yaw_sigma_deg: f64,
+        gyrocompass: bool,
+        gyrocompass_max_sigma_deg: f64,
     }
     extra {
         magnetometer: String,
@@ -197,6 +236,7 @@ overlay! {
         use_float_fixes: bool,
         smoother_store: SmootherStore,
         heading_baseline_b_m: [f64; 3],
+        spoofing_policy: SpoofingPolicy,
         profile: String,
         imu_grade: String,
         auto_mounting: bool,
@@ -320,6 +360,10 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     if let Some(l) = o.lever_arm_b_m {
         params.gnss_lever_arm_b_m = nalgebra::Vector3::from(l);
     }
+    params.gyrocompass |= o.gyrocompass;
+    if params.gyrocompass && file.align_static_time_s.is_none() {
+        params.align_static_time_s = GYROCOMPASS_STATIC_TIME_S;
+    }
     if let Some(m) = &file.magnetometer {
         params.magnetometer = match m.as_str() {
             "off" => MagnetometerUse::Off,
@@ -398,6 +442,10 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
         heading_baseline_b_m: file
             .heading_baseline_b_m
             .map_or(defaults.heading_baseline_b_m, nalgebra::Vector3::from),
+        spoofing_policy: o
+            .spoofing_policy
+            .or(file.spoofing_policy)
+            .unwrap_or(defaults.spoofing_policy),
     };
     Ok(Config {
         params,

@@ -6,19 +6,24 @@
 //! (primer section 2.10.2). Magnetometer samples ride with the IMU samples. One output row per
 //! IMU sample (or at the job's output rate).
 //!
+//! Every fix also goes to the spoofing detector (the CUSUM of its innovations against the INS
+//! prediction, and position jumps); with [`SpoofingPolicy::Exclude`] a fix that arrives while
+//! spoofing is suspected is tested on a copy of the filter and not applied.
+//!
 //! When smoothing, the pass also records every sample's nominal state and the filter's smoother
 //! nodes for the `smoother` module's passes.
 
 use anyhow::{bail, Context};
 use nalgebra::Vector3;
-use sextant::earth::Radii;
+use sextant::earth::{Lla, Radii};
 use sextant::fusion::ins::{
-    GnssIns, HeadingMeasurement, InsParams, MagnetometerUse, MeasurementOutcome, Solution,
+    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, MagnetometerUse,
+    MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
 };
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
 
-use super::config::Settings;
+use super::config::{Settings, SpoofingPolicy};
 use super::errors::TrajectoryErrors;
 use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
 use super::run::{gnss_measurement, ChiSquareGates, Event, EventKind, GnssUpdate, Job, Report};
@@ -77,6 +82,8 @@ struct Forward<'a, const N: usize> {
     max_consecutive_rejections: u32,
     /// When the last GNSS position was used, s.
     last_pos_used_s: f64,
+    /// The spoofing detector.
+    spoofing: SpoofingMonitor,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -146,6 +153,7 @@ pub(super) fn run<const N: usize>(
         pos_rejections: 0,
         max_consecutive_rejections: params.max_consecutive_rejections,
         last_pos_used_s: f64::NAN,
+        spoofing: SpoofingMonitor::new(SpoofingParams::default()),
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -242,14 +250,10 @@ impl<const N: usize> Forward<'_, N> {
                 && !matches!(g.quality, GnssQuality::Fixed | GnssQuality::Unknown)
             {
                 counts.skipped += 1;
-            } else {
-                let before = self.ekf.solution();
-                let o = self.ekf.gnss(&gnss_measurement(
-                    &g,
-                    g.t_s + latency,
-                    &self.implied_sigmas,
-                    self.settings,
-                ));
+            } else if let Some((before, o)) = self.integrity_checked(
+                t_s,
+                &gnss_measurement(&g, g.t_s + latency, &self.implied_sigmas, self.settings),
+            ) {
                 self.report
                     .gnss_position
                     .count(o.main.verdict, &mut self.pending.gnss_pos);
@@ -277,6 +281,57 @@ impl<const N: usize> Forward<'_, N> {
             self.next_gnss = self.next_gnss_record()?;
         }
         Ok(())
+    }
+
+    /// Fix `m`, delivered at `t_s`, through the spoofing detector: handed to the filter (the
+    /// solution before it and the outcome), or, excluded while spoofing is suspected, tested
+    /// on a copy of the filter only (`None`).
+    fn integrity_checked(
+        &mut self,
+        t_s: f64,
+        m: &GnssMeasurement,
+    ) -> Option<(Solution, MeasurementOutcome)> {
+        let jump = Lla::new(m.lat_rad, m.lon_rad, m.alt_m)
+            .ok()
+            .and_then(|lla| {
+                let sigma_h_m = m.sigma_ned_m.x.max(m.sigma_ned_m.y);
+                self.spoofing.position(m.t_s, &lla, m.v_ned_m_s, sigma_h_m)
+            });
+        self.integrity_event(t_s, jump);
+        let exclude =
+            self.settings.spoofing_policy == SpoofingPolicy::Exclude && self.spoofing.suspected();
+        let before = self.ekf.solution();
+        let o = if exclude {
+            self.ekf.clone().gnss(m)
+        } else {
+            self.ekf.gnss(m)
+        };
+        let change = self.spoofing.innovation(&o);
+        self.report.spoofing_armed_fixes += u64::from(self.spoofing.armed());
+        self.integrity_event(t_s, change);
+        if exclude {
+            self.report.spoofing_excluded += 1;
+            return None;
+        }
+        Some((before, o))
+    }
+
+    /// Records an integrity event at `t_s`.
+    fn integrity_event(&mut self, t_s: f64, e: Option<IntegrityEvent>) {
+        let (kind, value) = match e {
+            None => return,
+            Some(IntegrityEvent::SpoofingSuspected { statistic }) => {
+                (EventKind::SpoofingSuspected, statistic)
+            }
+            Some(IntegrityEvent::SpoofingCleared) => (EventKind::SpoofingCleared, f64::NAN),
+            Some(IntegrityEvent::PositionJump { jump_m }) => (EventKind::GnssPositionJump, jump_m),
+        };
+        self.report.events.push(Event {
+            t_s,
+            kind,
+            value,
+            sigmas: f64::NAN,
+        });
     }
 
     /// The events of one GNSS fix applied at `t_s` (`before`: the solution before it): a
@@ -372,6 +427,7 @@ impl<const N: usize> Forward<'_, N> {
         flags.gnss_outage = sol.flags.gnss_outage;
         flags.is_static = sol.flags.static_detected;
         flags.heading_observable = sol.flags.heading_observable;
+        flags.gnss_spoofing_suspected = self.spoofing.suspected();
         if let Some(r) = self.recorder.as_mut() {
             r.take_nodes(&mut self.ekf)?;
             r.push_sample(t_s, sol.state, flags)?;

@@ -59,7 +59,9 @@ pub mod sources;
 pub mod track;
 pub mod truth;
 
-pub use config::{Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore};
+pub use config::{
+    Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore, SpoofingPolicy,
+};
 pub use datasheet::Datasheet;
 pub use errors::{ErrorTable, Pose, TrajectoryErrors};
 pub use profile::Profile;

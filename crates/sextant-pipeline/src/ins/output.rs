@@ -5,7 +5,9 @@
 //! the estimated gyroscope (°/h) and accelerometer (mg) biases with their 1-σ; flags (0/1):
 //! `aligned`, `gnss_used` and `gnss_rejected` (a GNSS fix accepted / rejected since the
 //! previous row), `gnss_outage`, `zupt` (a zero-velocity update since the previous row),
-//! `static`, `heading_observable`. Rows before the alignment completes carry NaN (empty)
+//! `static`, `heading_observable`, the per-part GNSS verdicts, and last
+//! `gnss_spoofing_suspected` (the spoofing detector's CUSUM is above its threshold at the row,
+//! [`sextant::fusion::ins::SpoofingMonitor`]). Rows before the alignment completes carry NaN (empty)
 //! navigation fields and `aligned` = 0, so that there is one row per output epoch.
 //!
 //! Position is that of `output_point` (the IMU, or the GNSS antenna); velocity is the IMU's
@@ -27,7 +29,7 @@ use crate::atomic::OutputFile;
 use super::config::OutputPoint;
 
 /// Output column names, in order.
-pub const COLUMNS: [&str; 44] = [
+pub const COLUMNS: [&str; 45] = [
     "t_s",
     "lat_deg",
     "lon_deg",
@@ -72,15 +74,16 @@ pub const COLUMNS: [&str; 44] = [
     "gnss_vel_used",
     "gnss_vel_downweighted",
     "gnss_vel_rejected",
+    "gnss_spoofing_suspected",
 ];
 
 /// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-8° (about 1 mm), height to
 /// 1 mm, velocity to 1 mm/s, angles to 1e-4° (0.4″); σ to the same resolution, biases to
 /// 0.001 °/h and 1 µg. Enough for any navigation-grade solution, and each digit fewer is
 /// formatting time saved (the CSV is the largest cost of a run).
-const DECIMALS: [usize; 44] = [
+const DECIMALS: [usize; 45] = [
     4, 8, 8, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
 ];
 
 const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
@@ -107,6 +110,8 @@ pub struct RowFlags {
     pub gnss_pos: PartFlags,
     /// What became of the GNSS velocities since the previous row.
     pub gnss_vel: PartFlags,
+    /// The spoofing detector suspects the GNSS at this row.
+    pub gnss_spoofing_suspected: bool,
 }
 
 /// What became of one part of the GNSS fixes (position or velocity) since the previous row;
@@ -122,8 +127,8 @@ pub struct PartFlags {
 }
 
 impl RowFlags {
-    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_vel_rejected`).
-    pub(super) fn columns(self) -> [bool; 13] {
+    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_spoofing_suspected`).
+    pub(super) fn columns(self) -> [bool; 14] {
         let (p, v) = (self.gnss_pos, self.gnss_vel);
         [
             self.aligned,
@@ -139,6 +144,7 @@ impl RowFlags {
             v.used,
             v.down_weighted,
             v.rejected,
+            self.gnss_spoofing_suspected,
         ]
     }
 }
@@ -258,8 +264,8 @@ struct NavFields {
 
 impl NavSample {
     /// The row in [`COLUMNS`] order and units.
-    fn columns(&self) -> [f64; 44] {
-        let mut r = [f64::NAN; 44];
+    fn columns(&self) -> [f64; 45] {
+        let mut r = [f64::NAN; 45];
         r[0] = self.t_s;
         if let Some(n) = &self.nav {
             let e = Euler321::from_quat(&n.q_nb);

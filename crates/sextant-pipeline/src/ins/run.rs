@@ -204,7 +204,8 @@ pub struct Event {
     /// What happened.
     pub kind: EventKind,
     /// Its size: the position correction, m, for a correction; the rejected fixes before a
-    /// forced update; the outage length, s, for an outage end.
+    /// forced update; the outage length, s, for an outage end; the CUSUM statistic when
+    /// spoofing becomes suspected; the jump, m, for a GNSS position jump.
     pub value: f64,
     /// The correction in units of the σ before it (NaN when not a correction).
     pub sigmas: f64,
@@ -224,6 +225,12 @@ pub enum EventKind {
     Correction,
     /// The first used GNSS fix after an outage (`gnss_outage` ended).
     OutageEnd,
+    /// The spoofing detector's CUSUM of the GNSS innovations crossed its threshold.
+    SpoofingSuspected,
+    /// The spoofing detector's CUSUM came back to zero.
+    SpoofingCleared,
+    /// A GNSS fix jumped from the previous one beyond what their velocities explain.
+    GnssPositionJump,
 }
 
 impl EventKind {
@@ -234,6 +241,9 @@ impl EventKind {
             Self::ForcedUpdate => "forced_update",
             Self::Correction => "correction",
             Self::OutageEnd => "outage_end",
+            Self::SpoofingSuspected => "spoofing_suspected",
+            Self::SpoofingCleared => "spoofing_cleared",
+            Self::GnssPositionJump => "gnss_position_jump",
         }
     }
 }
@@ -252,8 +262,15 @@ pub struct Report {
     pub gnss_position: PartCounts,
     /// What became of the GNSS velocities.
     pub gnss_velocity: PartCounts,
-    /// Resets, forced updates, corrections beyond 3 σ and outage ends, in time order.
+    /// Resets, forced updates, corrections beyond 3 σ, outage ends and the integrity events
+    /// (spoofing suspected and cleared, GNSS position jumps), in time order.
     pub events: Vec<Event>,
+    /// GNSS fixes not handed to the filter because spoofing was suspected
+    /// ([`crate::ins::SpoofingPolicy::Exclude`]).
+    pub spoofing_excluded: u64,
+    /// GNSS fixes tested while the spoofing detector was armed (its innovations consistent
+    /// enough for the CUSUM, [`sextant::fusion::ins::SpoofingMonitor::armed`]).
+    pub spoofing_armed_fixes: u64,
     /// What became of the dual-antenna headings (`dropped`, `skipped` unused).
     pub heading: Counts,
     /// Time alignment completed, s, and how heading was found.

@@ -66,6 +66,7 @@ fn flags_of(bits: u32) -> RowFlags {
             down_weighted: b(11),
             rejected: b(12),
         },
+        gnss_spoofing_suspected: b(13),
     }
 }
 

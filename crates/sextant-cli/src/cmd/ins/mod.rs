@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context};
 
 use super::plot::draw_figure;
-use sextant_pipeline::ins::{Datasheet, Job, Overrides, Source, Truth, Window};
+use sextant_pipeline::ins::{Datasheet, Job, Overrides, Source, SpoofingPolicy, Truth, Window};
 
 /// Arguments of `sextant ins`.
 #[derive(clap::Args, Debug, Clone)]
@@ -125,6 +125,15 @@ pub struct Args {
     /// `X,Y,Z` (e.g. `--lever-arm-m=0,-0.05,0`).
     #[arg(long, value_name = "X,Y,Z", value_parser = parse_lever_arm, allow_hyphen_values = true)]
     pub lever_arm_m: Option<[f64; 3]>,
+    /// Align the heading by gyrocompassing: the Earth rate seen at rest (navigation and
+    /// tactical grades; refused when the predicted heading σ exceeds
+    /// `gyrocompass_max_sigma_deg`). Static time `align_static_time_s`, else 300 s.
+    #[arg(long)]
+    pub gyrocompass: bool,
+    /// While spoofing is suspected (CUSUM of the GNSS innovations): `flag` the rows only, or
+    /// `exclude` GNSS from the filter until the suspicion clears [default: flag].
+    #[arg(long, value_name = "flag|exclude")]
+    pub spoofing_policy: Option<SpoofingPolicy>,
     /// Also write the run's self-contained HTML report (track, states with ±3σ, errors,
     /// NIS against the gate, biases, mounting, events) here.
     #[arg(long, value_name = "REPORT.html")]
@@ -155,6 +164,8 @@ impl Args {
                 accel_turn_on_bias: self.accel_turn_on_bias.clone(),
             },
             lever_arm_b_m: self.lever_arm_m,
+            gyrocompass: self.gyrocompass,
+            spoofing_policy: self.spoofing_policy,
         }
     }
 

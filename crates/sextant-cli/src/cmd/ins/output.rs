@@ -1,6 +1,17 @@
 //! What `sextant ins` prints: the run summary and the `--truth` error table (Markdown).
 
-use sextant_pipeline::ins::{ErrorTable, PartCounts, Report};
+use sextant_pipeline::ins::{ErrorTable, EventKind, PartCounts, Report};
+
+/// Integrity events (spoofing suspected and cleared, GNSS position jumps) the summary lists.
+const INTEGRITY_EVENTS_SHOWN: usize = 10;
+
+/// Whether `kind` is an integrity event.
+fn integrity(kind: EventKind) -> bool {
+    matches!(
+        kind,
+        EventKind::SpoofingSuspected | EventKind::SpoofingCleared | EventKind::GnssPositionJump
+    )
+}
 
 /// A few lines for the terminal: counts, alignment, run time.
 pub fn summary(report: &Report) -> String {
@@ -36,6 +47,28 @@ pub fn summary(report: &Report) -> String {
         s += &format!(
             "mounting (estimated): imu_mounting_rpy_deg = [{r:.2}, {p:.2}, {y:.2}]  1-σ [{sr:.2}, {sp:.2}, {sy:.2}] °; nearest axis arrangement [{ar:.0}, {ap:.0}, {ay:.0}], {:.2}° off\n",
             m.off_arrangement_deg,
+        );
+    }
+    let events: Vec<_> = report.events.iter().filter(|e| integrity(e.kind)).collect();
+    if g.read > 0 {
+        s += &format!(
+            "integrity: spoofing detector armed on {} fix(es); {} event(s), {} fix(es) excluded while spoofing was suspected\n",
+            report.spoofing_armed_fixes,
+            events.len(),
+            report.spoofing_excluded
+        );
+    }
+    for e in events.iter().take(INTEGRITY_EVENTS_SHOWN) {
+        s += &format!("  t = {:.3} s: {}", e.t_s, e.kind.name());
+        if e.value.is_finite() {
+            s += &format!(" ({:.1})", e.value);
+        }
+        s += "\n";
+    }
+    if events.len() > INTEGRITY_EVENTS_SHOWN {
+        s += &format!(
+            "  … {} more (--events FILE writes them all)\n",
+            events.len() - INTEGRITY_EVENTS_SHOWN
         );
     }
     s
@@ -81,6 +114,11 @@ pub fn json(report: &Report) -> serde_json::Value {
         "gnss_position": parts(&report.gnss_position),
         "gnss_velocity": parts(&report.gnss_velocity),
         "events": report.events.len(),
+        "integrity_events": report.events.iter().filter(|e| integrity(e.kind)).map(|e| serde_json::json!({
+            "t_s": e.t_s, "event": e.kind.name(), "value": e.value.is_finite().then_some(e.value),
+        })).collect::<Vec<_>>(),
+        "spoofing_excluded": report.spoofing_excluded,
+        "spoofing_armed_fixes": report.spoofing_armed_fixes,
         "aligned": report.aligned.as_ref().map(|(t, how)| serde_json::json!({"t_s": t, "method": how})),
         "mounting": report.mounting.map(|m| serde_json::json!({
             "imu_mounting_rpy_deg": m.rpy_deg,

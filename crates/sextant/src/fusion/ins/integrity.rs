@@ -7,10 +7,17 @@
 //!   normalized innovations squared of each fix (position and velocity parts together, `d`
 //!   degrees of freedom): `g_k = max(0, g_{k−1} + min(NIS_k, c·d) − (1 + κ)·d)`. The expected
 //!   NIS of a consistent filter is `d`; `κ` is the slack per degree of freedom and the cap `c`
-//!   keeps one multipath outlier from raising the alarm alone. Spoofing is suspected while
-//!   `g` is above `h`, and cleared when it has fallen back to zero.
-//! * Position jumps between consecutive fixes: the change of position minus the distance the
-//!   fixes' own mean velocity explains, horizontally, beyond `position_jump_m`.
+//!   keeps one multipath outlier from raising the alarm alone. Spoofing is suspected from
+//!   when `g` exceeds `h` until it has fallen back to zero.
+//! * The CUSUM is a test against χ²-distributed innovations: it is armed only while the
+//!   filter's innovations are that consistent, i.e. after `arm_fixes` fixes whose running mean
+//!   NIS per degree of freedom (exponential, over about `arm_fixes` fixes) is at most
+//!   `arm_nis_per_dof`. A filter whose noise model does not fit its data (NIS far above its
+//!   degrees of freedom fix after fix) cannot tell spoofing from its own misfit; the detector
+//!   then stays disarmed rather than raise false alarms.
+//! * Position jumps between consecutive fixes at most `jump_max_gap_s` apart: the change of
+//!   position minus the distance the fixes' own mean velocity explains, horizontally, beyond
+//!   `position_jump_m` and beyond `jump_sigmas` times the two fixes' combined horizontal σ.
 
 use super::gating::MeasurementOutcome;
 use crate::earth::{Lla, Radii};
@@ -26,8 +33,16 @@ pub struct SpoofingParams {
     pub cusum_threshold: f64,
     /// Cap c of one fix's NIS per degree of freedom (default 20).
     pub nis_cap_per_dof: f64,
+    /// Fixes before the CUSUM can arm (default 50).
+    pub arm_fixes: u32,
+    /// Largest running mean NIS per degree of freedom at which the CUSUM is armed (default 2).
+    pub arm_nis_per_dof: f64,
     /// Horizontal jump between consecutive fixes beyond their velocities, m (default 30).
     pub position_jump_m: f64,
+    /// Jump threshold in σ of the two fixes' horizontal position difference (default 6).
+    pub jump_sigmas: f64,
+    /// Largest time between two fixes compared for a jump, s (default 2).
+    pub jump_max_gap_s: f64,
 }
 
 impl Default for SpoofingParams {
@@ -36,7 +51,11 @@ impl Default for SpoofingParams {
             cusum_slack_per_dof: 1.0,
             cusum_threshold: 100.0,
             nis_cap_per_dof: 20.0,
+            arm_fixes: 50,
+            arm_nis_per_dof: 2.0,
             position_jump_m: 30.0,
+            jump_sigmas: 6.0,
+            jump_max_gap_s: 2.0,
         }
     }
 }
@@ -64,8 +83,12 @@ pub struct SpoofingMonitor {
     params: SpoofingParams,
     statistic: f64,
     suspected: bool,
-    /// The previous fix: time, NED offset from `origin`, velocity.
-    last_fix: Option<(f64, Vector3<f64>, Option<Vector3<f64>>)>,
+    /// Fixes with a computed NIS so far.
+    fixes: u32,
+    /// Running mean of the (capped) NIS per degree of freedom.
+    mean_nis_per_dof: f64,
+    /// The previous fix: time, NED offset from `origin`, velocity, horizontal σ.
+    last_fix: Option<(f64, Vector3<f64>, Option<Vector3<f64>>, f64)>,
     /// Latitude, longitude, and the metres per radian north and east at the first fix.
     origin: Option<(f64, f64, f64, f64)>,
 }
@@ -77,6 +100,8 @@ impl SpoofingMonitor {
             params,
             statistic: 0.0,
             suspected: false,
+            fixes: 0,
+            mean_nis_per_dof: 0.0,
             last_fix: None,
             origin: None,
         }
@@ -90,6 +115,11 @@ impl SpoofingMonitor {
     /// The CUSUM statistic.
     pub fn statistic(&self) -> f64 {
         self.statistic
+    }
+
+    /// Whether the CUSUM is armed (the innovations have been consistent enough).
+    pub fn armed(&self) -> bool {
+        self.fixes >= self.params.arm_fixes && self.mean_nis_per_dof <= self.params.arm_nis_per_dof
     }
 
     /// One fix's innovation test `o` (the parts whose NIS was computed count, whatever
@@ -106,7 +136,15 @@ impl SpoofingMonitor {
         if dof == 0.0 {
             return None;
         }
-        let p = &self.params;
+        let p = self.params;
+        let w = 1.0 / f64::from(p.arm_fixes.max(1));
+        self.mean_nis_per_dof +=
+            (nis / dof - self.mean_nis_per_dof) * w.max(1.0 / f64::from(self.fixes + 1));
+        self.fixes = self.fixes.saturating_add(1);
+        if !self.suspected && !self.armed() {
+            self.statistic = 0.0;
+            return None;
+        }
         self.statistic = (self.statistic + nis - (1.0 + p.cusum_slack_per_dof) * dof).max(0.0);
         if !self.suspected && self.statistic > p.cusum_threshold {
             self.suspected = true;
@@ -121,13 +159,14 @@ impl SpoofingMonitor {
         None
     }
 
-    /// One fix's position and velocity (NED, m/s) at `t_s`: a
+    /// One fix's position, velocity (NED, m/s) and horizontal 1-σ per axis (m) at `t_s`: a
     /// [`IntegrityEvent::PositionJump`] when it jumped from the previous one.
     pub fn position(
         &mut self,
         t_s: f64,
         lla: &Lla,
         v_ned_m_s: Option<Vector3<f64>>,
+        sigma_h_m: f64,
     ) -> Option<IntegrityEvent> {
         let (lat0, lon0, m_n, m_e) = *self.origin.get_or_insert_with(|| {
             let r = Radii::at(lla);
@@ -143,16 +182,22 @@ impl SpoofingMonitor {
             (lla.lon_rad() - lon0) * m_e,
             -lla.alt_m(),
         );
-        let previous = self.last_fix.replace((t_s, p, v_ned_m_s));
-        let (t0, p0, v0) = previous?;
+        let previous = self.last_fix.replace((t_s, p, v_ned_m_s, sigma_h_m));
+        let (t0, p0, v0, s0) = previous?;
         let dt = t_s - t0;
+        if !(dt > 0.0 && dt <= self.params.jump_max_gap_s) {
+            return None;
+        }
         let expected = match (v0, v_ned_m_s) {
             (Some(a), Some(b)) => (a + b) * (0.5 * dt),
             _ => return None,
         };
         let d = p - p0 - expected;
         let jump_m = hypot(d.x, d.y);
-        (dt > 0.0 && jump_m > self.params.position_jump_m)
-            .then_some(IntegrityEvent::PositionJump { jump_m })
+        let limit_m = self
+            .params
+            .position_jump_m
+            .max(self.params.jump_sigmas * hypot(s0, sigma_h_m));
+        (jump_m > limit_m).then_some(IntegrityEvent::PositionJump { jump_m })
     }
 }
