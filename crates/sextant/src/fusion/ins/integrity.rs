@@ -77,6 +77,17 @@ pub enum IntegrityEvent {
     },
 }
 
+/// A fix as the jump test keeps it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Fix {
+    t_s: f64,
+    /// Offset from the first fix, north, east, down, m.
+    p_ned_m: Vector3<f64>,
+    v_ned_m_s: Option<Vector3<f64>>,
+    /// Horizontal 1-σ per axis, m.
+    sigma_h_m: f64,
+}
+
 /// The spoofing detector: feed it every GNSS fix's outcome and position in time order.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpoofingMonitor {
@@ -87,8 +98,8 @@ pub struct SpoofingMonitor {
     fixes: u32,
     /// Running mean of the (capped) NIS per degree of freedom.
     mean_nis_per_dof: f64,
-    /// The previous fix: time, NED offset from `origin`, velocity, horizontal σ.
-    last_fix: Option<(f64, Vector3<f64>, Option<Vector3<f64>>, f64)>,
+    /// The previous fix.
+    last_fix: Option<Fix>,
     /// Latitude, longitude, and the metres per radian north and east at the first fix.
     origin: Option<(f64, f64, f64, f64)>,
 }
@@ -182,22 +193,89 @@ impl SpoofingMonitor {
             (lla.lon_rad() - lon0) * m_e,
             -lla.alt_m(),
         );
-        let previous = self.last_fix.replace((t_s, p, v_ned_m_s, sigma_h_m));
-        let (t0, p0, v0, s0) = previous?;
-        let dt = t_s - t0;
+        let previous = self.last_fix.replace(Fix {
+            t_s,
+            p_ned_m: p,
+            v_ned_m_s,
+            sigma_h_m,
+        })?;
+        let dt = t_s - previous.t_s;
         if !(dt > 0.0 && dt <= self.params.jump_max_gap_s) {
             return None;
         }
-        let expected = match (v0, v_ned_m_s) {
+        let expected = match (previous.v_ned_m_s, v_ned_m_s) {
             (Some(a), Some(b)) => (a + b) * (0.5 * dt),
             _ => return None,
         };
-        let d = p - p0 - expected;
+        let d = p - previous.p_ned_m - expected;
         let jump_m = hypot(d.x, d.y);
         let limit_m = self
             .params
             .position_jump_m
-            .max(self.params.jump_sigmas * hypot(s0, sigma_h_m));
+            .max(self.params.jump_sigmas * hypot(previous.sigma_h_m, sigma_h_m));
         (jump_m > limit_m).then_some(IntegrityEvent::PositionJump { jump_m })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::fusion::ins::gating::{MeasurementKind, PartOutcome, Verdict};
+
+    fn fix(nis_pos: f64, nis_vel: f64) -> MeasurementOutcome {
+        let part = |nis| PartOutcome {
+            verdict: Verdict::Accepted,
+            nis,
+            dof: 3,
+            r_scale: 1.0,
+        };
+        MeasurementOutcome {
+            kind: MeasurementKind::Gnss,
+            t_valid_s: 0.0,
+            main: part(nis_pos),
+            second: Some(part(nis_vel)),
+        }
+    }
+
+    #[test]
+    fn a_step_in_the_innovations_raises_the_alarm_and_its_end_clears_it() {
+        let mut m = SpoofingMonitor::new(SpoofingParams::default());
+        // Consistent innovations (NIS = its 6 degrees of freedom): armed after 50, no alarm.
+        for _ in 0..200 {
+            assert_eq!(m.innovation(&fix(3.0, 3.0)), None);
+        }
+        assert!(m.armed() && !m.suspected());
+        // A velocity innovation of NIS 30: 24 over the slack per fix, over 100 at the fifth.
+        let first = (1..=10)
+            .find(|_| m.innovation(&fix(3.0, 30.0)).is_some())
+            .unwrap();
+        assert_eq!(first, 5);
+        assert!(m.suspected());
+        let cleared = (1..=50).find(|_| m.innovation(&fix(1.0, 1.0)).is_some());
+        assert!(cleared.is_some() && !m.suspected());
+    }
+
+    #[test]
+    fn a_misfit_filter_leaves_the_detector_disarmed() {
+        let mut m = SpoofingMonitor::new(SpoofingParams::default());
+        for _ in 0..500 {
+            assert_eq!(m.innovation(&fix(20.0, 20.0)), None);
+        }
+        assert!(!m.armed());
+    }
+
+    #[test]
+    fn a_jump_beyond_the_velocity_is_an_event_and_a_gap_is_not() {
+        let mut m = SpoofingMonitor::new(SpoofingParams::default());
+        let v = Some(Vector3::new(10.0, 0.0, 0.0));
+        let at = |north_m: f64| Lla::new(0.8 + north_m / 6.37e6, 0.1, 100.0).unwrap();
+        assert_eq!(m.position(0.0, &at(0.0), v, 1.0), None);
+        assert_eq!(m.position(1.0, &at(10.0), v, 1.0), None);
+        let e = m.position(2.0, &at(60.0), v, 1.0);
+        assert!(
+            matches!(e, Some(IntegrityEvent::PositionJump { jump_m }) if (jump_m - 40.0).abs() < 0.5)
+        );
+        // 60 s later (an outage): not compared.
+        assert_eq!(m.position(62.0, &at(2000.0), v, 1.0), None);
     }
 }
