@@ -154,7 +154,7 @@ fn filter_and_smoother_navigate_a_simulated_drive_through_an_outage() {
             header.ends_with(
                 "aligned,gnss_used,gnss_rejected,gnss_outage,zupt,static,heading_observable,\
                  gnss_pos_used,gnss_pos_downweighted,gnss_pos_rejected,\
-                 gnss_vel_used,gnss_vel_downweighted,gnss_vel_rejected"
+                 gnss_vel_used,gnss_vel_downweighted,gnss_vel_rejected,gnss_spoofing_suspected"
             ),
             "{header}"
         );
