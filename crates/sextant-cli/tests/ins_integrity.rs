@@ -23,6 +23,14 @@ fn drive(spoof: &str) -> String {
 /// Start of the test spoof, s.
 const SPOOF_START_S: f64 = 45.0;
 
+/// A 0.5 m/s drag-off to the east from [`SPOOF_START_S`] to `end_s`.
+fn drag_off(end_s: f64) -> String {
+    format!(
+        "[[gnss.spoofing]]\nstart_s = {SPOOF_START_S:?}\nend_s = {end_s:?}\ndrift_m_s = 0.5\n\
+         azimuth_deg = 90.0"
+    )
+}
+
 /// The times of the `spoofing_suspected` events in an events CSV.
 fn suspected(events: &Path) -> Vec<f64> {
     std::fs::read_to_string(events)
@@ -33,31 +41,38 @@ fn suspected(events: &Path) -> Vec<f64> {
         .collect()
 }
 
+/// `sextant ins --quiet` with `args`, writing `name`.csv and `name`_events.csv into `d`: the
+/// times of its `spoofing_suspected` events.
+fn ins_events(d: &Path, name: &str, args: &[&str]) -> Vec<f64> {
+    let (nav, ev) = (
+        d.join(format!("{name}.csv")),
+        d.join(format!("{name}_events.csv")),
+    );
+    let mut all = vec!["ins", "--quiet", "-o", arg(&nav), "--events", arg(&ev)];
+    all.extend(args);
+    stdout_of(&all);
+    suspected(&ev)
+}
+
 /// `sextant ins` with the car profile on the simulated run in `d`: the suspicion times.
-fn ins_run(d: &Path, extra: &[&str]) -> Vec<f64> {
-    let ev = d.join("events.csv");
-    let mut args = vec![
-        "ins",
+fn ins_run(d: &Path) -> Vec<f64> {
+    let (imu, gnss) = (d.join("imu.csv"), d.join("gnss.csv"));
+    let args = [
         "--profile",
         "car",
-        "--quiet",
         "--rate-hz",
         "10",
         "--imu",
-    ];
-    let (imu, gnss, nav) = (d.join("imu.csv"), d.join("gnss.csv"), d.join("nav.csv"));
-    args.extend([
         arg(&imu),
         "--gnss",
         arg(&gnss),
-        "-o",
-        arg(&nav),
-        "--events",
-        arg(&ev),
-    ]);
-    args.extend(extra);
-    stdout_of(&args);
-    suspected(&ev)
+    ];
+    ins_events(d, "nav", &args)
+}
+
+/// The input and output arguments of `sextant ins`.
+fn files<'a>(imu: &'a Path, gnss: &'a Path, nav: &'a Path) -> [&'a str; 6] {
+    ["--imu", arg(imu), "--gnss", arg(gnss), "-o", arg(nav)]
 }
 
 /// Simulates `runs` seeds of `scenario` into `dir`.
@@ -79,15 +94,12 @@ fn simulate(dir: &Path, scenario: &str, runs: usize) {
 #[test]
 fn a_drag_off_spoof_is_detected_within_10_s_in_20_of_20_seeds_and_clean_seeds_raise_nothing() {
     let spoofed = scratch("integrity", "drag-off");
-    let spoof = format!(
-        "[[gnss.spoofing]]\nstart_s = {SPOOF_START_S:?}\nend_s = 60.0\ndrift_m_s = 0.5\nazimuth_deg = 90.0"
-    );
-    simulate(&spoofed, &drive(&spoof), 20);
+    simulate(&spoofed, &drive(&drag_off(60.0)), 20);
     let clean = scratch("integrity", "clean");
     simulate(&clean, &drive(""), 20);
     for k in 0..20 {
         let run = format!("sim/run_{k:03}");
-        let t = ins_run(&spoofed.join(&run), &[]);
+        let t = ins_run(&spoofed.join(&run));
         assert!(
             t.iter().all(|&x| x >= SPOOF_START_S),
             "seed {k}: false alarm before the spoof: {t:?}"
@@ -97,7 +109,7 @@ fn a_drag_off_spoof_is_detected_within_10_s_in_20_of_20_seeds_and_clean_seeds_ra
             latency.is_some_and(|l| l <= 10.0),
             "seed {k}: spoof detected after {latency:?} s"
         );
-        let t = ins_run(&clean.join(&run), &[]);
+        let t = ins_run(&clean.join(&run));
         assert!(t.is_empty(), "clean seed {k}: false alarm at {t:?}");
     }
 }
@@ -105,10 +117,7 @@ fn a_drag_off_spoof_is_detected_within_10_s_in_20_of_20_seeds_and_clean_seeds_ra
 #[test]
 fn excluding_gnss_while_suspected_keeps_the_spoof_out_of_the_solution() {
     let d = scratch("integrity", "exclude");
-    let spoof = format!(
-        "[[gnss.spoofing]]\nstart_s = {SPOOF_START_S:?}\nend_s = 1000.0\ndrift_m_s = 0.5\nazimuth_deg = 90.0"
-    );
-    simulate(&d, &drive(&spoof), 1);
+    simulate(&d, &drive(&drag_off(1000.0)), 1);
     let sim = d.join("sim");
     let (imu, gnss, truth) = (
         sim.join("imu.csv"),
@@ -117,22 +126,17 @@ fn excluding_gnss_while_suspected_keeps_the_spoof_out_of_the_solution() {
     );
     let max_error = |policy: &str| {
         let nav = d.join(format!("{policy}.csv"));
-        let v = json_of(&[
+        let mut args = vec![
             "ins",
             "--profile",
             "car",
-            "--imu",
-            arg(&imu),
-            "--gnss",
-            arg(&gnss),
-            "-o",
-            arg(&nav),
-            "--truth",
-            arg(&truth),
+            "--json",
             "--spoofing-policy",
             policy,
-            "--json",
-        ]);
+        ];
+        args.extend(files(&imu, &gnss, &nav));
+        args.extend(["--truth", arg(&truth)]);
+        let v = json_of(&args);
         let excluded = v["spoofing_excluded"].as_u64().unwrap();
         (
             v["tables"]["filter"]["horizontal_max_m"].as_f64().unwrap(),
@@ -156,37 +160,21 @@ fn the_shared_real_walk_and_the_gnss_ins_sim_scenarios_raise_no_alarm() {
     let d = scratch("integrity", "real");
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
     let walk = root.join("../shared/data/real/rtklibexplorer-walk_0827/sextant-csv");
-    let ev = d.join("walk_events.csv");
-    stdout_of(&[
-        "ins",
+    let (imu, gnss) = (walk.join("imu.csv"), walk.join("gnss.csv"));
+    let walk_args = [
         "--profile",
         "pedestrian",
-        "--quiet",
         "--imu",
-        arg(&walk.join("imu.csv")),
+        arg(&imu),
         "--gnss",
-        arg(&walk.join("gnss.csv")),
-        "-o",
-        arg(&d.join("walk.csv")),
-        "--events",
-        arg(&ev),
-    ]);
-    assert!(suspected(&ev).is_empty());
+        arg(&gnss),
+    ];
+    let t = ins_events(&d, "walk", &walk_args);
+    assert!(t.is_empty(), "walk: {t:?}");
     for s in ["dev_city_outage", "dev_climb_turns"] {
-        let ev = d.join(format!("{s}_events.csv"));
-        stdout_of(&[
-            "ins",
-            "--quiet",
-            "--rate-hz",
-            "1",
-            "--gnss-ins-sim",
-            arg(&root.join("../shared/data/gnss-ins-sim").join(s)),
-            "-o",
-            arg(&d.join(format!("{s}.csv"))),
-            "--events",
-            arg(&ev),
-        ]);
-        assert!(suspected(&ev).is_empty(), "{s}: {:?}", suspected(&ev));
+        let dir = root.join("../shared/data/gnss-ins-sim").join(s);
+        let t = ins_events(&d, s, &["--rate-hz", "1", "--gnss-ins-sim", arg(&dir)]);
+        assert!(t.is_empty(), "{s}: {t:?}");
     }
 }
 
@@ -204,20 +192,10 @@ fn gyrocompassing_a_navigation_grade_imu_and_refusing_a_consumer_one() {
     simulate(&d, STATIC_NAVIGATION, 1);
     let sim = d.join("sim");
     let (imu, gnss, nav) = (sim.join("imu.csv"), sim.join("gnss.csv"), d.join("nav.csv"));
-    let base = [
-        "ins",
-        "--imu",
-        arg(&imu),
-        "--gnss",
-        arg(&gnss),
-        "-o",
-        arg(&nav),
-        "--no-mag",
-        "--allow-partial",
-        "--gyrocompass",
-        "--imu-grade",
-    ];
-    let mut args = base.to_vec();
+    let mut base = vec!["ins", "--no-mag", "--allow-partial", "--gyrocompass"];
+    base.extend(files(&imu, &gnss, &nav));
+    base.push("--imu-grade");
+    let mut args = base.clone();
     args.extend(["navigation", "--json"]);
     let v = json_of(&args);
     assert_eq!(v["aligned"]["method"], "Gyrocompass");
@@ -239,7 +217,7 @@ fn gyrocompassing_a_navigation_grade_imu_and_refusing_a_consumer_one() {
     assert!((sigma - 0.194).abs() < 0.005, "σ {sigma}°");
     assert!((yaw - 30.0).abs() < 2.0 * sigma, "yaw {yaw}° (σ {sigma}°)");
 
-    let mut args = base.to_vec();
+    let mut args = base;
     args.push("consumer");
     let e = stderr_of_failure(&args);
     assert!(e.contains("gyrocompassing refused"), "{e}");
