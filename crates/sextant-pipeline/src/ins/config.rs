@@ -38,6 +38,36 @@ pub enum SmootherStore {
     File,
 }
 
+/// What a run does with GNSS while spoofing is suspected
+/// ([`sextant::fusion::ins::SpoofingMonitor`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum SpoofingPolicy {
+    /// Flag the rows (`gnss_spoofing_suspected`) and keep using GNSS.
+    #[default]
+    Flag,
+    /// Flag the rows and hand the filter no GNSS until the suspicion clears (the fixes are
+    /// still tested against the INS prediction, without updating it).
+    Exclude,
+}
+
+impl std::str::FromStr for SpoofingPolicy {
+    type Err = anyhow::Error;
+
+    fn from_str(s: &str) -> anyhow::Result<Self> {
+        match s {
+            "flag" => Ok(Self::Flag),
+            "exclude" => Ok(Self::Exclude),
+            other => anyhow::bail!("spoofing policy \"{other}\": expected flag or exclude"),
+        }
+    }
+}
+
+/// Static time of a gyrocompass alignment unless `align_static_time_s` is configured, s: the
+/// Earth rate's averaging time (5 minutes: 0.19° of heading σ for a navigation-grade IMU at
+/// 45°, primer section 1.4.2).
+pub const GYROCOMPASS_STATIC_TIME_S: f64 = 300.0;
+
 /// The run's own settings (not filter parameters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
@@ -62,11 +92,13 @@ pub struct Settings {
     pub estimate_time_offset: bool,
     /// Zenith 1-σ of a Doppler range rate of raw GNSS (scaled by 1/sin E), m/s.
     pub range_rate_sigma_m_s: f64,
+    /// What to do with GNSS while spoofing is suspected.
+    pub spoofing_policy: SpoofingPolicy,
 }
 
 impl Default for Settings {
     /// The IMU as output point, σ from the source, GNSS velocity and float fixes used, nodes
-    /// in memory, the heading baseline along the body x axis (1 m).
+    /// in memory, the heading baseline along the body x axis (1 m), spoofing flagged only.
     fn default() -> Self {
         Self {
             output_point: OutputPoint::Imu,
@@ -79,6 +111,7 @@ impl Default for Settings {
             heading_baseline_b_m: nalgebra::Vector3::x(),
             estimate_time_offset: false,
             range_rate_sigma_m_s: super::raw::DEFAULT_RANGE_RATE_SIGMA_M_S,
+            spoofing_policy: SpoofingPolicy::Flag,
         }
     }
 }
@@ -108,6 +141,10 @@ pub struct Overrides {
     pub datasheet: Datasheet,
     /// GNSS antenna lever arm, body frame, m (overrides `gnss_lever_arm_b_m`).
     pub lever_arm_b_m: Option<[f64; 3]>,
+    /// Align the heading by gyrocompassing (sets `gyrocompass`).
+    pub gyrocompass: bool,
+    /// What to do with GNSS while spoofing is suspected (overrides `spoofing_policy`).
+    pub spoofing_policy: Option<SpoofingPolicy>,
 }
 
 /// An initial state given in the configuration (degrees, metres, m/s).
@@ -194,6 +231,8 @@ overlay! {
         gnss_error_share: f64,
         clock_h0_s: f64,
         clock_h_minus2_per_s: f64,
+        gyrocompass: bool,
+        gyrocompass_max_sigma_deg: f64,
     }
     extra {
         magnetometer: String,
@@ -209,6 +248,7 @@ overlay! {
         smoother_store: SmootherStore,
         heading_baseline_b_m: [f64; 3],
         estimate_time_offset: bool,
+        spoofing_policy: SpoofingPolicy,
         profile: String,
         imu_grade: String,
         auto_mounting: bool,
@@ -340,6 +380,10 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
     if let Some(l) = o.lever_arm_b_m {
         params.gnss_lever_arm_b_m = nalgebra::Vector3::from(l);
     }
+    params.gyrocompass |= o.gyrocompass;
+    if params.gyrocompass && file.align_static_time_s.is_none() {
+        params.align_static_time_s = GYROCOMPASS_STATIC_TIME_S;
+    }
     if let Some(m) = &file.magnetometer {
         params.magnetometer = match m.as_str() {
             "off" => MagnetometerUse::Off,
@@ -427,6 +471,10 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
             file.range_rate_sigma_m_s,
         )?
         .unwrap_or(defaults.range_rate_sigma_m_s),
+        spoofing_policy: o
+            .spoofing_policy
+            .or(file.spoofing_policy)
+            .unwrap_or(defaults.spoofing_policy),
     };
     Ok(Config {
         params,

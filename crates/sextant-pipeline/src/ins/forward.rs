@@ -7,20 +7,25 @@
 //! barometer) valid by then. Magnetometer samples ride with the IMU samples. One output row per
 //! IMU sample (or at the job's output rate).
 //!
+//! Every fix also goes to the spoofing detector (the CUSUM of its innovations against the INS
+//! prediction, and position jumps); with [`SpoofingPolicy::Exclude`] a fix that arrives while
+//! spoofing is suspected is tested on a copy of the filter and not applied.
+//!
 //! When smoothing, the pass also records every sample's nominal state and the filter's smoother
 //! nodes for the `smoother` module's passes.
 
 use anyhow::{bail, Context};
 use nalgebra::Vector3;
-use sextant::earth::Radii;
+use sextant::earth::{Lla, Radii};
 use sextant::fusion::ins::{
-    GnssIns, HeadingMeasurement, InsParams, MagnetometerUse, MeasurementOutcome, Solution,
+    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, MagnetometerUse,
+    MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
 };
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
 
 use super::aiding::AidingFeed;
-use super::config::Settings;
+use super::config::{Settings, SpoofingPolicy};
 use super::errors::TrajectoryErrors;
 use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
 use super::run::{gnss_measurement, ChiSquareGates, Event, EventKind, GnssUpdate, Job, Report};
@@ -86,6 +91,8 @@ struct Forward<'a, const N: usize> {
     time_offset_s: f64,
     /// Raw GNSS observations and the next epoch.
     raw: Option<raw_delivery::RawFeed>,
+    /// The spoofing detector.
+    spoofing: SpoofingMonitor,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -163,6 +170,7 @@ pub(super) fn run<const N: usize>(
         last_pos_used_s: f64::NAN,
         time_offset_s,
         raw: raw.map(raw_delivery::RawFeed::new),
+        spoofing: SpoofingMonitor::new(SpoofingParams::default()),
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -278,16 +286,13 @@ impl<const N: usize> Forward<'_, N> {
         Ok(())
     }
 
-    /// Applies the fix `g` at `t_s` (arrived `latency` s after its time of validity) and
-    /// counts its outcome.
+    /// Applies the fix `g` at `t_s` (arrived `latency` s after its time of validity) through
+    /// the spoofing detector and counts its outcome.
     fn apply_fix(&mut self, t_s: f64, g: &GnssRecord, latency: f64) {
-        let before = self.ekf.solution();
-        let o = self.ekf.gnss(&gnss_measurement(
-            g,
-            g.t_s + latency,
-            &self.implied_sigmas,
-            self.settings,
-        ));
+        let m = gnss_measurement(g, g.t_s + latency, &self.implied_sigmas, self.settings);
+        let Some((before, o)) = self.integrity_checked(t_s, &m) else {
+            return;
+        };
         self.report
             .gnss_position
             .count(o.main.verdict, &mut self.pending.gnss_pos);
@@ -311,6 +316,57 @@ impl<const N: usize> Forward<'_, N> {
             counts.rejected += 1;
             self.pending.gnss_rejected = true;
         }
+    }
+
+    /// Fix `m`, delivered at `t_s`, through the spoofing detector: handed to the filter (the
+    /// solution before it and the outcome), or, excluded while spoofing is suspected, tested
+    /// on a copy of the filter only (`None`).
+    fn integrity_checked(
+        &mut self,
+        t_s: f64,
+        m: &GnssMeasurement,
+    ) -> Option<(Solution, MeasurementOutcome)> {
+        let jump = Lla::new(m.lat_rad, m.lon_rad, m.alt_m)
+            .ok()
+            .and_then(|lla| {
+                let sigma_h_m = m.sigma_ned_m.x.max(m.sigma_ned_m.y);
+                self.spoofing.position(m.t_s, &lla, m.v_ned_m_s, sigma_h_m)
+            });
+        self.integrity_event(t_s, jump);
+        let exclude =
+            self.settings.spoofing_policy == SpoofingPolicy::Exclude && self.spoofing.suspected();
+        let before = self.ekf.solution();
+        let o = if exclude {
+            self.ekf.clone().gnss(m)
+        } else {
+            self.ekf.gnss(m)
+        };
+        let change = self.spoofing.innovation(&o);
+        self.report.spoofing_armed_fixes += u64::from(self.spoofing.armed());
+        self.integrity_event(t_s, change);
+        if exclude {
+            self.report.spoofing_excluded += 1;
+            return None;
+        }
+        Some((before, o))
+    }
+
+    /// Records an integrity event at `t_s`.
+    fn integrity_event(&mut self, t_s: f64, e: Option<IntegrityEvent>) {
+        let (kind, value) = match e {
+            None => return,
+            Some(IntegrityEvent::SpoofingSuspected { statistic }) => {
+                (EventKind::SpoofingSuspected, statistic)
+            }
+            Some(IntegrityEvent::SpoofingCleared) => (EventKind::SpoofingCleared, f64::NAN),
+            Some(IntegrityEvent::PositionJump { jump_m }) => (EventKind::GnssPositionJump, jump_m),
+        };
+        self.report.events.push(Event {
+            t_s,
+            kind,
+            value,
+            sigmas: f64::NAN,
+        });
     }
 
     /// The events of one GNSS fix applied at `t_s` (`before`: the solution before it): a
@@ -406,6 +462,7 @@ impl<const N: usize> Forward<'_, N> {
         flags.gnss_outage = sol.flags.gnss_outage;
         flags.is_static = sol.flags.static_detected;
         flags.heading_observable = sol.flags.heading_observable;
+        flags.gnss_spoofing_suspected = self.spoofing.suspected();
         if let Some(r) = self.recorder.as_mut() {
             r.take_nodes(&mut self.ekf)?;
             r.push_sample(t_s, sol.state, flags)?;

@@ -57,8 +57,8 @@ macro_rules! with_state_dimension {
     };
 }
 
-mod batch_pool;
 pub mod aiding;
+mod batch_pool;
 pub mod config;
 pub mod datasheet;
 pub mod errors;
@@ -75,7 +75,9 @@ pub mod time_offset;
 pub mod track;
 pub mod truth;
 
-pub use config::{Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore};
+pub use config::{
+    Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore, SpoofingPolicy,
+};
 pub use datasheet::Datasheet;
 pub use errors::{ErrorTable, Pose, TrajectoryErrors};
 pub use profile::Profile;

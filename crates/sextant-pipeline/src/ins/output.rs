@@ -8,7 +8,9 @@
 //! `static`, `heading_observable`, the GNSS position and velocity parts' `used`, `downweighted`,
 //! `rejected`, then the same three for the aiding sensors (`odometer_`, `airspeed_`, `dvl_`,
 //! `baro_`: a measurement of that sensor used / down-weighted / rejected since the previous
-//! row). Rows before the alignment completes carry NaN (empty)
+//! row), and last `gnss_spoofing_suspected` (the spoofing detector's CUSUM is above its
+//! threshold at the row, [`sextant::fusion::ins::SpoofingMonitor`]). Rows before the alignment
+//! completes carry NaN (empty)
 //! navigation fields and `aligned` = 0, so that there is one row per output epoch.
 //!
 //! Position is that of `output_point` (the IMU, or the GNSS antenna); velocity is the IMU's
@@ -31,7 +33,7 @@ use super::batch_pool::BatchPool;
 use super::config::OutputPoint;
 
 /// Output column names, in order.
-pub const COLUMNS: [&str; 56] = [
+pub const COLUMNS: [&str; 57] = [
     "t_s",
     "lat_deg",
     "lon_deg",
@@ -88,15 +90,16 @@ pub const COLUMNS: [&str; 56] = [
     "baro_used",
     "baro_downweighted",
     "baro_rejected",
+    "gnss_spoofing_suspected",
 ];
 
 /// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-8° (about 1 mm), height to
 /// 1 mm, velocity to 1 mm/s, angles to 1e-4° (0.4″); σ to the same resolution, biases to
 /// 0.001 °/h and 1 µg. Enough for any navigation-grade solution, and each digit fewer is
 /// formatting time saved (the CSV is the largest cost of a run).
-const DECIMALS: [usize; 56] = [
+const DECIMALS: [usize; 57] = [
     4, 8, 8, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
 ];
 
 const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
@@ -125,6 +128,8 @@ pub struct RowFlags {
     pub gnss_vel: PartFlags,
     /// What became of the aiding measurements since the previous row.
     pub aiding: AidingFlags,
+    /// The spoofing detector suspects the GNSS at this row.
+    pub gnss_spoofing_suspected: bool,
 }
 
 /// What became of each aiding sensor's measurements since the previous row.
@@ -153,8 +158,8 @@ pub struct PartFlags {
 }
 
 impl RowFlags {
-    /// The flag columns, in [`COLUMNS`] order (`aligned` … `baro_rejected`).
-    pub(super) fn columns(self) -> [bool; 25] {
+    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_spoofing_suspected`).
+    pub(super) fn columns(self) -> [bool; 26] {
         let (p, v) = (self.gnss_pos, self.gnss_vel);
         let a = self.aiding;
         let part = |f: PartFlags| [f.used, f.down_weighted, f.rejected];
@@ -185,6 +190,7 @@ impl RowFlags {
             b[0],
             b[1],
             b[2],
+            self.gnss_spoofing_suspected,
         ]
     }
 }
@@ -304,8 +310,8 @@ struct NavFields {
 
 impl NavSample {
     /// The row in [`COLUMNS`] order and units.
-    fn columns(&self) -> [f64; 56] {
-        let mut r = [f64::NAN; 56];
+    fn columns(&self) -> [f64; 57] {
+        let mut r = [f64::NAN; 57];
         r[0] = self.t_s;
         if let Some(n) = &self.nav {
             let e = Euler321::from_quat(&n.q_nb);

@@ -81,6 +81,7 @@ fn flags_of(bits: u32) -> RowFlags {
             dvl: part(19),
             baro: part(22),
         },
+        gnss_spoofing_suspected: b(25),
     }
 }
 

@@ -12,6 +12,7 @@
 //! * [`InsParams`]: every tunable, datasheet units in the field names.
 //! * [`MeasurementOutcome`]: what became of each measurement (accepted, down-weighted,
 //!   rejected, with its NIS).
+//! * [`SpoofingMonitor`]: CUSUM of the GNSS innovations and position jumps (spoofing).
 //! * [`NominalState`] and its ⊕ ([`NominalState::inject`]); smoother nodes
 //!   ([`crate::estimate::RtsNode`]).
 //! * `TimeOffsetEstimator` (with `alloc`): the IMU–GNSS time offset of a record from its
@@ -25,7 +26,9 @@ mod coarse;
 mod error;
 mod filter;
 mod gating;
+mod gyrocompass;
 mod history;
+mod integrity;
 pub mod measurement;
 mod params;
 mod process;
@@ -42,6 +45,8 @@ pub use filter::{
     GNSS_OUTAGE_S, MAX_SATELLITES,
 };
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
+pub use gyrocompass::{gyrocompass_sigma_rad, gyrocompass_yaw_rad};
+pub use integrity::{IntegrityEvent, SpoofingMonitor, SpoofingParams};
 pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
 pub use measurement::pseudorange::ReceiverClock;

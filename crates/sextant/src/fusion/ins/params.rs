@@ -173,6 +173,12 @@ pub struct InsParams {
     pub clock_h_minus2_per_s: f64,
     /// Odometer, airspeed, DVL and barometer noise, mountings and states.
     pub aiding: AidingParams,
+    /// Static alignment of the yaw from the Earth rate (gyrocompassing) before any other
+    /// heading source (default false).
+    pub gyrocompass: bool,
+    /// Largest predicted gyrocompass heading 1-σ accepted, ° (default 10); beyond it the
+    /// alignment is refused.
+    pub gyrocompass_max_sigma_deg: f64,
 }
 
 impl Default for InsParams {
@@ -236,6 +242,8 @@ impl Default for InsParams {
             clock_h0_s: 2e-19,
             clock_h_minus2_per_s: 2e-20,
             aiding: AidingParams::default(),
+            gyrocompass: false,
+            gyrocompass_max_sigma_deg: 10.0,
         }
     }
 }
@@ -384,6 +392,7 @@ impl InsParams {
             ("initial_vel_sigma_m_s", self.initial_vel_sigma_m_s),
             ("initial_tilt_sigma_deg", self.initial_tilt_sigma_deg),
             ("initial_yaw_sigma_deg", self.initial_yaw_sigma_deg),
+            ("gyrocompass_max_sigma_deg", self.gyrocompass_max_sigma_deg),
         ] {
             check(name, v, v > 0.0, pos)?;
         }

@@ -1,7 +1,7 @@
 //! The nominal (total) state of the error-state filter and the injection ⊕ of an error state.
 
-use super::measurement::pseudorange::ReceiverClock;
 use super::aiding::{AidingStates, AIDING_STATES};
+use super::measurement::pseudorange::ReceiverClock;
 use super::params::{StateLayout, ATT, BA, BG, POS, VEL};
 use crate::earth::{Lla, Radii};
 use crate::math::cos;

@@ -10,8 +10,8 @@ pub(crate) mod gnss_error;
 pub mod heading;
 pub mod magnetometer;
 pub mod nhc;
-pub mod pseudorange;
 pub mod odometer;
+pub mod pseudorange;
 pub mod zupt;
 
 use crate::math::{atan2, hypot};
