@@ -12,6 +12,7 @@
 //! * `spp` (feature `alloc`): the per-epoch position / clock / velocity solution.
 //! * `dgps` (feature `alloc`): base-station pseudorange corrections.
 //! * `smoothing` (feature `alloc`): Hatch carrier-smoothing of code.
+//! * `rtk` (feature `alloc`): carrier-phase relative positioning with integer ambiguities.
 //!
 //! Positions are ECEF metres ([`crate::earth::Ecef`]); times are [`time::GpsTime`].
 
@@ -23,6 +24,8 @@ pub mod ephemeris;
 pub mod error;
 pub mod glonass;
 pub mod raim;
+#[cfg(feature = "alloc")]
+pub mod rtk;
 pub mod signals;
 #[cfg(feature = "alloc")]
 pub mod smoothing;
