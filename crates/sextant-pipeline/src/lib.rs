@@ -22,6 +22,7 @@ pub mod live;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod rtk;
 pub mod series;
 pub mod simulate;
 pub mod spp;

@@ -8,13 +8,14 @@
 //! as UTC. GPX and KML mean heights above mean sea level, so their writers write
 //! H = h − N with the EGM96 undulation N ([`sextant::earth::geoid`], primer §2.2.1) and say
 //! so in the file; GeoJSON (RFC 7946 §3.1.1) and ROS keep the ellipsoidal height.
-//! [`track_read`] reads GPX, KML and GeoJSON tracks back, to ellipsoidal heights.
+//! [`rtklib_pos`] writes RTKLIB `.pos` solution files. [`track_read`] reads GPX, KML and GeoJSON tracks back, to ellipsoidal heights.
 
 pub mod geojson;
 pub mod gpx;
 pub mod kml;
 pub mod mcap;
 pub mod ros2bag;
+pub mod rtklib_pos;
 pub mod time;
 pub mod track_read;
 

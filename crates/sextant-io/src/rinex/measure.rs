@@ -21,7 +21,7 @@ fn attribute_priority(system: Constellation, band: u8) -> &'static str {
 }
 
 /// The best value of `kind` on `band` for satellite entry `s`, with the code used.
-fn find(
+pub(super) fn find(
     header: &ObsHeader,
     epoch: &ObsEpoch,
     s: &SatObs,

@@ -6,11 +6,13 @@
 //!   QZSS, IRNSS Keplerian records, GLONASS state vectors; SBAS records are reported as
 //!   skipped), plus the
 //!   Klobuchar coefficients and leap seconds of the header.
+//! - [`carrier`]: per-carrier code, phase, Doppler and C/N₀ for carrier-phase positioning.
 //!
 //! Files may be gzip-compressed (detected from the magic bytes, any file name) and observation
 //! files Hatanaka-compressed (Compact RINEX 1.0 / 3.0, detected from the first line; decoded
 //! natively, see `hatanaka`), or both (`.crx.gz`, `.d.gz`).
 
+pub mod carrier;
 mod hatanaka;
 pub mod measure;
 pub mod nav;
@@ -23,6 +25,7 @@ use std::path::Path;
 
 use crate::line::{read_line, too_long, LineError, LineTooLong};
 
+pub use carrier::raw_observations;
 pub use measure::measurements;
 pub use nav::{read_nav, read_nav_from, NavData};
 pub use obs::{ObsEpoch, ObsHeader, ObsReader, SatObs};

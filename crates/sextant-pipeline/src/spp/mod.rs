@@ -15,6 +15,7 @@ use std::collections::BTreeMap;
 
 use anyhow::{bail, Result};
 use sextant::earth::Ecef;
+use sextant::gnss::atmosphere::KlobucharParams;
 use sextant::gnss::dgps::{corrections, solve_dgps};
 use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::smoothing::HatchFilter;
@@ -88,33 +89,12 @@ impl Spp {
                 config.elevation_mask_deg
             );
         }
-        let mut store = EphemerisStore::new();
-        let mut klobuchar = None;
-        let mut nav_first: Option<(String, u64)> = None;
-        let mut glonass_channels = Vec::new();
-        for path in &config.nav {
-            let nav = read_nav(path)?;
-            for msg in nav.skipped.iter().take(3) {
-                note(msg.clone());
-            }
-            if nav.skipped.len() > 3 {
-                note(format!(
-                    "… {} records skipped in all in {}",
-                    nav.skipped.len(),
-                    path.display()
-                ));
-            }
-            klobuchar = klobuchar.or(nav.klobuchar);
-            nav_first.get_or_insert((path.display().to_string(), nav.first_record_line));
-            nav.ephemerides.into_iter().for_each(|e| store.insert(e));
-            for e in nav.glonass {
-                glonass_channels.push((e.sat.prn, e.channel));
-                store.insert(e);
-            }
-        }
-        if store.is_empty() {
-            bail!("no usable ephemerides in {:?}", config.nav);
-        }
+        let NavInputs {
+            store,
+            klobuchar,
+            nav_first,
+            glonass_channels,
+        } = load_nav(&config.nav, note)?;
         let iono = match config.iono {
             Iono::Klobuchar => match klobuchar {
                 Some(k) if k.is_set() => IonoModel::Klobuchar(k),
@@ -284,6 +264,56 @@ impl Spp {
     }
 }
 
+/// The navigation files' contents: the ephemeris store, the first Klobuchar coefficients, the
+/// first file and its first record's line, the GLONASS frequency channels.
+pub(crate) struct NavInputs {
+    pub(crate) store: EphemerisStore,
+    pub(crate) klobuchar: Option<KlobucharParams>,
+    pub(crate) nav_first: Option<(String, u64)>,
+    pub(crate) glonass_channels: Vec<(u8, i8)>,
+}
+
+/// Reads the navigation files (remarks on skipped records go to `note`); errors if none has a
+/// usable ephemeris.
+pub(crate) fn load_nav(
+    paths: &[std::path::PathBuf],
+    note: &mut dyn FnMut(String),
+) -> Result<NavInputs> {
+    let mut store = EphemerisStore::new();
+    let mut klobuchar = None;
+    let mut nav_first: Option<(String, u64)> = None;
+    let mut glonass_channels = Vec::new();
+    for path in paths {
+        let nav = read_nav(path)?;
+        for msg in nav.skipped.iter().take(3) {
+            note(msg.clone());
+        }
+        if nav.skipped.len() > 3 {
+            note(format!(
+                "… {} records skipped in all in {}",
+                nav.skipped.len(),
+                path.display()
+            ));
+        }
+        klobuchar = klobuchar.or(nav.klobuchar);
+        nav_first.get_or_insert((path.display().to_string(), nav.first_record_line));
+        nav.ephemerides.into_iter().for_each(|e| store.insert(e));
+        for e in nav.glonass {
+            glonass_channels.push((e.sat.prn, e.channel));
+            store.insert(e);
+        }
+    }
+    if store.is_empty() {
+        bail!("no usable ephemerides in {:?}", paths);
+    }
+    Ok(NavInputs {
+        store,
+        klobuchar,
+        nav_first,
+        glonass_channels,
+    })
+}
+
 /// Replaces each pseudorange by its carrier-smoothed value (when smoothing is on).
 fn smooth(filter: &mut Option<HatchFilter>, t: &GpsTime, obs: &mut [Measurement]) {
     let Some(f) = filter else { return };
@@ -296,7 +326,7 @@ fn smooth(filter: &mut Option<HatchFilter>, t: &GpsTime, obs: &mut [Measurement]
 }
 
 /// Errors if the first observation epoch is farther than 6 h from every ephemeris.
-fn check_nav_span(
+pub(crate) fn check_nav_span(
     store: &EphemerisStore,
     t: &GpsTime,
     nav_first: Option<&(String, u64)>,
@@ -325,7 +355,7 @@ fn check_nav_span(
 }
 
 /// Advances the base reader to the epoch nearest `t` (within 0.5 s), if any.
-fn advance_base<'a>(
+pub(crate) fn advance_base<'a>(
     reader: &mut ObsReader,
     current: &'a mut Option<ObsEpoch>,
     t: &GpsTime,

@@ -8,7 +8,7 @@
 //! pseudorange (m),
 //! ∇Δφ·λ = ∇Δρ + ∇ΔT + λ·(N_i − N_pivot) + ε and ∇ΔP = ∇Δρ + ∇ΔT + ε,
 //! with ρ the Sagnac-corrected range to the satellite at its transmission time for each
-//! receiver, T the Saastamoinen delay and the ionosphere neglected (short baselines). The
+//! receiver, T the hydrostatic tropospheric delay ([`super::troposphere`]) and the ionosphere neglected (short baselines). The
 //! single differences have variance 2·(a² + b²/sin²E) (phase; code ×(code/phase ratio)²); the
 //! double differences of one group share their pivot's, which gives the full covariance.
 //!
@@ -27,9 +27,9 @@ use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
 
 use super::lambda::lambda;
 use super::slip::{SlipDetector, SlipThresholds};
+use super::troposphere::hydrostatic_delay_m;
 use super::{RawObs, RtkError, N_FREQ};
 use crate::earth::{c_ne, Ecef, Lla};
-use crate::gnss::atmosphere::saastamoinen_delay_m;
 use crate::gnss::ephemeris::{geometric_range, orbit_constants, transmit_state, EphemerisStore};
 use crate::gnss::signals::{Constellation, SatId, SPEED_OF_LIGHT_M_S};
 use crate::gnss::time::GpsTime;
@@ -81,7 +81,7 @@ pub struct RtkOptions {
     pub max_innovation_m: f64,
     /// An ambiguity unobserved for longer than this restarts, s.
     pub max_outage_s: f64,
-    /// Apply the Saastamoinen troposphere to both receivers.
+    /// Apply the hydrostatic troposphere ([`super::troposphere`]) to both receivers.
     pub troposphere: bool,
     /// Cycle-slip detector thresholds.
     pub slips: SlipThresholds,
@@ -175,8 +175,11 @@ pub struct EpochInput<'a> {
     pub time: GpsTime,
     /// The rover's observations.
     pub rover: &'a [RawObs],
-    /// The base's observations at the same epoch.
+    /// The base's observations at its epoch nearest `time`.
     pub base: &'a [RawObs],
+    /// Receiver time of the base epoch (its tag may differ from the rover's by milliseconds:
+    /// each receiver's ranges are computed at its own tag).
+    pub base_time: GpsTime,
     /// The base antenna's position, ECEF.
     pub base_position: Ecef,
     /// A rover position within some metres (its single-point fix): the linearization point
@@ -353,7 +356,7 @@ impl RtkFilter {
                 continue;
             };
             let (_, sr) = transmit_state(eph, &input.time, code_r);
-            let (_, sb) = transmit_state(eph, &input.time, code_b);
+            let (_, sb) = transmit_state(eph, &input.base_time, code_b);
             let (_, omega_e) = orbit_constants(r.sat.system);
             let el = az_el(&input.rover_approx, &rover_lla, &sr.pos);
             if el < o.elevation_mask_rad {
@@ -362,7 +365,7 @@ impl RtkFilter {
             let el_b = az_el(&input.base_position, &base_lla, &sb.pos);
             let (rho_b, _) = geometric_range(&sb.pos, &input.base_position, omega_e);
             let tropo_b = if o.troposphere {
-                saastamoinen_delay_m(&base_lla, el_b)
+                hydrostatic_delay_m(&base_lla, el_b, &input.base_time)
             } else {
                 0.0
             };
@@ -535,7 +538,7 @@ impl RtkFilter {
                 let (rho, e) = geometric_range(&s.rover_sat_pos, &rx, s.omega_e);
                 let tropo = match (&rx_lla, self.options.troposphere) {
                     (Some(lla), true) => {
-                        saastamoinen_delay_m(lla, az_el(&rx, lla, &s.rover_sat_pos))
+                        hydrostatic_delay_m(lla, az_el(&rx, lla, &s.rover_sat_pos), &input.time)
                     }
                     _ => 0.0,
                 };

@@ -4,6 +4,7 @@
 //!
 //! * [`RawObs`]: one satellite's code, phase, Doppler, SNR and loss-of-lock per carrier.
 //! * [`slip`]: cycle-slip detectors (loss of lock, geometry-free, Melbourne–Wübbena, Doppler).
+//! * [`troposphere`]: hydrostatic delay with the Niell mapping function.
 //! * [`lambda`]: integer least squares by LAMBDA decorrelation and MLAMBDA search.
 //! * [`filter`]: the extended Kalman filter of the baseline and the single-differenced float
 //!   ambiguities, with integer resolution, the ratio test, partial ambiguity resolution and
@@ -12,6 +13,7 @@
 pub mod filter;
 pub mod lambda;
 pub mod slip;
+pub mod troposphere;
 
 pub use filter::{Dynamics, EpochInput, FixStatus, RtkFilter, RtkOptions, RtkSolution};
 
