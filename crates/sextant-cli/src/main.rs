@@ -46,6 +46,8 @@ enum Command {
     Simulate(cmd::simulate::Args),
     /// GNSS single-point positioning / DGPS from RINEX observation and navigation files.
     Spp(cmd::spp::Args),
+    /// Carrier-phase RTK / PPK of a rover against a base station (integer ambiguities).
+    Rtk(cmd::rtk::Args),
     /// Attitude and heading (AHRS) from gyroscope, accelerometer and magnetometer CSV data.
     Ahrs(cmd::ahrs::Args),
     /// GNSS/INS: position, velocity and attitude from IMU and GNSS data (filter, RTS smoother).
@@ -77,6 +79,7 @@ fn main() -> std::process::ExitCode {
         Command::Calibrate(args) => cmd::calibrate::run(args),
         Command::Simulate(args) => cmd::simulate::run(args),
         Command::Spp(args) => cmd::spp::run(args),
+        Command::Rtk(args) => cmd::rtk::run(args),
         Command::Ahrs(args) => cmd::ahrs::run(args),
         Command::Ins(args) => cmd::ins::run(args),
         Command::Convert(args) => cmd::convert::run(args),

@@ -16,6 +16,7 @@ pub mod live;
 pub mod noise;
 pub mod plot;
 pub mod report;
+pub mod rtk;
 pub mod simulate;
 pub mod spp;
 
