@@ -154,3 +154,31 @@ fn combined_kinematic_validates_fixes_across_directions() {
         "{summary:?}"
     );
 }
+
+#[test]
+fn moving_base_recovers_the_baseline_from_the_base_fix() {
+    let Some(dir) = data() else { return };
+    let mut c = config(&dir, RtkMode::MovingBase);
+    c.base_position_ecef_m = None;
+    let epochs = forward(&c);
+    let truth: Vec<f64> = (0..3).map(|k| REFERENCE[k] - BASE[k]).collect();
+    let mut n = 0;
+    for e in &epochs {
+        if let Solution::Fixed(s) = &e.solution {
+            let b = s.position.vector() - e.base_position.vector();
+            let err = (0..3)
+                .map(|k| (b[k] - truth[k]).powi(2))
+                .sum::<f64>()
+                .sqrt();
+            // The base's own fix is metres off; the baseline only by that error over the
+            // range to the satellites (~1e-7) plus the carrier-phase noise.
+            assert!(
+                err < 0.05,
+                "{} baseline error {err} m",
+                e.time.to_calendar()
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 100, "{n} fixed");
+}
