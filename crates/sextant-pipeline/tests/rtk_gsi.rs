@@ -156,29 +156,28 @@ fn combined_kinematic_validates_fixes_across_directions() {
 }
 
 #[test]
-fn moving_base_recovers_the_baseline_from_the_base_fix() {
+fn moving_base_baseline_agrees_with_the_fixed_base_one() {
     let Some(dir) = data() else { return };
     let mut c = config(&dir, RtkMode::MovingBase);
     c.base_position_ecef_m = None;
-    let epochs = forward(&c);
-    let truth: Vec<f64> = (0..3).map(|k| REFERENCE[k] - BASE[k]).collect();
-    let mut n = 0;
-    for e in &epochs {
-        if let Solution::Fixed(s) = &e.solution {
-            let b = s.position.vector() - e.base_position.vector();
-            let err = (0..3)
-                .map(|k| (b[k] - truth[k]).powi(2))
-                .sum::<f64>()
-                .sqrt();
-            // The base's own fix is metres off; the baseline only by that error over the
-            // range to the satellites (~1e-7) plus the carrier-phase noise.
-            assert!(
-                err < 0.05,
-                "{} baseline error {err} m",
-                e.time.to_calendar()
-            );
+    let moving = forward(&c);
+    let fixed_base = forward(&config(&dir, RtkMode::Kinematic));
+    let (mut n, mut sum2) = (0, 0.0);
+    for (m, k) in moving.iter().zip(&fixed_base) {
+        if let (Solution::Fixed(sm), Solution::Fixed(sk)) = (&m.solution, &k.solution) {
+            // The base's own fix is metres off; the baseline changes only by that error over
+            // the range to the satellites (~1e-7 of it, 0.3 mm over 3.3 km), amplified by the
+            // geometry: 1.6 cm at the last epoch (five satellites, PDOP near 20).
+            let bm = sm.position.vector() - m.base_position.vector();
+            let bk = sk.position.vector() - k.base_position.vector();
+            let err = (bm - bk).norm();
+            assert!(err < 0.02, "{}: {err} m", m.time.to_calendar());
+            sum2 += err * err;
+            assert!((m.base_position.vector() - k.base_position.vector()).norm() > 0.1);
             n += 1;
         }
     }
-    assert!(n >= 100, "{n} fixed");
+    assert!(n >= 110, "{n} fixed");
+    let rms = (sum2 / n as f64).sqrt();
+    assert!(rms < 0.003, "{rms} m");
 }
