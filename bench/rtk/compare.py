@@ -1,7 +1,7 @@
 """Runs `sextant rtk` and RTKLIB's rnx2rtkp on the GSI 0759/3040 pair and prints a Markdown
 table: fixed epochs, horizontal/vertical RMS of the fixed epochs against the reference position
 (../shared/data/gnss/README.md), median wall time of repeated runs and the time ratio, and with
-callgrind the instruction counts. usage: compare.py SEXTANT RNX2RTKP CALLGRIND(0|1)"""
+callgrind the instruction counts; needs numpy (bench/spp/compare.py). usage: compare.py SEXTANT RNX2RTKP CALLGRIND(0|1)"""
 
 import math
 import os
@@ -11,28 +11,16 @@ import sys
 import tempfile
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "spp"))
+from compare import enu_rotation  # noqa: E402  (bench/spp: WGS84 ECEF -> ENU rotation)
+
 DATA = os.environ.get("GNSS_DATA", "../shared/data/gnss/gsi-0759-3040-2005")
 REF = (-3976219.1880, 3382371.6059, 3652511.1427)
 BASE = (-3978241.958, 3382840.234, 3649900.853)
 REPEAT = 21
 
 
-def enu_rotation(x, y, z):
-    """ECEF -> ENU rotation at the geodetic position of (x, y, z) on WGS84."""
-    a, f = 6378137.0, 1 / 298.257223563
-    e2 = f * (2 - f)
-    p = math.hypot(x, y)
-    lat = math.atan2(z, p * (1 - e2))
-    for _ in range(10):
-        n = a / math.sqrt(1 - e2 * math.sin(lat) ** 2)
-        h = p / math.cos(lat) - n
-        lat = math.atan2(z, p * (1 - e2 * n / (n + h)))
-    lon = math.atan2(y, x)
-    sl, cl, so, co = math.sin(lat), math.cos(lat), math.sin(lon), math.cos(lon)
-    return [(-so, co, 0.0), (-sl * co, -sl * so, cl), (cl * co, cl * so, sl)]
-
-
-C = enu_rotation(*REF)
+C = enu_rotation(REF).tolist()
 
 
 def rms(points):

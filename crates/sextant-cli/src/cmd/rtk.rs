@@ -166,27 +166,33 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     files.commit()?;
     let summary = run.summary();
     if args.json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&summary_json(&summary, args))?
-        );
-    } else if !args.quiet {
-        eprintln!(
-            "{} epochs: {} fixed, {} float, {} single point; written to {}",
-            summary.n_epochs,
-            summary.n_fixed,
-            summary.n_float,
-            summary.n_single,
-            args.output.display()
-        );
-        for (reason, count, first) in &summary.failures {
-            eprintln!("no relative solution at {count} epoch(s): {reason}; first: {first}");
-        }
-        for msg in &summary.skipped {
-            eprintln!("note: {msg}");
+        let json = serde_json::to_string_pretty(&summary_json(&summary, args))?;
+        println!("{json}");
+        return Ok(());
+    }
+    if !args.quiet {
+        for line in summary_lines(&summary, args) {
+            eprintln!("{line}");
         }
     }
     Ok(())
+}
+
+/// The text summary: counts, epochs without a relative solution by reason, skipped records.
+fn summary_lines(summary: &RtkSummary, args: &Args) -> Vec<String> {
+    let mut lines = vec![format!(
+        "{} epochs: {} fixed, {} float, {} single point; written to {}",
+        summary.n_epochs,
+        summary.n_fixed,
+        summary.n_float,
+        summary.n_single,
+        args.output.display()
+    )];
+    lines.extend(summary.failures.iter().map(|(reason, count, first)| {
+        format!("no relative solution at {count} epoch(s): {reason}; first: {first}")
+    }));
+    lines.extend(summary.skipped.iter().map(|m| format!("note: {m}")));
+    lines
 }
 
 /// The summary of `--json`.
@@ -210,14 +216,12 @@ fn summary_json(summary: &RtkSummary, args: &Args) -> serde_json::Value {
 mod tests {
     use super::*;
 
-    fn data(name: &str) -> PathBuf {
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../sextant-io/tests/data")
-            .join(name)
-    }
-
+    /// The GSI pair shipped with sextant-io's tests (the rover's navigation file).
     #[test]
     fn end_to_end_csv_and_pos() {
+        let fixtures =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../sextant-io/tests/data");
+        let data = |name: &str| fixtures.join(name);
         let dir = std::env::temp_dir().join(format!("sextant-rtk-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let argv = [
