@@ -305,9 +305,9 @@ mod tests {
             }
         }
         all.sort_by(|x, y| x.0.total_cmp(&y.0));
-        for r in 0..2 {
-            assert_eq!(c.fixes[r], all[r].1);
-            assert!((c.squared_norms[r] - all[r].0).abs() < 1e-9);
+        for (r, (norm, fix)) in all.iter().take(2).enumerate() {
+            assert_eq!(&c.fixes[r], fix);
+            assert!((c.squared_norms[r] - norm).abs() < 1e-9);
         }
         assert!(c.ratio() > 1.0);
     }
