@@ -86,7 +86,7 @@ fn rtklib_rms(dir: &Path, file: &str) -> (f64, f64) {
     rms(&positions)
 }
 
-/// Within the numbers at their stated 0.1 mm precision and within 1 % of RTKLIB's
+/// Within the target numbers (RTKLIB's, rounded) at their stated 0.1 mm precision and within 1 % of RTKLIB's
 /// own RMS computed here from its solution file.
 fn check(label: &str, (h, v): (f64, f64), limits_mm: (f64, f64), rtklib: (f64, f64)) {
     eprintln!(
