@@ -337,7 +337,7 @@ fn smooth(filter: &mut Option<HatchFilter>, t: &GpsTime, obs: &mut [Measurement]
 }
 
 /// Errors if the first observation epoch is farther than 6 h from every ephemeris.
-fn check_nav_span(
+pub(crate) fn check_nav_span(
     store: &EphemerisStore,
     t: &GpsTime,
     nav_first: Option<&(String, u64)>,
@@ -366,7 +366,7 @@ fn check_nav_span(
 }
 
 /// Advances the base reader to the epoch nearest `t` (within 0.5 s), if any.
-fn advance_base<'a>(
+pub(crate) fn advance_base<'a>(
     reader: &mut ObsSource,
     current: &'a mut Option<ObsEpoch>,
     t: &GpsTime,
