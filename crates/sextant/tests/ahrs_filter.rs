@@ -303,8 +303,11 @@ fn banked_turn_needs_velocity_aiding() {
     assert!(aided < 1.0, "aided tilt error {aided}°");
 }
 
+/// The gyro bias of [`motion_samples`], rad/s.
+const MOTION_BIAS_RAD_S: Vector3<f64> = Vector3::new(0.01, -0.01, 0.02);
+
 fn motion_samples(seed: u64, n: usize) -> (Vec<AhrsSample>, Vec<UnitQuaternion<f64>>) {
-    let bias = Vector3::new(0.01, -0.01, 0.02);
+    let bias = MOTION_BIAS_RAD_S;
     let mut q = UnitQuaternion::from_euler_angles(0.05, -0.05, 0.5);
     let mut noise = Noise::new(seed);
     let (mut samples, mut truth) = (Vec::new(), Vec::new());
@@ -348,6 +351,50 @@ fn smoother_beats_the_real_time_filter() {
         ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
         assert_eq!(ahrs.q_nb_output(), e.q_nb);
     }
+}
+
+#[test]
+fn smoother_steps_match_the_forward_filter() {
+    // The smoother's forward pass is the filter with the offline densities and a Kalman step
+    // per sample; with those set to the real-time ones (and no outlier pass), `run_batch` is
+    // that very pass, so each smoothed sample can be held against its filtered one.
+    let d = Params::default();
+    let p = Params {
+        offline_acc_noise_rad_sqrt_s: d.acc_noise_rad_sqrt_s,
+        offline_mag_noise_rad_sqrt_s: d.mag_noise_rad_sqrt_s,
+        offline_mag_outlier_rad: 0.0,
+        update_period_s: 0.0,
+        ..d
+    };
+    let (mut samples, truth) = motion_samples(3, 6000);
+    // After 40 s the gyro alone: the samples there have no later information.
+    for s in &mut samples[4000..] {
+        s.acc_m_s2 = None;
+        s.mag_ut = None;
+    }
+    let forward = run_batch(p, true, &samples).unwrap();
+    let smoothed = smooth(p, true, &samples).unwrap();
+    // The backward pass starts from the last filtered state ...
+    assert_eq!(smoothed[5999].q_nb, forward[5999].q_nb);
+    // ... and where no measurement follows, every step leaves the filtered state unchanged
+    // (the smoothed-minus-predicted error is zero, so is the correction).
+    for k in 4000..6000 {
+        let dq = angle_deg(&smoothed[k].q_nb, &forward[k].q_nb);
+        let db = (smoothed[k].gyr_bias_rad_s - forward[k].gyr_bias_rad_s).norm();
+        assert!(dq < 1e-9 && db < 1e-15, "sample {k}: {dq}°, {db} rad/s");
+    }
+    // Where measurements follow, the steps carry them back: a smaller attitude error, and
+    // from the first sample on the bias learned later (the filter starts from zero).
+    let rms = |e: &[sextant::fusion::ahrs::AhrsEstimate]| rms_deg(&e[..4000], &truth[..4000]);
+    let (rf, rs) = (rms(&forward), rms(&smoothed));
+    assert!(rs < 0.7 * rf, "smoothed RMS {rs}° vs forward {rf}°");
+    let bias_err =
+        |e: &sextant::fusion::ahrs::AhrsEstimate| (e.gyr_bias_rad_s - MOTION_BIAS_RAD_S).norm();
+    let (bf, bs) = (bias_err(&forward[0]), bias_err(&smoothed[0]));
+    assert!(
+        bs < 0.3 * bf,
+        "bias error at the start: smoothed {bs} vs forward {bf} rad/s"
+    );
 }
 
 #[test]

@@ -46,15 +46,48 @@ pub struct Status {
     pub mag_used: bool,
 }
 
-/// State right after a propagation, with Φ's attitude–bias block G = −C_nb Δt (for the
-/// Rauch–Tung–Striebel smoother).
+/// The last covariance propagation, as the smoother records it: the predicted attitude q⁻
+/// and the step Δt. With the filtered covariance before it, these give the predicted
+/// covariance P⁻ and Φ again ([`propagated_covariance`]), so the smoother need not store them.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub(crate) struct Prediction {
-    pub(crate) valid: bool,
+pub(crate) struct Propagation {
     pub(crate) q_nb: UnitQuaternion<f64>,
-    pub(crate) bias_rad_s: Vector3<f64>,
-    pub(crate) p: AhrsCovariance,
-    pub(crate) g: Matrix3<f64>,
+    pub(crate) dt_s: f64,
+}
+
+/// Φ's attitude–bias block G = −C_nb Δt for the attitude `q_nb` and step `dt_s`.
+pub(crate) fn attitude_bias_block(q_nb: &UnitQuaternion<f64>, dt_s: f64) -> Matrix3<f64> {
+    q_nb.to_rotation_matrix().into_inner() * (-dt_s)
+}
+
+/// P⁻ = Φ P Φᵀ + Q over a step `dt_s` ending at the predicted attitude `q_nb`:
+/// Φ = [[I, G], [0, I]] with G = −C_nb Δt, Q = diag(σ_g² Δt I, σ_b² Δt I), done block-wise.
+/// The filter's propagation and the smoother's backward pass both call it, so the smoother
+/// sees bit for bit the covariance the filter used.
+pub(crate) fn propagated_covariance(
+    p: &AhrsCovariance,
+    q_nb: &UnitQuaternion<f64>,
+    dt_s: f64,
+    params: &Params,
+) -> AhrsCovariance {
+    let g = attitude_bias_block(q_nb, dt_s);
+    let a = p.fixed_view::<3, 3>(0, 0).into_owned();
+    let b = p.fixed_view::<3, 3>(0, 3).into_owned();
+    let d = p.fixed_view::<3, 3>(3, 3).into_owned();
+    let gd = g * d;
+    let gbt = g * b.transpose();
+    let qg = params.gyr_noise_rad_s_sqrt_hz * params.gyr_noise_rad_s_sqrt_hz * dt_s;
+    let qb = params.gyr_bias_rw_rad_s_sqrt_s * params.gyr_bias_rw_rad_s_sqrt_s * dt_s;
+    let a_new = a + gbt + gbt.transpose() + gd * g.transpose() + Matrix3::identity() * qg;
+    let b_new = b + gd;
+    let d_new = d + Matrix3::identity() * qb;
+    let mut out = AhrsCovariance::zeros();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a_new);
+    out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b_new);
+    out.fixed_view_mut::<3, 3>(3, 0)
+        .copy_from(&b_new.transpose());
+    out.fixed_view_mut::<3, 3>(3, 3).copy_from(&d_new);
+    out
 }
 
 /// Attitude and heading reference system: a multiplicative (error-state) Kalman filter on the
@@ -94,8 +127,12 @@ pub struct Ahrs {
     acc_lp_n: Biquad<3>,
     /// Error-state correction accumulated by this sample's updates, injected once at the end.
     dx: SMatrix<f64, 6, 1>,
-    /// The smoother's record of the last propagation (None unless requested).
-    pub(crate) prediction: Option<Prediction>,
+    /// Set by the smoother's forward pass: record each covariance propagation in
+    /// `propagation`.
+    pub(crate) record_propagation: bool,
+    /// The propagation of the current sample's Kalman step, if it had one (only while
+    /// `record_propagation`; cleared at the start of every update).
+    pub(crate) propagation: Option<Propagation>,
     rest: RestDetector,
     mag: MagDetector,
     /// Sample time the low-pass filters were designed for: steps within a relative 1e-9 of
@@ -182,7 +219,8 @@ impl Ahrs {
             acc_reject_s: 0.0,
             acc_lp_n: acc_low_pass(params.acc_lp_tau_s)?,
             dx: SMatrix::zeros(),
-            prediction: None,
+            record_propagation: false,
+            propagation: None,
             rest: RestDetector::new(params.rest_filter_tau_s),
             mag: MagDetector::new(),
             offline: false,
@@ -317,6 +355,7 @@ impl Ahrs {
         dt_s: f64,
     ) -> Status {
         let mut status = Status::default();
+        self.propagation = None;
         if !(dt_s.is_finite() && dt_s >= 0.0) || gyr_rad_s.iter().any(|v| !v.is_finite()) {
             status.skipped = true;
             return status;
@@ -400,13 +439,12 @@ impl Ahrs {
         }
         let step_f = self.kf_dt_f;
         self.kf_dt_s = 0.0;
-        self.propagate_covariance(step);
-        if let Some(pred) = &mut self.prediction {
-            pred.valid = true;
-            pred.q_nb = self.q_nb;
-            pred.bias_rad_s = self.bias_rad_s;
-            pred.p = self.p;
-            pred.g = self.q_nb.to_rotation_matrix().into_inner() * (-step);
+        self.p = propagated_covariance(&self.p, &self.q_nb, step, &self.params);
+        if self.record_propagation {
+            self.propagation = Some(Propagation {
+                q_nb: self.q_nb,
+                dt_s: step,
+            });
         }
         // The updates below share the propagated state as linearization point; each one
         // corrects the residual for the correction accumulated so far (y − H δx).
@@ -470,29 +508,6 @@ impl Ahrs {
         self.acc_lp_n.reset();
         self.kf_dt_s = 0.0;
         self.free_fall = false;
-    }
-
-    /// Covariance over the `dt_s` since the last Kalman step (the attitude was integrated
-    /// sample by sample): Φ = [[I, −C_nb Δt], [0, I]], Q = diag(σ_g² Δt I, σ_b² Δt I), done
-    /// block-wise.
-    fn propagate_covariance(&mut self, dt_s: f64) {
-        let g = self.q_nb.to_rotation_matrix().into_inner() * (-dt_s);
-        let a = self.p.fixed_view::<3, 3>(0, 0).into_owned();
-        let b = self.p.fixed_view::<3, 3>(0, 3).into_owned();
-        let d = self.p.fixed_view::<3, 3>(3, 3).into_owned();
-        let gd = g * d;
-        let gbt = g * b.transpose();
-        let qg = self.params.gyr_noise_rad_s_sqrt_hz * self.params.gyr_noise_rad_s_sqrt_hz * dt_s;
-        let qb = self.params.gyr_bias_rw_rad_s_sqrt_s * self.params.gyr_bias_rw_rad_s_sqrt_s * dt_s;
-        let a_new = a + gbt + gbt.transpose() + gd * g.transpose() + Matrix3::identity() * qg;
-        let b_new = b + gd;
-        let d_new = d + Matrix3::identity() * qb;
-        self.p.fixed_view_mut::<3, 3>(0, 0).copy_from(&a_new);
-        self.p.fixed_view_mut::<3, 3>(0, 3).copy_from(&b_new);
-        self.p
-            .fixed_view_mut::<3, 3>(3, 0)
-            .copy_from(&b_new.transpose());
-        self.p.fixed_view_mut::<3, 3>(3, 3).copy_from(&d_new);
     }
 
     /// Applies the error-state correction δx = (δθ_ned, δb) and resets it to zero.

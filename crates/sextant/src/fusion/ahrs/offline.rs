@@ -5,7 +5,9 @@ use alloc::vec::Vec;
 
 use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 
-use super::filter::{lead, Ahrs, AhrsCovariance, Prediction, Status};
+use super::filter::{
+    attitude_bias_block, lead, propagated_covariance, Ahrs, AhrsCovariance, Propagation, Status,
+};
 use super::params::{AhrsError, Params};
 use crate::math::abs;
 
@@ -124,6 +126,72 @@ fn mag_outliers(
     Ok(out)
 }
 
+/// Number of elements in the upper triangle of the 6×6 covariance.
+const UPPER: usize = 21;
+
+/// What the backward pass keeps of one forward sample besides its [`AhrsEstimate`]: the
+/// filtered covariance P_k (upper triangle; the filter keeps P exactly symmetric) and the
+/// propagation that led to the sample (None where the chain breaks: skipped samples,
+/// initializations, time jumps). 208 bytes instead of the 6×6 P_k, P⁻_k and Φ_k.
+#[derive(Debug, Clone, Copy)]
+struct Node {
+    p_upper: [f64; UPPER],
+    propagation: Option<Propagation>,
+}
+
+fn pack(p: &AhrsCovariance) -> [f64; UPPER] {
+    let mut out = [0.0; UPPER];
+    let mut n = 0;
+    for i in 0..6 {
+        for j in i..6 {
+            out[n] = p[(i, j)];
+            n += 1;
+        }
+    }
+    out
+}
+
+fn unpack(upper: &[f64; UPPER]) -> AhrsCovariance {
+    let mut p = AhrsCovariance::zeros();
+    let mut n = 0;
+    for i in 0..6 {
+        for j in i..6 {
+            p[(i, j)] = upper[n];
+            p[(j, i)] = upper[n];
+            n += 1;
+        }
+    }
+    p
+}
+
+/// One Rauch–Tung–Striebel step in error-state form: the smoothed (attitude, bias) at k from
+/// the filtered one at k (`filtered`, with covariance `p_k`), the propagation to k + 1 and the
+/// smoothed state at k + 1 (`next`). P⁻ and Φ are recomputed exactly as the filter formed
+/// them ([`propagated_covariance`]); the predicted bias is the filtered one (a random walk
+/// propagates unchanged). `None` if P⁻ is not positive definite.
+fn rts_step(
+    params: &Params,
+    filtered: (UnitQuaternion<f64>, Vector3<f64>),
+    p_k: &AhrsCovariance,
+    propagation: &Propagation,
+    next: (UnitQuaternion<f64>, Vector3<f64>),
+) -> Option<(UnitQuaternion<f64>, Vector3<f64>)> {
+    let (q_f, b_f) = filtered;
+    let p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
+    // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G], [0, I]].
+    let mut phi = AhrsCovariance::identity();
+    phi.fixed_view_mut::<3, 3>(0, 3)
+        .copy_from(&attitude_bias_block(&propagation.q_nb, propagation.dt_s));
+    let c_t = p_pred.cholesky()?.solve(&(phi * p_k));
+    let mut e = SMatrix::<f64, 6, 1>::zeros();
+    let dtheta = (next.0 * propagation.q_nb.inverse()).scaled_axis();
+    e.fixed_view_mut::<3, 1>(0, 0).copy_from(&dtheta);
+    e.fixed_view_mut::<3, 1>(3, 0).copy_from(&(next.1 - b_f));
+    let d = c_t.tr_mul(&e);
+    let q = UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2])) * q_f;
+    Some((q, b_f + Vector3::new(d[3], d[4], d[5])))
+}
+
 /// The forward filter (offline densities, one Kalman step per sample) and the RTS pass; the
 /// samples marked in `mag_mask` are given to the filter without magnetometer.
 fn forward_backward(
@@ -134,20 +202,10 @@ fn forward_backward(
 ) -> Result<Vec<AhrsEstimate>, AhrsError> {
     let mut ahrs = new_filter(params, use_mag)?;
     ahrs.offline = true;
-    ahrs.prediction = Some(Prediction {
-        valid: false,
-        q_nb: UnitQuaternion::identity(),
-        bias_rad_s: Vector3::zeros(),
-        p: AhrsCovariance::zeros(),
-        g: Matrix3::zeros(),
-    });
+    ahrs.record_propagation = true;
     let mut out = Vec::with_capacity(samples.len());
-    let mut preds = Vec::with_capacity(samples.len());
-    let mut covs = Vec::with_capacity(samples.len());
+    let mut nodes = Vec::with_capacity(samples.len());
     for (k, s) in samples.iter().enumerate() {
-        if let Some(p) = &mut ahrs.prediction {
-            p.valid = false;
-        }
         let masked = mag_mask.is_some_and(|m| m[k]);
         let mag = if masked { None } else { s.mag_ut.as_ref() };
         let mut status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), mag, s.dt_s);
@@ -155,32 +213,22 @@ fn forward_backward(
         let mut estimate = AhrsEstimate::of(&ahrs, status);
         estimate.q_nb = ahrs.q_nb();
         out.push(estimate);
-        covs.push(*ahrs.covariance());
-        preds.push(ahrs.prediction.filter(|p| p.valid && !status.initialized));
+        nodes.push(Node {
+            p_upper: pack(ahrs.covariance()),
+            propagation: ahrs.propagation,
+        });
     }
-    let n = samples.len();
     // Smoothed state at k + 1 (attitude, bias).
     let Some(last) = out.last() else {
         return Ok(out);
     };
     let mut next = (last.q_nb, last.gyr_bias_rad_s);
-    for k in (0..n - 1).rev() {
-        let (q_f, b_f) = (out[k].q_nb, out[k].gyr_bias_rad_s);
-        let smoothed = preds[k + 1].and_then(|pr| {
-            // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G], [0, I]].
-            let mut phi = AhrsCovariance::identity();
-            phi.fixed_view_mut::<3, 3>(0, 3).copy_from(&pr.g);
-            let c_t = pr.p.cholesky()?.solve(&(phi * covs[k]));
-            let mut e = SMatrix::<f64, 6, 1>::zeros();
-            let dtheta = (next.0 * pr.q_nb.inverse()).scaled_axis();
-            e.fixed_view_mut::<3, 1>(0, 0).copy_from(&dtheta);
-            e.fixed_view_mut::<3, 1>(3, 0)
-                .copy_from(&(next.1 - pr.bias_rad_s));
-            let d = c_t.tr_mul(&e);
-            let q = UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2])) * q_f;
-            Some((q, b_f + Vector3::new(d[3], d[4], d[5])))
-        });
-        next = smoothed.unwrap_or((q_f, b_f));
+    for k in (0..samples.len() - 1).rev() {
+        let filtered = (out[k].q_nb, out[k].gyr_bias_rad_s);
+        next = nodes[k + 1]
+            .propagation
+            .and_then(|prop| rts_step(&params, filtered, &unpack(&nodes[k].p_upper), &prop, next))
+            .unwrap_or(filtered);
         out[k].q_nb = next.0;
         out[k].gyr_bias_rad_s = next.1;
     }
