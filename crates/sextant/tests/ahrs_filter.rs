@@ -355,15 +355,16 @@ fn smoother_beats_the_real_time_filter() {
 
 #[test]
 fn smoother_steps_match_the_forward_filter() {
-    // The smoother's forward pass is the filter with the offline densities and a Kalman step
-    // per sample; with those set to the real-time ones (and no outlier pass), `run_batch` is
-    // that very pass, so each smoothed sample can be held against its filtered one.
+    // The smoother's forward pass is the filter with the offline densities; with those set
+    // to the real-time ones (and no outlier pass), `run_batch` is that very pass, so each
+    // smoothed sample can be held against its filtered one. A Kalman step every 3rd sample
+    // (as on BROAD), so the samples between steps are checked too.
     let d = Params::default();
     let p = Params {
         offline_acc_noise_rad_sqrt_s: d.acc_noise_rad_sqrt_s,
         offline_mag_noise_rad_sqrt_s: d.mag_noise_rad_sqrt_s,
         offline_mag_outlier_rad: 0.0,
-        update_period_s: 0.0,
+        update_period_s: 3.0 * DT,
         ..d
     };
     let (mut samples, truth) = motion_samples(3, 6000);

@@ -422,12 +422,7 @@ impl Ahrs {
             self.acc_lp_n.filter_dt(&(self.q_nb * acc), dt_f)
         });
         self.kf_dt_s += dt_s;
-        let period = if self.offline {
-            0.0
-        } else {
-            self.params.update_period_s
-        };
-        if self.kf_dt_s < period * (1.0 - 1e-9) {
+        if self.kf_dt_s < self.params.update_period_s * (1.0 - 1e-9) {
             // Between Kalman steps: the flags of the last step.
             status.acc_rejected = self.last_step.acc_rejected || f_lp.is_none();
             status.mag_disturbed = self.last_step.mag_disturbed;

@@ -129,12 +129,16 @@ fn mag_outliers(
 /// Number of elements in the upper triangle of the 6×6 covariance.
 const UPPER: usize = 21;
 
-/// What the backward pass keeps of one forward sample besides its [`AhrsEstimate`]: the
-/// filtered covariance P_k (upper triangle; the filter keeps P exactly symmetric) and the
-/// propagation that led to the sample (None where the chain breaks: skipped samples,
-/// initializations, time jumps). 208 bytes instead of the 6×6 P_k, P⁻_k and Φ_k.
+/// An error state (δθ_ned rad, δb rad/s).
+type ErrorState = SMatrix<f64, 6, 1>;
+
+/// A Kalman step (or an initialization) of the forward pass, as the backward pass needs it:
+/// the sample it ran on, the filtered covariance P after it (upper triangle; the filter keeps
+/// P exactly symmetric) and the propagation that led to it, from which P⁻ and Φ are formed
+/// again (None at an initialization, where the chain breaks).
 #[derive(Debug, Clone, Copy)]
 struct Node {
+    index: usize,
     p_upper: [f64; UPPER],
     propagation: Option<Propagation>,
 }
@@ -164,36 +168,57 @@ fn unpack(upper: &[f64; UPPER]) -> AhrsCovariance {
     p
 }
 
-/// One Rauch–Tung–Striebel step in error-state form: the smoothed (attitude, bias) at k from
-/// the filtered one at k (`filtered`, with covariance `p_k`), the propagation to k + 1 and the
-/// smoothed state at k + 1 (`next`). P⁻ and Φ are recomputed exactly as the filter formed
-/// them ([`propagated_covariance`]); the predicted bias is the filtered one (a random walk
-/// propagates unchanged). `None` if P⁻ is not positive definite.
-fn rts_step(
+/// (log(q_a ⊗ q_b⁻¹), b_a − b_b): the error state that takes state b to state a.
+fn difference(
+    a: &(UnitQuaternion<f64>, Vector3<f64>),
+    b: &(UnitQuaternion<f64>, Vector3<f64>),
+) -> ErrorState {
+    let mut e = ErrorState::zeros();
+    e.fixed_view_mut::<3, 1>(0, 0)
+        .copy_from(&(a.0 * b.0.inverse()).scaled_axis());
+    e.fixed_view_mut::<3, 1>(3, 0).copy_from(&(a.1 - b.1));
+    e
+}
+
+/// (exp(δθ) ⊗ q, b + δb).
+fn apply(
+    d: &ErrorState,
+    x: &(UnitQuaternion<f64>, Vector3<f64>),
+) -> (UnitQuaternion<f64>, Vector3<f64>) {
+    (
+        UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2])) * x.0,
+        x.1 + Vector3::new(d[3], d[4], d[5]),
+    )
+}
+
+/// The Rauch–Tung–Striebel correction of step k, C_k e_{k+1} with C_k = P_k Φᵀ (P⁻)⁻¹, from
+/// its filtered covariance `p_k`, the propagation to step k + 1 and that step's
+/// smoothed-minus-predicted error `e_next`. P⁻ and Φ are formed exactly as the filter formed
+/// them ([`propagated_covariance`]). `None` if P⁻ is not positive definite.
+fn rts_correction(
     params: &Params,
-    filtered: (UnitQuaternion<f64>, Vector3<f64>),
     p_k: &AhrsCovariance,
     propagation: &Propagation,
-    next: (UnitQuaternion<f64>, Vector3<f64>),
-) -> Option<(UnitQuaternion<f64>, Vector3<f64>)> {
-    let (q_f, b_f) = filtered;
+    e_next: &ErrorState,
+) -> Option<ErrorState> {
     let p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
     // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G], [0, I]].
     let mut phi = AhrsCovariance::identity();
     phi.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&attitude_bias_block(&propagation.q_nb, propagation.dt_s));
     let c_t = p_pred.cholesky()?.solve(&(phi * p_k));
-    let mut e = SMatrix::<f64, 6, 1>::zeros();
-    let dtheta = (next.0 * propagation.q_nb.inverse()).scaled_axis();
-    e.fixed_view_mut::<3, 1>(0, 0).copy_from(&dtheta);
-    e.fixed_view_mut::<3, 1>(3, 0).copy_from(&(next.1 - b_f));
-    let d = c_t.tr_mul(&e);
-    let q = UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2])) * q_f;
-    Some((q, b_f + Vector3::new(d[3], d[4], d[5])))
+    Some(c_t.tr_mul(e_next))
 }
 
-/// The forward filter (offline densities, one Kalman step per sample) and the RTS pass; the
-/// samples marked in `mag_mask` are given to the filter without magnetometer.
+/// The forward filter (offline densities, a Kalman step per [`Params::update_period_s`]) and
+/// the RTS pass over its steps; the samples marked in `mag_mask` are given to the filter
+/// without magnetometer.
+///
+/// Between two steps the filter only integrates the gyro, so the smoothed error of a sample
+/// there is interpolated linearly in time between the correction of the earlier step and the
+/// smoothed-minus-predicted error of the later one (both relative to the same integrated
+/// trajectory). A re-initialization breaks the chain: the step before it keeps its filtered
+/// state, as do the samples after the last step.
 fn forward_backward(
     params: Params,
     use_mag: bool,
@@ -204,7 +229,7 @@ fn forward_backward(
     ahrs.offline = true;
     ahrs.record_propagation = true;
     let mut out = Vec::with_capacity(samples.len());
-    let mut nodes = Vec::with_capacity(samples.len());
+    let mut nodes = Vec::new();
     for (k, s) in samples.iter().enumerate() {
         let masked = mag_mask.is_some_and(|m| m[k]);
         let mag = if masked { None } else { s.mag_ut.as_ref() };
@@ -213,30 +238,53 @@ fn forward_backward(
         let mut estimate = AhrsEstimate::of(&ahrs, status);
         estimate.q_nb = ahrs.q_nb();
         out.push(estimate);
-        nodes.push(Node {
-            p_upper: pack(ahrs.covariance()),
-            propagation: ahrs.propagation,
-        });
+        if ahrs.propagation.is_some() || status.initialized {
+            nodes.push(Node {
+                index: k,
+                p_upper: pack(ahrs.covariance()),
+                propagation: ahrs.propagation,
+            });
+        }
     }
-    // Smoothed state at k + 1 (attitude, bias).
-    let Some(last) = out.last() else {
-        return Ok(out);
-    };
-    let mut next = (last.q_nb, last.gyr_bias_rad_s);
-    for k in (0..samples.len() - 1).rev() {
+    // The later step while walking back: its index, propagation and smoothed-minus-predicted
+    // error; None at the end and across a chain break.
+    let mut later: Option<(usize, Propagation, ErrorState)> = None;
+    for (j, node) in nodes.iter().enumerate().rev() {
+        let k = node.index;
         let filtered = (out[k].q_nb, out[k].gyr_bias_rad_s);
-        next = nodes[k + 1]
-            .propagation
-            .and_then(|prop| rts_step(&params, filtered, &unpack(&nodes[k].p_upper), &prop, next))
-            .unwrap_or(filtered);
-        out[k].q_nb = next.0;
-        out[k].gyr_bias_rad_s = next.1;
+        let correction = later
+            .and_then(|(_, prop, e)| rts_correction(&params, &unpack(&node.p_upper), &prop, &e))
+            .unwrap_or_else(ErrorState::zeros);
+        if let Some((k_next, prop, e)) = later {
+            let mut elapsed_s = 0.0;
+            let between = k + 1..k_next;
+            for (est, s) in out[between.clone()].iter_mut().zip(&samples[between]) {
+                if !est.status.skipped {
+                    elapsed_s += s.dt_s;
+                }
+                let a = if prop.dt_s > 0.0 {
+                    elapsed_s / prop.dt_s
+                } else {
+                    0.0
+                };
+                let d = correction * (1.0 - a) + e * a;
+                (est.q_nb, est.gyr_bias_rad_s) = apply(&d, &(est.q_nb, est.gyr_bias_rad_s));
+            }
+        }
+        let smoothed = apply(&correction, &filtered);
+        (out[k].q_nb, out[k].gyr_bias_rad_s) = smoothed;
+        // The prediction of this step started from the previous step's filtered bias.
+        later = j.checked_sub(1).zip(node.propagation).map(|(prev, prop)| {
+            let predicted = (prop.q_nb, out[nodes[prev].index].gyr_bias_rad_s);
+            (k, prop, difference(&smoothed, &predicted))
+        });
     }
     Ok(out)
 }
 
 /// Offline smoothing: the real-time filter forward, then a Rauch–Tung–Striebel pass backwards
-/// over its stored filtered and predicted states (error-state form): with
+/// over its Kalman steps (error-state form; between steps the error is interpolated, see
+/// `forward_backward`): with
 /// C_k = P_k Φ_{k+1}ᵀ (P⁻_{k+1})⁻¹ and the smoothed-minus-predicted error
 /// e_{k+1} = (log(q^s_{k+1} ⊗ (q⁻_{k+1})⁻¹), b^s_{k+1} − b⁻_{k+1}), the smoothed state is
 /// q^s_k = exp(δθ) ⊗ q_k, b^s_k = b_k + δb with (δθ, δb) = C_k e_{k+1}.
@@ -250,8 +298,8 @@ fn forward_backward(
 /// `attitude_cov` and `gyr_bias_sigma_rad_s` of the result are the forward filter's (an upper
 /// bound of the smoothed ones).
 ///
-/// Samples the forward filter skipped, initializations and time jumps break the chain: the
-/// smoother restarts from the filtered state there.
+/// Initializations and time jumps break the chain: the smoother restarts from the filtered
+/// state there. Samples the forward filter skipped keep the state they were given.
 pub fn smooth(
     params: Params,
     use_mag: bool,

@@ -105,8 +105,9 @@ pub struct Params {
     pub rest_bias_noise_rad_s_sqrt_s: f64,
     /// Period of the Kalman steps (covariance propagation and the gravity, magnetometer and
     /// rest updates, each weighted for the time since the previous step), s; the attitude is
-    /// integrated and the low-pass filters run with every sample. 0 runs a step per sample;
-    /// the offline smoother always does.
+    /// integrated and the low-pass filters run with every sample. 0 runs a step per sample.
+    /// The offline smoother's forward pass steps at the same period, and its backward pass
+    /// runs over those steps.
     pub update_period_s: f64,
     /// Latency of the sensor samples behind their timestamps (the IMU's internal filter group
     /// delay and transport delay), s: the output attitude ([`Ahrs::q_nb_output`](super::Ahrs::q_nb_output),
