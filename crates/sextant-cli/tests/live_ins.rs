@@ -154,9 +154,13 @@ fn imu_chunks(vnb: &[u8]) -> Vec<(f64, Vec<u8>)> {
 }
 
 /// The NMEA stream as chunks: one GGA+RMC epoch each, `LATENCY_S` after its time of validity
-/// (the simulator's `t_s` of the same row).
+/// (the simulator's `t_s` of the same row). `convert` also writes VTG with a velocity; it is
+/// left out, so that each epoch is the two sentences the receiver-split tests cut.
 fn gnss_chunks(nmea: &str, t_valid: &[f64]) -> Vec<(f64, Vec<u8>)> {
-    let lines: Vec<&str> = nmea.lines().collect();
+    let lines: Vec<&str> = nmea
+        .lines()
+        .filter(|l| !l.get(3..6).is_some_and(|t| t == "VTG"))
+        .collect();
     assert_eq!(lines.len(), 2 * t_valid.len());
     lines
         .chunks(2)

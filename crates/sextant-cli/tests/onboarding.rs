@@ -243,6 +243,7 @@ fn python_imports_are_in_the_requirements() {
         "os",
         "pathlib",
         "random",
+        "tomllib",
         "re",
         "resource",
         "shutil",

@@ -503,7 +503,7 @@ fn open_by_path_picks_the_reader() {
     let mut truth = open_truth(data("gnss_ins_sim")).unwrap();
     assert_eq!(truth.next_record().unwrap().unwrap().yaw_deg, 30.0);
     let err = open_gnss(data("walk.ubx")).err().unwrap().to_string();
-    assert!(err.ends_with("walk.ubx:0: cannot parse: cannot tell the input format from the path; expected a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv) or a KF-GINS GNSS file (.txt)"), "{err}");
+    assert!(err.ends_with("walk.ubx:0: cannot parse: cannot tell the input format from the path; expected a gnss-ins-sim folder, an RTKLIB .pos, a GNSS CSV (.csv), a KF-GINS GNSS file (.txt), an MCAP file (.mcap) or a ROS 2 bag directory"), "{err}");
 }
 
 #[test]

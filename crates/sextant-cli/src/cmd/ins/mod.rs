@@ -30,7 +30,7 @@ pub struct Args {
     pub heading: Option<PathBuf>,
     /// Aiding CSV (`t_s, odometer_m_s, airspeed_m_s, dvl_{x,y,z}_m_s, baro_alt_m`, NaN where
     /// absent), e.g. `sextant simulate`'s aiding.csv; noise, lever arms and the DVL mounting
-    /// are the `[aiding]` keys of --config (docs/ins_inputs.md).
+    /// are the `[aiding]` keys of --config (docs/gnss_ins.md, "Aiding sensors").
     #[arg(long, value_name = "AIDING.csv")]
     pub aiding: Option<PathBuf>,
     /// A gnss-ins-sim output folder (time.csv, gyro-0.csv, accel-0.csv, mag-0.csv, gps-0.csv,
