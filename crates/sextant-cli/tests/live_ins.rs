@@ -159,7 +159,7 @@ fn imu_chunks(vnb: &[u8]) -> Vec<(f64, Vec<u8>)> {
 fn gnss_chunks(nmea: &str, t_valid: &[f64]) -> Vec<(f64, Vec<u8>)> {
     let lines: Vec<&str> = nmea
         .lines()
-        .filter(|l| !l.get(3..6).is_some_and(|t| t == "VTG"))
+        .filter(|l| l.get(3..6) != Some("VTG"))
         .collect();
     assert_eq!(lines.len(), 2 * t_valid.len());
     lines

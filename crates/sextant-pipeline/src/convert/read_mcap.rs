@@ -8,8 +8,7 @@ use std::path::Path;
 use sextant_io::nav_input::{ImuData, McapGnssReader, McapImuReader, RecordSource};
 use sextant_io::sensor_csv::SensorSample;
 
-use super::read_nav::{gga_quality, NavRead};
-use super::{FixQuality, NavPoint};
+use super::read_nav::{fix_point, NavRead};
 
 /// Reads the IMU samples and the fixes of `path`.
 pub(crate) fn read_mcap(path: &Path) -> anyhow::Result<(Vec<SensorSample>, NavRead)> {
@@ -34,18 +33,7 @@ pub(crate) fn read_mcap(path: &Path) -> anyhow::Result<(Vec<SensorSample>, NavRe
     let mut nav = NavRead::default();
     let mut gnss = McapGnssReader::open(path)?;
     while let Some(f) = gnss.next_record()? {
-        nav.points.push(NavPoint {
-            t_s: f.t_s,
-            lat_deg: f.lat_deg,
-            lon_deg: f.lon_deg,
-            alt_m: f.alt_m,
-            sigma_ned_m: f.sigma_ned_m.map(Into::into),
-            quality: Some(FixQuality {
-                gga_quality: gga_quality(f.quality),
-                ..Default::default()
-            }),
-            ..Default::default()
-        });
+        nav.points.push(fix_point(&f));
     }
     Ok((samples, nav))
 }

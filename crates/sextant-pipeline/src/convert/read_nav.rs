@@ -8,7 +8,7 @@ use anyhow::{bail, Context};
 use sextant_io::export::time::utc_to_gpst;
 use sextant_io::export::track_read::{read_geojson, read_gpx, read_kml};
 use sextant_io::export::TrackPoint;
-use sextant_io::nav_input::{GnssQuality, PosHeight, RecordSource, RtklibPosReader};
+use sextant_io::nav_input::{GnssQuality, GnssRecord, PosHeight, RecordSource, RtklibPosReader};
 use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
 
 use super::{FixQuality, NavPoint, ABSOLUTE_T_S};
@@ -111,27 +111,33 @@ pub(crate) fn read_nav_csv(path: &Path, epoch_utc: Option<f64>) -> anyhow::Resul
     Ok(out)
 }
 
+/// A GNSS fix as a navigation point: position, velocity and their σ, the fix quality and the
+/// satellite count (a `.pos` solution, an MCAP NavSatFix).
+pub(crate) fn fix_point(f: &GnssRecord) -> NavPoint {
+    NavPoint {
+        t_s: f.t_s,
+        lat_deg: f.lat_deg,
+        lon_deg: f.lon_deg,
+        alt_m: f.alt_m,
+        vel_ned_m_s: f.v_ned_m_s.map(Into::into),
+        sigma_ned_m: f.sigma_ned_m.map(Into::into),
+        sigma_vel_ned_m_s: f.sigma_v_ned_m_s.map(Into::into),
+        quality: Some(FixQuality {
+            gga_quality: gga_quality(f.quality),
+            num_sats: f.n_sat.map(|n| n.min(u32::from(u8::MAX)) as u8),
+            hdop: None,
+        }),
+        ..Default::default()
+    }
+}
+
 /// Reads an RTKLIB `.pos` solution (GPST since 1970, so absolute times); `heights` says what
 /// its height column is measured from.
 pub(crate) fn read_pos(path: &Path, heights: PosHeight) -> anyhow::Result<NavRead> {
     let mut r = RtklibPosReader::open(path)?.heights(heights);
     let mut out = NavRead::default();
     while let Some(f) = r.next_record()? {
-        out.points.push(NavPoint {
-            t_s: f.t_s,
-            lat_deg: f.lat_deg,
-            lon_deg: f.lon_deg,
-            alt_m: f.alt_m,
-            vel_ned_m_s: f.v_ned_m_s.map(Into::into),
-            sigma_ned_m: f.sigma_ned_m.map(Into::into),
-            sigma_vel_ned_m_s: f.sigma_v_ned_m_s.map(Into::into),
-            quality: Some(FixQuality {
-                gga_quality: gga_quality(f.quality),
-                num_sats: f.n_sat.map(|n| n.min(u32::from(u8::MAX)) as u8),
-                hdop: None,
-            }),
-            ..Default::default()
-        });
+        out.points.push(fix_point(&f));
     }
     Ok(out)
 }
