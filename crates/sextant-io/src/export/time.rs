@@ -8,6 +8,9 @@ use sextant::gnss::time::leap_seconds_at_unix_utc_s;
 pub const GPS_EPOCH_UNIX_S: f64 = 315_964_800.0;
 /// Seconds in a GPS week.
 pub const WEEK_S: f64 = 604_800.0;
+/// Times at or above this many seconds (1973-03-03) are absolute, since 1970; smaller ones
+/// are relative (a sensor clock, simulation time).
+pub const ABSOLUTE_T_S: f64 = 1e8;
 
 /// GPST − UTC (s) at UTC Unix time `utc_s`, from the core's leap-second table.
 pub fn leap_seconds_at_utc(utc_s: f64) -> f64 {

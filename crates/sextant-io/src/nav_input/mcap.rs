@@ -20,10 +20,7 @@ use nalgebra::Vector3;
 use super::error::{NavInputError, NavInputErrorKind};
 use super::records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource};
 use crate::export::mcap_read::{McapReadError, McapRosReader, NavSatFixIn, RosMessage};
-use crate::export::time::utc_to_gpst;
-
-/// Stamps at or after this are UTC seconds since 1970 (1973-03-03).
-const ABSOLUTE_STAMP_S: f64 = 1e8;
+use crate::export::time::{utc_to_gpst, ABSOLUTE_T_S};
 
 /// The MCAP files of `path`: the file itself, or for a ROS 2 bag directory (one holding
 /// `metadata.yaml`) its `.mcap` files in name order (`<bag>_0.mcap`, `<bag>_1.mcap`, …).
@@ -113,7 +110,7 @@ impl Messages {
 
 /// A stamp in the project's time scale (see the module documentation).
 fn stamp_s(t_s: f64) -> f64 {
-    if t_s >= ABSOLUTE_STAMP_S {
+    if t_s >= ABSOLUTE_T_S {
         utc_to_gpst(t_s)
     } else {
         t_s

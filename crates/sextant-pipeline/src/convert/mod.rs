@@ -56,8 +56,7 @@ pub use write::{point_utc, vn_ins_line, write_nmea_point, write_output, Output, 
 
 /// Gauss → µT.
 pub(crate) const UT_PER_GAUSS: f64 = 100.0;
-/// Times at or above this many seconds are absolute (since 1970).
-pub const ABSOLUTE_T_S: f64 = 1e8;
+pub use sextant_io::export::time::ABSOLUTE_T_S;
 /// The NMEA talker of written sentences unless one is given (gpsd drops `HE`).
 pub const DEFAULT_TALKER: &str = "GN";
 /// The track name in GPX/KML/GeoJSON unless one is given.

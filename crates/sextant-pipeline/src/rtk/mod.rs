@@ -32,7 +32,7 @@ pub use config::{
 pub use output::{quality, rtk_columns, N_RTK_COLUMNS};
 
 use crate::gnss_input::{navigation, ObsSource};
-use crate::spp::{advance_base, check_nav_span, collect_navigation, Navigation};
+use crate::spp::{advance_base, collect_navigation, NavSpanCheck, Navigation};
 
 /// What an epoch's solution is.
 #[derive(Debug, Clone, PartialEq)]
@@ -105,8 +105,7 @@ pub struct Rtk {
     filter: RtkFilter,
     rover_previous: Option<Ecef>,
     base_previous: Option<Ecef>,
-    nav_first: Option<(String, u64)>,
-    checked_span: bool,
+    span: NavSpanCheck,
     summary: RtkSummary,
     failures: BTreeMap<String, (usize, String)>,
 }
@@ -182,8 +181,7 @@ impl Rtk {
             filter,
             rover_previous,
             base_previous,
-            nav_first,
-            checked_span: false,
+            span: NavSpanCheck::new(nav_first),
             summary: RtkSummary::default(),
             failures: BTreeMap::new(),
         })
@@ -195,16 +193,8 @@ impl Rtk {
             return Ok(None);
         };
         self.summary.n_epochs += 1;
-        if !self.checked_span {
-            self.checked_span = true;
-            check_nav_span(
-                &self.store,
-                &epoch.time,
-                self.nav_first.as_ref(),
-                self.rover.file(),
-                epoch.line,
-            )?;
-        }
+        self.span
+            .first_epoch(&self.store, &epoch.time, self.rover.file(), epoch.line)?;
         let systems = &self.config.constellations;
         let code = measurements(self.rover.header(), &epoch, systems, false);
         let spp = solve(

@@ -74,8 +74,7 @@ pub struct Spp {
     /// The last fix (first the header's approximate position, if plausible).
     previous: Option<Ecef>,
     /// The first navigation file and its first record's line, for the span check.
-    nav_first: Option<(String, u64)>,
-    checked_span: bool,
+    span: NavSpanCheck,
     n_epochs: usize,
     n_fix: usize,
     failures: BTreeMap<String, (usize, String)>,
@@ -177,8 +176,7 @@ impl Spp {
             rover_smoother,
             base_smoother,
             previous,
-            nav_first,
-            checked_span: false,
+            span: NavSpanCheck::new(nav_first),
             n_epochs: 0,
             n_fix: 0,
             failures: BTreeMap::new(),
@@ -192,16 +190,8 @@ impl Spp {
             return Ok(None);
         };
         self.n_epochs += 1;
-        if !self.checked_span {
-            self.checked_span = true;
-            check_nav_span(
-                &self.store,
-                &epoch.time,
-                self.nav_first.as_ref(),
-                self.rover.file(),
-                epoch.line,
-            )?;
-        }
+        self.span
+            .first_epoch(&self.store, &epoch.time, self.rover.file(), epoch.line)?;
         let (systems, iflc, store, options) =
             (&self.systems, self.iflc, &self.store, &self.options);
         let mut obs = measurements(self.rover.header(), &epoch, systems, iflc);
@@ -336,8 +326,40 @@ fn smooth(filter: &mut Option<HatchFilter>, t: &GpsTime, obs: &mut [Measurement]
     }
 }
 
+/// The check of the first observation epoch against the span of the ephemerides, made once.
+pub(crate) struct NavSpanCheck {
+    /// The first navigation source and its first record's line, for the message.
+    nav_first: Option<(String, u64)>,
+    done: bool,
+}
+
+impl NavSpanCheck {
+    /// A check still to make; `nav_first` is [`Navigation::first`].
+    pub(crate) fn new(nav_first: Option<(String, u64)>) -> Self {
+        Self {
+            nav_first,
+            done: false,
+        }
+    }
+
+    /// At the first call only: [`check_nav_span`] of the epoch at `t` (`obs_file:obs_line`).
+    pub(crate) fn first_epoch(
+        &mut self,
+        store: &EphemerisStore,
+        t: &GpsTime,
+        obs_file: &str,
+        obs_line: u64,
+    ) -> Result<()> {
+        if self.done {
+            return Ok(());
+        }
+        self.done = true;
+        check_nav_span(store, t, self.nav_first.as_ref(), obs_file, obs_line)
+    }
+}
+
 /// Errors if the first observation epoch is farther than 6 h from every ephemeris.
-pub(crate) fn check_nav_span(
+fn check_nav_span(
     store: &EphemerisStore,
     t: &GpsTime,
     nav_first: Option<&(String, u64)>,
