@@ -121,15 +121,19 @@ pub fn iso8601_utc(utc_s: f64) -> String {
 /// before a time means anything to a navigation record.
 pub const UTC_YEARS: core::ops::RangeInclusive<i64> = 0..=9999;
 
-/// Parses `YYYY-MM-DDTHH:MM:SS[.fff]Z` (or a plain number of Unix seconds) as UTC Unix seconds.
+/// Parses an ISO 8601 / xsd:dateTime time, `YYYY-MM-DDTHH:MM:SS[.fff]` followed by `Z`, a UTC
+/// offset (`+hh:mm`, `-hh:mm`, `+hhmm` or `+hh`: the local time minus the offset is UTC) or
+/// nothing (taken as UTC), or a plain number of Unix seconds, as UTC Unix seconds.
 /// `None` for anything else: a year outside [`UTC_YEARS`], a month, day, hour or minute out of
-/// range, or seconds that are not a finite number in [0, 61) (60.x is a leap second).
+/// range, seconds that are not a finite number in [0, 61) (60.x is a leap second), or an offset
+/// beyond ±14:00 (the widest in use; xsd:dateTime's limit).
 pub fn parse_utc(text: &str) -> Option<f64> {
     if let Ok(v) = text.parse::<f64>() {
         return v.is_finite().then_some(v);
     }
     let t = text.strip_suffix('Z').unwrap_or(text);
     let (date, clock) = t.split_once(['T', ' ']).unwrap_or((t, "00:00:00"));
+    let (clock, offset_s) = split_utc_offset(clock)?;
     let mut d = date.split('-');
     let year: i64 = d.next()?.parse().ok()?;
     let month: u32 = d.next()?.parse().ok()?;
@@ -147,14 +151,46 @@ pub fn parse_utc(text: &str) -> Option<f64> {
     {
         return None;
     }
-    Some(unix_from_civil(&Civil {
-        year,
-        month,
-        day,
-        hour,
-        minute,
-        second,
-    }))
+    Some(
+        unix_from_civil(&Civil {
+            year,
+            month,
+            day,
+            hour,
+            minute,
+            second,
+        }) - offset_s,
+    )
+}
+
+/// Splits a trailing UTC offset (`+hh:mm`, `-hh:mm`, `+hhmm`, `+hh`) off the clock part of an
+/// ISO 8601 time: the clock without it and the offset in seconds (0 when there is none).
+/// `None` when the offset is malformed or beyond ±14:00.
+fn split_utc_offset(clock: &str) -> Option<(&str, f64)> {
+    let Some(p) = clock.rfind(['+', '-']) else {
+        return Some((clock, 0.0));
+    };
+    let sign = if clock.as_bytes()[p] == b'-' {
+        -1.0
+    } else {
+        1.0
+    };
+    let zone = &clock[p + 1..];
+    let (hh, mm) = match zone.split_once(':') {
+        Some((h, m)) => (h, m),
+        None if zone.len() == 4 => zone.split_at(2),
+        None => (zone, "0"),
+    };
+    let all_digits =
+        |s: &str| !s.is_empty() && s.len() <= 2 && s.bytes().all(|b| b.is_ascii_digit());
+    if !all_digits(hh) || !all_digits(mm) {
+        return None;
+    }
+    let (hh, mm): (u32, u32) = (hh.parse().ok()?, mm.parse().ok()?);
+    if mm > 59 || hh * 60 + mm > 14 * 60 {
+        return None;
+    }
+    Some((&clock[..p], sign * f64::from(hh * 3600 + mm * 60)))
 }
 
 #[cfg(test)]
@@ -177,6 +213,38 @@ mod tests {
         assert_eq!(gpst_to_utc(g), 1_724_779_800.0);
         let (w, tow) = week_tow_from_gpst(gpst_from_week_tow(2329, 345_600.5));
         assert_eq!((w, tow), (2329, 345_600.5));
+    }
+
+    /// xsd:dateTime allows a UTC offset (GPX from phones and fitness apps carry local time with
+    /// one): 19:30:01+02:00 is 17:30:01Z. The expected Unix time 1 724 779 801 is that of
+    /// 2024-08-27T17:30:01Z (`date -u -d 2024-08-27T17:30:01Z +%s`).
+    #[test]
+    fn utc_offsets_are_applied() {
+        let utc = Some(1_724_779_801.0);
+        for text in [
+            "2024-08-27T17:30:01Z",
+            "2024-08-27T17:30:01",
+            "2024-08-27T19:30:01+02:00",
+            "2024-08-27T19:30:01+0200",
+            "2024-08-27T19:30:01+02",
+            "2024-08-27T12:00:01-05:30",
+            "2024-08-27T17:30:01+00:00",
+        ] {
+            assert_eq!(parse_utc(text), utc, "{text}");
+        }
+        assert_eq!(
+            parse_utc("2024-08-27T19:30:01.25+02:00"),
+            Some(1_724_779_801.25)
+        );
+        for text in [
+            "2024-08-27T19:30:01+15:00",
+            "2024-08-27T19:30:01+02:60",
+            "2024-08-27T19:30:01+",
+            "2024-08-27T19:30:01+2:3:4",
+            "2024-08-27T19:30:01+ab:00",
+        ] {
+            assert_eq!(parse_utc(text), None, "{text}");
+        }
     }
 
     /// A year of 19 digits used to overflow the day count (found by fuzzing `convert_read`);

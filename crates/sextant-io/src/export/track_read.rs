@@ -169,7 +169,7 @@ fn time(text: &str, pos: usize, field: &str, s: &str) -> Result<f64, TrackReadEr
             text,
             pos,
             field,
-            format!("`{s}` is not a UTC time like 2024-08-27T17:30:00Z"),
+            format!("`{s}` is not an ISO 8601 time like 2024-08-27T17:30:00Z or 2024-08-27T19:30:00+02:00"),
         )),
     }
 }
@@ -333,64 +333,61 @@ fn kml_timed_points(text: &str) -> Result<Vec<TrackPoint>, TrackReadError> {
     Ok(pts)
 }
 
-/// Reads the points of a GeoJSON document.
+/// Reads the points of a GeoJSON document with the `geojson` crate (typed RFC 7946 objects;
+/// syntax errors carry their line). Positions of other than two or three numbers are errors
+/// (the crate checks only a Point's). Per-point times come
+/// from a Feature's `times` property (this crate's writer) or `coordTimes` (mapbox/togeojson's
+/// GPX and KML conversions), one ISO 8601 string or `null` per position, flat or one array per
+/// line of a MultiLineString.
 pub fn read_geojson(text: &str) -> Result<Vec<TrackPoint>, TrackReadError> {
-    let doc: serde_json::Value = serde_json::from_str(text).map_err(|e| TrackReadError {
+    use geojson::{GeoJson, GeometryValue, Position};
+    let doc: GeoJson = serde_json::from_str(text).map_err(|e| TrackReadError {
         line: e.line(),
         field: "GeoJSON".into(),
         problem: e.to_string(),
     })?;
-    let bad = |field: &str, problem: &str| TrackReadError {
-        line: 0,
-        field: field.to_string(),
-        problem: problem.to_string(),
-    };
-    let features: Vec<&serde_json::Value> = match doc["type"].as_str() {
-        Some("FeatureCollection") => doc["features"]
-            .as_array()
-            .ok_or_else(|| bad("features", "expected an array"))?
-            .iter()
-            .collect(),
-        Some("Feature") => vec![&doc],
-        Some(_) => vec![],
-        None => return Err(bad("type", "missing: not a GeoJSON object")),
+    let (features, bare) = match doc {
+        GeoJson::FeatureCollection(c) => (c.features, None),
+        GeoJson::Feature(f) => (vec![f], None),
+        GeoJson::Geometry(g) => (vec![], Some(g)),
     };
     let mut pts = vec![];
-    let mut push_geometry = |g: &serde_json::Value,
-                             times: Option<&Vec<serde_json::Value>>,
-                             at: &str|
+    let mut push = |g: &geojson::Geometry,
+                    times: Vec<&serde_json::Value>,
+                    at: &str|
      -> Result<(), TrackReadError> {
-        let coords = &g["coordinates"];
-        let list: Vec<&serde_json::Value> = match g["type"].as_str() {
-            Some("Point") => vec![coords],
-            Some("LineString") => coords.as_array().into_iter().flatten().collect(),
-            Some("MultiLineString") => coords
-                .as_array()
-                .into_iter()
-                .flatten()
-                .filter_map(|l| l.as_array())
-                .flatten()
-                .collect(),
+        let positions: Vec<&Position> = match &g.value {
+            GeometryValue::Point { coordinates } => vec![coordinates],
+            GeometryValue::MultiPoint { coordinates }
+            | GeometryValue::LineString { coordinates } => coordinates.iter().collect(),
+            GeometryValue::MultiLineString { coordinates } => {
+                coordinates.iter().flatten().collect()
+            }
             _ => return Ok(()),
         };
-        for (i, c) in list.iter().enumerate() {
-            let field = format!("{at}.coordinates[{i}]");
-            let v: Option<Vec<f64>> = c
-                .as_array()
-                .map(|a| a.iter().filter_map(|x| x.as_f64()).collect());
-            let v = v
-                .filter(|v| (2..=3).contains(&v.len()))
-                .ok_or_else(|| bad(&field, "expected [lon, lat] or [lon, lat, alt]"))?;
-            let t = match times.and_then(|t| t.get(i)) {
+        for (i, c) in positions.iter().enumerate() {
+            let v = c.as_slice();
+            if !(2..=3).contains(&v.len()) || v.iter().any(|x| !x.is_finite()) {
+                return Err(TrackReadError {
+                    line: 0,
+                    field: format!("{at}.coordinates[{i}]"),
+                    problem: "expected [lon, lat] or [lon, lat, alt] of finite numbers".into(),
+                });
+            }
+            let t_gpst_s = match times.get(i) {
                 Some(serde_json::Value::String(s)) => Some(
                     parse_utc(s)
                         .map(utc_to_gpst)
-                        .ok_or_else(|| bad(&format!("{at}.times[{i}]"), "not a UTC time"))?,
+                        .ok_or_else(|| TrackReadError {
+                            line: 0,
+                            field: format!("{at}.times[{i}]"),
+                            problem: format!("`{s}` is not an ISO 8601 time"),
+                        })?,
                 ),
                 _ => None,
             };
             pts.push(TrackPoint {
-                t_gpst_s: t,
+                t_gpst_s,
                 lon_deg: v[0],
                 lat_deg: v[1],
                 alt_m: v.get(2).copied().unwrap_or(0.0),
@@ -398,12 +395,24 @@ pub fn read_geojson(text: &str) -> Result<Vec<TrackPoint>, TrackReadError> {
         }
         Ok(())
     };
-    if features.is_empty() {
-        push_geometry(&doc, None, "geometry")?;
+    if let Some(g) = bare {
+        push(&g, vec![], "geometry")?;
     }
     for (k, f) in features.iter().enumerate() {
-        let times = f["properties"]["times"].as_array();
-        push_geometry(&f["geometry"], times, &format!("features[{k}].geometry"))?;
+        let Some(g) = &f.geometry else { continue };
+        let times = ["times", "coordTimes"]
+            .iter()
+            .find_map(|key| f.property(key).and_then(|t| t.as_array()))
+            .map(|t| {
+                t.iter()
+                    .flat_map(|x| match x.as_array() {
+                        Some(line) => line.iter().collect(),
+                        None => vec![x],
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        push(g, times, &format!("features[{k}].geometry"))?;
     }
     Ok(pts)
 }
@@ -411,6 +420,7 @@ pub fn read_geojson(text: &str) -> Result<Vec<TrackPoint>, TrackReadError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::export::time::gpst_to_utc;
 
     fn n(lat_deg: f64, lon_deg: f64) -> f64 {
         sextant::earth::geoid::undulation(lat_deg.to_radians(), lon_deg.to_radians()).unwrap()
@@ -459,9 +469,24 @@ mod tests {
         assert_eq!(p.len(), 2);
         assert_eq!((p[0].lon_deg, p[0].alt_m), (8.5, 460.0));
         assert!(p[0].t_gpst_s.is_some() && p[1].t_gpst_s.is_none());
-        let e = read_geojson(r#"{"type":"LineString","coordinates":[[1]]}"#).unwrap_err();
-        assert_eq!(e.field, "geometry.coordinates[0]");
+        for bad in ["[1]", "[1,2,3,4]"] {
+            let j = format!(r#"{{"type":"LineString","coordinates":[[1,2],{bad}]}}"#);
+            let e = read_geojson(&j).unwrap_err();
+            assert_eq!(e.field, "geometry.coordinates[1]", "{bad}");
+        }
         assert!(read_geojson("{\n\"type\": ").unwrap_err().line == 2);
+    }
+
+    /// togeojson (mapbox), the usual GPX → GeoJSON converter, writes a MultiLineString's times
+    /// as `coordTimes`, one array per line.
+    #[test]
+    fn geojson_coord_times_of_multi_line_strings() {
+        let j = r#"{"type":"Feature","properties":{"coordTimes":[["2024-08-27T17:30:00Z"],["2024-08-27T19:30:01+02:00"]]},
+            "geometry":{"type":"MultiLineString","coordinates":[[[8.5,47.25]],[[8.6,47.3,1.5]]]}}"#;
+        let p = read_geojson(j).unwrap();
+        let t: Vec<f64> = p.iter().map(|q| gpst_to_utc(q.t_gpst_s.unwrap())).collect();
+        assert_eq!(t, [1_724_779_800.0, 1_724_779_801.0]);
+        assert_eq!((p[1].lat_deg, p[1].alt_m), (47.3, 1.5));
     }
 
     /// A GPX time with a 19-digit year overflowed the calendar day count (found by fuzzing
