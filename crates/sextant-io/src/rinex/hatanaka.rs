@@ -10,7 +10,7 @@
 //! characters. Event records (flags 2–5) and their lines are written as they are.
 //! Error line numbers given by the observation reader are those of the decoded RINEX text.
 
-use std::collections::{BTreeMap, VecDeque};
+use std::collections::{BTreeMap, HashMap};
 use std::io::{self, BufRead, Read};
 
 use crate::line::read_line;
@@ -75,11 +75,56 @@ fn apply_text(prev: &mut Vec<u8>, diff: &str) {
     }
 }
 
-/// Formats thousandths as F14.3.
-fn f14_3(v: i64) -> String {
-    let sign = if v < 0 { "-" } else { "" };
-    let a = v.unsigned_abs();
-    format!("{:>14}", format!("{sign}{}.{:03}", a / 1000, a % 1000))
+/// Appends thousandths `v` as F14.3 (right-aligned in 14 columns, as `{:>14.3}` would print
+/// `v / 1000`), without going through `format!`: this runs once per observation.
+fn push_f14_3(out: &mut Vec<u8>, v: i64) {
+    let mut digits = [b' '; 24];
+    let mut i = digits.len();
+    let mut a = v.unsigned_abs();
+    for _ in 0..3 {
+        i -= 1;
+        digits[i] = b'0' + (a % 10) as u8;
+        a /= 10;
+    }
+    i -= 1;
+    digits[i] = b'.';
+    loop {
+        i -= 1;
+        digits[i] = b'0' + (a % 10) as u8;
+        a /= 10;
+        if a == 0 {
+            break;
+        }
+    }
+    if v < 0 {
+        i -= 1;
+        digits[i] = b'-';
+    }
+    let text = &digits[i..];
+    out.extend(core::iter::repeat_n(
+        b' ',
+        14usize.saturating_sub(text.len()),
+    ));
+    out.extend_from_slice(text);
+}
+
+/// Ends the line that started at `start` in `out`: trailing blanks dropped, then `\n`.
+fn end_line(out: &mut Vec<u8>, start: usize) {
+    let keep = out[start..]
+        .iter()
+        .rposition(|&b| b != b' ')
+        .map_or(start, |p| start + p + 1);
+    out.truncate(keep);
+    out.push(b'\n');
+}
+
+/// One satellite's decoding state.
+#[derive(Debug, Clone, Default)]
+struct SatState {
+    /// One differenced arc per observation type.
+    arcs: Vec<Arc>,
+    /// The LLI and SSI characters of every observation type, as last changed.
+    flags: Vec<u8>,
 }
 
 /// The decoder: a `Read` of RINEX text over a Compact RINEX source.
@@ -91,9 +136,13 @@ pub(crate) struct CrxDecoder<R: BufRead> {
     ntypes: BTreeMap<char, usize>,
     epoch: Vec<u8>,
     clock: Arc,
-    arcs: BTreeMap<String, Vec<Arc>>,
-    flags: BTreeMap<String, Vec<u8>>,
-    out: VecDeque<u8>,
+    /// Per satellite (its three-character id): observation arcs and LLI/SSI flags.
+    sats: HashMap<[u8; 3], SatState>,
+    /// The current satellite's decoded values (kept to reuse its allocation).
+    values: Vec<Option<i64>>,
+    /// Decoded RINEX text not yet read, from `out_pos` on.
+    out: Vec<u8>,
+    out_pos: usize,
     /// The current compact line as read, then as text without its line end.
     raw: Vec<u8>,
     line: String,
@@ -114,9 +163,10 @@ impl<R: BufRead> CrxDecoder<R> {
             ntypes: BTreeMap::new(),
             epoch: Vec::new(),
             clock: Arc::default(),
-            arcs: BTreeMap::new(),
-            flags: BTreeMap::new(),
-            out: VecDeque::new(),
+            sats: HashMap::new(),
+            values: Vec::new(),
+            out: Vec::new(),
+            out_pos: 0,
             raw: Vec::new(),
             line: String::new(),
             line_no: 2,
@@ -146,8 +196,8 @@ impl<R: BufRead> CrxDecoder<R> {
     }
 
     fn emit(&mut self, text: &str) {
-        self.out.extend(text.as_bytes());
-        self.out.push_back(b'\n');
+        self.out.extend_from_slice(text.as_bytes());
+        self.out.push(b'\n');
     }
 
     fn header_line(&mut self) -> io::Result<()> {
@@ -260,69 +310,86 @@ impl<R: BufRead> CrxDecoder<R> {
             if !self.next_line()? {
                 return Err(self.bad(format!("data line of {sat} missing")));
             }
-            let key = if self.crx3 {
-                sat.chars().next().unwrap_or('G')
-            } else {
-                ' '
-            };
-            let n = *self
-                .ntypes
-                .get(&key)
-                .ok_or_else(|| self.bad(format!("no observation types for {sat}")))?;
-            let line = self.line.clone();
-            let mut parts = line.splitn(n + 1, ' ');
-            let arcs = self
-                .arcs
-                .entry(sat.clone())
-                .or_insert_with(|| vec![Arc::default(); n]);
-            let mut values: Vec<Option<i64>> = Vec::with_capacity(n);
-            let mut error = None;
-            for arc in arcs.iter_mut().take(n) {
-                match parts.next() {
-                    Some(f) if !f.is_empty() => match arc.apply(f) {
-                        Ok(v) => values.push(Some(v)),
-                        Err(e) => {
-                            error = Some(e);
-                            values.push(None);
-                        }
-                    },
-                    _ => values.push(None),
-                }
+            self.data_line(&sat)?;
+        }
+        Ok(())
+    }
+
+    /// Decodes the data line of satellite `sat` (in `line`) into RINEX text, writing the
+    /// F14.3 values and their flags straight into `out`.
+    fn data_line(&mut self, sat: &str) -> io::Result<()> {
+        let key = if self.crx3 {
+            sat.chars().next().unwrap_or('G')
+        } else {
+            ' '
+        };
+        let n = *self
+            .ntypes
+            .get(&key)
+            .ok_or_else(|| self.bad(format!("no observation types for {sat}")))?;
+        let id: [u8; 3] = sat
+            .as_bytes()
+            .try_into()
+            .map_err(|_| self.bad(format!("satellite '{sat}' is not three characters")))?;
+        let line = std::mem::take(&mut self.line);
+        let mut parts = line.splitn(n + 1, ' ');
+        let state = self.sats.entry(id).or_insert_with(|| SatState {
+            arcs: vec![Arc::default(); n],
+            flags: Vec::new(),
+        });
+        if state.arcs.len() < n {
+            state.arcs.resize(n, Arc::default());
+        }
+        self.values.clear();
+        let mut error = None;
+        for arc in state.arcs.iter_mut().take(n) {
+            match parts.next() {
+                Some(f) if !f.is_empty() => match arc.apply(f) {
+                    Ok(v) => self.values.push(Some(v)),
+                    Err(e) => {
+                        error.get_or_insert(e);
+                        self.values.push(None);
+                    }
+                },
+                _ => self.values.push(None),
             }
-            if let Some(e) = error {
-                return Err(self.bad(format!("{sat}: {e}")));
+        }
+        apply_text(&mut state.flags, parts.next().unwrap_or(""));
+        let len = state.flags.len().max(2 * n);
+        state.flags.resize(len, b' ');
+        self.line = line;
+        if let Some(e) = error {
+            return Err(self.bad(format!("{sat}: {e}")));
+        }
+        let out = &mut self.out;
+        let mut start = out.len();
+        if self.crx3 {
+            out.extend_from_slice(&id);
+        }
+        for (k, value) in self.values.iter().enumerate() {
+            if !self.crx3 && k > 0 && k % 5 == 0 {
+                end_line(out, start);
+                start = out.len();
             }
-            let flag_diff = parts.next().unwrap_or("");
-            let flags = self.flags.entry(sat.clone()).or_default();
-            apply_text(flags, flag_diff);
-            flags.resize(flags.len().max(2 * n), b' ');
-            let flags = flags.clone();
-            let field = |k: usize| -> String {
-                match values[k] {
-                    Some(v) => format!(
-                        "{}{}{}",
-                        f14_3(v),
-                        flags[2 * k] as char,
-                        flags[2 * k + 1] as char
-                    ),
-                    None => " ".repeat(16),
+            match value {
+                Some(v) => {
+                    push_f14_3(out, *v);
+                    out.extend_from_slice(&state.flags[2 * k..2 * k + 2]);
                 }
-            };
-            if self.crx3 {
-                let mut l = sat.clone();
-                (0..n).for_each(|k| l.push_str(&field(k)));
-                self.emit(l.trim_end());
-            } else {
-                for chunk in (0..n).collect::<Vec<_>>().chunks(5) {
-                    let l: String = chunk.iter().map(|&k| field(k)).collect();
-                    self.emit(l.trim_end());
-                }
+                None => out.extend_from_slice(&[b' '; 16]),
             }
+        }
+        if self.crx3 || n > 0 {
+            end_line(out, start);
         }
         Ok(())
     }
 
     fn fill(&mut self) -> io::Result<()> {
+        if self.out_pos == self.out.len() {
+            self.out.clear();
+            self.out_pos = 0;
+        }
         while self.out.is_empty() && !self.done {
             if !self.next_line()? {
                 self.done = true;
@@ -356,10 +423,10 @@ fn fixed(v: i64, decimals: u32) -> String {
 impl<R: BufRead> Read for CrxDecoder<R> {
     fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
         self.fill()?;
-        let n = buf.len().min(self.out.len());
-        for (slot, byte) in buf.iter_mut().zip(self.out.drain(..n)) {
-            *slot = byte;
-        }
+        let pending = &self.out[self.out_pos..];
+        let n = buf.len().min(pending.len());
+        buf[..n].copy_from_slice(&pending[..n]);
+        self.out_pos += n;
         Ok(n)
     }
 }
@@ -380,7 +447,18 @@ mod tests {
         let mut t = b"ABC D".to_vec();
         apply_text(&mut t, " x& ZZ");
         assert_eq!(t, b"Ax  ZZ");
-        assert_eq!(f14_3(-691177898), "   -691177.898");
+        for (v, text) in [
+            (-691177898, "   -691177.898"),
+            (5, "         0.005"),
+            (-5, "        -0.005"),
+            (0, "         0.000"),
+            (123456789012345, "123456789012.345"),
+        ] {
+            let mut out = Vec::new();
+            push_f14_3(&mut out, v);
+            assert_eq!(out, text.as_bytes(), "{v}");
+            assert_eq!(text, format!("{:>14.3}", v as f64 / 1000.0));
+        }
         assert_eq!(fixed(-12, 9), "-0.000000012");
     }
 }

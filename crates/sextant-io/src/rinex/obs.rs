@@ -556,9 +556,13 @@ impl ObsReader {
                 col(line, start, 14)
             )));
         }
-        let v = number(col(line, start, 14)).map_err(|e| {
-            self.record(format!("observation of {sat} at column {}: {e}", start + 1))
-        })?;
+        let field = col(line, start, 14);
+        let v = match fixed3(field) {
+            Some(v) => Some(v),
+            None => number(field).map_err(|e| {
+                self.record(format!("observation of {sat} at column {}: {e}", start + 1))
+            })?,
+        };
         let lli = col(line, start + 14, 1).trim().parse::<u8>().unwrap_or(0);
         Ok((v, lli))
     }
@@ -648,6 +652,31 @@ impl ObsReader {
     }
 }
 
+/// The value of an observation field written as RINEX's F14.3 (blanks, an optional `-`, at
+/// least one digit, `.`, exactly three digits), or `None` for any other text (the general
+/// parser then decides). Digits → integer thousandths → one division: both operands are exact
+/// in `f64` and IEEE division rounds correctly, so this is the same `f64` as parsing the text.
+fn fixed3(field: &str) -> Option<f64> {
+    let t = field.trim_start_matches(' ').as_bytes();
+    let (negative, t) = match t.split_first() {
+        Some((b'-', rest)) => (true, rest),
+        _ => (false, t),
+    };
+    let n = t.len();
+    if !(5..=16).contains(&n) || t[n - 4] != b'.' {
+        return None;
+    }
+    let mut thousandths: i64 = 0;
+    for &c in t[..n - 4].iter().chain(&t[n - 3..]) {
+        if !c.is_ascii_digit() {
+            return None;
+        }
+        thousandths = thousandths * 10 + i64::from(c - b'0');
+    }
+    let v = thousandths as f64 / 1000.0;
+    Some(if negative { -v } else { v })
+}
+
 /// The first `n` numbers of a header record's data columns (1–60), split at blanks: the format
 /// says 3F14.4, but some writers use wider fields.
 fn parse_floats(line: &str, n: usize) -> Result<Vec<f64>, String> {
@@ -659,4 +688,31 @@ fn parse_floats(line: &str, n: usize) -> Result<Vec<f64>, String> {
         .iter()
         .map(|f| Ok(number(f)?.unwrap_or(0.0)))
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fixed3_is_bit_identical_to_parsing_and_declines_other_text() {
+        for text in [
+            "  23619095.450",
+            " -12345678.901",
+            "         0.000",
+            "        -0.000",
+            "        -0.001",
+            "     41500.250",
+            "99999999999.999",
+        ] {
+            let fast = fixed3(text).expect(text);
+            let slow: f64 = text.trim().parse().unwrap();
+            assert_eq!(fast.to_bits(), slow.to_bits(), "{text}");
+        }
+        for text in [
+            "", "   ", "  1.5", " 1.2345", " 1.2E+03", "  12.3 4", " --1.000", " .000",
+        ] {
+            assert_eq!(fixed3(text), None, "'{text}'");
+        }
+    }
 }
