@@ -298,3 +298,27 @@ fn dgps_removes_errors_common_to_base_and_rover() {
     let sol = solve_dgps(&t0(), &rover_obs, &corr, &s, &options(), None).unwrap();
     assert!((sol.position.vector() - rover.vector()).norm() < 1e-3);
 }
+
+/// Galileo records count from their toe on (a later toe was not broadcast yet, its batch's
+/// validity starts at t0e); GPS takes the nearest toe on either side (toe is mid fit interval).
+#[test]
+fn galileo_ephemeris_is_used_from_its_toe_on_and_gps_at_the_nearest_toe() {
+    let t = t0();
+    for (system, expected_toe_offset_s) in [
+        (Constellation::Galileo, -600.0),
+        (Constellation::Gps, 300.0),
+    ] {
+        let mut early = eph(system, 5, 0, 0.0);
+        early.toe = t.add_seconds(-600.0);
+        early.toc = early.toe;
+        let mut late = eph(system, 5, 0, 0.0);
+        late.toe = t.add_seconds(300.0);
+        late.toc = late.toe;
+        late.iode = 2;
+        let chosen = store(&[early, late]).select(early.sat, &t).unwrap().toe();
+        assert_eq!(chosen.diff(&t), expected_toe_offset_s, "{}", system.name());
+    }
+    let at_toe = eph(Constellation::Galileo, 5, 0, 0.0);
+    let chosen = store(&[at_toe]).select(at_toe.sat, &t).unwrap().toe();
+    assert_eq!(chosen, t);
+}

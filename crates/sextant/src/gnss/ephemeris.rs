@@ -143,12 +143,22 @@ impl KeplerEphemeris {
         ecc
     }
 
+    /// Eccentric anomaly at `t` (shared by [`Self::position_at`] and [`Self::clock_at`]).
+    fn eccentric_anomaly_at(&self, t: &GpsTime) -> f64 {
+        let (mu, _) = orbit_constants(self.sat.system);
+        self.eccentric_anomaly(t.diff(&self.toe), mu)
+    }
+
     /// Satellite ECEF position at `t` (IS-GPS-200 Table 20-IV; BeiDou GEO per BDS-SIS-ICD).
     pub fn position(&self, t: &GpsTime) -> Ecef {
-        let (mu, omega_e) = orbit_constants(self.sat.system);
+        self.position_at(t, self.eccentric_anomaly_at(t))
+    }
+
+    /// [`Self::position`] with the eccentric anomaly `ecc` at `t` already solved.
+    fn position_at(&self, t: &GpsTime, ecc: f64) -> Ecef {
+        let (_, omega_e) = orbit_constants(self.sat.system);
         let tk = t.diff(&self.toe);
         let a = self.sqrt_a * self.sqrt_a;
-        let ecc = self.eccentric_anomaly(tk, mu);
         let (sin_e, cos_e) = sin_cos(ecc);
         let nu = atan2(sqrt(1.0 - self.e * self.e) * sin_e, cos_e - self.e);
         let phi = nu + self.omega_rad;
@@ -183,8 +193,12 @@ impl KeplerEphemeris {
     /// Satellite clock offset at `t` including the relativistic correction
     /// Δt_r = F·e·√A·sin E with F = −2√μ/c² (IS-GPS-200 §20.3.3.3.3.1).
     pub fn clock_s(&self, t: &GpsTime) -> f64 {
+        self.clock_at(t, self.eccentric_anomaly_at(t))
+    }
+
+    /// [`Self::clock_s`] with the eccentric anomaly `ecc` at `t` already solved.
+    fn clock_at(&self, t: &GpsTime, ecc: f64) -> f64 {
         let (mu, _) = orbit_constants(self.sat.system);
-        let ecc = self.eccentric_anomaly(t.diff(&self.toe), mu);
         let f = -2.0 * sqrt(mu) / (SPEED_OF_LIGHT_M_S * SPEED_OF_LIGHT_M_S);
         self.clock_polynomial_s(t) + f * self.e * self.sqrt_a * sin(ecc)
     }
@@ -193,14 +207,18 @@ impl KeplerEphemeris {
     /// and clock drift at `t`.
     pub fn state(&self, t: &GpsTime) -> SatState {
         const H: f64 = 5e-3;
-        let (before, after) = (t.add_seconds(-H), t.add_seconds(H));
-        let vel = (self.position(&after).vector() - self.position(&before).vector()) / (2.0 * H);
-        let drift = (self.clock_s(&after) - self.clock_s(&before)) / (2.0 * H);
+        // Position and clock at each instant from one solution of Kepler's equation.
+        let at = |t: &GpsTime| {
+            let ecc = self.eccentric_anomaly_at(t);
+            (self.position_at(t, ecc), self.clock_at(t, ecc))
+        };
+        let (before, after) = (at(&t.add_seconds(-H)), at(&t.add_seconds(H)));
+        let (pos, clock_s) = at(t);
         SatState {
-            pos: self.position(t),
-            vel_ecef_m_s: vel,
-            clock_s: self.clock_s(t),
-            clock_drift_s_s: drift,
+            pos,
+            vel_ecef_m_s: (after.0.vector() - before.0.vector()) / (2.0 * H),
+            clock_s,
+            clock_drift_s_s: (after.1 - before.1) / (2.0 * H),
             variance_m2: self.range_accuracy_m() * self.range_accuracy_m(),
         }
     }
@@ -454,12 +472,23 @@ mod store {
         /// The record for `sat` to use at `t`: healthy, |t − toe| within
         /// [`Ephemeris::max_age_s`], nearest toe (the later one on a tie); Galileo I/NAV
         /// records are preferred to F/NAV ones. Errors with [`GnssError::NoEphemeris`].
+        ///
+        /// Galileo records count only from their toe on (age of data ≥ 0): a Galileo batch's
+        /// t0e opens its validity interval and the batch is broadcast after it (the RINEX
+        /// transmission times follow t0e by minutes), so a record with a later toe had not
+        /// been sent at `t` and would be used before its fit interval. GPS toe is the
+        /// middle of the fit interval (IS-GPS-200 §20.3.4.5), so the nearest toe is used.
         pub fn select(&self, sat: SatId, t: &GpsTime) -> Result<&Ephemeris, GnssError> {
             let list = self
                 .by_sat
                 .get(&sat)
                 .ok_or(GnssError::NoEphemeris { sat })?;
-            let usable = |e: &&Ephemeris| e.is_healthy() && abs(t.diff(&e.toe())) <= e.max_age_s();
+            let usable = |e: &&Ephemeris| {
+                let age_s = t.diff(&e.toe());
+                e.is_healthy()
+                    && abs(age_s) <= e.max_age_s()
+                    && (sat.system != Constellation::Galileo || age_s >= 0.0)
+            };
             let best = |inav_only: bool| {
                 list.iter()
                     .filter(usable)

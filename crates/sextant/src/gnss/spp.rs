@@ -507,6 +507,7 @@ pub fn solve(
 
     let mut used_prev: Vec<usize> = Vec::new();
     let mut excluded: Vec<usize> = Vec::new();
+    let mut thresholds = ThresholdMemo::default();
     let mut result: Option<Pass> = None;
     let max_passes = 4 + 2 * options.raim.map_or(0, |r| r.max_exclusions);
     for _pass in 0..max_passes {
@@ -543,7 +544,7 @@ pub fn solve(
             if let Some(raim) = options.raim {
                 let dof = used.len() - problem.unknowns();
                 if dof >= 2 && excluded.len() < raim.max_exclusions {
-                    let threshold = chi_square_threshold(dof, raim.p_false_alarm)?;
+                    let threshold = thresholds.get(dof, raim.p_false_alarm)?;
                     if cost > threshold {
                         if let Some(worst) =
                             best_exclusion(&problem, &used, &var, &x0, raim.p_false_alarm)
@@ -619,7 +620,7 @@ pub fn solve(
     }
     let dof = used.len() - nx;
     let threshold = match options.raim {
-        Some(r) if dof > 0 => chi_square_threshold(dof, r.p_false_alarm)?,
+        Some(r) if dof > 0 => thresholds.get(dof, r.p_false_alarm)?,
         _ => f64::NAN,
     };
     let c = c_ne(&lla);
@@ -656,6 +657,24 @@ pub fn solve(
         velocity_ned_m_s,
         clock_drift_m_s,
     })
+}
+
+/// The last chi-square threshold computed (the converged pass and the final report usually
+/// test the same degrees of freedom; the quantile is a root search, so it is worth keeping).
+#[derive(Default)]
+struct ThresholdMemo(Option<(usize, f64)>);
+
+impl ThresholdMemo {
+    fn get(&mut self, dof: usize, p_false_alarm: f64) -> Result<f64, GnssError> {
+        match self.0 {
+            Some((d, t)) if d == dof => Ok(t),
+            _ => {
+                let t = chi_square_threshold(dof, p_false_alarm)?;
+                self.0 = Some((dof, t));
+                Ok(t)
+            }
+        }
+    }
 }
 
 fn problem_for<'a>(
