@@ -15,7 +15,9 @@
 # rnx2rtkp built with each one's own makefile. RTKLIB cannot read Hatanaka files, so it is
 # given the decompressed RINEX (decompression not timed); Sextant reads the .crx.gz and .rnx.gz
 # files as they are, so its time includes gzip and Hatanaka decoding.
-# Time: CPU seconds (user + sys) of the whole process, the least of $REPEAT runs (default 3).
+# Time: CPU seconds (user + sys) of the whole process, the least of $REPEAT runs (default 3);
+# with INSTRUCTIONS=1 also each program's instruction count on the first station-day
+# (valgrind --tool=callgrind, independent of the machine's load; slow).
 # Needs python3 with numpy and hatanaka (python3 -m pip install numpy hatanaka==2.8.1).
 # Writes bench/spp/day_results.md.
 set -euo pipefail
@@ -65,16 +67,9 @@ build() { # name, source folder or "", git URL, branch
 rtk243=$(build rtklib243 "${RTKLIB_SRC:-}" https://github.com/tomojitakasu/RTKLIB rtklib_2.4.3)
 demo5=$(build demo5 "${RTKLIB_DEMO5_SRC:-}" https://github.com/rtklibexplorer/RTKLIB demo5)
 
-cat >"$work/spp.conf" <<'CONF'
-pos1-posmode       =single
-pos1-frequency     =l1
-pos1-elmask        =15
-pos1-ionoopt       =brdc
-pos1-tropopt       =saas
-pos1-navsys        =9
-pos1-sateph        =brdc
-out-solformat      =xyz
-CONF
+# rnx2rtkp options (everything else at RTKLIB's defaults).
+printf '%s\n' pos1-posmode=single pos1-frequency=l1 pos1-elmask=15 pos1-ionoopt=brdc \
+    pos1-tropopt=saas pos1-navsys=9 pos1-sateph=brdc out-solformat=xyz >"$work/spp.conf"
 
 cpu() { # out-file, command...: least CPU time (user + sys, s) of $repeat runs
     local out=$1 best="" t
@@ -113,6 +108,15 @@ for d in "${days[@]}"; do
     cpu "$work/t_243" "$rtk243" -k "$work/spp.conf" -o "$work/$p.rtklib243.pos" "$rnx" "${plain[@]}"
     cpu "$work/t_demo5" "$demo5" -k "$work/spp.conf" -o "$work/$p.demo5.pos" "$rnx" "${plain[@]}"
     echo "$p $(cat "$work/t_sextant") $(cat "$work/t_243") $(cat "$work/t_demo5")" >>"$work/times"
+    if [ "${INSTRUCTIONS:-0}" = 1 ] && [ ! -e "$work/instructions" ]; then
+        for run in "sextant:$sextant spp --obs $obs --nav $nav_list --constellations G,E -o $work/i.csv --quiet" \
+            "rtklib243:$rtk243 -k $work/spp.conf -o $work/i.pos $rnx ${plain[*]}" \
+            "demo5:$demo5 -k $work/spp.conf -o $work/i.pos $rnx ${plain[*]}"; do
+            # shellcheck disable=SC2086 # the command line is split on purpose
+            valgrind --tool=callgrind --callgrind-out-file=/dev/null ${run#*:} >/dev/null 2>"$work/vg"
+            echo "${run%%:*} $(grep -o 'Collected : [0-9]*' "$work/vg" | awk '{print $3}')" >>"$work/instructions"
+        done
+    fi
     (cd "$work" && python3 "$root/bench/spp/day_score.py" "$ref" "$p" \
         "$p.sextant.csv" "$p.rtklib243.pos" "$p.demo5.pos") >>"$rows"
     rm -f "$rnx" "${plain[@]}"
@@ -134,4 +138,10 @@ done
     echo "| station-day | Sextant | RTKLIB 2.4.3 | demo5 | Sextant / 2.4.3 |"
     echo "|---|---|---|---|---|"
     awk '{printf "| %s | %.2f | %.2f | %.2f | %.2f |\n", $1, $2, $3, $4, $2 / $3}' "$work/times"
+    if [ -e "$work/instructions" ]; then
+        echo
+        echo "Instructions executed on ${days[0]%%:*} (callgrind):"
+        echo
+        awk '{printf "- %s: %.3g\n", $1, $2}' "$work/instructions"
+    fi
 } | tee "$root/bench/spp/day_results.md"

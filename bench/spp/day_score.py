@@ -9,25 +9,13 @@ RMS and 95th percentile (m) in the local east-north-up frame of the reference po
 Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 import csv
+import os
 import sys
 
 import numpy as np
 
-
-def enu_rotation(ref):
-    """Rotation ECEF → ENU at `ref` (geodetic latitude by fixed-point iteration, WGS84)."""
-    x, y, z = ref
-    lon = np.arctan2(y, x)
-    a, f = 6378137.0, 1 / 298.257223563
-    e2 = f * (2 - f)
-    p = np.hypot(x, y)
-    lat = np.arctan2(z, p * (1 - e2))
-    for _ in range(10):
-        n = a / np.sqrt(1 - e2 * np.sin(lat) ** 2)
-        h = p / np.cos(lat) - n
-        lat = np.arctan2(z, p * (1 - e2 * n / (n + h)))
-    sl, cl, so, co = np.sin(lat), np.cos(lat), np.sin(lon), np.cos(lon)
-    return np.array([[-so, co, 0], [-sl * co, -sl * so, cl], [cl * co, cl * so, sl]])
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from compare import enu_rotation  # noqa: E402  (the GSI bench's ECEF → ENU rotation)
 
 
 def read(path):
