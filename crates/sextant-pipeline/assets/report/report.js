@@ -1,6 +1,7 @@
 // Builds every panel of a Sextant report from the JSON document embedded in the page
 // (script#report-data) with uPlot. Each panel's section records what it drew in data
-// attributes (data-drawn, data-points: the non-null points inside the current view), which
+// attributes (data-drawn, data-points: the non-null points inside the current view, a table's
+// rows, 1 for a one-line note), which
 // the browser tests read. A chart is built when its panel comes near the viewport, so the
 // first screen draws without waiting for the rest of a long report. window.sextantCharts
 // holds the charts built so far, window.sextantReadyMs the time from navigation start to the
@@ -157,6 +158,16 @@
     section.dataset.points = String(t.rows.length);
   }
 
+  // A one-line panel: what the report leaves out and why.
+  function note(section, n) {
+    const p = document.createElement('p');
+    p.className = 'note';
+    p.textContent = n.text;
+    section.appendChild(p);
+    section.dataset.drawn = '1';
+    section.dataset.points = '1';
+  }
+
   const waiting = new Map();
   const observer = new IntersectionObserver((entries) => {
     const near = entries.filter((e) => e.isIntersecting && waiting.has(e.target));
@@ -188,6 +199,8 @@
       section.style.minHeight = (size(p.x.length === 0 && !p.log_x && !p.log_y).height + 90) + 'px';
       waiting.set(section, p);
       observer.observe(section);
+    } else if (p.kind === 'note') {
+      note(section, p);
     } else {
       table(section, p);
     }

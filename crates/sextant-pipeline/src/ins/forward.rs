@@ -27,6 +27,7 @@ use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, Imu
 use super::aiding::AidingFeed;
 use super::config::{Settings, SpoofingPolicy};
 use super::errors::TrajectoryErrors;
+use super::estimates::CalibrationStates;
 use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
 use super::run::{gnss_measurement, ChiSquareGates, Event, EventKind, GnssUpdate, Job, Report};
 use super::smoother::Recorder;
@@ -305,6 +306,8 @@ impl<const N: usize> Forward<'_, N> {
         self.report
             .gnss_updates
             .push(GnssUpdate::new(&o, &self.gates));
+        let states = CalibrationStates::of(&self.ekf);
+        self.report.calibration_states.extend(states);
         let counts = &mut self.report.gnss;
         if o.used() {
             counts.used += 1;

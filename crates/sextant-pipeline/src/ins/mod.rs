@@ -62,6 +62,7 @@ mod batch_pool;
 pub mod config;
 pub mod datasheet;
 pub mod errors;
+pub mod estimates;
 mod forward;
 pub mod output;
 pub mod plot;

@@ -13,8 +13,8 @@ use nalgebra::Vector3;
 use sextant::attitude::Euler321;
 use sextant::earth::Lla;
 use sextant::fusion::ins::{
-    GnssMeasurement, InsParams, MagnetometerUse, MeasurementOutcome, NominalState, StateLayout,
-    Verdict,
+    GnssMeasurement, InsParams, MagnetometerUse, MeasurementOutcome, NominalState, PartOutcome,
+    StateLayout, Verdict,
 };
 use sextant_io::nav_input::{GnssRecord, KfGinsConfig};
 
@@ -310,6 +310,9 @@ pub struct Report {
     /// Every GNSS fix the filter was handed, with its normalized innovations squared and
     /// their χ² gates (what the HTML report draws; one entry per fix, not per IMU sample).
     pub gnss_updates: Vec<GnssUpdate>,
+    /// The scale-factor and lever-arm states with their 1-σ after every GNSS fix handed to
+    /// the aligned filter (empty when neither block is estimated).
+    pub calibration_states: Vec<super::estimates::CalibrationStates>,
     /// Raw GNSS epochs (with [`Job::raw`]).
     pub raw: Option<super::raw::RawSummary>,
     /// What became of the aiding measurements, and the aiding states at the end.
@@ -336,6 +339,11 @@ pub struct GnssUpdate {
     pub rejected: bool,
     /// The position part was used with an inflated noise.
     pub down_weighted: bool,
+    /// Position innovation (measured − predicted antenna position), NED m, and the `√S_ii`
+    /// of each component with the nominal noise (NaN when not computed).
+    pub position_innovation_ned_m: [[f64; 3]; 2],
+    /// Velocity innovation, NED m/s, and its `√S_ii` (NaN without a velocity part).
+    pub velocity_innovation_ned_m_s: [[f64; 3]; 2],
 }
 
 impl GnssUpdate {
@@ -344,6 +352,7 @@ impl GnssUpdate {
         let (velocity_nis, velocity_gate) = outcome
             .second
             .map_or((f64::NAN, f64::NAN), |v| (v.nis, gates.of(v.dof)));
+        let innovation = |p: &PartOutcome| [p.innovation, p.innovation_sigma];
         Self {
             t_valid_s: outcome.t_valid_s,
             position_nis: outcome.main.nis,
@@ -353,6 +362,11 @@ impl GnssUpdate {
             used: outcome.used(),
             rejected: outcome.rejected(),
             down_weighted: outcome.main.r_scale > 1.0,
+            position_innovation_ned_m: innovation(&outcome.main),
+            velocity_innovation_ned_m_s: outcome
+                .second
+                .as_ref()
+                .map_or([[f64::NAN; 3]; 2], innovation),
         }
     }
 }

@@ -6,9 +6,12 @@
 //! position) with the GNSS fixes by quality, the fixes the filter rejected, the solution
 //! during GNSS outages and the alignment point; position (ENU), velocity (NED) and attitude
 //! against time with their ±3σ bands; errors against the reference with ±3σ and RMS / max per
-//! GNSS outage; the GNSS position and velocity NIS against their χ² gates (from the run);
-//! gyro and accelerometer biases with ±3σ; the mounting with 1-σ; an events table; the raw
-//! IMU rates.
+//! GNSS outage; the GNSS position and velocity NIS against their χ² gates and each
+//! innovation component against its ±√S (from the run); gyro and accelerometer biases with
+//! ±3σ; the scale factors, lever arm and time offset with their σ (from the run, a one-line
+//! note when not estimated); the mounting with 1-σ; an events table (alignment, outages,
+//! rejections, ZUPT spans and the run's resets, forced updates, corrections and integrity
+//! alarms); the raw IMU rates.
 
 use std::path::{Path, PathBuf};
 
@@ -17,7 +20,9 @@ use sextant::earth::{Lla, LocalTangentPlane};
 use sextant_io::nav_input::{self, GnssQuality, GnssRecord};
 
 use super::downsample::{bucket_ranges, path_indices, reduce_x, reduce_y};
-use super::{cell, since, Chart, Document, Panel, Series, Table, PALETTE, TIME_BUCKETS};
+use super::{
+    cell, filter, since, Chart, Document, Note, Panel, Series, Table, PALETTE, TIME_BUCKETS,
+};
 use crate::ins::output::COLUMNS;
 use crate::ins::truth::TruthCursor;
 use crate::ins::Report;
@@ -184,10 +189,16 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
     if let Some(truth) = &files.truth {
         panels.extend(errors(&nav, truth, &rel_t, &ranges, &outages, run)?);
     }
-    if let Some(r) = run {
-        if let Some(p) = nis_chart(r, frame.t0_s) {
-            panels.push(p);
+    match run {
+        Some(r) => {
+            panels.extend(nis_chart(r, frame.t0_s));
+            panels.extend(filter::innovation_charts(r, frame.t0_s));
         }
+        None => panels.push(Note::panel(
+            "GNSS innovations and calibration states",
+            "only in the report a run writes itself (sextant ins --html): the navigation \
+             file does not carry them",
+        )),
     }
     panels.push(triad_chart(
         "Gyroscope bias with ±3σ",
@@ -213,6 +224,9 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
         ],
         n,
     ));
+    if let Some(r) = run {
+        panels.extend(filter::calibration_panels(r, frame.t0_s));
+    }
     if let Some(m) = run.and_then(|r| r.mounting.as_ref()) {
         let rows = (0..3)
             .map(|k| {
@@ -693,7 +707,8 @@ fn nis_chart(run: &Report, t0_s: f64) -> Option<Panel> {
 /// Rejected fixes closer together than this, s, are one event of the events table.
 const REJECTION_GAP_S: f64 = 5.0;
 
-/// Alignment, GNSS outages, rejected fixes and ZUPT spans, with the run's warnings.
+/// Alignment, GNSS outages, rejected fixes and ZUPT spans, the run's own events
+/// ([`filter::event_rows`]) and its warnings.
 fn events(nav: &Nav, rel_t: &[f64], outages: &[(usize, usize)], run: Option<&Report>) -> Panel {
     let mut rows: Vec<(f64, String, String)> = Vec::new();
     if let Some(i) = (0..nav.len()).find(|&i| nav.flag("aligned", i)) {
@@ -751,6 +766,9 @@ fn events(nav: &Nav, rel_t: &[f64], outages: &[(usize, usize)], run: Option<&Rep
     }
     if let Some(b) = burst {
         push_burst(b, &mut rows);
+    }
+    if let Some(r) = run {
+        rows.extend(filter::event_rows(r, nav.col("t_s")[0]));
     }
     rows.sort_by(|a, b| a.0.total_cmp(&b.0));
     let mut table: Vec<Vec<String>> = rows

@@ -9,13 +9,15 @@
 //! [`downsample`] (minimum and maximum per bucket, so that peaks survive).
 //!
 //! One module per run kind builds its document: [`ins`] (from the navigation CSV and, when
-//! the report is written by the run itself, the run's [`crate::ins::Report`]), [`ahrs`],
+//! the report is written by the run itself, the run's [`crate::ins::Report`], whose panels
+//! are [`filter`]'s), [`ahrs`],
 //! [`spp`], [`allan`] and [`calibrate`].
 
 pub mod ahrs;
 pub mod allan;
 pub mod calibrate;
 pub mod downsample;
+pub mod filter;
 pub mod ins;
 pub mod spp;
 
@@ -62,6 +64,28 @@ pub enum Panel {
     Chart(Chart),
     /// A table of text cells.
     Table(Table),
+    /// One line of text: what a report leaves out and why (a quantity the run did not
+    /// estimate), so that no panel is silently missing.
+    Note(Note),
+}
+
+/// A one-line panel.
+#[derive(Debug, Clone, Serialize)]
+pub struct Note {
+    /// Title of the panel.
+    pub title: String,
+    /// The line.
+    pub text: String,
+}
+
+impl Note {
+    /// The note `text` under `title`, as a panel.
+    pub fn panel(title: &str, text: impl Into<String>) -> Panel {
+        Panel::Note(Self {
+            title: title.to_string(),
+            text: text.into(),
+        })
+    }
 }
 
 /// A chart: either series over one shared, increasing x (`x` non-empty), or a scatter of
@@ -170,21 +194,45 @@ impl Chart {
 
     /// Adds a line and, when `sigma` is given, its ±3σ band (two thin edge series and a fill).
     pub fn with_band(&mut self, label: &str, color: &str, y: Vec<f32>, sigma: Option<Vec<f32>>) {
-        let index = self.series.len();
-        if let Some(s) = sigma {
-            let edge = |sign: f32| -> Vec<f32> {
-                y.iter().zip(&s).map(|(v, s)| v + sign * 3.0 * s).collect()
-            };
-            let (upper, lower) = (edge(1.0), edge(-1.0));
-            self.series.push(Series::line(label, color, y));
-            self.series
-                .push(Series::line(format!("{label} +3σ"), color, upper).thin());
-            self.series
-                .push(Series::line(format!("{label} −3σ"), color, lower).thin());
-            self.bands.push([index + 1, index + 2]);
-        } else {
-            self.series.push(Series::line(label, color, y));
+        match sigma {
+            Some(s) => self.with_band_about(Series::line(label, color, y), None, &s, 3.0, "σ"),
+            None => self.series.push(Series::line(label, color, y)),
         }
+    }
+
+    /// Adds `series` and the band `centre ± k·sigma` around the constant `centre` (zero for
+    /// an innovation) or, without one, around the series itself; the band's edges are
+    /// labelled `+{k}{what}` and `−{k}{what}`.
+    pub fn with_band_about(
+        &mut self,
+        series: Series,
+        centre: Option<f32>,
+        sigma: &[f32],
+        k: f32,
+        what: &str,
+    ) {
+        let index = self.series.len();
+        let edge = |sign: f32| -> Vec<f32> {
+            series
+                .y
+                .iter()
+                .zip(sigma)
+                .map(|(v, s)| centre.unwrap_or(*v) + sign * k * s)
+                .collect()
+        };
+        let (upper, lower) = (edge(1.0), edge(-1.0));
+        let (label, color) = (series.label.clone(), series.color.clone());
+        let k = if k == 1.0 {
+            String::new()
+        } else {
+            k.to_string()
+        };
+        self.series.push(series);
+        self.series
+            .push(Series::line(format!("{label} +{k}{what}"), &color, upper).thin());
+        self.series
+            .push(Series::line(format!("{label} −{k}{what}"), &color, lower).thin());
+        self.bands.push([index + 1, index + 2]);
     }
 
     /// The chart as a panel.

@@ -59,6 +59,13 @@ pub struct PartOutcome {
     pub dof: u8,
     /// Factor applied to the measurement noise R (1 unless down-weighted).
     pub r_scale: f64,
+    /// Innovation `y = z − h(x̂)` per component, in the measurement's unit (NED m for a GNSS
+    /// position, NED m/s for its velocity); NaN past the measurement's size (at most three
+    /// are kept) or when not computed.
+    pub innovation: [f64; 3],
+    /// `√S_ii` of each innovation component, with `S = H P Hᵀ + R` and the nominal noise
+    /// (primer eq. 2.49); NaN like [`innovation`](Self::innovation).
+    pub innovation_sigma: [f64; 3],
 }
 
 impl PartOutcome {
@@ -69,6 +76,8 @@ impl PartOutcome {
             nis: f64::NAN,
             dof,
             r_scale: 1.0,
+            innovation: [f64::NAN; 3],
+            innovation_sigma: [f64::NAN; 3],
         }
     }
 }
@@ -172,20 +181,29 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
         }
         s[(i, i)] += m.r[i];
     }
+    let mut innovation = [f64::NAN; 3];
+    let mut innovation_sigma = [f64::NAN; 3];
+    for i in 0..M.min(3) {
+        innovation[i] = m.y[i];
+        innovation_sigma[i] = s[(i, i)].max(0.0).sqrt();
+    }
+    let part = |verdict, nis, r_scale| PartOutcome {
+        verdict,
+        nis,
+        dof,
+        r_scale,
+        innovation,
+        innovation_sigma,
+    };
     let Some(chol) = s.cholesky() else {
-        return PartOutcome::skipped(Verdict::RejectedNumerical, dof);
+        return part(Verdict::RejectedNumerical, f64::NAN, 1.0);
     };
     let nis = m.y.dot(&chol.solve(&m.y));
     if !nis.is_finite() {
-        return PartOutcome::skipped(Verdict::RejectedNumerical, dof);
+        return part(Verdict::RejectedNumerical, f64::NAN, 1.0);
     }
     let (verdict, r_scale) = if nis > gate.reject_nis && !gate.force {
-        return PartOutcome {
-            verdict: Verdict::RejectedGate,
-            nis,
-            dof,
-            r_scale: 1.0,
-        };
+        return part(Verdict::RejectedGate, nis, 1.0);
     } else if nis > gate.downweight_nis {
         (Verdict::DownWeighted, nis / gate.downweight_nis)
     } else {
@@ -195,12 +213,7 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
         let yi = m.y[i] - m.h[i].dot(dx);
         scalar_joseph(p, dx, &m.h[i], yi, m.r[i] * r_scale);
     }
-    PartOutcome {
-        verdict,
-        nis,
-        dof,
-        r_scale,
-    }
+    part(verdict, nis, r_scale)
 }
 
 /// One scalar update in Joseph form, O(N²): with `a = P h`, `s = hᵀ a + r`, `K = a / s`,

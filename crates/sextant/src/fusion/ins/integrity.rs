@@ -224,10 +224,8 @@ mod tests {
 
     fn fix(nis_pos: f64, nis_vel: f64) -> MeasurementOutcome {
         let part = |nis| PartOutcome {
-            verdict: Verdict::Accepted,
             nis,
-            dof: 3,
-            r_scale: 1.0,
+            ..PartOutcome::skipped(Verdict::Accepted, 3)
         };
         MeasurementOutcome {
             kind: MeasurementKind::Gnss,
