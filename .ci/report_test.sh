@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Browser tests of the HTML reports: builds one report per run kind with the given sextant
 # binary (default target/release/sextant) on the shared data and a simulated one-hour car
-# drive, and opens each in headless Chromium (tools/browser/report_test.mjs: zero console
+# drive (and an IMU tumble record, tools/browser/tumble_csv.mjs), and opens each in headless Chromium (tools/browser/report_test.mjs: zero console
 # errors, every panel drawn, still drawn after a zoom, file size and load time). Screenshots go
 # to target/report-screenshots/, the measurements (one JSON line per report) to
 # target/report-screenshots/measurements.jsonl. Run from anywhere; needs ../shared beside the
@@ -30,7 +30,7 @@ seconds() {
 # `sextant report` from the files alone (its time is the report's own cost).
 "$S" ins --profile pedestrian --imu "$WALK/imu.csv" --gnss "$WALK/gnss.csv" \
   -o "$OUT/walk_nav.csv" --smooth --quiet --html "$OUT/walk_ins.html"
-check "$OUT/walk_ins.html" ins_walk --min-panels 9
+check "$OUT/walk_ins.html" ins_walk --min-panels 16
 t=$(seconds "$S" report --nav "$OUT/walk_nav.csv" --gnss "$WALK/gnss.csv" --imu "$WALK/imu.csv" \
   -o "$OUT/walk_report.html")
 echo "{\"name\":\"report_walk_write\",\"seconds\":$t}" | tee -a "$SHOTS/measurements.jsonl"
@@ -57,6 +57,19 @@ check "$OUT/allan.html" allan --min-panels 3
 "$S" calibrate mag ../shared/data/real/hmc5883l-full-sphere/mag.csv -o "$OUT/mag.toml" \
   --html "$OUT/calibrate.html" 2>/dev/null
 check "$OUT/calibrate.html" calibrate --min-panels 5
+
+# IMU tumble calibration of a simulated 18-orientation record (tools/browser/tumble_csv.mjs).
+node tools/browser/tumble_csv.mjs "$OUT/tumble.csv"
+"$S" calibrate imu "$OUT/tumble.csv" -o "$OUT/imu_cal.toml" --quiet --html "$OUT/calibrate_imu.html"
+check "$OUT/calibrate_imu.html" calibrate_imu --min-panels 4
+
+# INS on the walk with the scale factors and lever arm estimated and the time offset: their
+# panels are drawn (the run above has one-line notes in their place).
+printf 'estimate_scale_factors = true\nestimate_lever_arm = true\n' >"$OUT/estimates.toml"
+"$S" ins --profile pedestrian --config "$OUT/estimates.toml" --estimate-time-offset \
+  --imu "$WALK/imu.csv" --gnss "$WALK/gnss.csv" -o "$OUT/walk_est_nav.csv" --quiet \
+  --html "$OUT/walk_estimates.html"
+check "$OUT/walk_estimates.html" ins_walk_estimates --min-panels 16
 
 # One hour at 100 Hz: size and load to the last chart drawn.
 "$S" simulate tools/browser/report_car_1h.toml -o "$OUT/car" --seed 1 >/dev/null

@@ -8,6 +8,7 @@ use std::path::PathBuf;
 use super::plot::draw_figure;
 pub use sextant_pipeline::ahrs::load_params;
 use sextant_pipeline::ahrs::{self as pipeline, Mode, WmmSite};
+use sextant_pipeline::report::ahrs::AhrsCollector;
 
 /// Output navigation frame.
 #[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
@@ -105,9 +106,14 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         },
         timing: args.timing,
     };
-    let report = pipeline::run(&run)?;
-    if let Some(path) = &args.html {
-        sextant_pipeline::report::ahrs::document(&run)?.write(path)?;
+    let mut html = args.html.as_ref().map(|_| AhrsCollector::default());
+    let report = pipeline::run_observed(&run, |t_s, e| {
+        if let Some(h) = html.as_mut() {
+            h.push(t_s, e);
+        }
+    })?;
+    if let (Some(path), Some(h)) = (&args.html, &html) {
+        sextant_pipeline::report::ahrs::document(&run, &report, h)?.write(path)?;
     }
     if let Some(path) = &args.plot {
         draw_figure(path, &pipeline::plot::figure(&args.output)?)?;

@@ -105,6 +105,10 @@ pub struct ImuArgs {
     /// accelerometer norm residual |T (ā − b)| − g and the gyro mean minus the modelled bias.
     #[arg(long)]
     pub plot: Option<PathBuf>,
+    /// Write the self-contained HTML report (the fit with its σ, the residuals of every static
+    /// interval before and after) here.
+    #[arg(long, value_name = "REPORT.html")]
+    pub html: Option<PathBuf>,
     /// Print the fit's summary and the calibration written (the output file's content) as
     /// JSON on standard output instead of the summary on standard error.
     #[arg(long)]
@@ -343,6 +347,10 @@ fn run_imu(a: &ImuArgs) -> Result<()> {
             |root| draw_imu(root, &res),
             |root| draw_imu(root, &res),
         )?;
+    }
+    if let Some(path) = &a.html {
+        let input = a.input.display().to_string();
+        sextant_pipeline::report::calibrate::imu_document(&run, &input)?.write(path)?;
     }
     Ok(())
 }

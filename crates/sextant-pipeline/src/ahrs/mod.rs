@@ -10,5 +10,7 @@ mod run;
 
 pub use config::{load_params, WmmSite};
 pub use rows::{estimate_row, to_input, Frame, COLUMNS};
-pub use run::{estimate, run, thread_cpu_time_s, Mode, Record, Run, RunReport, Timing};
+pub use run::{
+    estimate, run, run_observed, thread_cpu_time_s, Mode, Record, Run, RunReport, Timing,
+};
 pub use sextant::fusion::ahrs::{AhrsEstimate, AhrsSample, Params, Status};

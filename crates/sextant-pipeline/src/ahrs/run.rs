@@ -108,6 +108,8 @@ pub struct RunReport {
     pub samples: usize,
     /// Compute time, when asked for.
     pub timing: Option<Timing>,
+    /// The magnetometer was used (asked for and the input has its columns).
+    pub magnetometer: bool,
 }
 
 impl RunReport {
@@ -128,6 +130,16 @@ pub fn thread_cpu_time_s() -> Option<f64> {
 
 /// Runs the AHRS over `run.input` and writes one row per sample to `run.output`.
 pub fn run(run: &Run) -> anyhow::Result<RunReport> {
+    run_observed(run, |_, _| {})
+}
+
+/// [`run`], handing `observe` the time and estimate of every row written, in order (the
+/// HTML report's [`crate::report::ahrs::AhrsCollector`]: the report reuses the run's
+/// estimates instead of filtering again).
+pub fn run_observed(
+    run: &Run,
+    mut observe: impl FnMut(f64, &AhrsEstimate),
+) -> anyhow::Result<RunReport> {
     crate::atomic::refuse_overwriting(&[&run.input], &[&run.output])?;
     let mut reader = SensorCsvReader::open(&run.input)?;
     if reader.schema().gyr.is_none() || reader.schema().acc.is_none() {
@@ -153,6 +165,7 @@ pub fn run(run: &Run) -> anyhow::Result<RunReport> {
             let status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
             let e = AhrsEstimate::of(&ahrs, status);
             writer.write_row(&estimate_row(sample.t_s, &e, run.frame))?;
+            observe(sample.t_s, &e);
             previous_t = Some(sample.t_s);
             samples += 1;
         }
@@ -161,6 +174,7 @@ pub fn run(run: &Run) -> anyhow::Result<RunReport> {
         return Ok(RunReport {
             samples,
             timing: None,
+            magnetometer: use_mag,
         });
     }
     let record = Record::read(&mut reader)?;
@@ -195,11 +209,13 @@ pub fn run(run: &Run) -> anyhow::Result<RunReport> {
     }
     for (t, e) in record.times_s.iter().zip(&estimates) {
         writer.write_row(&estimate_row(*t, e, run.frame))?;
+        observe(*t, e);
     }
     writer.flush()?;
     outputs.commit()?;
     Ok(RunReport {
         samples: record.inputs.len(),
         timing,
+        magnetometer: use_mag,
     })
 }

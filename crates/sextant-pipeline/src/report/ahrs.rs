@@ -2,40 +2,72 @@
 //! component), the magnetometer's use and disturbance flags and the other update flags, the
 //! gyroscope bias with ±3σ, and the configured hard iron.
 //!
-//! The estimates come from the same filter call as the run's ([`crate::ahrs::estimate`] on the
-//! same input and parameters), so the report matches the estimate CSV row for row.
+//! The run hands every estimate it writes to an [`AhrsCollector`]
+//! ([`crate::ahrs::run_observed`]), so the report is the estimate CSV's rows, from the one
+//! filter pass, in about 60 bytes per sample.
 
 use anyhow::Result;
-use sextant_io::sensor_csv::SensorCsvReader;
+use sextant::fusion::ahrs::{AhrsEstimate, Status};
 
 use super::downsample::{bucket_ranges, reduce_x, reduce_y};
 use super::{cell, Chart, Document, Series, Table, PALETTE, TIME_BUCKETS};
-use crate::ahrs::{estimate, estimate_row, Frame, Record, Run};
+use crate::ahrs::{estimate_row, Frame, Run, RunReport};
 
-/// The report of `run` (its input is read and filtered again, its output is not needed).
-pub fn document(run: &Run) -> Result<Document> {
-    let mut reader = SensorCsvReader::open(&run.input)?;
-    let use_mag = run.use_mag && reader.schema().mag.is_some();
-    let record = Record::read(&mut reader)?;
-    let estimates = estimate(run.params, use_mag, run.mode, &record.inputs)?;
-    let n = estimates.len();
-    let t0 = record.times_s.first().copied().unwrap_or(0.0);
-    let rel_t: Vec<f64> = record.times_s.iter().map(|t| t - t0).collect();
+/// What the report keeps of each estimate of a run.
+#[derive(Debug, Default, Clone)]
+pub struct AhrsCollector {
+    times_s: Vec<f64>,
+    /// Roll, pitch, yaw (3-2-1, NED), °.
+    euler_deg: Vec<[f32; 3]>,
+    /// Heading and tilt 1-σ, °.
+    sigma_deg: Vec<[f32; 2]>,
+    /// Gyro bias and its 1-σ per axis, °/s.
+    bias_deg_s: Vec<[[f32; 3]; 2]>,
+    status: Vec<Status>,
+}
+
+impl AhrsCollector {
+    /// Keeps the estimate `e` of the sample at `t_s`.
+    pub fn push(&mut self, t_s: f64, e: &AhrsEstimate) {
+        // The estimate CSV's yaw, pitch, roll columns (5, 6, 7), the primer's 3-2-1 angles.
+        let row = estimate_row(t_s, e, Frame::Ned);
+        let c = &e.attitude_cov;
+        self.times_s.push(t_s);
+        self.euler_deg
+            .push([row[7] as f32, row[6] as f32, row[5] as f32]);
+        self.sigma_deg.push([
+            c[(2, 2)].max(0.0).sqrt().to_degrees() as f32,
+            (c[(0, 0)].max(0.0) + c[(1, 1)].max(0.0))
+                .sqrt()
+                .to_degrees() as f32,
+        ]);
+        self.bias_deg_s.push([
+            [0, 1, 2].map(|k| e.gyr_bias_rad_s[k].to_degrees() as f32),
+            [0, 1, 2].map(|k| e.gyr_bias_sigma_rad_s[k].to_degrees() as f32),
+        ]);
+        self.status.push(e.status);
+    }
+}
+
+/// The report of `run` (what it did: `report`) from the estimates it handed to `collected`.
+pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Result<Document> {
+    let AhrsCollector {
+        times_s,
+        euler_deg,
+        sigma_deg,
+        bias_deg_s,
+        status,
+    } = collected;
+    let use_mag = report.magnetometer;
+    let n = times_s.len();
+    let t0 = times_s.first().copied().unwrap_or(0.0);
+    let rel_t: Vec<f64> = times_s.iter().map(|t| t - t0).collect();
     let ranges = bucket_ranges(n, TIME_BUCKETS);
     let x = reduce_x(&rel_t, &ranges);
     let series = |f: &dyn Fn(usize) -> f64| -> Vec<f32> {
         let v: Vec<f64> = (0..n).map(f).collect();
         reduce_y(&v, &ranges)
     };
-    // The estimate CSV's yaw, pitch, roll columns (5, 6, 7), the primer's 3-2-1 angles.
-    let euler: Vec<[f64; 3]> = estimates
-        .iter()
-        .zip(&record.times_s)
-        .map(|(e, &t)| {
-            let row = estimate_row(t, e, Frame::Ned);
-            [row[7], row[6], row[5]]
-        })
-        .collect();
     let note = format!(
         "{n} samples drawn as {} points: minimum and maximum per bucket",
         x.len()
@@ -45,7 +77,7 @@ pub fn document(run: &Run) -> Result<Document> {
         att.series.push(Series::line(
             format!("{name} (°)"),
             PALETTE[k],
-            series(&|i| euler[i][k]),
+            series(&|i| f64::from(euler_deg[i][k])),
         ));
     }
     att.note = note.clone();
@@ -53,22 +85,12 @@ pub fn document(run: &Run) -> Result<Document> {
     sigma.series.push(Series::line(
         "heading σ (°)",
         PALETTE[2],
-        series(&|i| {
-            estimates[i].attitude_cov[(2, 2)]
-                .max(0.0)
-                .sqrt()
-                .to_degrees()
-        }),
+        series(&|i| f64::from(sigma_deg[i][0])),
     ));
     sigma.series.push(Series::line(
         "tilt σ (°)",
         PALETTE[3],
-        series(&|i| {
-            let c = &estimates[i].attitude_cov;
-            (c[(0, 0)].max(0.0) + c[(1, 1)].max(0.0))
-                .sqrt()
-                .to_degrees()
-        }),
+        series(&|i| f64::from(sigma_deg[i][1])),
     ));
     sigma.note = note.clone();
     let mut flags = Chart::new(
@@ -81,15 +103,13 @@ pub fn document(run: &Run) -> Result<Document> {
     for (k, (name, f)) in [
         (
             "magnetometer used",
-            &(|i: usize| estimates[i].status.mag_used) as &dyn Fn(usize) -> bool,
+            &(|i: usize| status[i].mag_used) as &dyn Fn(usize) -> bool,
         ),
         ("magnetometer disturbed", &|i: usize| {
-            estimates[i].status.mag_disturbed
+            status[i].mag_disturbed
         }),
-        ("accelerometer rejected", &|i: usize| {
-            estimates[i].status.acc_rejected
-        }),
-        ("rest", &|i: usize| estimates[i].status.rest),
+        ("accelerometer rejected", &|i: usize| status[i].acc_rejected),
+        ("rest", &|i: usize| status[i].rest),
     ]
     .into_iter()
     .enumerate()
@@ -109,10 +129,8 @@ pub fn document(run: &Run) -> Result<Document> {
         bias.with_band(
             &format!("gyro bias {name} (°/s)"),
             PALETTE[k],
-            series(&|i| estimates[i].gyr_bias_rad_s[k].to_degrees()),
-            Some(series(&|i| {
-                estimates[i].gyr_bias_sigma_rad_s[k].to_degrees()
-            })),
+            series(&|i| f64::from(bias_deg_s[i][0][k])),
+            Some(series(&|i| f64::from(bias_deg_s[i][1][k]))),
         );
     }
     bias.note = note;
@@ -131,27 +149,24 @@ pub fn document(run: &Run) -> Result<Document> {
                 "samples with the magnetometer used / disturbed".into(),
                 format!(
                     "{} / {}",
-                    count(&|i| estimates[i].status.mag_used),
-                    count(&|i| estimates[i].status.mag_disturbed)
+                    count(&|i| status[i].mag_used),
+                    count(&|i| status[i].mag_disturbed)
                 ),
             ),
             (
                 "samples with the accelerometer rejected".into(),
-                count(&|i| estimates[i].status.acc_rejected),
+                count(&|i| status[i].acc_rejected),
             ),
-            (
-                "samples at rest".into(),
-                count(&|i| estimates[i].status.rest),
-            ),
+            ("samples at rest".into(), count(&|i| status[i].rest)),
             (
                 "hard iron (configured, µT)".into(),
                 format!("{}, {}, {}", cell(h.x, 3), cell(h.y, 3), cell(h.z, 3)),
             ),
             (
                 "final heading σ (°)".into(),
-                estimates.last().map_or("—".into(), |e| {
-                    cell(e.attitude_cov[(2, 2)].max(0.0).sqrt().to_degrees(), 3)
-                }),
+                sigma_deg
+                    .last()
+                    .map_or("—".into(), |s| cell(f64::from(s[0]), 3)),
             ),
         ],
     );
