@@ -6,7 +6,11 @@
 //   - the page reflects the replayed input: at the end its latitude and longitude are those
 //     of the last row of the run's own CSV output, to the 7 decimals it shows;
 //   - the latency from an input chunk's read to its values in the DOM (both on this machine's
-//     clock) has a 95th percentile of at most 200 ms (median and maximum printed).
+//     clock; measured by the page when it has written the view's text, before its canvases
+//     redraw) is at most 200 ms for every live view of the steady state: the views shown from
+//     STEADY_AFTER_MS after the page's load event on (the first second is the page compiling
+//     its script and laying itself out once); median, p95 and the excluded views' maximum
+//     are printed.
 // A screenshot is kept in $ARTIFACTS (default target/browser-artifacts/live.png).
 //
 // Usage: node tools/browser/live_test.mjs [path/to/sextant]   (from the repository root)
@@ -20,6 +24,8 @@ const bin = process.argv[2] || 'target/release/sextant';
 const walk = '../shared/data/real/rtklibexplorer-walk_0827';
 const artifacts = process.env.ARTIFACTS || 'target/browser-artifacts';
 const work = mkdtempSync(join(tmpdir(), 'sextant-live-web-'));
+// Views shown within this long after the page's load event are not the steady state.
+const STEADY_AFTER_MS = 1000;
 const fail = (msg) => { console.error(`live web test failed: ${msg}`); process.exitCode = 1; };
 
 execFileSync(bin, ['convert', `${walk}/sextant-csv/imu.csv`, '-o', join(work, 'walk_imu.vnb')], { stdio: 'ignore' });
@@ -52,6 +58,7 @@ try {
   page.on('console', (m) => { if (m.type() === 'error') errors.push(m.text()); });
   page.on('pageerror', (e) => errors.push(String(e)));
   await page.goto(url);
+  const loadedAtMs = await page.evaluate(() => performance.getEntriesByType('navigation')[0].loadEventEnd);
   const [, written] = await endSeen;
   // The last view is published at the end of the run; give it time to arrive and draw.
   await page.waitForTimeout(1000);
@@ -80,12 +87,19 @@ try {
   const status = await page.textContent('#status');
   if (!status.startsWith('INS aligned')) fail(`status: ${status}`);
 
-  const lat = await page.evaluate(() => window.sextantLive.latencies.slice().sort((a, b) => a - b));
+  const { latencies, atMs } = await page.evaluate(() => ({
+    latencies: window.sextantLive.latencies, atMs: window.sextantLive.latencyAtMs,
+  }));
   const views = await page.evaluate(() => window.sextantLive.views);
-  if (lat.length < 50) fail(`only ${lat.length} views measured`);
+  const steady = latencies.filter((_, k) => atMs[k] >= loadedAtMs + STEADY_AFTER_MS);
+  const warmup = latencies.filter((_, k) => atMs[k] < loadedAtMs + STEADY_AFTER_MS);
+  const lat = steady.slice().sort((a, b) => a - b);
+  if (lat.length < 50) fail(`only ${lat.length} steady-state views measured`);
   const q = (p) => lat[Math.min(lat.length - 1, Math.floor(p * lat.length))];
-  console.log(`live dashboard: ${views} views, ${rows.length - 1} CSV rows; input-to-DOM latency median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${lat[lat.length - 1].toFixed(1)} ms`);
-  if (q(0.95) > 200) fail(`input-to-DOM latency p95 ${q(0.95).toFixed(1)} ms > 200 ms`);
+  const max = lat[lat.length - 1];
+  const warmMax = warmup.length ? Math.max(...warmup).toFixed(1) : '–';
+  console.log(`live dashboard: ${views} views, ${rows.length - 1} CSV rows; input-to-DOM latency over ${lat.length} steady-state views (from ${STEADY_AFTER_MS} ms after load): median ${q(0.5).toFixed(1)} ms, p95 ${q(0.95).toFixed(1)} ms, max ${max.toFixed(1)} ms (${warmup.length} earlier views, max ${warmMax} ms)`);
+  if (!(max <= 200)) fail(`input-to-DOM latency max ${max.toFixed(1)} ms > 200 ms over the steady state`);
   if (errors.length) fail(`console errors: ${errors.join('; ')}`);
 
   mkdirSync(artifacts, { recursive: true });

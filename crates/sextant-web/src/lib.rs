@@ -8,10 +8,11 @@
 //!   events, the latest view), then a `view` event per published view (at most
 //!   [`MAX_RATE_HZ`]).
 //!
-//! The run never waits for a viewer: [`Dashboard::publish`] serializes the view once, hands it
-//! to the fan-out task through a bounded queue (a view that finds it full is skipped and
-//! counted) and returns; the task offers it to each viewer's bounded queue
-//! ([`VIEWER_QUEUE`] messages) without waiting. A viewer whose queue is full is dropped (and
+//! The run never waits for a viewer, and its thread does no dashboard work beyond building
+//! the view: [`Dashboard::publish`] hands the view to the fan-out task through a bounded queue
+//! (a view that finds it full is skipped and counted) and returns; the task, on the server's
+//! thread, adds it to the history new viewers get, serializes it once and offers it to each
+//! viewer's bounded queue ([`VIEWER_QUEUE`] messages) without waiting. A viewer whose queue is full is dropped (and
 //! logged): its browser reconnects on its own once it can keep up. The number of viewers is
 //! bounded ([`WebOptions::max_viewers`]); one more is answered 503.
 //!
@@ -115,7 +116,7 @@ fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
 /// A running dashboard server; stops when dropped.
 pub struct Dashboard {
     shared: Arc<Shared>,
-    views: mpsc::Sender<Message>,
+    views: mpsc::Sender<View>,
     skipped: std::sync::atomic::AtomicU64,
     addr: SocketAddr,
     last_publish: Mutex<Option<Instant>>,
@@ -195,38 +196,11 @@ impl Dashboard {
         lock(&self.last_publish).is_none_or(|t| t.elapsed().as_secs_f64() >= 1.0 / MAX_RATE_HZ)
     }
 
-    /// Publishes a view to every viewer; never waits for one.
+    /// Publishes a view to every viewer; never waits for one (the history update and the
+    /// serialization happen on the server's thread, [`fan_out`]).
     pub fn publish(&self, view: View) {
         *lock(&self.last_publish) = Some(Instant::now());
-        let message: Message = match serde_json::to_string(&view) {
-            Ok(s) => s.into(),
-            Err(_) => return,
-        };
-        {
-            let mut h = lock(&self.shared.history);
-            if let (Some(lat), Some(lon)) = (view.lat_deg, view.lon_deg) {
-                let moved = h.track.last() != Some(&[lat, lon]);
-                if moved && lat.is_finite() && lon.is_finite() {
-                    if h.seen % h.stride == 0 {
-                        h.track.push([lat, lon]);
-                    }
-                    h.seen += 1;
-                    if h.track.len() >= MAX_TRACK_POINTS {
-                        let thinned = h.track.iter().step_by(2).copied().collect();
-                        h.track = thinned;
-                        h.stride *= 2;
-                    }
-                }
-            }
-            for e in &view.events {
-                if h.events.len() == MAX_EVENTS {
-                    h.events.pop_front();
-                }
-                h.events.push_back(e.clone());
-            }
-            h.latest = Some(view);
-        }
-        if self.views.try_send(message).is_err() {
+        if self.views.try_send(view).is_err() {
             self.skipped
                 .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         }
@@ -277,7 +251,7 @@ impl Drop for Dashboard {
 async fn serve(
     listener: TcpListener,
     shared: Arc<Shared>,
-    views: mpsc::Receiver<Message>,
+    views: mpsc::Receiver<View>,
     stop: oneshot::Receiver<()>,
 ) {
     let Ok(listener) = tokio::net::TcpListener::from_std(listener) else {
@@ -301,9 +275,42 @@ async fn serve(
     }
 }
 
-/// Offers each new view to every viewer's queue; drops the viewers whose queue is full.
-async fn fan_out(shared: Arc<Shared>, mut views: mpsc::Receiver<Message>) {
-    while let Some(message) = views.recv().await {
+/// Adds `view` to the history new viewers get first (the track, thinned to every other point
+/// when full; the recent events; the latest view).
+fn remember(history: &mut History, view: View) {
+    let h = history;
+    if let (Some(lat), Some(lon)) = (view.lat_deg, view.lon_deg) {
+        let moved = h.track.last() != Some(&[lat, lon]);
+        if moved && lat.is_finite() && lon.is_finite() {
+            if h.seen % h.stride == 0 {
+                h.track.push([lat, lon]);
+            }
+            h.seen += 1;
+            if h.track.len() >= MAX_TRACK_POINTS {
+                let thinned = h.track.iter().step_by(2).copied().collect();
+                h.track = thinned;
+                h.stride *= 2;
+            }
+        }
+    }
+    for e in &view.events {
+        if h.events.len() == MAX_EVENTS {
+            h.events.pop_front();
+        }
+        h.events.push_back(e.clone());
+    }
+    h.latest = Some(view);
+}
+
+/// For each new view: remembers it, serializes it once and offers it to every viewer's queue;
+/// drops the viewers whose queue is full.
+async fn fan_out(shared: Arc<Shared>, mut views: mpsc::Receiver<View>) {
+    while let Some(view) = views.recv().await {
+        let message: Message = match serde_json::to_string(&view) {
+            Ok(s) => s.into(),
+            Err(_) => continue,
+        };
+        remember(&mut lock(&shared.history), view);
         let mut viewers = lock(&shared.viewers);
         viewers.retain(|v| match v.tx.try_send(message.clone()) {
             Ok(()) => true,
