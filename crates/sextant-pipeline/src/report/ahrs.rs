@@ -182,3 +182,56 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
         ],
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ahrs::{load_params, run_observed, Mode};
+
+    #[test]
+    fn the_report_holds_every_row_the_run_wrote_from_its_one_pass() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("imu.csv");
+        let mut text = String::from(
+            "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2\n",
+        );
+        // 4 s at 50 Hz turning at 0.2 rad/s about down, level.
+        for k in 0..200 {
+            text.push_str(&format!("{},0,0,0.2,0,0,-9.80665\n", f64::from(k) * 0.02));
+        }
+        std::fs::write(&input, text).unwrap();
+        for mode in [Mode::RealTime, Mode::Offline] {
+            let run = Run {
+                mode,
+                ..Run::new(
+                    &input,
+                    dir.path().join("att.csv"),
+                    load_params(None, None, None).unwrap(),
+                )
+            };
+            let mut collected = AhrsCollector::default();
+            let report = run_observed(&run, |t, e| collected.push(t, e)).unwrap();
+            assert_eq!(collected.times_s.len(), report.samples);
+            // The yaw of every row of the estimate CSV (column 5) is the report's.
+            let csv = std::fs::read_to_string(&run.output).unwrap();
+            let yaw: Vec<f32> = csv
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').nth(5).unwrap().parse::<f64>().unwrap() as f32)
+                .collect();
+            let kept: Vec<f32> = collected.euler_deg.iter().map(|e| e[2]).collect();
+            assert_eq!(yaw.len(), 200, "{mode:?}");
+            for (a, b) in yaw.iter().zip(&kept) {
+                assert!(
+                    (a - b).abs() <= 1e-4 * a.abs().max(1.0),
+                    "{mode:?}: {a} vs {b}"
+                );
+            }
+            // 0.2 rad/s for 3.98 s: 45.6° of yaw.
+            let turned = (kept[199] - kept[0]).rem_euclid(360.0);
+            assert!((turned - 45.6).abs() < 1.0, "{mode:?}: turned {turned}°");
+            let doc = document(&run, &report, &collected).unwrap();
+            assert_eq!(doc.panels.len(), 5);
+        }
+    }
+}

@@ -218,3 +218,87 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
     }
     rows
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn update(t_valid_s: f64, used: bool) -> GnssUpdate {
+        GnssUpdate {
+            t_valid_s,
+            position_nis: 1.0,
+            position_gate: 11.3,
+            velocity_nis: f64::NAN,
+            velocity_gate: f64::NAN,
+            used,
+            rejected: !used,
+            down_weighted: false,
+            position_innovation_ned_m: [[0.5, -2.0, 0.1], [1.0, 1.0, 1.0]],
+            velocity_innovation_ned_m_s: [[f64::NAN; 3]; 2],
+        }
+    }
+
+    fn panel_titles(panels: &[Panel]) -> Vec<(String, &'static str)> {
+        panels
+            .iter()
+            .map(|p| match p {
+                Panel::Chart(c) => (c.title.clone(), "chart"),
+                Panel::Table(t) => (t.title.clone(), "table"),
+                Panel::Note(n) => (n.title.clone(), "note"),
+            })
+            .collect()
+    }
+
+    #[test]
+    fn innovations_are_drawn_against_their_band_and_a_missing_part_is_a_note() {
+        let run = Report {
+            gnss_updates: vec![update(10.0, true), update(11.0, false)],
+            ..Report::default()
+        };
+        let panels = innovation_charts(&run, 10.0);
+        let kinds = panel_titles(&panels);
+        assert_eq!(kinds[0].1, "chart");
+        assert_eq!(kinds[1].1, "note", "no fix had a velocity");
+        let Panel::Chart(c) = &panels[0] else {
+            unreachable!()
+        };
+        // North used: its value and the ±√S edges about zero; the fix not used apart.
+        assert_eq!(c.series[0].y[0], 0.5);
+        assert!(c.series[0].y[1].is_nan());
+        assert_eq!((c.series[1].y[0], c.series[2].y[0]), (1.0, -1.0));
+        assert_eq!(c.series[3].label, "north, not used (m)");
+        assert_eq!(c.series[3].y[1], 0.5);
+        // One of three components (east, −2 against ±1) is outside ±√S in each fix.
+        assert!(c.note.contains("2 of 6 components"), "{}", c.note);
+    }
+
+    #[test]
+    fn quantities_not_estimated_are_one_line_each() {
+        let panels = calibration_panels(&Report::default(), 0.0);
+        let kinds: Vec<&str> = panel_titles(&panels).iter().map(|k| k.1).collect();
+        assert_eq!(kinds, ["note", "note", "note", "note"]);
+        let estimated = |v: f64| Estimate3 {
+            value: [v; 3],
+            sigma: [1.0; 3],
+        };
+        let run = Report {
+            calibration_states: vec![CalibrationStates {
+                t_s: 5.0,
+                gyro_scale_ppm: None,
+                accel_scale_ppm: None,
+                lever_arm_b_m: Some(estimated(0.3)),
+            }],
+            time_offset: Some(crate::ins::TimeOffset {
+                offset_s: 0.012,
+                sigma_s: 0.002,
+                epochs: 40,
+            }),
+            ..Report::default()
+        };
+        let kinds: Vec<&str> = panel_titles(&calibration_panels(&run, 0.0))
+            .iter()
+            .map(|k| k.1)
+            .collect();
+        assert_eq!(kinds, ["note", "note", "chart", "table"]);
+    }
+}

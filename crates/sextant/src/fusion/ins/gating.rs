@@ -256,3 +256,41 @@ fn p_times_sparse<const N: usize>(p: &SMatrix<f64, N, N>, h: &SVector<f64, N>) -
     }
     a
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_outcome_carries_the_innovation_and_the_square_root_of_s() {
+        // P = diag(4, 9), H picks both states, R = diag(5, 16): S = diag(9, 25) (primer eq.
+        // 2.49), so √S = (3, 5); y = (1, −2) gives NIS = 1/9 + 4/25.
+        let mut p = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::from([4.0, 9.0]));
+        let mut dx = SVector::<f64, 2>::zeros();
+        let m = Linearized {
+            y: SVector::from([1.0, -2.0]),
+            h: [SVector::from([1.0, 0.0]), SVector::from([0.0, 1.0])],
+            r: SVector::from([5.0, 16.0]),
+        };
+        let gate = Gate {
+            reject_nis: 100.0,
+            downweight_nis: 100.0,
+            force: false,
+        };
+        let o = gate_and_update(&mut p, &mut dx, &m, gate);
+        assert_eq!(o.verdict, Verdict::Accepted);
+        assert!((o.nis - (1.0 / 9.0 + 4.0 / 25.0)).abs() < 1e-12);
+        assert_eq!(o.innovation[..2], [1.0, -2.0]);
+        assert!(o.innovation[2].is_nan(), "two components only");
+        assert!((o.innovation_sigma[0] - 3.0).abs() < 1e-12);
+        assert!((o.innovation_sigma[1] - 5.0).abs() < 1e-12);
+        // A rejected measurement keeps its innovation for the report.
+        let strict = Gate {
+            reject_nis: 0.1,
+            ..gate
+        };
+        let o = gate_and_update(&mut p, &mut dx, &m, strict);
+        assert_eq!(o.verdict, Verdict::RejectedGate);
+        assert_eq!(o.innovation[..2], [1.0, -2.0]);
+    }
+}
