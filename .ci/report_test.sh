@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Browser tests of the HTML reports: builds one report per run kind with the given sextant
-# binary (default target/release/sextant) on the shared data and a simulated one-hour car
-# drive (and an IMU tumble record, tools/browser/tumble_csv.mjs), and opens each in headless Chromium (tools/browser/report_test.mjs: zero console
-# errors, every panel drawn, still drawn after a zoom, file size and load time). Screenshots go
+# binary (default target/release/sextant) on the shared data, a simulated IMU tumble
+# (tools/browser/tumble_csv.mjs) and a simulated one-hour car drive, and opens each in headless
+# Chromium (tools/browser/report_test.mjs: zero console errors, every panel drawn, still drawn
+# after a zoom, file size and load time). Screenshots go
 # to target/report-screenshots/, the measurements (one JSON line per report) to
 # target/report-screenshots/measurements.jsonl. Run from anywhere; needs ../shared beside the
 # repository and .ci/browser_setup.sh done (CI runs it just before).

@@ -197,7 +197,7 @@ impl Dashboard {
     }
 
     /// Publishes a view to every viewer; never waits for one (the history update and the
-    /// serialization happen on the server's thread, [`fan_out`]).
+    /// serialization happen on the server's thread).
     pub fn publish(&self, view: View) {
         *lock(&self.last_publish) = Some(Instant::now());
         if self.views.try_send(view).is_err() {

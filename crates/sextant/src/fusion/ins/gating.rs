@@ -4,6 +4,8 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::math::sqrt;
+
 /// What became of a measurement (or of one part of it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Verdict {
@@ -185,7 +187,7 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
     let mut innovation_sigma = [f64::NAN; 3];
     for i in 0..M.min(3) {
         innovation[i] = m.y[i];
-        innovation_sigma[i] = s[(i, i)].max(0.0).sqrt();
+        innovation_sigma[i] = sqrt(s[(i, i)].max(0.0));
     }
     let part = |verdict, nis, r_scale| PartOutcome {
         verdict,
