@@ -3,7 +3,8 @@
 //! and lever-arm states with ±3σ, the IMU–GNSS time offset, and the filter's events (resets,
 //! forced updates, corrections beyond 3σ, spoofing and position-jump alarms).
 
-use super::{cell, since, Chart, Note, Panel, Series, Table, PALETTE};
+use super::downsample::{bucket_ranges, reduce_x, reduce_y};
+use super::{cell, since, Chart, Note, Panel, Series, Table, PALETTE, TIME_BUCKETS};
 use crate::ins::estimates::{CalibrationStates, Estimate3};
 use crate::ins::{EventKind, GnssUpdate, Report};
 
@@ -12,7 +13,9 @@ use crate::ins::{EventKind, GnssUpdate, Report};
 /// nominal noise, primer eq. 2.49); rejected fixes are drawn too, apart.
 pub fn innovation_charts(run: &Report, t0_s: f64) -> Vec<Panel> {
     let u = &run.gnss_updates;
-    let x = since(t0_s, u.iter().map(|u| u.t_valid_s));
+    // Past 2 × TIME_BUCKETS fixes, each bucket of consecutive fixes keeps its extremes.
+    let ranges = bucket_ranges(u.len(), TIME_BUCKETS);
+    let x = reduce_x(&since(t0_s, u.iter().map(|u| u.t_valid_s)), &ranges);
     let mut panels = Vec::new();
     type Part = fn(&GnssUpdate) -> &[[f64; 3]; 2];
     let parts: [(&str, &str, Part); 2] = [
@@ -31,17 +34,19 @@ pub fn innovation_charts(run: &Report, t0_s: f64) -> Vec<Panel> {
         let mut c = Chart::new(&title, "t − t0 (s)", unit, x.clone());
         for (k, axis) in ["north", "east", "down"].into_iter().enumerate() {
             let pick = |row: usize, used: bool| -> Vec<f32> {
-                u.iter()
+                let v: Vec<f64> = u
+                    .iter()
                     .map(|u| {
                         if u.used == used {
-                            of(u)[row][k] as f32
+                            of(u)[row][k]
                         } else {
-                            f32::NAN
+                            f64::NAN
                         }
                     })
-                    .collect()
+                    .collect();
+                reduce_y(&v, &ranges)
             };
-            let sigma: Vec<f32> = u.iter().map(|u| of(u)[1][k] as f32).collect();
+            let sigma = reduce_y(&u.iter().map(|u| of(u)[1][k]).collect::<Vec<_>>(), &ranges);
             let used = Series::line(format!("{axis} ({unit})"), PALETTE[k], pick(0, true)).dots();
             c.with_band_about(used, Some(0.0), &sigma, 1.0, "√S");
             let rejected = pick(0, false);
@@ -68,9 +73,17 @@ pub fn innovation_charts(run: &Report, t0_s: f64) -> Vec<Panel> {
             .map(|u| of(u)[0].iter().filter(|v| v.is_finite()).count())
             .sum::<usize>();
         c.note = format!(
-            "{} fixes; {outside} of {components} components outside ±√S ({:.1} %; about 32 % \
-             for a consistent filter); the gate is on the joint NIS (chart above)",
+            "{} fixes{}; {outside} of {components} components outside ±√S ({:.1} %; about \
+             32 % for a consistent filter); the gate is on the joint NIS (chart above)",
             u.len(),
+            if x.len() < u.len() {
+                format!(
+                    " drawn as {} points (minimum and maximum per bucket)",
+                    x.len()
+                )
+            } else {
+                String::new()
+            },
             100.0 * outside as f64 / components.max(1) as f64
         );
         panels.push(c.panel());
@@ -270,6 +283,20 @@ mod tests {
         assert_eq!(c.series[3].y[1], 0.5);
         // One of three components (east, −2 against ±1) is outside ±√S in each fix.
         assert!(c.note.contains("2 of 6 components"), "{}", c.note);
+        // 3000 fixes are drawn as the extremes of at most 1200 buckets; the outlier survives.
+        let mut many: Vec<GnssUpdate> = (0..3000).map(|i| update(f64::from(i), true)).collect();
+        many[1234].position_innovation_ned_m[0][0] = 40.0;
+        let run = Report {
+            gnss_updates: many,
+            ..Report::default()
+        };
+        let Panel::Chart(c) = &innovation_charts(&run, 0.0)[0] else {
+            unreachable!()
+        };
+        assert!(c.x.len() <= 2 * TIME_BUCKETS, "{} points", c.x.len());
+        assert!(c.series[0].y.contains(&40.0));
+        let drawn = format!("drawn as {} points", c.x.len());
+        assert!(c.note.contains(&drawn), "{}", c.note);
     }
 
     #[test]
