@@ -11,13 +11,8 @@
 set -euo pipefail
 BIN=${1:-target/release/sextant}
 VIEWERS=50
-WALK=../shared/data/real/rtklibexplorer-walk_0827
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-"$BIN" convert "$WALK/sextant-csv/imu.csv" -o "$work/imu.vnb" >/dev/null
-"$BIN" live --replay "$WALK/gnss_1730.ubx" -o "nmea=$work/walk.nmea" 2>/dev/null
-printf 'align_min_speed_m_s = 0.8\n' >"$work/walk.toml"
-run=(live --ins --config "$work/walk.toml" --replay "$work/imu.vnb" "$work/walk.nmea" -o "csv=$work/out.csv")
+# shellcheck source=bench/live_web/walk_replay.sh
+source "$(dirname "$0")/walk_replay.sh"
 cg=(valgrind --tool=callgrind --separate-threads=yes --dump-instr=no)
 
 # Instructions of the main thread (thread 1) of the callgrind run whose files start with $1.

@@ -21,14 +21,9 @@ SOAK_S=${1:-600}
 BIN=${2:-target/release/sextant}
 REPEATS=${REPEATS:-9}
 VIEWERS=50
-WALK=../shared/data/real/rtklibexplorer-walk_0827
 WALK_S=134 # the walk's duration
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-"$BIN" convert "$WALK/sextant-csv/imu.csv" -o "$work/imu.vnb" >/dev/null
-"$BIN" live --replay "$WALK/gnss_1730.ubx" -o "nmea=$work/walk.nmea" 2>/dev/null
-printf 'align_min_speed_m_s = 0.8\n' >"$work/walk.toml"
-run=(live --ins --config "$work/walk.toml" --replay "$work/imu.vnb" "$work/walk.nmea" -o "csv=$work/out.csv")
+# shellcheck source=bench/live_web/walk_replay.sh
+source "$(dirname "$0")/walk_replay.sh"
 
 rate() { # samples per second of $2 (run_cpu_s or run_wall_s), from a summary on stderr
   local samples secs
@@ -45,7 +40,7 @@ url_of() { # waits for the dashboard line of a run's stderr
   echo "no dashboard line in $1" >&2; exit 1
 }
 
-quartiles() { python3 -c "import statistics,sys; q=statistics.quantiles(map(float, sys.argv[1:]), n=4); print(f'{q[0]:.0f}..{q[2]:.0f}')" "$@"; }
+quartiles() { python3 -c "import statistics,sys; v=list(map(float, sys.argv[1:])); q=statistics.quantiles(v, n=4) if len(v) > 1 else None; print(f'{q[0]:.0f}..{q[2]:.0f}' if q else '-')" "$@"; }
 # sextant on CPU 0, the viewers on the others, when there are others.
 if [ "$(nproc)" -ge 2 ] && command -v taskset >/dev/null; then
   on_pipeline_cpu=(taskset -c 0) on_viewer_cpus=(taskset -c "1-$(($(nproc) - 1))")
