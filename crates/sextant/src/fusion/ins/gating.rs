@@ -4,6 +4,8 @@
 
 use nalgebra::{SMatrix, SVector};
 
+use crate::math::sqrt;
+
 /// What became of a measurement (or of one part of it).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Verdict {
@@ -59,6 +61,13 @@ pub struct PartOutcome {
     pub dof: u8,
     /// Factor applied to the measurement noise R (1 unless down-weighted).
     pub r_scale: f64,
+    /// Innovation `y = z − h(x̂)` per component, in the measurement's unit (NED m for a GNSS
+    /// position, NED m/s for its velocity); NaN past the measurement's size (at most three
+    /// are kept) or when not computed.
+    pub innovation: [f64; 3],
+    /// `√S_ii` of each innovation component, with `S = H P Hᵀ + R` and the nominal noise
+    /// (primer eq. 2.49); NaN like [`innovation`](Self::innovation).
+    pub innovation_sigma: [f64; 3],
 }
 
 impl PartOutcome {
@@ -69,6 +78,8 @@ impl PartOutcome {
             nis: f64::NAN,
             dof,
             r_scale: 1.0,
+            innovation: [f64::NAN; 3],
+            innovation_sigma: [f64::NAN; 3],
         }
     }
 }
@@ -172,20 +183,29 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
         }
         s[(i, i)] += m.r[i];
     }
+    let mut innovation = [f64::NAN; 3];
+    let mut innovation_sigma = [f64::NAN; 3];
+    for i in 0..M.min(3) {
+        innovation[i] = m.y[i];
+        innovation_sigma[i] = sqrt(s[(i, i)].max(0.0));
+    }
+    let part = |verdict, nis, r_scale| PartOutcome {
+        verdict,
+        nis,
+        dof,
+        r_scale,
+        innovation,
+        innovation_sigma,
+    };
     let Some(chol) = s.cholesky() else {
-        return PartOutcome::skipped(Verdict::RejectedNumerical, dof);
+        return part(Verdict::RejectedNumerical, f64::NAN, 1.0);
     };
     let nis = m.y.dot(&chol.solve(&m.y));
     if !nis.is_finite() {
-        return PartOutcome::skipped(Verdict::RejectedNumerical, dof);
+        return part(Verdict::RejectedNumerical, f64::NAN, 1.0);
     }
     let (verdict, r_scale) = if nis > gate.reject_nis && !gate.force {
-        return PartOutcome {
-            verdict: Verdict::RejectedGate,
-            nis,
-            dof,
-            r_scale: 1.0,
-        };
+        return part(Verdict::RejectedGate, nis, 1.0);
     } else if nis > gate.downweight_nis {
         (Verdict::DownWeighted, nis / gate.downweight_nis)
     } else {
@@ -195,12 +215,7 @@ pub(crate) fn gate_and_update<const N: usize, const M: usize>(
         let yi = m.y[i] - m.h[i].dot(dx);
         scalar_joseph(p, dx, &m.h[i], yi, m.r[i] * r_scale);
     }
-    PartOutcome {
-        verdict,
-        nis,
-        dof,
-        r_scale,
-    }
+    part(verdict, nis, r_scale)
 }
 
 /// One scalar update in Joseph form, O(N²): with `a = P h`, `s = hᵀ a + r`, `K = a / s`,
@@ -242,4 +257,42 @@ fn p_times_sparse<const N: usize>(p: &SMatrix<f64, N, N>, h: &SVector<f64, N>) -
         }
     }
     a
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_outcome_carries_the_innovation_and_the_square_root_of_s() {
+        // P = diag(4, 9), H picks both states, R = diag(5, 16): S = diag(9, 25) (primer eq.
+        // 2.49), so √S = (3, 5); y = (1, −2) gives NIS = 1/9 + 4/25.
+        let mut p = SMatrix::<f64, 2, 2>::from_diagonal(&SVector::from([4.0, 9.0]));
+        let mut dx = SVector::<f64, 2>::zeros();
+        let m = Linearized {
+            y: SVector::from([1.0, -2.0]),
+            h: [SVector::from([1.0, 0.0]), SVector::from([0.0, 1.0])],
+            r: SVector::from([5.0, 16.0]),
+        };
+        let gate = Gate {
+            reject_nis: 100.0,
+            downweight_nis: 100.0,
+            force: false,
+        };
+        let o = gate_and_update(&mut p, &mut dx, &m, gate);
+        assert_eq!(o.verdict, Verdict::Accepted);
+        assert!((o.nis - (1.0 / 9.0 + 4.0 / 25.0)).abs() < 1e-12);
+        assert_eq!(o.innovation[..2], [1.0, -2.0]);
+        assert!(o.innovation[2].is_nan(), "two components only");
+        assert!((o.innovation_sigma[0] - 3.0).abs() < 1e-12);
+        assert!((o.innovation_sigma[1] - 5.0).abs() < 1e-12);
+        // A rejected measurement keeps its innovation for the report.
+        let strict = Gate {
+            reject_nis: 0.1,
+            ..gate
+        };
+        let o = gate_and_update(&mut p, &mut dx, &m, strict);
+        assert_eq!(o.verdict, Verdict::RejectedGate);
+        assert_eq!(o.innovation[..2], [1.0, -2.0]);
+    }
 }
