@@ -1,19 +1,20 @@
 //! Decoded UBX messages.
 
+use super::mon::{MonHw, MonRf};
 use super::{split_frame, write_frame, UbxError};
 use crate::export::time::{unix_from_civil, utc_to_gpst, Civil};
 
 /// Little-endian reader over a payload whose size was checked beforehand.
-struct Rd<'a> {
+pub(super) struct Rd<'a> {
     b: &'a [u8],
     pos: usize,
 }
 
 impl<'a> Rd<'a> {
-    fn new(b: &'a [u8]) -> Self {
+    pub(super) fn new(b: &'a [u8]) -> Self {
         Rd { b, pos: 0 }
     }
-    fn take<const N: usize>(&mut self) -> [u8; N] {
+    pub(super) fn take<const N: usize>(&mut self) -> [u8; N] {
         let mut a = [0u8; N];
         if let Some(s) = self.b.get(self.pos..self.pos + N) {
             a.copy_from_slice(s);
@@ -21,19 +22,19 @@ impl<'a> Rd<'a> {
         self.pos += N;
         a
     }
-    fn u8(&mut self) -> u8 {
+    pub(super) fn u8(&mut self) -> u8 {
         self.take::<1>()[0]
     }
-    fn i8(&mut self) -> i8 {
+    pub(super) fn i8(&mut self) -> i8 {
         self.u8() as i8
     }
-    fn u16(&mut self) -> u16 {
+    pub(super) fn u16(&mut self) -> u16 {
         u16::from_le_bytes(self.take())
     }
     fn i16(&mut self) -> i16 {
         i16::from_le_bytes(self.take())
     }
-    fn u32(&mut self) -> u32 {
+    pub(super) fn u32(&mut self) -> u32 {
         u32::from_le_bytes(self.take())
     }
     fn i32(&mut self) -> i32 {
@@ -47,7 +48,7 @@ impl<'a> Rd<'a> {
     }
 }
 
-fn size_err(name: &'static str, have: usize, expected: impl Into<String>) -> UbxError {
+pub(super) fn size_err(name: &'static str, have: usize, expected: impl Into<String>) -> UbxError {
     UbxError::PayloadSize {
         name,
         have,
@@ -652,6 +653,10 @@ pub enum UbxMessage {
     RxmRawx(RxmRawx),
     /// ESF-MEAS.
     EsfMeas(EsfMeas),
+    /// MON-HW.
+    MonHw(MonHw),
+    /// MON-RF.
+    MonRf(MonRf),
     /// Any other message, undecoded.
     Other {
         /// Class.
@@ -678,6 +683,8 @@ impl UbxMessage {
             (0x01, 0x35) => UbxMessage::NavSat(NavSat::parse(p)?),
             (0x02, 0x15) => UbxMessage::RxmRawx(RxmRawx::parse(p)?),
             (0x10, 0x02) => UbxMessage::EsfMeas(EsfMeas::parse(p)?),
+            (0x0A, 0x09) => UbxMessage::MonHw(MonHw::parse(p)?),
+            (0x0A, 0x38) => UbxMessage::MonRf(MonRf::parse(p)?),
             _ => UbxMessage::Other {
                 class,
                 id,
@@ -694,6 +701,8 @@ impl UbxMessage {
             UbxMessage::NavSat(_) => (0x01, 0x35),
             UbxMessage::RxmRawx(_) => (0x02, 0x15),
             UbxMessage::EsfMeas(_) => (0x10, 0x02),
+            UbxMessage::MonHw(_) => (0x0A, 0x09),
+            UbxMessage::MonRf(_) => (0x0A, 0x38),
             UbxMessage::Other { class, id, .. } => (*class, *id),
         }
     }
@@ -708,6 +717,8 @@ impl UbxMessage {
             UbxMessage::NavSat(m) => m.encode(&mut p)?,
             UbxMessage::RxmRawx(m) => m.encode(&mut p)?,
             UbxMessage::EsfMeas(m) => m.encode(&mut p)?,
+            UbxMessage::MonHw(m) => m.encode(&mut p),
+            UbxMessage::MonRf(m) => m.encode(&mut p)?,
             UbxMessage::Other { len, .. } => {
                 return Err(size_err("undecoded message", *len, "a decoded message"))
             }

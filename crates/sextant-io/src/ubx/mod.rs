@@ -3,7 +3,8 @@
 //!
 //! Decoded messages keep the wire's integers and scalings (named with their units, e.g.
 //! `lat_1e7_deg`, `height_mm`) so decoding and re-encoding is bit-exact; accessor methods give
-//! SI values. Decoded: NAV-PVT, NAV-ATT, NAV-SAT, RXM-RAWX, ESF-MEAS; anything else is
+//! SI values. Decoded: NAV-PVT, NAV-ATT, NAV-SAT, RXM-RAWX, ESF-MEAS, and the jamming monitors
+//! MON-HW and MON-RF ([`MonHw`], [`MonRf`]); anything else is
 //! [`UbxMessage::Other`]. Splitting a stream into frames is [`crate::stream`]'s job.
 //! RXM-SFRBX navigation data become ephemerides in [`NavDecoder`]; a whole log is read as
 //! observation epochs by [`UbxObsReader`].
@@ -12,12 +13,14 @@ mod bits;
 mod inav;
 mod lnav;
 mod messages;
+mod mon;
 mod obs;
 mod sfrbx;
 
 pub use messages::{
     EsfMeas, EsfMeasDatum, NavAtt, NavPvt, NavSat, NavSatSv, RawxMeas, RxmRawx, UbxMessage,
 };
+pub use mon::{JammingState, MonHw, MonRf, MonRfBlock};
 pub use obs::{rinex_signal, satellite, UbxObsError, UbxObsReader};
 pub use sfrbx::{NavCounters, NavDecoder, RxmSfrbx, SFRBX_CLASS_ID};
 
