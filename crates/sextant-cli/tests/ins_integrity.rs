@@ -216,10 +216,22 @@ fn gyrocompassing_a_navigation_grade_imu_and_refusing_a_consumer_one() {
     // Predicted: 0.01 °/h bias and 0.01 °/√h over 300 s against 15.04 °/h · cos 45°: 0.194°.
     assert!((sigma - 0.194).abs() < 0.005, "σ {sigma}°");
     assert!((yaw - 30.0).abs() < 2.0 * sigma, "yaw {yaw}° (σ {sigma}°)");
+    // `sextant budget heading --gyrocompass` predicts the filter's σ from the same grade (the
+    // filter's row is a few IMU samples after the alignment: its σ has grown a little).
+    let budget = |grade| {
+        let lat = ["--gyrocompass", "--lat-deg", "45", "--imu-grade", grade];
+        [&["budget", "heading"][..], &lat].concat()
+    };
+    let b = json_of(&[&budget("navigation")[..], &["--json"]].concat());
+    let predicted = b["gyrocompass_imu"]["heading_sigma_deg"].as_f64().unwrap();
+    assert!((predicted - sigma).abs() < 1e-3, "{predicted}° vs {sigma}°");
 
     let mut args = base;
     args.push("consumer");
     let e = stderr_of_failure(&args);
     assert!(e.contains("gyrocompassing refused"), "{e}");
     assert!(!sextant(&args).status.success());
+    // The budget refuses the same IMU with the filter's message.
+    let e = stderr_of_failure(&budget("consumer"));
+    assert!(e.contains("gyrocompassing refused"), "{e}");
 }

@@ -1,12 +1,14 @@
 //! `sextant budget heading`: heading error of a GNSS compass (primer eq. 1.5), gyrocompassing
-//! (section 1.4.2) and magnetic heading from tilt error (section 3.5.4).
+//! (section 1.4.2) and magnetic heading from tilt error (section 3.5.4). `--gyrocompass`
+//! predicts the gyrocompass from an IMU grade or datasheet as `sextant ins --gyrocompass` does.
 
 use anyhow::{bail, Result};
 use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::heading::{
-    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, HeadingError, HeadingReport,
-    MagneticInput, DEFAULT_BASELINE_ERR_M,
+    gyrocompass_from_imu, heading_budget, GnssCompassInput, GyrocompassImuInput, GyrocompassInput,
+    HeadingConfig, HeadingError, HeadingReport, MagneticInput, DEFAULT_BASELINE_ERR_M,
 };
+use sextant_pipeline::ins::Datasheet;
 
 use super::print_json;
 
@@ -26,7 +28,7 @@ pub struct HeadingArgs {
     #[arg(long, requires = "lat_deg")]
     pub gyro_bias_deg_hr: Option<f64>,
     /// Latitude for gyrocompassing, degrees.
-    #[arg(long, requires = "gyro_bias_deg_hr", allow_hyphen_values = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub lat_deg: Option<f64>,
     /// Gyro angle random walk, °/√h (with --averaging-s).
     #[arg(long, requires = "averaging_s")]
@@ -40,6 +42,24 @@ pub struct HeadingArgs {
     /// Magnetic inclination (dip), degrees.
     #[arg(long, requires = "tilt_err_deg", allow_hyphen_values = true)]
     pub inclination_deg: Option<f64>,
+    /// Predict the gyrocompass as `sextant ins --gyrocompass` does, from --imu-grade and/or
+    /// --gyro-noise / --gyro-turn-on-bias at --lat-deg; refused like the filter when the
+    /// predicted 1-σ exceeds 10°.
+    #[arg(long, requires = "lat_deg")]
+    pub gyrocompass: bool,
+    /// IMU grade of primer Table 3.2 for --gyrocompass: consumer, industrial, tactical,
+    /// navigation.
+    #[arg(long, requires = "gyrocompass")]
+    pub imu_grade: Option<String>,
+    /// Gyro noise density or ARW for --gyrocompass (0.0038deg/s/rtHz, 0.23deg/rthr).
+    #[arg(long, value_name = "DENSITY", requires = "gyrocompass")]
+    pub gyro_noise: Option<String>,
+    /// Gyro turn-on bias 1-σ for --gyrocompass (10deg/h).
+    #[arg(long, value_name = "RATE", requires = "gyrocompass")]
+    pub gyro_turn_on_bias: Option<String>,
+    /// Static time for --gyrocompass, s (default 300, as `sextant ins --gyrocompass`).
+    #[arg(long, requires = "gyrocompass")]
+    pub static_time_s: Option<f64>,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -74,16 +94,41 @@ impl HeadingArgs {
             },
         }
     }
+
+    fn gyrocompass_imu(&self) -> Option<GyrocompassImuInput> {
+        Some(GyrocompassImuInput {
+            imu_grade: self.imu_grade.clone(),
+            datasheet: Datasheet {
+                gyro_noise: self.gyro_noise.clone(),
+                gyro_turn_on_bias: self.gyro_turn_on_bias.clone(),
+                ..Datasheet::default()
+            },
+            lat_deg: self.lat_deg.filter(|_| self.gyrocompass)?,
+            static_time_s: self.static_time_s,
+        })
+    }
 }
 
-fn heading_json(r: &HeadingReport) -> Result<Value> {
-    if r.is_empty() {
+/// The JSON of the budgets, with the IMU-based gyrocompass prediction when asked for.
+fn heading_json(r: &HeadingReport, imu: Option<&GyrocompassImuInput>) -> Result<Value> {
+    let mut v = Map::new();
+    if let Some(input) = imu {
+        let p = gyrocompass_from_imu(input)?;
+        v.insert(
+            "gyrocompass_imu".into(),
+            json!({"imu_grade": input.imu_grade, "lat_deg": input.lat_deg,
+                   "gyro_bias_deg_hr": p.gyro_bias_deg_hr,
+                   "arw_deg_per_sqrt_hr": p.arw_deg_per_sqrt_hr,
+                   "static_time_s": p.static_time_s, "heading_sigma_deg": p.heading_sigma_deg,
+                   "limit_deg": p.limit_deg}),
+        );
+    } else if r.is_empty() {
         bail!(
             "give --baseline-m with --rel-pos-err-m (GNSS compass), --gyro-bias-deg-hr with \
-             --lat-deg (gyrocompass), or --tilt-err-deg with --inclination-deg (magnetic)"
+             --lat-deg or --gyrocompass with --lat-deg and --imu-grade (gyrocompass), or \
+             --tilt-err-deg with --inclination-deg (magnetic)"
         );
     }
-    let mut v = Map::new();
     if let Some(HeadingError {
         input: c,
         heading_error_deg: deg,
@@ -123,7 +168,10 @@ fn heading_json(r: &HeadingReport) -> Result<Value> {
 
 /// Runs `sextant budget heading`.
 pub fn run_heading(args: &HeadingArgs) -> Result<()> {
-    let v = heading_json(&heading_budget(&args.config())?)?;
+    let v = heading_json(
+        &heading_budget(&args.config())?,
+        args.gyrocompass_imu().as_ref(),
+    )?;
     if args.json {
         return print_json(&v);
     }
@@ -144,6 +192,18 @@ pub fn run_heading(args: &HeadingArgs) -> Result<()> {
             v["gyrocompass"]["gyro_bias_deg_hr"],
             v["gyrocompass"]["lat_deg"],
             h("gyrocompass")
+        );
+    }
+    if let Some(g) = v.get("gyrocompass_imu") {
+        println!(
+            "gyrocompass as `sextant ins --gyrocompass` (section 1.4.2): {} °/h turn-on bias, {} \
+             °/√h ARW, {} s static at {}° latitude → heading 1-σ {:.4}° (limit {}°)",
+            g["gyro_bias_deg_hr"],
+            g["arw_deg_per_sqrt_hr"],
+            g["static_time_s"],
+            g["lat_deg"],
+            g["heading_sigma_deg"].as_f64().unwrap_or(f64::NAN),
+            g["limit_deg"]
         );
     }
     if v.get("magnetic").is_some() {
@@ -171,12 +231,35 @@ mod tests {
             lat_deg: Some(45.0),
             ..Default::default()
         };
-        let v = heading_json(&heading_budget(&a.config()).unwrap()).unwrap();
+        let v = heading_json(&heading_budget(&a.config()).unwrap(), None).unwrap();
         let g = v["gnss_compass"]["heading_error_deg"].as_f64().unwrap();
         assert!((g - 0.005f64.atan().to_degrees()).abs() < 1e-12);
         let c = v["gyrocompass"]["heading_error_deg"].as_f64().unwrap();
         assert!((c - 0.5387).abs() < 1e-3);
         let none = HeadingArgs::default();
-        assert!(heading_json(&heading_budget(&none.config()).unwrap()).is_err());
+        assert!(heading_json(&heading_budget(&none.config()).unwrap(), None).is_err());
+    }
+
+    #[test]
+    fn gyrocompass_from_the_imu_grade() {
+        let a = HeadingArgs {
+            gyrocompass: true,
+            imu_grade: Some("navigation".into()),
+            lat_deg: Some(45.0),
+            ..Default::default()
+        };
+        let imu = a.gyrocompass_imu();
+        let v = heading_json(&heading_budget(&a.config()).unwrap(), imu.as_ref()).unwrap();
+        let s = v["gyrocompass_imu"]["heading_sigma_deg"].as_f64().unwrap();
+        // The filter's prediction for this IMU (docs/gnss_ins.md, "Gyrocompassing": 0.194°).
+        assert!((s - 0.194).abs() < 5e-4, "{v}");
+        assert!(v.get("gyrocompass").is_none());
+        let refused = HeadingArgs {
+            imu_grade: Some("industrial".into()),
+            ..a
+        };
+        let imu = refused.gyrocompass_imu();
+        let e = heading_json(&HeadingReport::default(), imu.as_ref()).unwrap_err();
+        assert!(format!("{e:#}").contains("gyrocompassing refused"), "{e:#}");
     }
 }

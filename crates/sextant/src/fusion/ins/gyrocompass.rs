@@ -71,16 +71,18 @@ pub fn gyrocompass_sigma_rad(
     })
 }
 
-/// The gyrocompass yaw and its predicted 1-σ, or the refusal when the predicted σ exceeds
-/// `gyrocompass_max_sigma_deg` (gyros too poor, or the latitude too high).
-pub(crate) fn align(
+/// The predicted 1-σ heading error (rad) of [`gyrocompass_sigma_rad`], or the refusal
+/// [`InsFilterError::GyrocompassRefused`] when it exceeds `gyrocompass_max_sigma_deg` (gyros
+/// too poor, or the latitude too high): the test the filter's alignment applies, and the
+/// prediction `sextant budget heading --gyrocompass` prints.
+///
+/// # Errors
+/// The refusal, or the errors of [`gyrocompass_sigma_rad`].
+pub fn gyrocompass_sigma_within_limit_rad(
     params: &InsParams,
-    roll_rad: f64,
-    pitch_rad: f64,
-    mean_omega_b_rad_s: &Vector3<f64>,
     lat_rad: f64,
     averaging_s: f64,
-) -> Result<(f64, f64), InsFilterError> {
+) -> Result<f64, InsFilterError> {
     let sigma_rad = gyrocompass_sigma_rad(params, lat_rad, averaging_s)?;
     let limit_rad = params.gyrocompass_max_sigma_deg.to_radians();
     if sigma_rad > limit_rad {
@@ -90,6 +92,20 @@ pub(crate) fn align(
             lat_deg: lat_rad.to_degrees(),
         });
     }
+    Ok(sigma_rad)
+}
+
+/// The gyrocompass yaw and its predicted 1-σ, or the refusal of
+/// [`gyrocompass_sigma_within_limit_rad`].
+pub(crate) fn align(
+    params: &InsParams,
+    roll_rad: f64,
+    pitch_rad: f64,
+    mean_omega_b_rad_s: &Vector3<f64>,
+    lat_rad: f64,
+    averaging_s: f64,
+) -> Result<(f64, f64), InsFilterError> {
+    let sigma_rad = gyrocompass_sigma_within_limit_rad(params, lat_rad, averaging_s)?;
     Ok((
         gyrocompass_yaw_rad(roll_rad, pitch_rad, mean_omega_b_rad_s),
         sigma_rad,

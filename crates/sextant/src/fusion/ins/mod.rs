@@ -45,7 +45,9 @@ pub use filter::{
     GNSS_OUTAGE_S, MAX_SATELLITES,
 };
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
-pub use gyrocompass::{gyrocompass_sigma_rad, gyrocompass_yaw_rad};
+pub use gyrocompass::{
+    gyrocompass_sigma_rad, gyrocompass_sigma_within_limit_rad, gyrocompass_yaw_rad,
+};
 pub use integrity::{IntegrityEvent, SpoofingMonitor, SpoofingParams};
 pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
