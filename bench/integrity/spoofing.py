@@ -84,6 +84,16 @@ def main():
                             os.path.join(work, f"{s}.csv")], os.path.join(work, f"{s}_events.csv"))
         print(f"gnss-ins-sim {s}: {len(t)} false alarm(s)")
         ok &= not t
+    car = os.path.join(work, "car_tunnel")
+    subprocess.run([a.sextant, "simulate", os.path.join("examples", "scenarios", "car_tunnel.toml"),
+                    "-o", car, "--seed", "1", "--quiet"], check=True)
+    for name, extra in (("default", []),
+                        ("ins_car_tunnel.toml", ["--config", os.path.join(
+                            "examples", "configs", "ins_car_tunnel.toml")])):
+        t = ins(a.sextant, ["--imu", f"{car}/imu.csv", "--gnss", f"{car}/gnss.csv", "-o",
+                            f"{car}/nav.csv"] + extra, f"{car}/events.csv")
+        print(f"car_tunnel seed 1 ({name}): {len(t)} false alarm(s)")
+        ok &= not t
     sys.exit(0 if ok else 1)
 
 

@@ -178,6 +178,23 @@ fn the_shared_real_walk_and_the_gnss_ins_sim_scenarios_raise_no_alarm() {
     }
 }
 
+/// The shipped car drive through a tunnel (examples/scenarios/car_tunnel.toml, seed 1) has a
+/// multipath burst of about 8 m for 5 s at t = 204.5 s (velocity unaffected), which raised
+/// `spoofing_suspected` at 204.7 s until the CUSUM counted a correlated position error once
+/// per second instead of once per fix (`SpoofingParams::position_decorrelation_s`).
+#[test]
+fn the_car_tunnel_drives_multipath_burst_is_no_spoof() {
+    let d = scratch("integrity", "car_tunnel");
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let shipped = std::fs::read_to_string(root.join("examples/scenarios/car_tunnel.toml")).unwrap();
+    assert!(shipped.contains("\nseed = 42\n"));
+    simulate(&d, &shipped.replace("\nseed = 42\n", "\nseed = 1\n"), 1);
+    let sim = d.join("sim");
+    let (imu, gnss) = (sim.join("imu.csv"), sim.join("gnss.csv"));
+    let t = ins_events(&d, "car", &["--imu", arg(&imu), "--gnss", arg(&gnss)]);
+    assert!(t.is_empty(), "car_tunnel seed 1: false alarm at {t:?}");
+}
+
 /// Five minutes and a little at rest (the solution covers the last seconds only: the run is
 /// `--allow-partial`) at 45° latitude, yaw 30°: a navigation-grade IMU at
 /// 100 Hz, GNSS at 1 Hz.

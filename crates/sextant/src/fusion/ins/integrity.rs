@@ -9,6 +9,15 @@
 //!   NIS of a consistent filter is `d`; `κ` is the slack per degree of freedom and the cap `c`
 //!   keeps one multipath outlier from raising the alarm alone. Spoofing is suspected from
 //!   when `g` exceeds `h` until it has fallen back to zero.
+//! * The CUSUM sums independent samples, but a receiver's position errors are correlated from
+//!   fix to fix (its Table 3.3 terms vary over seconds to hours, and a multipath burst holds
+//!   for seconds), so at 10 Hz one position error counted ten times per second would look
+//!   like a spoof. The excess of a fix's position part over its slack therefore enters with
+//!   the weight `min(1, Δt / τ_p)` (`Δt` since the previous fix, `τ_p` =
+//!   `position_decorrelation_s`): about one independent position sample per `τ_p`. A
+//!   position part below its slack, and the velocity part (Doppler errors are white), enter
+//!   whole, so the statistic is never above the unweighted one. A drag-off spoof, whose false
+//!   track needs a false velocity, shows in the velocity at once.
 //! * The CUSUM is a test against χ²-distributed innovations: it is armed only while the
 //!   filter's innovations are that consistent, i.e. after `arm_fixes` fixes whose running mean
 //!   NIS per degree of freedom (exponential, over about `arm_fixes` fixes) is at most
@@ -43,6 +52,9 @@ pub struct SpoofingParams {
     pub jump_sigmas: f64,
     /// Largest time between two fixes compared for a jump, s (default 2).
     pub jump_max_gap_s: f64,
+    /// Time over which consecutive position innovations count as one independent sample
+    /// in the CUSUM, s (default 1).
+    pub position_decorrelation_s: f64,
 }
 
 impl Default for SpoofingParams {
@@ -56,6 +68,7 @@ impl Default for SpoofingParams {
             position_jump_m: 30.0,
             jump_sigmas: 6.0,
             jump_max_gap_s: 2.0,
+            position_decorrelation_s: 1.0,
         }
     }
 }
@@ -98,6 +111,8 @@ pub struct SpoofingMonitor {
     fixes: u32,
     /// Running mean of the (capped) NIS per degree of freedom.
     mean_nis_per_dof: f64,
+    /// Time of validity of the previous fix with a computed NIS, s.
+    last_nis_t_s: Option<f64>,
     /// The previous fix.
     last_fix: Option<Fix>,
     /// Latitude, longitude, and the metres per radian north and east at the first fix.
@@ -113,6 +128,7 @@ impl SpoofingMonitor {
             suspected: false,
             fixes: 0,
             mean_nis_per_dof: 0.0,
+            last_nis_t_s: None,
             last_fix: None,
             origin: None,
         }
@@ -134,20 +150,33 @@ impl SpoofingMonitor {
     }
 
     /// One fix's innovation test `o` (the parts whose NIS was computed count, whatever
-    /// became of them): the CUSUM step, and the event if the state changed.
+    /// became of them): the CUSUM step, and the event if the state changed. The main
+    /// (position) part's excess over its slack is weighted by
+    /// `min(1, Δt / position_decorrelation_s)`.
     pub fn innovation(&mut self, o: &MeasurementOutcome) -> Option<IntegrityEvent> {
-        let (mut nis, mut dof) = (0.0, 0.0);
-        for part in core::iter::once(&o.main).chain(o.second.as_ref()) {
+        let p = self.params;
+        let (mut nis, mut dof, mut excess) = (0.0, 0.0, 0.0);
+        let position_weight = self.last_nis_t_s.map_or(1.0, |t| {
+            ((o.t_valid_s - t) / p.position_decorrelation_s).clamp(0.0, 1.0)
+        });
+        let weights = [position_weight, 1.0];
+        for (part, w) in core::iter::once(&o.main)
+            .chain(o.second.as_ref())
+            .zip(weights)
+        {
             if part.nis.is_finite() {
                 let d = f64::from(part.dof);
-                nis += part.nis.min(self.params.nis_cap_per_dof * d);
+                let capped = part.nis.min(p.nis_cap_per_dof * d);
+                nis += capped;
                 dof += d;
+                let e = capped - (1.0 + p.cusum_slack_per_dof) * d;
+                excess += if e > 0.0 { w * e } else { e };
             }
         }
         if dof == 0.0 {
             return None;
         }
-        let p = self.params;
+        self.last_nis_t_s = Some(o.t_valid_s);
         let w = 1.0 / f64::from(p.arm_fixes.max(1));
         self.mean_nis_per_dof +=
             (nis / dof - self.mean_nis_per_dof) * w.max(1.0 / f64::from(self.fixes + 1));
@@ -156,7 +185,7 @@ impl SpoofingMonitor {
             self.statistic = 0.0;
             return None;
         }
-        self.statistic = (self.statistic + nis - (1.0 + p.cusum_slack_per_dof) * dof).max(0.0);
+        self.statistic = (self.statistic + excess).max(0.0);
         if !self.suspected && self.statistic > p.cusum_threshold {
             self.suspected = true;
             return Some(IntegrityEvent::SpoofingSuspected {
@@ -222,7 +251,8 @@ mod tests {
     use super::*;
     use crate::fusion::ins::gating::{MeasurementKind, PartOutcome, Verdict};
 
-    fn fix(nis_pos: f64, nis_vel: f64) -> MeasurementOutcome {
+    /// A 10 Hz fix numbered `k` with these position and velocity NIS.
+    fn fix_at(k: u32, nis_pos: f64, nis_vel: f64) -> MeasurementOutcome {
         let part = |nis| PartOutcome {
             verdict: Verdict::Accepted,
             nis,
@@ -231,7 +261,7 @@ mod tests {
         };
         MeasurementOutcome {
             kind: MeasurementKind::Gnss,
-            t_valid_s: 0.0,
+            t_valid_s: f64::from(k) * 0.1,
             main: part(nis_pos),
             second: Some(part(nis_vel)),
         }
@@ -241,25 +271,56 @@ mod tests {
     fn a_step_in_the_innovations_raises_the_alarm_and_its_end_clears_it() {
         let mut m = SpoofingMonitor::new(SpoofingParams::default());
         // Consistent innovations (NIS = its 6 degrees of freedom): armed after 50, no alarm.
-        for _ in 0..200 {
-            assert_eq!(m.innovation(&fix(3.0, 3.0)), None);
+        for k in 0..200 {
+            assert_eq!(m.innovation(&fix_at(k, 3.0, 3.0)), None);
         }
         assert!(m.armed() && !m.suspected());
-        // A velocity innovation of NIS 30: 24 over the slack per fix, over 100 at the fifth.
-        let first = (1..=10)
-            .find(|_| m.innovation(&fix(3.0, 30.0)).is_some())
+        // A velocity innovation of NIS 30: 24 over the slack per fix, less the position
+        // part's 3 below its slack, over 100 at the fifth.
+        let first = (200..210)
+            .find(|&k| m.innovation(&fix_at(k, 3.0, 30.0)).is_some())
             .unwrap();
-        assert_eq!(first, 5);
+        assert_eq!(first, 204);
         assert!(m.suspected());
-        let cleared = (1..=50).find(|_| m.innovation(&fix(1.0, 1.0)).is_some());
+        let cleared = (210..260).find(|&k| m.innovation(&fix_at(k, 1.0, 1.0)).is_some());
         assert!(cleared.is_some() && !m.suspected());
+    }
+
+    #[test]
+    fn a_position_burst_at_10_hz_counts_once_per_second() {
+        let mut m = SpoofingMonitor::new(SpoofingParams::default());
+        for k in 0..200 {
+            m.innovation(&fix_at(k, 3.0, 3.0));
+        }
+        // A 5 s multipath burst (position NIS 40 per fix, velocity consistent): 50 fixes of
+        // 34 over the slack each would reach 1700; weighted by 0.1 they add 3.4 per fix, of
+        // which the velocity's 3 below its slack takes back all but 0.4 (at most 20 in all;
+        // the burst's running mean NIS disarms the detector before its end).
+        let mut peak: f64 = 0.0;
+        for k in 200..250 {
+            assert_eq!(m.innovation(&fix_at(k, 40.0, 3.0)), None);
+            peak = peak.max(m.statistic());
+        }
+        assert!(peak > 0.0 && peak <= 20.0 + 1e-9, "{peak}");
+        // The same position innovations at 1 Hz are independent samples: 31 each, the
+        // fourth is over 100.
+        let mut slow = SpoofingMonitor::new(SpoofingParams::default());
+        let at_1_hz = |k: u32, nis_pos| MeasurementOutcome {
+            t_valid_s: f64::from(k),
+            ..fix_at(k, nis_pos, 3.0)
+        };
+        for k in 0..200 {
+            slow.innovation(&at_1_hz(k, 3.0));
+        }
+        let first = (200..210).find(|&k| slow.innovation(&at_1_hz(k, 40.0)).is_some());
+        assert_eq!(first, Some(203));
     }
 
     #[test]
     fn a_misfit_filter_leaves_the_detector_disarmed() {
         let mut m = SpoofingMonitor::new(SpoofingParams::default());
-        for _ in 0..500 {
-            assert_eq!(m.innovation(&fix(20.0, 20.0)), None);
+        for k in 0..500 {
+            assert_eq!(m.innovation(&fix_at(k, 20.0, 20.0)), None);
         }
         assert!(!m.armed());
     }
