@@ -53,7 +53,7 @@ pub struct SpoofingParams {
     /// Largest time between two fixes compared for a jump, s (default 2).
     pub jump_max_gap_s: f64,
     /// Time over which consecutive position innovations count as one independent sample
-    /// in the CUSUM, s (default 1).
+    /// in the CUSUM, s (default 1; 0 counts every fix whole).
     pub position_decorrelation_s: f64,
 }
 
@@ -156,9 +156,12 @@ impl SpoofingMonitor {
     pub fn innovation(&mut self, o: &MeasurementOutcome) -> Option<IntegrityEvent> {
         let p = self.params;
         let (mut nis, mut dof, mut excess) = (0.0, 0.0, 0.0);
-        let position_weight = self.last_nis_t_s.map_or(1.0, |t| {
-            ((o.t_valid_s - t) / p.position_decorrelation_s).clamp(0.0, 1.0)
-        });
+        let position_weight = match self.last_nis_t_s {
+            Some(t) if p.position_decorrelation_s > 0.0 => {
+                ((o.t_valid_s - t) / p.position_decorrelation_s).clamp(0.0, 1.0)
+            }
+            _ => 1.0,
+        };
         let weights = [position_weight, 1.0];
         for (part, w) in core::iter::once(&o.main)
             .chain(o.second.as_ref())
