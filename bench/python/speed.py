@@ -8,11 +8,13 @@
    trial, summed over trials. Sextant is timed twice: with the outputs VQF's batch call also
    returns (quaternion, bias, its σ, flags; ``euler=False``) and with its 3-2-1 Euler angles too.
 2. ``sextant.allan`` against ``allantools.oadev`` on 10⁷ samples of white plus random-walk
-   noise (octave τ grid), best of ``--repeat``; the largest relative difference of the two
-   curves is printed (the criterion is 1e-9).
+   noise (octave τ grid), best of ``--repeat`` by the wall clock (sextant sweeps its τ values
+   on every core; the calling thread's CPU time of one call of each is recorded too); the
+   largest relative difference of the two curves is printed (the criterion is 1e-9).
 3. A ``--mc-runs`` Monte Carlo (examples/python/montecarlo.py) sequentially in this process
-   and on a 2-worker ``LocalCluster``: wall time of each, ratio, and whether the aggregated
-   numbers are identical.
+   and on a 2-worker ``LocalCluster`` as the script starts it: wall time of the sequential run,
+   of the cluster's start, of the run on the started cluster and of its shutdown, the ratios
+   without and with start and shutdown, and whether the aggregated numbers are identical.
 
 The load average is printed before and after: the machine this runs on may be shared.
 
@@ -78,18 +80,33 @@ def ahrs(data: Path, repeat: int) -> dict:
     }
 
 
+def wall_best(fn, repeat):
+    best = float("inf")
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
 def allan(n: int, repeat: int) -> dict:
     rng = np.random.default_rng(1)
     x = rng.normal(0, 0.01, n) + np.cumsum(rng.normal(0, 1e-6, n))
     rate = 100.0
-    t_ref = cpu_best(lambda: allantools.oadev(x, rate=rate, data_type="freq", taus="octave"), repeat)
-    t_ours = cpu_best(lambda: sextant.allan(x, rate, taus="octave"), repeat)
-    _, ref, _, _ = allantools.oadev(x, rate=rate, data_type="freq", taus="octave")
-    ours = sextant.allan(x, rate, taus="octave")["dev"]
+    ref_fn = lambda: allantools.oadev(x, rate=rate, data_type="freq", taus="octave")
+    ours_fn = lambda: sextant.allan(x, rate, taus="octave")
+    # sextant.allan sweeps its τ values on every core, so it is timed by the wall clock (the
+    # calling thread's CPU time would miss the other threads); allantools runs on this thread.
+    t_ref = wall_best(ref_fn, repeat)
+    t_ours = wall_best(ours_fn, repeat)
+    _, ref, _, _ = ref_fn()
+    ours = ours_fn()["dev"]
     return {
         "samples": n,
         "allantools_s": t_ref,
         "sextant_s": t_ours,
+        "allantools_thread_cpu_s": cpu_best(ref_fn, 1),
+        "sextant_thread_cpu_s": cpu_best(ours_fn, 1),
         "ratio": t_ref / t_ours,
         "max_rel_diff": float(np.max(np.abs(ours / ref - 1))),
     }
@@ -97,16 +114,32 @@ def allan(n: int, repeat: int) -> dict:
 
 def montecarlo(runs: int) -> dict:
     sys.path.insert(0, str(ROOT / "examples" / "python"))
+    import dask
+    from dask.distributed import Client, LocalCluster
+
     import montecarlo as mc
 
     seeds = range(1, runs + 1)
     t0 = time.perf_counter()
     sequential = mc.run_all(seeds, workers=0)
     t_seq = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    parallel = mc.run_all(seeds, workers=2)
-    t_par = time.perf_counter() - t0
-    return {"runs": runs, "sequential_s": t_seq, "cluster_s": t_par, "ratio": t_par / t_seq,
+    # The cluster as montecarlo.py starts it, its start, run and shutdown timed apart: the
+    # start (worker processes importing Python, numpy, dask, sextant) does not depend on N.
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        t0 = time.perf_counter()
+        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
+        client = Client(cluster)
+        t_start = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        parallel = mc.run_all(seeds, client=client)
+        t_par = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        client.close()
+        cluster.close()
+        t_close = time.perf_counter() - t0
+    return {"runs": runs, "sequential_s": t_seq, "cluster_start_s": t_start, "cluster_s": t_par,
+            "cluster_close_s": t_close, "ratio": t_par / t_seq,
+            "ratio_with_start_and_close": (t_start + t_par + t_close) / t_seq,
             "identical": parallel == sequential}
 
 
@@ -129,14 +162,15 @@ def main() -> int:
               f"({r['ratio_vs_vqf_with_euler']:.2f}x with Euler angles)")
     if "allan" not in args.skip:
         r = out["allan"] = allan(args.allan_samples, args.repeat)
-        print(f"Allan deviation of {r['samples']:.0e} samples: allantools.oadev {r['allantools_s']:.2f} s, "
-              f"sextant.allan {r['sextant_s']:.3f} s ({r['ratio']:.1f}x); max relative difference "
-              f"{r['max_rel_diff']:.1e}")
+        print(f"Allan deviation of {r['samples']:.0e} samples (wall clock): allantools.oadev "
+              f"{r['allantools_s']:.2f} s, sextant.allan {r['sextant_s']:.3f} s ({r['ratio']:.1f}x); max "
+              f"relative difference {r['max_rel_diff']:.1e}")
     if "montecarlo" not in args.skip:
         r = out["montecarlo"] = montecarlo(args.mc_runs)
-        print(f"Monte Carlo, {r['runs']} runs: sequential {r['sequential_s']:.1f} s, 2-worker "
-              f"LocalCluster {r['cluster_s']:.1f} s ({r['ratio']:.2f}x the sequential time); "
-              f"identical numbers: {r['identical']}")
+        print(f"Monte Carlo, {r['runs']} runs: sequential {r['sequential_s']:.1f} s, on a started 2-worker "
+              f"LocalCluster {r['cluster_s']:.1f} s ({r['ratio']:.2f}x the sequential time); cluster start "
+              f"{r['cluster_start_s']:.1f} s and close {r['cluster_close_s']:.1f} s, with them "
+              f"{r['ratio_with_start_and_close']:.2f}x; identical numbers: {r['identical']}")
     out["load_after"] = os.getloadavg()
     print(f"load average {out['load_after'][0]:.1f}")
     if args.json:

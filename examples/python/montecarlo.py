@@ -11,8 +11,9 @@ of a consistent filter lies, with 95 % probability, inside the two-sided χ² bo
 
 The tasks run on any Dask cluster: ``--scheduler tcp://host:8786`` connects to one, without it
 a ``LocalCluster`` of ``--workers`` single-threaded processes is started (``--workers 0`` runs
-the same tasks in this process, one after the other, without Dask). Runs are deterministic:
-the same seeds give the same numbers on any cluster.
+the same runs in this process, one after the other, without Dask). The seeds go to the
+workers in about four tasks per worker. Runs are deterministic: the same seeds give the same
+numbers on any cluster.
 
     python3 examples/python/montecarlo.py -n 200 --plot mc.png --json mc.json
 
@@ -99,26 +100,53 @@ def aggregate(runs: list[dict]) -> dict:
     }
 
 
-def run_all(seeds, scheduler: str | None = None, workers: int = 2, scenario=SCENARIO, config=CONFIG) -> dict:
-    """Every seed as one task on the cluster (``workers`` = 0: in this process, in order)."""
-    args = (str(scenario), str(config))
-    if workers == 0 and scheduler is None:
-        return aggregate([run_one(s, *args) for s in seeds])
-    from dask.distributed import Client, LocalCluster
+def run_chunk(seeds: list[int], scenario: str = str(SCENARIO), config: str = str(CONFIG)) -> list[dict]:
+    """Several runs in one task: :func:`run_one` for each seed, in order."""
+    return [run_one(s, scenario, config) for s in seeds]
 
-    cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True)
+
+def chunks(seeds: list[int], workers: int) -> list[list[int]]:
+    """The seeds in order, cut into about four tasks per worker: each task then carries many
+    0.1 s runs, so the scheduler's per-task cost and the workers' idle ends stay small."""
+    size = max(1, -(-len(seeds) // (4 * max(1, workers))))
+    return [seeds[i : i + size] for i in range(0, len(seeds), size)]
+
+
+def run_all(seeds, scheduler: str | None = None, workers: int = 2, scenario=SCENARIO, config=CONFIG,
+            client=None) -> dict:
+    """Every seed on the cluster (``workers`` = 0: in this process, in order), in tasks of
+    several seeds (:func:`chunks`). ``client``: an existing ``dask.distributed.Client`` to use
+    instead of connecting to ``scheduler`` or starting a ``LocalCluster``."""
+    args = (str(scenario), str(config))
+    seeds = list(seeds)
+    if workers == 0 and scheduler is None and client is None:
+        return aggregate(run_chunk(seeds, *args))
     if __name__ != "__main__":
         # Imported as a module: send its functions by value, so that workers on any host
         # need the sextant package only, not this file.
         import cloudpickle
 
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    with Client(scheduler or cluster) as client:
-        futures = client.map(run_one, list(seeds), scenario=args[0], config=args[1], pure=False)
-        runs = client.gather(futures)
-    if cluster is not None:
-        cluster.close()
-    return aggregate(runs)
+    if client is not None:
+        return aggregate(_gather(client, seeds, args))
+    import dask
+    from dask.distributed import Client, LocalCluster
+
+    # The workers' statistical profiler takes the GIL every 10 ms; the runs do not need it.
+    with dask.config.set({"distributed.worker.profile.enabled": False}):
+        if scheduler:
+            with Client(scheduler) as c:
+                return aggregate(_gather(c, seeds, args))
+        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                          dashboard_address=None) as cluster, Client(cluster) as c:
+            return aggregate(_gather(c, seeds, args))
+
+
+def _gather(client, seeds: list[int], args: tuple[str, str]) -> list[dict]:
+    """The runs of every seed on ``client``'s workers, in seed order."""
+    workers = max(1, sum(client.nthreads().values()))
+    futures = client.map(run_chunk, chunks(seeds, workers), scenario=args[0], config=args[1], pure=False)
+    return [run for chunk in client.gather(futures) for run in chunk]
 
 
 def plot(result: dict, path: str) -> None:

@@ -15,6 +15,7 @@ use sextant_pipeline::ahrs::{estimate, load_params, AhrsEstimate, AhrsSample, Fr
 use sextant_pipeline::ahrs::{Params, Status};
 
 use crate::arrays::{array2, matrix, vector};
+use crate::euler::QuatColumns;
 use crate::{bad, to_py};
 
 /// Declares the scalar parameters a keyword argument may set: each name is the [`Params`]
@@ -109,10 +110,10 @@ fn parse_frame(frame: &str) -> PyResult<Frame> {
 
 /// The batch outputs, one row per sample, filled without reallocation.
 struct Batch {
-    /// Compute the Euler angles (three arctangents per sample: as much time as the filter).
-    euler: bool,
+    /// The NED quaternions for the Euler angles, converted after the loop (`crate::euler`);
+    /// `None` when the angles are not asked for.
+    q_ned: Option<QuatColumns>,
     quat: Vec<f64>,
-    ypr_deg: Vec<f64>,
     bias: Vec<f64>,
     bias_sigma: Vec<f64>,
     rest: Vec<bool>,
@@ -125,9 +126,8 @@ struct Batch {
 impl Batch {
     fn with_capacity(n: usize, euler: bool) -> Self {
         Batch {
-            euler,
+            q_ned: euler.then(|| QuatColumns::with_capacity(n)),
             quat: Vec::with_capacity(4 * n),
-            ypr_deg: Vec::with_capacity(if euler { 3 * n } else { 0 }),
             bias: Vec::with_capacity(3 * n),
             bias_sigma: Vec::with_capacity(3 * n),
             rest: Vec::with_capacity(n),
@@ -138,15 +138,14 @@ impl Batch {
         }
     }
 
-    /// Appends one estimate: the quaternion in `frame`, the 3-2-1 Euler angles of q_nb when
-    /// asked for (NED, primer section 2.3.2, eq. 2.18 through the DCM), the gyro bias and its σ (rad/s) and the status flags.
+    /// Appends one estimate: the quaternion in `frame`, q_nb (NED) for the 3-2-1 Euler angles
+    /// when asked for, the gyro bias and its σ (rad/s) and the status flags.
     fn push(&mut self, e: &AhrsEstimate, frame: Frame) {
         let q = frame.express(&e.q_nb);
         let q = q.quaternion();
         self.quat.extend_from_slice(&[q.w, q.i, q.j, q.k]);
-        if self.euler {
-            self.ypr_deg
-                .extend_from_slice(&Euler321::from_quat(&e.q_nb).to_deg());
+        if let Some(q_ned) = &mut self.q_ned {
+            q_ned.push(&e.q_nb);
         }
         self.bias.extend_from_slice(e.gyr_bias_rad_s.as_slice());
         self.bias_sigma
@@ -162,8 +161,9 @@ impl Batch {
     fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("quat", matrix(py, self.quat, 4)?)?;
-        if self.euler {
-            d.set_item("ypr_deg", matrix(py, self.ypr_deg, 3)?)?;
+        if let Some(q_ned) = &self.q_ned {
+            let ypr_deg = py.detach(|| q_ned.ypr_deg());
+            d.set_item("ypr_deg", matrix(py, ypr_deg, 3)?)?;
         }
         d.set_item("bias", matrix(py, self.bias, 3)?)?;
         d.set_item("bias_sigma", matrix(py, self.bias_sigma, 3)?)?;

@@ -4,9 +4,10 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sextant::sensors::allan::{allan_deviation, AllanPoint};
+use sextant::sensors::allan::{AllanPoint, PhaseRecord};
 use sextant_pipeline::allan::{
-    AllanCurve, DeviationKind, FittedLine, NoiseTerms, TauGrid, DEFAULT_CONFIDENCE,
+    deviation_parallel, AllanCurve, DeviationKind, FittedLine, NoiseTerms, TauGrid,
+    DEFAULT_CONFIDENCE,
 };
 
 use crate::arrays::{array1, vector};
@@ -55,7 +56,9 @@ fn parse_grid(taus: &Bound<'_, PyAny>, rate_hz: f64) -> PyResult<TauGrid> {
     Ok(TauGrid::Factors(factors))
 }
 
-/// The curve of `kind` over `grid` of the rate samples `x` at `rate_hz`, GIL released.
+/// The curve of `kind` over `grid` of the rate samples `x` at `rate_hz`, GIL released, the
+/// factors swept on the available cores (`deviation_parallel`: the numbers do not depend on
+/// the thread count).
 fn curve(
     py: Python<'_>,
     x: &Bound<'_, PyAny>,
@@ -71,8 +74,11 @@ fn curve(
     }
     let x = array1(x, "x")?;
     let samples = x.as_slice()?;
-    py.detach(|| allan_deviation(samples, 1.0 / rate_hz, kind, &grid, confidence))
-        .map_err(|e| bad(format!("allan: {e}")))
+    py.detach(|| {
+        let record = PhaseRecord::from_rate(samples, 1.0 / rate_hz)?;
+        deviation_parallel(&record, kind, &grid, confidence)
+    })
+    .map_err(|e| bad(format!("allan: {e}")))
 }
 
 /// Allan-family deviation of a rate record: τ (s), the deviation and its confidence interval

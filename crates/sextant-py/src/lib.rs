@@ -15,6 +15,7 @@ mod arrays;
 mod attitude;
 mod budget;
 mod calibrate;
+mod euler;
 mod geo;
 mod nav;
 

@@ -8,6 +8,7 @@
 //! cores.
 
 mod noise_table;
+mod parallel;
 mod plot;
 mod table;
 
@@ -21,6 +22,7 @@ use crate::series::{read_columns, read_schema, triad_column_names, Column, Colum
 use sextant_io::sensor_csv::{SensorSchema, SensorUnit, Triad};
 
 pub use noise_table::{ImuNoiseSection, NoiseKeyError, NoiseTable, NoiseTableToml};
+pub use parallel::deviation_parallel;
 pub use plot::{AllanPanel, AllanPlot, AllanPlotSeries};
 pub use sextant::sensors::allan::{
     AllanCurve, DeviationKind, FittedLine, ImuNoiseConfig, NoiseTerms, TauGrid,

@@ -8,10 +8,12 @@
 //!   error from tilt (section 3.5.4).
 //! * [`serial`]: UART link utilization, time per message, what fits (Table 4.1), latency.
 //! * [`rf`]: GNSS antenna chain losses against the LNA gain (section 4.5.2).
+//! * [`json`]: each budget as the JSON value `sextant budget … --json` prints.
 
 pub mod gnss;
 pub mod heading;
 mod imu_toml;
 pub mod ins;
+pub mod json;
 pub mod rf;
 pub mod serial;

@@ -4,11 +4,12 @@
 use std::fmt::Write as _;
 
 use anyhow::Result;
-use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::gnss::{
-    gnss_budget, parse_sky, Corrections, GnssBudgetConfig, GnssBudgetReport, Sky, SkyReport,
-    DEFAULT_ALT_M, DEFAULT_MASK_DEG, DEFAULT_TIME_S,
+    gnss_budget, parse_sky, Corrections, GnssBudgetConfig, Sky, DEFAULT_ALT_M, DEFAULT_MASK_DEG,
+    DEFAULT_TIME_S,
 };
+
+use sextant_pipeline::budget::json::gnss_json;
 
 use super::print_json;
 
@@ -141,45 +142,10 @@ pub fn run_gnss(args: &GnssArgs) -> Result<()> {
     Ok(())
 }
 
-fn gnss_json(r: &GnssBudgetReport) -> Value {
-    let c = &r.corrections;
-    let mut terms = Map::new();
-    for t in &r.terms {
-        terms.insert(t.source.into(), t.sigma_m.into());
-    }
-    let mut v = json!({
-        "corrections": {"sbas": c.sbas, "dgnss": c.dgnss, "dual_frequency": c.dual_frequency},
-        "terms_m": terms,
-        "uere_m": r.uere_m,
-        "sum_m": r.sum_m,
-    });
-    match &r.sky {
-        None => {}
-        Some(SkyReport::GivenPdop { pdop, position_m }) => {
-            v["sky"] = "given PDOP".into();
-            v["dop"] = json!({ "pdop": pdop });
-            v["position_error"] = json!({ "position_m": position_m });
-        }
-        Some(SkyReport::Dop {
-            description,
-            dop: d,
-            error: e,
-        }) => {
-            v["sky"] = description.as_str().into();
-            v["dop"] = json!({"gdop": d.gdop, "pdop": d.pdop, "hdop": d.hdop, "vdop": d.vdop,
-                              "tdop": d.tdop, "satellites": d.satellites});
-            v["position_error"] = json!({
-                "position_m": e.position_m, "horizontal_m": e.horizontal_m,
-                "vertical_m": e.vertical_m, "time_s": e.time_s,
-            });
-        }
-    }
-    v
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use serde_json::Value;
 
     fn json_of(a: &GnssArgs) -> Result<Value> {
         Ok(gnss_json(&gnss_budget(&a.config()?)?))

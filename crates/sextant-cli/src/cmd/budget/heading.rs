@@ -1,12 +1,13 @@
 //! `sextant budget heading`: heading error of a GNSS compass (primer eq. 1.5), gyrocompassing
 //! (section 1.4.2) and magnetic heading from tilt error (section 3.5.4).
 
-use anyhow::{bail, Result};
-use serde_json::{json, Map, Value};
+use anyhow::Result;
 use sextant_pipeline::budget::heading::{
-    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, HeadingError, HeadingReport,
-    MagneticInput, DEFAULT_BASELINE_ERR_M,
+    heading_budget, GnssCompassInput, GyrocompassInput, HeadingConfig, MagneticInput,
+    DEFAULT_BASELINE_ERR_M,
 };
+
+use sextant_pipeline::budget::json::heading_json;
 
 use super::print_json;
 
@@ -74,51 +75,6 @@ impl HeadingArgs {
             },
         }
     }
-}
-
-fn heading_json(r: &HeadingReport) -> Result<Value> {
-    if r.is_empty() {
-        bail!(
-            "give --baseline-m with --rel-pos-err-m (GNSS compass), --gyro-bias-deg-hr with \
-             --lat-deg (gyrocompass), or --tilt-err-deg with --inclination-deg (magnetic)"
-        );
-    }
-    let mut v = Map::new();
-    if let Some(HeadingError {
-        input: c,
-        heading_error_deg: deg,
-    }) = r.gnss_compass
-    {
-        v.insert(
-            "gnss_compass".into(),
-            json!({"baseline_m": c.baseline_m, "rel_pos_err_m": c.rel_pos_err_m,
-                   "baseline_err_m": c.baseline_err_m, "heading_error_deg": deg}),
-        );
-    }
-    if let Some(HeadingError {
-        input: g,
-        heading_error_deg: deg,
-    }) = r.gyrocompass
-    {
-        v.insert(
-            "gyrocompass".into(),
-            json!({"gyro_bias_deg_hr": g.gyro_bias_deg_hr, "lat_deg": g.lat_deg,
-                   "arw_deg_per_sqrt_hr": g.arw_deg_per_sqrt_hr, "averaging_s": g.averaging_s,
-                   "heading_error_deg": deg}),
-        );
-    }
-    if let Some(HeadingError {
-        input: m,
-        heading_error_deg: deg,
-    }) = r.magnetic
-    {
-        v.insert(
-            "magnetic".into(),
-            json!({"tilt_err_deg": m.tilt_err_deg, "inclination_deg": m.inclination_deg,
-                   "heading_error_deg": deg}),
-        );
-    }
-    Ok(Value::Object(v))
 }
 
 /// Runs `sextant budget heading`.

@@ -6,13 +6,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result};
 use plotters::prelude::*;
-use serde_json::{json, Map, Value};
 use sextant_pipeline::budget::ins::{
-    ins_budget, BiasKnowledge, Grade, ImuSource, InsBudgetConfig, InsBudgetReport, InsBudgetRow,
-    PositionGrowth, RandomWalkModel, DEFAULT_ACCEL_M_S2, DEFAULT_BIAS_KNOWLEDGE,
-    DEFAULT_INIT_ATT_DEG, DEFAULT_INIT_POS_M, DEFAULT_INIT_VEL_M_S, DEFAULT_RANDOM_WALK_MODEL,
-    DEFAULT_TURN_RATE_DEG_S,
+    ins_budget, BiasKnowledge, Grade, ImuSource, InsBudgetConfig, InsBudgetReport, PositionGrowth,
+    RandomWalkModel, DEFAULT_ACCEL_M_S2, DEFAULT_BIAS_KNOWLEDGE, DEFAULT_INIT_ATT_DEG,
+    DEFAULT_INIT_POS_M, DEFAULT_INIT_VEL_M_S, DEFAULT_RANDOM_WALK_MODEL, DEFAULT_TURN_RATE_DEG_S,
 };
+
+use sextant_pipeline::budget::json::ins_json;
 
 use super::print_json;
 use crate::cmd::plot::{log_log_chart, plot_err, save_plot};
@@ -265,66 +265,6 @@ fn ins_text(r: &InsBudgetReport) -> String {
          added as primer Table 3.1 does (a conservative bound)."
     );
     out
-}
-
-fn channel_json(per_t: &[InsBudgetRow]) -> Value {
-    let arr = |f: &dyn Fn(&InsBudgetRow) -> f64| -> Value { per_t.iter().map(f).collect() };
-    let mut terms = Map::new();
-    let term_count = per_t.first().map_or(0, |e| e.terms.len());
-    for k in 0..term_count {
-        terms.insert(
-            per_t[0].terms[k].term.into(),
-            json!({
-                "attitude_error_deg": arr(&|e| e.terms[k].error.attitude_deg),
-                "velocity_error_m_s": arr(&|e| e.terms[k].error.velocity_m_s),
-                "position_error_m": arr(&|e| e.terms[k].error.position_m),
-            }),
-        );
-    }
-    json!({
-        "attitude_error_deg": arr(&|e| e.rss.attitude_deg),
-        "velocity_error_m_s": arr(&|e| e.rss.velocity_m_s),
-        "position_error_m": arr(&|e| e.rss.position_m),
-        "attitude_error_3sigma_deg": arr(&|e| e.three_sigma.attitude_deg),
-        "velocity_error_3sigma_m_s": arr(&|e| e.three_sigma.velocity_m_s),
-        "position_error_3sigma_m": arr(&|e| e.three_sigma.position_m),
-        "position_error_linear_sum_m": arr(&|e| e.linear_sum.position_m),
-        "dominant_position_term": per_t
-            .iter()
-            .map(|e| e.dominant_position_term)
-            .collect::<Vec<_>>(),
-        "terms": terms,
-    })
-}
-
-fn ins_json(r: &InsBudgetReport) -> Value {
-    let mut v = json!({
-        "source": r.source,
-        "imu": {
-            "accel_bias_mg": r.imu.accel_bias_mg,
-            "vrw_m_s_per_sqrt_hr": r.imu.vrw_m_s_per_sqrt_hr,
-            "gyro_bias_deg_hr": r.imu.gyro_bias_deg_hr,
-            "arw_deg_per_sqrt_hr": r.imu.arw_deg_per_sqrt_hr,
-        },
-        "bias_knowledge": match r.bias_knowledge {
-            BiasKnowledge::InRun => "in-run",
-            BiasKnowledge::TurnOn => "turn-on",
-        },
-        "random_walk_model": match r.random_walk_model {
-            RandomWalkModel::Stochastic => "stochastic",
-            RandomWalkModel::Primer => "primer",
-        },
-        "times_s": r.times_s,
-    });
-    for channel in &r.channels {
-        v[channel.name] = channel_json(&channel.rows);
-        v[channel.name]["dominance"] = channel
-            .dominance
-            .iter()
-            .map(|d| json!({"from_s": d.from_s, "term": d.term}))
-            .collect();
-    }
-    v
 }
 
 /// Log-log plot of the horizontal position error per term and the 1-σ total.

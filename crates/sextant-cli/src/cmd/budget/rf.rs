@@ -2,10 +2,11 @@
 //! connector losses against the LNA gain, and the margin.
 
 use anyhow::{bail, Result};
-use serde_json::{json, Value};
 use sextant_pipeline::budget::rf::{
-    rf_budget, RfConfig, RfReport, DEFAULT_MIN_NET_GAIN_DB, DEFAULT_SPLITTER_OUTPUTS, GPS_L1_MHZ,
+    rf_budget, RfConfig, DEFAULT_MIN_NET_GAIN_DB, DEFAULT_SPLITTER_OUTPUTS, GPS_L1_MHZ,
 };
+
+use sextant_pipeline::budget::json::rf_json;
 
 use super::print_json;
 
@@ -46,15 +47,6 @@ impl RfArgs {
             min_net_gain_db: self.min_net_gain_db,
         }
     }
-}
-
-fn rf_json(b: &RfReport) -> Value {
-    json!({
-        "lna_gain_db": b.lna_gain_db, "freq_mhz": b.freq_mhz,
-        "splitter_loss_db": b.splitter_loss_db, "cable_loss_db": b.cable_loss_db,
-        "connector_loss_db": b.connector_loss_db, "net_gain_db": b.net_gain_db,
-        "min_net_gain_db": b.min_net_gain_db, "margin_db": b.margin_db,
-    })
 }
 
 /// Runs `sextant budget rf`; a negative margin is an error after the table.

@@ -4,10 +4,11 @@
 use std::fmt::Write as _;
 
 use anyhow::{anyhow, Result};
-use serde_json::{json, Value};
 use sextant_pipeline::budget::serial::{
-    serial_budget, SerialConfig, SerialReport, DEFAULT_BAUD, DEFAULT_FRAMING, DEFAULT_MAX_UTIL_PCT,
+    serial_budget, SerialConfig, DEFAULT_BAUD, DEFAULT_FRAMING, DEFAULT_MAX_UTIL_PCT,
 };
+
+use sextant_pipeline::budget::json::serial_json;
 
 use super::print_json;
 
@@ -45,30 +46,6 @@ impl SerialArgs {
             bandwidth_hz: self.bandwidth_hz,
         }
     }
-}
-
-fn serial_json(report: &SerialReport) -> Value {
-    let r = &report.link;
-    let mut streams = Vec::new();
-    for (k, s) in r.streams.iter().enumerate() {
-        let mut o = json!({
-            "name": s.name, "bytes": s.bytes, "rate_hz": s.rate_hz, "bits_per_s": s.bits_per_s,
-            "utilization_pct": 100.0 * s.utilization, "time_per_message_ms": 1e3 * s.time_per_message_s,
-            "max_rate_hz": s.max_rate_hz,
-        });
-        if let Some(l) = report.latency.as_ref().and_then(|l| l.get(k)) {
-            o["latency_ms"] = json!({"rise_time": 1e3 * l.rise_time_s,
-                "transmission": 1e3 * l.transmission_s, "total": 1e3 * l.total_s});
-        }
-        streams.push(o);
-    }
-    json!({
-        "baud": r.baud, "framing": r.framing.name(), "bits_per_byte": r.framing.bits_per_byte(),
-        "max_utilization_pct": 100.0 * r.max_utilization, "streams": streams,
-        "utilization_pct": 100.0 * r.utilization, "fits": r.fits(),
-        "required_baud": r.required_baud, "required_standard_baud": r.required_standard_baud,
-        "drop": r.drop, "advice": r.advice(),
-    })
 }
 
 /// Runs `sextant budget serial`; a set that does not fit is an error after the table.

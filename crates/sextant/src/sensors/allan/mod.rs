@@ -241,15 +241,20 @@ pub struct PhaseRecord {
 }
 
 impl PhaseRecord {
-    /// Integrates a rate record sampled every `tau0_s` seconds (the input is copied once into
-    /// the phase buffer; see [`Self::from_rate_vec`] to reuse the caller's buffer instead).
+    /// Integrates a rate record sampled every `tau0_s` seconds (straight into a new phase
+    /// buffer; see [`Self::from_rate_vec`] to reuse the caller's buffer instead).
     ///
     /// Errors: invalid `tau0_s`, an infinite sample, or fewer than 3 valid samples.
     pub fn from_rate(rate: &[f64], tau0_s: f64) -> Result<Self, AllanError> {
         let (mean, nan_at) = scan(rate, tau0_s)?;
-        let mut cumsum = Vec::with_capacity(rate.len() + 1);
-        cumsum.extend_from_slice(rate);
-        Ok(Self::integrate(cumsum, nan_at, tau0_s, mean))
+        // One pass from the caller's slice into fresh memory (zeroed on demand by the system).
+        let mut cumsum = alloc::vec![0.0; rate.len() + 1];
+        let mut offset = Kahan::default();
+        for (block, phase) in rate.chunks(BLOCK).zip(cumsum.chunks_mut(BLOCK)) {
+            offset.add(integrate_block(block, offset, mean, phase));
+        }
+        cumsum[rate.len()] = offset.sum();
+        Ok(Self::from_phase(cumsum, nan_at, tau0_s, mean))
     }
 
     /// As [`Self::from_rate`], but integrates in place in the caller's buffer, so a record of
@@ -269,18 +274,19 @@ impl PhaseRecord {
     fn integrate(mut buf: Vec<f64>, nan_at: Vec<usize>, tau0_s: f64, mean: f64) -> Self {
         let mut offset = Kahan::default();
         for block in buf.chunks_mut(BLOCK) {
-            let (hi, lo) = (offset.sum, offset.comp);
-            let mut local = 0.0;
-            for v in block.iter_mut() {
-                let x = *v;
-                *v = hi + (lo + local);
-                local += if x.is_nan() { 0.0 } else { x - mean };
-            }
-            offset.add(local);
+            let mut rates = [0.0; BLOCK];
+            let rates = &mut rates[..block.len()];
+            rates.copy_from_slice(block);
+            offset.add(integrate_block(rates, offset, mean, block));
         }
         buf.push(offset.sum());
+        Self::from_phase(buf, nan_at, tau0_s, mean)
+    }
+
+    /// The record of an integrated phase buffer.
+    fn from_phase(cumsum: Vec<f64>, nan_at: Vec<usize>, tau0_s: f64, mean: f64) -> Self {
         PhaseRecord {
-            cumsum: buf,
+            cumsum,
             nan_at,
             tau0_s,
             mean,
@@ -335,8 +341,9 @@ impl PhaseRecord {
     /// Hadamard records are swept once in blocks of [`SWEEP_BLOCK`] summands: for each block
     /// every `m` adds its terms while the block's part of `s` is still in cache, so the small
     /// factors cost one pass over `s` in all and a large factor streams only `s_{i+m}`, … .
-    /// The summation order, hence the result, is exactly that of the per-`m` evaluation.
-    fn deviations_at(&self, kind: DeviationKind, ms: &[usize]) -> Vec<Option<(f64, usize)>> {
+    /// The summation order, hence the result, is exactly that of the per-`m` evaluation, so
+    /// any split of the factors (over threads, say) gives the same numbers.
+    pub fn deviations_at(&self, kind: DeviationKind, ms: &[usize]) -> Vec<Option<(f64, usize)>> {
         if !self.nan_at.is_empty() || kind == DeviationKind::Modified {
             return ms.iter().map(|&m| self.deviation_at(kind, m)).collect();
         }
@@ -449,13 +456,29 @@ impl PhaseRecord {
         grid: &TauGrid,
         confidence: f64,
     ) -> Result<AllanCurve, AllanError> {
+        let ms = grid.factors(self.n_samples(), kind)?;
+        let values = self.deviations_at(kind, &ms);
+        self.curve_from(kind, &ms, values, confidence)
+    }
+
+    /// The curve of [`Self::deviation`] from the values [`Self::deviations_at`] returned for
+    /// the factors `ms` (sorted): τ, the confidence intervals at `confidence` and the noise
+    /// exponents, points without a value left out.
+    ///
+    /// Errors: `confidence` outside (0, 1), or no point has a value.
+    pub fn curve_from(
+        &self,
+        kind: DeviationKind,
+        ms: &[usize],
+        values: Vec<Option<(f64, usize)>>,
+        confidence: f64,
+    ) -> Result<AllanCurve, AllanError> {
         if !(confidence > 0.0 && confidence < 1.0) {
             return Err(AllanError::BadConfidence(confidence));
         }
-        let ms = grid.factors(self.n_samples(), kind)?;
         let raw: Vec<(usize, f64, usize)> = ms
             .iter()
-            .zip(self.deviations_at(kind, &ms))
+            .zip(values)
             .filter_map(|(&m, r)| r.map(|(dev, count)| (m, dev, count)))
             .collect();
         if raw.is_empty() {
@@ -642,6 +665,20 @@ fn local_slope(raw: &[(usize, f64, usize)], idx: usize) -> f64 {
         return 0.0;
     }
     (log10(db) - log10(da)) / (log10(mb as f64) - log10(ma as f64))
+}
+
+/// One block of the integration: `phase[i] = offset + Σ_{j<i} (rate[j] − mean)` (NaN counted
+/// as 0), summed plainly from the block start (one addition per sample on the dependency
+/// chain) and added to the compensated offset of the blocks before; returns the block's sum.
+#[inline(always)]
+fn integrate_block(rate: &[f64], offset: Kahan, mean: f64, phase: &mut [f64]) -> f64 {
+    let (hi, lo) = (offset.sum, offset.comp);
+    let mut local = 0.0;
+    for (&x, v) in rate.iter().zip(phase) {
+        *v = hi + (lo + local);
+        local += if x.is_nan() { 0.0 } else { x - mean };
+    }
+    local
 }
 
 /// Kahan–Babuška (Neumaier) compensated sum.
