@@ -203,6 +203,74 @@ def heading_budget(
     """1-σ heading error (degrees) of a GNSS compass (eq. 1.5), gyrocompassing and a tilted
     magnetic compass, for each method whose inputs are given."""
 
+def budget_ins(
+    imu: str,
+    times_s: Optional[Sequence[float]] = None,
+    *,
+    bias: str = "in-run",
+    random_walk: str = "stochastic",
+    turn_rate_deg_s: float = 0.0,
+    accel_m_s2: float = 0.0,
+    init_att_deg: float = 0.0,
+    init_vel_m_s: float = 0.0,
+    init_pos_m: float = 0.0,
+) -> dict[str, Any]:
+    """The INS budget as ``sextant budget ins --json`` prints it (arguments of :func:`ins_budget`)."""
+
+def budget_heading(
+    *,
+    baseline_m: Optional[float] = None,
+    rel_pos_err_m: Optional[float] = None,
+    baseline_err_m: float = 0.0,
+    gyro_bias_deg_hr: Optional[float] = None,
+    lat_deg: Optional[float] = None,
+    arw_deg_per_sqrt_hr: Optional[float] = None,
+    averaging_s: Optional[float] = None,
+    tilt_err_deg: Optional[float] = None,
+    inclination_deg: Optional[float] = None,
+) -> dict[str, Any]:
+    """The heading budget as ``sextant budget heading --json`` prints it; raises without any
+    method's inputs."""
+
+def budget_gnss(
+    *,
+    sbas: bool = False,
+    dgnss: bool = False,
+    dual_frequency: bool = False,
+    pdop: Optional[float] = None,
+    sky: Optional[Sequence[tuple[float, float]]] = None,
+    lat_deg: Optional[float] = None,
+    lon_deg: Optional[float] = None,
+    alt_m: float = 0.0,
+    time_s: float = 0.0,
+    mask_deg: float = 5.0,
+) -> dict[str, Any]:
+    """The pseudorange budget (Table 3.3), DOP and position error as ``sextant budget gnss
+    --json`` prints them; the sky is a given ``pdop``, (azimuth, elevation) pairs in degrees,
+    or the nominal GPS constellation at ``lat_deg``, ``lon_deg``."""
+
+def budget_serial(
+    messages: str,
+    *,
+    baud: float = 115200.0,
+    framing: str = "8N1",
+    max_util_pct: float = 100.0,
+    bandwidth_hz: Optional[float] = None,
+) -> dict[str, Any]:
+    """The UART link (Table 4.1) as ``sextant budget serial --json`` prints it; ``messages``
+    is ``NAME@HZ,…``."""
+
+def budget_rf(
+    lna_gain_db: float,
+    *,
+    cables: Sequence[str] = (),
+    connectors: Sequence[str] = (),
+    splitter_outputs: int = 1,
+    freq_mhz: float = 1575.42,
+    min_net_gain_db: float = 0.0,
+) -> dict[str, Any]:
+    """The GNSS antenna chain (section 4.5.2) as ``sextant budget rf --json`` prints it."""
+
 def read_csv(path: PathLike) -> dict[str, F64]:
     """Every column of a numeric CSV with a header, as float64 arrays."""
 

@@ -80,3 +80,26 @@ def test_parameters_and_errors():
     # Integer and Fortran-ordered inputs are converted, not refused.
     r = a.update_batch(np.zeros((5, 3), dtype=int), np.asfortranarray(np.tile([0.0, 0.0, -9.81], (5, 1))))
     assert r["quat"].shape == (5, 4) and r["ypr_deg"].shape == (5, 3)
+
+
+def test_batch_euler_equals_the_core_conversion(shared):
+    """update_batch's vectorized Euler pass against the core's per-sample conversion
+    (`quat2ypr`, Euler321::from_quat) on the NED quaternions of a whole trial, and near ±90°
+    pitch (the nose straight up or down), where the core's gimbal-lock branch takes over."""
+    gyr, acc, mag, ts, _, _ = broad_trial(shared / "broad" / TRIAL)
+    r = sextant.Ahrs(ts).update_batch(gyr, acc, mag)
+    ref = sextant.quat2ypr(r["quat"])
+    diff = r["ypr_deg"] - ref
+    diff[:, [0, 2]] = (diff[:, [0, 2]] + 180.0) % 360.0 - 180.0  # ±180° is one angle
+    assert np.max(np.abs(diff)) < 1e-11 and np.ptp(ref[:, 0]) > 300
+    n = 500
+    t = np.arange(n) * 0.01
+    for g in (9.81, -9.81):
+        # The x axis along gravity while the sensor turns slowly about it and tilts a little.
+        gyr = np.stack([0.5 * np.ones(n), 0.02 * np.sin(t), 0.02 * np.cos(t)], 1)
+        acc = np.tile([-g, 0.0, 0.0], (n, 1)) + 0.05 * np.stack([0 * t, np.sin(3 * t), np.cos(2 * t)], 1)
+        r = sextant.Ahrs(0.01, use_mag=False).update_batch(gyr, acc)
+        ref = sextant.quat2ypr(r["quat"])
+        assert np.all(np.abs(ref[50:, 1]) > 89.0) and np.any(np.abs(ref[:, 1]) > 89.9)
+        same = np.all(np.abs(r["ypr_deg"] - ref) < 1e-9, axis=1)
+        assert same.all(), r["ypr_deg"][~same][:3]
