@@ -42,13 +42,14 @@ import sextant
 ROOT = Path(__file__).resolve().parents[2]
 
 
-def cpu_best(fn, repeat):
-    best = float("inf")
+def best(fn, repeat, clock=time.thread_time):
+    """The shortest of ``repeat`` calls of ``fn`` by ``clock`` (default: this thread's CPU time)."""
+    shortest = float("inf")
     for _ in range(repeat):
-        t0 = time.thread_time()
+        t0 = clock()
         fn()
-        best = min(best, time.thread_time() - t0)
-    return best
+        shortest = min(shortest, clock() - t0)
+    return shortest
 
 
 def ahrs(data: Path, repeat: int) -> dict:
@@ -69,7 +70,7 @@ def ahrs(data: Path, repeat: int) -> dict:
         best = {k: float("inf") for k in runs}
         for _ in range(repeat):  # interleaved, so load changes hit every filter alike
             for k, fn in runs.items():
-                best[k] = min(best[k], cpu_best(fn, 1))
+                best[k] = min(best[k], best(fn, 1))
         for k in runs:
             totals[k] += best[k]
     return {
@@ -80,15 +81,6 @@ def ahrs(data: Path, repeat: int) -> dict:
     }
 
 
-def wall_best(fn, repeat):
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
-
-
 def allan(n: int, repeat: int) -> dict:
     rng = np.random.default_rng(1)
     x = rng.normal(0, 0.01, n) + np.cumsum(rng.normal(0, 1e-6, n))
@@ -97,16 +89,16 @@ def allan(n: int, repeat: int) -> dict:
     ours_fn = lambda: sextant.allan(x, rate, taus="octave")
     # sextant.allan sweeps its τ values on every core, so it is timed by the wall clock (the
     # calling thread's CPU time would miss the other threads); allantools runs on this thread.
-    t_ref = wall_best(ref_fn, repeat)
-    t_ours = wall_best(ours_fn, repeat)
+    t_ref = best(ref_fn, repeat, time.perf_counter)
+    t_ours = best(ours_fn, repeat, time.perf_counter)
     _, ref, _, _ = ref_fn()
     ours = ours_fn()["dev"]
     return {
         "samples": n,
         "allantools_s": t_ref,
         "sextant_s": t_ours,
-        "allantools_thread_cpu_s": cpu_best(ref_fn, 1),
-        "sextant_thread_cpu_s": cpu_best(ours_fn, 1),
+        "allantools_thread_cpu_s": best(ref_fn, 1),
+        "sextant_thread_cpu_s": best(ours_fn, 1),
         "ratio": t_ref / t_ours,
         "max_rel_diff": float(np.max(np.abs(ours / ref - 1))),
     }

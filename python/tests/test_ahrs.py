@@ -95,11 +95,11 @@ def test_batch_euler_equals_the_core_conversion(shared):
     n = 500
     t = np.arange(n) * 0.01
     for g in (9.81, -9.81):
-        # The x axis along gravity while the sensor turns slowly about it and tilts a little.
-        gyr = np.stack([0.5 * np.ones(n), 0.02 * np.sin(t), 0.02 * np.cos(t)], 1)
-        acc = np.tile([-g, 0.0, 0.0], (n, 1)) + 0.05 * np.stack([0 * t, np.sin(3 * t), np.cos(2 * t)], 1)
+        # The x axis along gravity while the sensor turns about it (about the vertical).
+        gyr = np.tile([0.5, 0.0, 0.0], (n, 1))
+        acc = np.tile([-g, 0.0, 0.0], (n, 1)) + 1e-3 * np.stack([0 * t, np.sin(3 * t), np.cos(2 * t)], 1)
         r = sextant.Ahrs(0.01, use_mag=False).update_batch(gyr, acc)
         ref = sextant.quat2ypr(r["quat"])
-        assert np.all(np.abs(ref[50:, 1]) > 89.0) and np.any(np.abs(ref[:, 1]) > 89.9)
+        assert np.all(np.abs(ref[50:, 1]) > 89.0) and np.mean(np.abs(ref[:, 1]) > 89.9) > 0.5
         same = np.all(np.abs(r["ypr_deg"] - ref) < 1e-9, axis=1)
         assert same.all(), r["ypr_deg"][~same][:3]

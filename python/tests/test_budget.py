@@ -13,8 +13,8 @@ def cli_json(cli, *args):
 
 
 def test_ins_equals_the_cli(cli):
-    ref = cli_json(cli, "ins", "--grade", "tactical", "--times", "1,60,3600", "--bias", "turn-on")
-    got = sextant.budget_ins("tactical", [1.0, 60.0, 3600.0], bias="turn-on")
+    ref = cli_json(cli, "ins", "--grade", "tactical", "--times", "1,60,3600", "--turn-rate-deg-s", "10")
+    got = sextant.budget_ins("tactical", [1.0, 60.0, 3600.0], turn_rate_deg_s=10.0)
     assert got == ref
     assert got["horizontal"]["position_error_m"][-1] > got["horizontal"]["position_error_m"][0] > 0
 
@@ -42,10 +42,12 @@ def test_heading_equals_the_cli(cli):
 
 
 def test_serial_equals_the_cli(cli):
-    got = sextant.budget_serial("VNINS@50,VNIMU@200", baud=115200, framing="8N1", bandwidth_hz=100.0)
-    assert got == cli_json(cli, "serial", "--baud", "115200", "--framing", "8N1",
+    got = sextant.budget_serial("VNINS@50,VNIMU@200", baud=921600, framing="8N1", bandwidth_hz=100.0)
+    assert got == cli_json(cli, "serial", "--baud", "921600", "--framing", "8N1",
                            "--messages", "VNINS@50,VNIMU@200", "--bandwidth-hz", "100")
     assert got["fits"] and "latency_ms" in got["streams"][0]
+    # At 115200 baud the set does not fit: a result in Python (the CLI exits 1).
+    assert not sextant.budget_serial("VNINS@50,VNIMU@200")["fits"]
 
 
 def test_rf_equals_the_cli(cli):

@@ -60,39 +60,49 @@ pub fn heading_json(r: &HeadingReport) -> Result<Value> {
         );
     }
     let mut v = Map::new();
-    if let Some(HeadingError {
-        input: c,
-        heading_error_deg: deg,
-    }) = r.gnss_compass
-    {
-        v.insert(
-            "gnss_compass".into(),
-            json!({"baseline_m": c.baseline_m, "rel_pos_err_m": c.rel_pos_err_m,
-                   "baseline_err_m": c.baseline_err_m, "heading_error_deg": deg}),
-        );
-    }
-    if let Some(HeadingError {
-        input: g,
-        heading_error_deg: deg,
-    }) = r.gyrocompass
-    {
-        v.insert(
-            "gyrocompass".into(),
-            json!({"gyro_bias_deg_hr": g.gyro_bias_deg_hr, "lat_deg": g.lat_deg,
-                   "arw_deg_per_sqrt_hr": g.arw_deg_per_sqrt_hr, "averaging_s": g.averaging_s,
-                   "heading_error_deg": deg}),
-        );
-    }
-    if let Some(HeadingError {
-        input: m,
-        heading_error_deg: deg,
-    }) = r.magnetic
-    {
-        v.insert(
-            "magnetic".into(),
-            json!({"tilt_err_deg": m.tilt_err_deg, "inclination_deg": m.inclination_deg,
-                   "heading_error_deg": deg}),
-        );
+    let methods = [
+        (
+            "gnss_compass",
+            r.gnss_compass.map(
+                |HeadingError {
+                     input: c,
+                     heading_error_deg: deg,
+                 }| {
+                    json!({"baseline_m": c.baseline_m, "rel_pos_err_m": c.rel_pos_err_m,
+                       "baseline_err_m": c.baseline_err_m, "heading_error_deg": deg})
+                },
+            ),
+        ),
+        (
+            "gyrocompass",
+            r.gyrocompass.map(
+                |HeadingError {
+                     input: g,
+                     heading_error_deg: deg,
+                 }| {
+                    json!({"gyro_bias_deg_hr": g.gyro_bias_deg_hr, "lat_deg": g.lat_deg,
+                       "arw_deg_per_sqrt_hr": g.arw_deg_per_sqrt_hr, "averaging_s": g.averaging_s,
+                       "heading_error_deg": deg})
+                },
+            ),
+        ),
+        (
+            "magnetic",
+            r.magnetic.map(
+                |HeadingError {
+                     input: m,
+                     heading_error_deg: deg,
+                 }| {
+                    json!({"tilt_err_deg": m.tilt_err_deg, "inclination_deg": m.inclination_deg,
+                       "heading_error_deg": deg})
+                },
+            ),
+        ),
+    ];
+    for (name, method) in methods {
+        if let Some(m) = method {
+            v.insert(name.into(), m);
+        }
     }
     Ok(Value::Object(v))
 }
