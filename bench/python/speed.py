@@ -67,12 +67,12 @@ def ahrs(data: Path, repeat: int) -> dict:
             "sextant": lambda: sextant.Ahrs(ts, frame="enu", config=config).update_batch(gyr, acc, mag, euler=False),
             "sextant_euler": lambda: sextant.Ahrs(ts, frame="enu", config=config).update_batch(gyr, acc, mag),
         }
-        best = {k: float("inf") for k in runs}
+        shortest = {k: float("inf") for k in runs}
         for _ in range(repeat):  # interleaved, so load changes hit every filter alike
             for k, fn in runs.items():
-                best[k] = min(best[k], best(fn, 1))
+                shortest[k] = min(shortest[k], best(fn, 1))
         for k in runs:
-            totals[k] += best[k]
+            totals[k] += shortest[k]
     return {
         "samples": samples,
         "samples_per_s": {k: samples / v for k, v in totals.items()},
