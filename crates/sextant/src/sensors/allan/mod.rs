@@ -338,7 +338,7 @@ impl PhaseRecord {
     }
 
     /// [`Self::deviation_at`] for every factor of `ms` (sorted, each ≥ 1). Gap-free Allan and
-    /// Hadamard records are swept once in blocks of [`SWEEP_BLOCK`] summands: for each block
+    /// Hadamard records are swept once in blocks of `SWEEP_BLOCK` (2¹⁴) summands: for each block
     /// every `m` adds its terms while the block's part of `s` is still in cache, so the small
     /// factors cost one pass over `s` in all and a large factor streams only `s_{i+m}`, … .
     /// The summation order, hence the result, is exactly that of the per-`m` evaluation, so
