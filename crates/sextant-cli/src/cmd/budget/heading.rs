@@ -2,13 +2,14 @@
 //! (section 1.4.2) and magnetic heading from tilt error (section 3.5.4). `--gyrocompass`
 //! predicts the gyrocompass from an IMU grade or datasheet as `sextant ins --gyrocompass` does.
 
-use anyhow::{bail, Result};
-use serde_json::{json, Map, Value};
+use anyhow::Result;
 use sextant_pipeline::budget::heading::{
-    gyrocompass_from_imu, heading_budget, GnssCompassInput, GyrocompassImuInput, GyrocompassInput,
-    HeadingConfig, HeadingError, HeadingReport, MagneticInput, DEFAULT_BASELINE_ERR_M,
+    heading_budget, GnssCompassInput, GyrocompassImuInput, GyrocompassInput, HeadingConfig,
+    MagneticInput, DEFAULT_BASELINE_ERR_M,
 };
 use sextant_pipeline::ins::Datasheet;
+
+use sextant_pipeline::budget::json::heading_json;
 
 use super::print_json;
 
@@ -107,63 +108,6 @@ impl HeadingArgs {
             static_time_s: self.static_time_s,
         })
     }
-}
-
-/// The JSON of the budgets, with the IMU-based gyrocompass prediction when asked for.
-fn heading_json(r: &HeadingReport, imu: Option<&GyrocompassImuInput>) -> Result<Value> {
-    let mut v = Map::new();
-    if let Some(input) = imu {
-        let p = gyrocompass_from_imu(input)?;
-        v.insert(
-            "gyrocompass_imu".into(),
-            json!({"imu_grade": input.imu_grade, "lat_deg": input.lat_deg,
-                   "gyro_bias_deg_hr": p.gyro_bias_deg_hr,
-                   "arw_deg_per_sqrt_hr": p.arw_deg_per_sqrt_hr,
-                   "static_time_s": p.static_time_s, "heading_sigma_deg": p.heading_sigma_deg,
-                   "limit_deg": p.limit_deg}),
-        );
-    } else if r.is_empty() {
-        bail!(
-            "give --baseline-m with --rel-pos-err-m (GNSS compass), --gyro-bias-deg-hr with \
-             --lat-deg or --gyrocompass with --lat-deg and --imu-grade (gyrocompass), or \
-             --tilt-err-deg with --inclination-deg (magnetic)"
-        );
-    }
-    if let Some(HeadingError {
-        input: c,
-        heading_error_deg: deg,
-    }) = r.gnss_compass
-    {
-        v.insert(
-            "gnss_compass".into(),
-            json!({"baseline_m": c.baseline_m, "rel_pos_err_m": c.rel_pos_err_m,
-                   "baseline_err_m": c.baseline_err_m, "heading_error_deg": deg}),
-        );
-    }
-    if let Some(HeadingError {
-        input: g,
-        heading_error_deg: deg,
-    }) = r.gyrocompass
-    {
-        v.insert(
-            "gyrocompass".into(),
-            json!({"gyro_bias_deg_hr": g.gyro_bias_deg_hr, "lat_deg": g.lat_deg,
-                   "arw_deg_per_sqrt_hr": g.arw_deg_per_sqrt_hr, "averaging_s": g.averaging_s,
-                   "heading_error_deg": deg}),
-        );
-    }
-    if let Some(HeadingError {
-        input: m,
-        heading_error_deg: deg,
-    }) = r.magnetic
-    {
-        v.insert(
-            "magnetic".into(),
-            json!({"tilt_err_deg": m.tilt_err_deg, "inclination_deg": m.inclination_deg,
-                   "heading_error_deg": deg}),
-        );
-    }
-    Ok(Value::Object(v))
 }
 
 /// Runs `sextant budget heading`.
