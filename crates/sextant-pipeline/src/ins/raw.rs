@@ -11,7 +11,7 @@ use std::path::PathBuf;
 use anyhow::{bail, Context, Result};
 use nalgebra::Vector3;
 use sextant::earth::Ecef;
-use sextant::fusion::ins::RangeEpochOutcome;
+use sextant::fusion::ins::{ClockFix, RangeEpochOutcome};
 use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::ranging::SatelliteRange;
 use sextant::gnss::spp::{satellite_ranges, solve, IonoModel, RaimOptions, SppOptions};
@@ -188,6 +188,8 @@ pub(super) struct RawGnss {
     range_rate_sigma_m_s: f64,
     /// The last fix (the start of the next solution).
     previous: Option<Ecef>,
+    /// The receiver clock of the last fix, the start of a tightly coupled filter's clock.
+    fix_clock: Option<ClockFix>,
     /// Whether the run is tightly coupled.
     pub tight: bool,
 }
@@ -245,6 +247,7 @@ impl RawGnss {
             systems: input.constellations.clone(),
             range_rate_sigma_m_s,
             previous: None,
+            fix_clock: None,
             tight: input.coupling == Coupling::Tight,
         })
     }
@@ -271,6 +274,17 @@ impl RawGnss {
         )
         .ok()?;
         self.previous = Some(sol.position);
+        self.fix_clock = (self.systems.first() == Some(&sol.reference_system)).then(|| ClockFix {
+            t_valid_s: epoch.t_s,
+            bias_m: sol.clock_bias_m,
+            bias_sigma_m: sol.clock_sigma_m,
+            drift_m_s: sol.clock_drift_m_s,
+            drift_sigma_m_s: FIX_VELOCITY_SIGMA_M_S,
+            inter_system_bias_m: self.systems.get(1).and_then(|second| {
+                let isb = sol.system_biases_m.iter().find(|(s, _)| s == second);
+                isb.map(|(_, b)| *b)
+            }),
+        });
         let c = sol.covariance_ned_m2;
         Some(GnssRecord {
             t_s: epoch.t_s,
@@ -286,6 +300,14 @@ impl RawGnss {
             n_sat: Some(sol.n_used as u32),
             line: epoch.line,
         })
+    }
+
+    /// The receiver clock of the last single-point fix, once (the start of the tightly coupled
+    /// filter's clock: its drift σ is the fix velocity's, [`FIX_VELOCITY_SIGMA_M_S`], both
+    /// coming from the same Doppler solution). `None` when the last fix had none of the
+    /// reference constellation's satellites.
+    pub fn take_fix_clock(&mut self) -> Option<ClockFix> {
+        self.fix_clock.take()
     }
 
     /// The corrected satellite ranges of `epoch` for a receiver predicted at `rx`.

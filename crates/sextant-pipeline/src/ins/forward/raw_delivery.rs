@@ -74,6 +74,9 @@ impl<const N: usize> Forward<'_, N> {
                 continue;
             }
             if tight {
+                if let Some(clock) = feed.gnss.take_fix_clock() {
+                    summary.clock_resets += u64::from(self.ekf.start_receiver_clock(&clock));
+                }
                 self.apply_ranges(&epoch, latency)?;
                 continue;
             }

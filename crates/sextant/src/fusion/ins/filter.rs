@@ -33,7 +33,7 @@ use core::f64::consts::PI;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 mod tight;
-pub use tight::{RangeCounts, RangeEpochOutcome, CLOCK_JUMP_M, MAX_SATELLITES};
+pub use tight::{ClockFix, RangeCounts, RangeEpochOutcome, CLOCK_JUMP_M, MAX_SATELLITES};
 
 /// Seconds without an accepted GNSS fix after which [`SolutionFlags::gnss_outage`] is set.
 pub const GNSS_OUTAGE_S: f64 = 2.0;

@@ -41,8 +41,8 @@ pub use alignment::HeadingSource;
 pub use coarse::Mounting;
 pub use error::InsFilterError;
 pub use filter::{
-    GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution, SolutionFlags, CLOCK_JUMP_M,
-    GNSS_OUTAGE_S, MAX_SATELLITES,
+    ClockFix, GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution, SolutionFlags,
+    CLOCK_JUMP_M, GNSS_OUTAGE_S, MAX_SATELLITES,
 };
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
 pub use gyrocompass::{gyrocompass_sigma_rad, gyrocompass_yaw_rad};

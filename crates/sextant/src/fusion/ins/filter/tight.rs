@@ -5,9 +5,13 @@
 //!   with `q₁ = c²h₀/2`, `q₂ = 2π²c²h₋₂` (Brown & Hwang 2012, section 9.3); the inter-system
 //!   bias is a slow random walk. Its transition acts on the clock block only, so it is applied
 //!   after the navigation block's propagation, to the covariance, the smoother's `Φ` and `F`.
-//! * The clock is initialized at the first epoch (after alignment) from the median of the
-//!   satellites' clock-free innovations, and re-initialized when that median jumps by more than
-//!   [`CLOCK_JUMP_M`] (receivers that steer their clock in millisecond steps).
+//! * The clock starts from the receiver clock of the last single-point fix before the first
+//!   epoch, when there is one ([`GnssIns::start_receiver_clock`]: bias, drift and inter-system
+//!   bias solved with every satellite, so that an epoch of few satellites after the alignment
+//!   does not have to solve them again); otherwise at the first epoch (after alignment) from the
+//!   median of the satellites' clock-free innovations. It is re-initialized when that median
+//!   jumps by more than [`CLOCK_JUMP_M`] (receivers that steer their clock in millisecond
+//!   steps).
 //! * Fault detection and exclusion per satellite: every pseudorange is gated on its own χ²(1)
 //!   NIS, the satellites processed in increasing order of their NIS against the epoch's prior
 //!   covariance, so that a faulty satellite meets the covariance already tightened by the
@@ -17,7 +21,7 @@
 use super::super::gating::{PartOutcome, Verdict};
 use super::super::history::Snapshot;
 use super::super::measurement::pseudorange::{
-    pseudorange, range_rate, CLOCK_BIAS, CLOCK_DRIFT, CLOCK_ISB,
+    pseudorange, range_rate, ReceiverClock, CLOCK_BIAS, CLOCK_DRIFT, CLOCK_ISB,
 };
 use super::GnssIns;
 use crate::gnss::ranging::SatelliteRange;
@@ -37,6 +41,24 @@ const CLOCK_INIT_SIGMA_M: f64 = 30.0;
 const DRIFT_INIT_SIGMA_M_S: f64 = 1.0;
 /// Random-walk spectral density of the inter-system bias, m²/s (0.1 m/√h).
 const ISB_PSD_M2_S: f64 = 0.01 / 3600.0;
+
+/// The receiver clock of a single-point fix (least squares over all its satellites), the start
+/// of a tightly coupled filter's clock states ([`GnssIns::start_receiver_clock`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ClockFix {
+    /// Time of validity of the fix, s (the filter's time base).
+    pub t_valid_s: f64,
+    /// Clock bias × c in the reference (first) constellation's time, m.
+    pub bias_m: f64,
+    /// 1-σ of the bias, m; also taken for the inter-system bias.
+    pub bias_sigma_m: f64,
+    /// Clock drift × c from the fix's Doppler solution, m/s.
+    pub drift_m_s: Option<f64>,
+    /// 1-σ of the drift, m/s.
+    pub drift_sigma_m_s: f64,
+    /// Clock of the second constellation − reference clock, × c, m (when the fix had both).
+    pub inter_system_bias_m: Option<f64>,
+}
 
 /// Counts of one kind of measurement at an epoch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -201,6 +223,54 @@ impl<const N: usize> GnssIns<N> {
         }
     }
 
+    /// Starts the clock block from a single-point fix's receiver clock, unless it has started
+    /// already or the filter has no clock states; whether it did. The fix's bias and drift
+    /// are carried from its time of validity to the filter's time by the clock model, their
+    /// variances grown by the drift's and the model's (`P ← Φ_c P Φ_cᵀ + Q_c`). A missing
+    /// drift or inter-system bias starts as at the first epoch (zero, wide).
+    pub fn start_receiver_clock(&mut self, fix: &ClockFix) -> bool {
+        let Some(k) = self.layout.clock else {
+            return false;
+        };
+        if self.p[(k + CLOCK_BIAS, k + CLOCK_BIAS)] > 0.0 {
+            return false;
+        }
+        let t = (self.state.t_s - fix.t_valid_s).max(0.0);
+        let (drift, sd) = fix
+            .drift_m_s
+            .map_or((0.0, DRIFT_INIT_SIGMA_M_S), |d| (d, fix.drift_sigma_m_s));
+        let (isb, si) = fix
+            .inter_system_bias_m
+            .map_or((0.0, CLOCK_INIT_SIGMA_M), |i| (i, fix.bias_sigma_m));
+        self.state.clock = ReceiverClock {
+            bias_m: fix.bias_m + drift * t,
+            drift_m_s: drift,
+            inter_system_bias_m: isb,
+        };
+        let (q1, q2) = self.clock_psd();
+        let (b, d, i) = (k + CLOCK_BIAS, k + CLOCK_DRIFT, k + CLOCK_ISB);
+        for j in [b, d, i] {
+            self.p.row_mut(j).fill(0.0);
+            self.p.column_mut(j).fill(0.0);
+        }
+        let vd = sd * sd;
+        self.p[(b, b)] = fix.bias_sigma_m.powi(2) + vd * t * t + q1 * t + q2 * t * t * t / 3.0;
+        self.p[(b, d)] = vd * t + q2 * t * t / 2.0;
+        self.p[(d, b)] = self.p[(b, d)];
+        self.p[(d, d)] = vd + q2 * t;
+        self.p[(i, i)] = si * si + ISB_PSD_M2_S * t;
+        true
+    }
+
+    /// The clock model's spectral densities `(q₁, q₂)` (module docs).
+    fn clock_psd(&self) -> (f64, f64) {
+        let c2 = SPEED_OF_LIGHT_M_S * SPEED_OF_LIGHT_M_S;
+        (
+            0.5 * self.params.clock_h0_s * c2,
+            2.0 * PI * PI * self.params.clock_h_minus2_per_s * c2,
+        )
+    }
+
     /// Initializes the clock block at the first epoch, or re-initializes the bias after a
     /// clock jump, from the median clock-free innovations; whether it did.
     fn check_clock(&mut self, k: usize, s: &Snapshot, delay: f64, sats: &[SatelliteRange]) -> bool {
@@ -271,9 +341,7 @@ impl<const N: usize> GnssIns<N> {
             let v = self.p[(i, d)];
             self.p[(i, b)] += t * v;
         }
-        let c2 = SPEED_OF_LIGHT_M_S * SPEED_OF_LIGHT_M_S;
-        let q1 = 0.5 * self.params.clock_h0_s * c2;
-        let q2 = 2.0 * PI * PI * self.params.clock_h_minus2_per_s * c2;
+        let (q1, q2) = self.clock_psd();
         self.p[(b, b)] += q1 * t + q2 * t * t * t / 3.0;
         self.p[(b, d)] += q2 * t * t / 2.0;
         self.p[(d, b)] += q2 * t * t / 2.0;
