@@ -56,7 +56,7 @@ fn cut(src: &Path, dst: &Path) {
     let (header, body) = text.split_at(end);
     let mut out = String::from(header);
     let mut epoch: Option<(String, Vec<&str>)> = None;
-    let mut flush = |e: Option<(String, Vec<&str>)>, out: &mut String| {
+    let flush = |e: Option<(String, Vec<&str>)>, out: &mut String| {
         if let Some((line, sats)) = e {
             out.push_str(&format!("{}{:3}{}\n", &line[..32], sats.len(), &line[35..]));
             for s in sats {
