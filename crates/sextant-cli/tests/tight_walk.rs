@@ -11,7 +11,7 @@
 //! Scored against the RTK fixed epochs of gnss_1730_sf.pos inside the window, the reference
 //! moved by the mean offset of `sextant spp`'s fixes from it over the fixed epochs before the
 //! alignment (5.9 m north, 5.9 m east: the RTK solution's datum; see docs/gnss_ins.md). The
-//! benchmark measures 2.54 m loose and 0.59 m tight (ratio 0.23) in this window; asserted:
+//! benchmark measures 2.54 m loose and 0.42 m tight (ratio 0.17) in this window; asserted:
 //! tight ≤ 0.5 × loose, the brief's bar, and tight below 1.5 m.
 
 mod common;
