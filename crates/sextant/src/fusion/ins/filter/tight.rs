@@ -254,7 +254,8 @@ impl<const N: usize> GnssIns<N> {
             self.p.column_mut(j).fill(0.0);
         }
         let vd = sd * sd;
-        self.p[(b, b)] = fix.bias_sigma_m.powi(2) + vd * t * t + q1 * t + q2 * t * t * t / 3.0;
+        self.p[(b, b)] =
+            fix.bias_sigma_m * fix.bias_sigma_m + vd * t * t + q1 * t + q2 * t * t * t / 3.0;
         self.p[(b, d)] = vd * t + q2 * t * t / 2.0;
         self.p[(d, b)] = self.p[(b, d)];
         self.p[(d, d)] = vd + q2 * t;
