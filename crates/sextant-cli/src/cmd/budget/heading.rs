@@ -203,7 +203,11 @@ mod tests {
             ..a
         };
         let imu = refused.gyrocompass_imu();
-        let e = heading_json(&HeadingReport::default(), imu.as_ref()).unwrap_err();
+        let e = heading_json(
+            &sextant_pipeline::budget::heading::HeadingReport::default(),
+            imu.as_ref(),
+        )
+        .unwrap_err();
         assert!(format!("{e:#}").contains("gyrocompassing refused"), "{e:#}");
     }
 }
