@@ -2,7 +2,7 @@
 //! carrier-phase positioning ([`sextant::gnss::rtk`]): on each constellation's primary and
 //! secondary band, the pseudorange with the best tracking attribute and the phase, Doppler and
 //! C/N₀ of the same attribute (any attribute of the band as a fallback), with the phase's
-//! loss-of-lock bit.
+//! loss-of-lock bit; a phase flagged with a half-cycle ambiguity (LLI bit 1) is left out.
 
 use sextant::gnss::rtk::{RawObs, N_FREQ};
 use sextant::gnss::{Constellation, ObsKind};
@@ -48,12 +48,17 @@ pub fn raw_observations(
                     .or_else(|| find(header, epoch, s, kind, band, None))
             };
             if let Some((phase, phase_code)) = same(ObsKind::Phase) {
-                o.phase_cycles[f] = Some(phase);
                 let index = header
                     .codes_for(system)
                     .iter()
                     .position(|c| *c == phase_code);
-                o.lli[f] = index.is_some_and(|i| s.lli.get(i).is_some_and(|l| l & 1 == 1));
+                let lli = index.and_then(|i| s.lli.get(i).copied()).unwrap_or(0);
+                // LLI bit 1, half-cycle ambiguity: RINEX 3.04 (Table A3) asks software that
+                // cannot handle half cycles to skip the observation.
+                if lli & 2 == 0 {
+                    o.phase_cycles[f] = Some(phase);
+                    o.lli[f] = lli & 1 == 1;
+                }
             }
             o.doppler_hz[f] = same(ObsKind::Doppler).map(|(d, _)| d);
             o.snr_dbhz[f] = same(ObsKind::Snr).map(|(d, _)| d);

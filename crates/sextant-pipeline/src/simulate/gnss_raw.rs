@@ -2,14 +2,20 @@
 //! the scenario, and `gnss_raw.csv` (pseudorange, carrier, Doppler and C/N0 per satellite and
 //! band, with every truth term beside them).
 
+use super::gnss_rinex::RinexOutput;
 use super::output::period;
 use super::scenario::{GnssRawToml, Located};
 use super::Plan;
 use crate::atomic::Outputs;
 use anyhow::Context;
+use nalgebra::Vector3;
+use sextant::earth::Ecef;
 use sextant::gnss::ephemeris::EphemerisStore;
+use sextant::gnss::ephemeris::KeplerEphemeris;
 use sextant::gnss::{Constellation, GpsTime};
-use sextant::sim::gnss_raw::{ClockConfig, RawConfig, RawGnssSimulator};
+use sextant::sim::gnss_raw::{
+    CarrierConfig, ClockConfig, IonoGradient, RawConfig, RawGnssSimulator,
+};
 use sextant::sim::truth::TruthState;
 use sextant_io::sensor_csv::NumericCsvWriter;
 use std::path::Path;
@@ -24,6 +30,32 @@ pub struct RawPlan {
     pub rate_hz: f64,
     /// GPS time of scenario time 0.
     pub start: GpsTime,
+    /// Slips and half cycles of every receiver; the gradient's origin is set at a run's
+    /// first epoch ([`RawPlan::carrier_at`]).
+    pub carrier: CarrierConfig,
+    /// σ of the ionospheric gradient, ppm (0: none).
+    pub iono_gradient_ppm: f64,
+    /// A base station at the initial position plus this NED offset, m.
+    pub base_offset_ned_m: Option<Vector3<f64>>,
+    /// A second antenna at this body-frame offset from the first, m.
+    pub second_antenna_b_m: Option<Vector3<f64>>,
+    /// The navigation file's records (written to `nav.rnx` with the RINEX output).
+    pub nav_records: Vec<KeplerEphemeris>,
+    /// The navigation file's leap seconds.
+    pub leap_seconds: Option<i32>,
+}
+
+impl RawPlan {
+    /// The receivers' carrier configuration with the gradient's origin at `origin`.
+    pub fn carrier_at(&self, origin: Ecef) -> CarrierConfig {
+        CarrierConfig {
+            iono_gradient: (self.iono_gradient_ppm > 0.0).then_some(IonoGradient {
+                sigma_ppm: self.iono_gradient_ppm,
+                origin,
+            }),
+            ..self.carrier
+        }
+    }
 }
 
 /// The built-in navigation file: GPS broadcast ephemerides of 2005-04-02 (toe from 2005-04-01
@@ -159,11 +191,38 @@ pub(super) fn gnss_raw_plan(
         }
         _ => at.bad("nav", e),
     })?;
+    let carrier = CarrierConfig {
+        cycle_slip_rate_hz: nn("cycle_slips_per_hour", t.cycle_slips_per_hour, 0.0)? / 3600.0,
+        cycle_slip_lli: t.cycle_slip_lli.unwrap_or(true),
+        half_cycle_s: nn("half_cycle_s", t.half_cycle_s, 0.0)?,
+        iono_gradient: None,
+    };
+    let vector = |key: &str, v: [f64; 3]| {
+        if v.iter().all(|x| x.is_finite()) {
+            Ok(Vector3::from(v))
+        } else {
+            Err(at.bad(key, format!("{v:?}: expected three finite metres")))
+        }
+    };
     Ok(RawPlan {
         eph,
         config,
         rate_hz: at.positive("rate_hz", t.rate_hz, 1.0)?,
         start,
+        carrier,
+        iono_gradient_ppm: nn("iono_gradient_ppm", t.iono_gradient_ppm, 0.0)?,
+        base_offset_ned_m: t
+            .base
+            .as_ref()
+            .map(|b| vector("offset_ned_m", b.offset_ned_m))
+            .transpose()?,
+        second_antenna_b_m: t
+            .second_antenna
+            .as_ref()
+            .map(|b| vector("lever_arm_b_m", b.lever_arm_b_m))
+            .transpose()?,
+        nav_records: nav.ephemerides.clone(),
+        leap_seconds: nav.leap_seconds,
     })
 }
 
@@ -198,10 +257,15 @@ const RAW_COLUMNS: [&str; 25] = [
 
 /// The raw-measurement generator of a run and its CSV writer.
 pub(super) struct RawOutput<'a> {
-    sim: RawGnssSimulator<'a>,
+    plan: &'a RawPlan,
+    seed: u64,
+    /// The generator, made at the first epoch (the gradient's origin is there).
+    sim: Option<RawGnssSimulator<'a>>,
     period: u64,
     start: GpsTime,
     pub(super) csv: NumericCsvWriter<std::io::BufWriter<std::fs::File>>,
+    /// The RINEX files, with a base or a second antenna.
+    pub(super) rinex: Option<RinexOutput<'a>>,
 }
 
 impl<'a> RawOutput<'a> {
@@ -215,10 +279,13 @@ impl<'a> RawOutput<'a> {
             return Ok(None);
         };
         Ok(Some(Self {
-            sim: RawGnssSimulator::new(&r.eph, r.config.clone(), seed)?,
+            plan: r,
+            seed,
+            sim: None,
             period: period(plan.imu_rate_hz, r.rate_hz),
             start: r.start,
             csv: outs.csv(dir.join("gnss_raw.csv"), &RAW_COLUMNS)?,
+            rinex: RinexOutput::new(r, seed, dir, outs)?,
         }))
     }
 
@@ -229,10 +296,23 @@ impl<'a> RawOutput<'a> {
         }
         let t = self.start.add_seconds(s.t_s);
         let v_ecef = sextant::earth::c_ne(&s.lla).transpose() * s.v_ned;
-        let e = self
-            .sim
+        let sim = match &mut self.sim {
+            Some(sim) => sim,
+            None => self.sim.insert(RawGnssSimulator::new_receiver(
+                &self.plan.eph,
+                self.plan.config.clone(),
+                self.plan.carrier_at(s.lla.to_ecef()),
+                self.seed,
+                0,
+            )?),
+        };
+        let e = sim
             .epoch(&t, &s.lla.to_ecef(), &v_ecef)
             .with_context(|| format!("[gnss_raw] at scenario time {} s", s.t_s))?;
+        if let Some(r) = self.rinex.as_mut() {
+            r.write(&t, s, &e)
+                .with_context(|| format!("[gnss_raw] at scenario time {} s", s.t_s))?;
+        }
         for o in &e.observations {
             let name = o.sat.to_string();
             self.csv.write_row_with_text(

@@ -10,6 +10,7 @@
 //! values.
 
 mod gnss_raw;
+mod gnss_rinex;
 mod output;
 mod run;
 mod scenario;

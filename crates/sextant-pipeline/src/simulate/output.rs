@@ -1,6 +1,7 @@
 //! The rows of a run's CSV files: truth in the navigation schema, GNSS fixes, IMU increments,
 //! and the optional sensors (magnetometer, dual antenna, aiding) with their writers.
 
+use super::gnss_rinex::RINEX_FILES;
 use super::Plan;
 use crate::atomic::Outputs;
 use sextant::attitude::Euler321;
@@ -33,7 +34,7 @@ pub(super) fn truth_row(s: &TruthState) -> [f64; 10] {
 }
 
 /// Every file a run may write into its folder (which of them depends on the plan's sensors).
-pub(super) const OUTPUT_FILES: [&str; 7] = [
+pub(super) const OUTPUT_FILES: [&str; 11] = [
     "truth.csv",
     "imu.csv",
     "gnss.csv",
@@ -41,6 +42,10 @@ pub(super) const OUTPUT_FILES: [&str; 7] = [
     "dual_antenna.csv",
     "aiding.csv",
     "gnss_raw.csv",
+    RINEX_FILES[0],
+    RINEX_FILES[1],
+    RINEX_FILES[2],
+    RINEX_FILES[3],
 ];
 
 /// `gnss.csv` columns (docs/simulate.md).

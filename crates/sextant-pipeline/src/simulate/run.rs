@@ -197,6 +197,9 @@ pub fn run_one(plan: &Plan, seed: u64, dir: &Path, progress: &dyn Progress) -> a
     extras.flush()?;
     if let Some(mut r) = raw {
         r.csv.flush()?;
+        if let Some(rinex) = r.rinex.as_mut() {
+            rinex.flush()?;
+        }
     }
     truth_csv.flush()?;
     if let Some(mut w) = imu_rates {

@@ -48,6 +48,26 @@ pub(super) struct GnssRawToml {
     pub(super) phase_multipath_ratio: Option<f64>,
     pub(super) cn0_zenith_dbhz: Option<f64>,
     pub(super) cn0_horizon_dbhz: Option<f64>,
+    pub(super) cycle_slips_per_hour: Option<f64>,
+    pub(super) cycle_slip_lli: Option<bool>,
+    pub(super) half_cycle_s: Option<f64>,
+    pub(super) iono_gradient_ppm: Option<f64>,
+    pub(super) base: Option<RawBaseToml>,
+    pub(super) second_antenna: Option<RawSecondAntennaToml>,
+}
+
+/// `[gnss_raw.base]`: a base station receiver (docs/simulate.md).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawBaseToml {
+    pub(super) offset_ned_m: [f64; 3],
+}
+
+/// `[gnss_raw.second_antenna]`: a second antenna on the vehicle (docs/simulate.md).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSecondAntennaToml {
+    pub(super) lever_arm_b_m: [f64; 3],
 }
 
 #[derive(Debug, Deserialize, Default)]

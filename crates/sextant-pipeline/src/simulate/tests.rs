@@ -201,7 +201,7 @@ fn outputs_never_replace_an_input() {
     // Every file a run writes is one the check knows.
     for e in std::fs::read_dir(&dir).unwrap().flatten() {
         let name = e.file_name().into_string().unwrap();
-        if name.ends_with(".csv") {
+        if name.ends_with(".csv") || name.ends_with(".obs") || name.ends_with(".rnx") {
             assert!(
                 super::output::OUTPUT_FILES.contains(&name.as_str()),
                 "{name}"

@@ -27,6 +27,27 @@
 //! position. Code multipath M is a per-arc first-order Gauss–Markov process of stationary
 //! σ_M/sin E; carrier multipath m is that times a ratio. The white noises have σ/sin E
 //! (σ the zenith value). Satellites below the elevation mask are not output.
+//!
+//! # Several receivers, slips and half cycles ([`CarrierConfig`])
+//! A base station or a second antenna is a second generator over the same ephemerides and
+//! seed with another receiver index ([`RawGnssSimulator::new_receiver`]): its clock, noise,
+//! multipath and ambiguities are its own, while satellite orbits and clocks are the same
+//! functions of time for every receiver, so double differences cancel them exactly (the
+//! broadcast orbit is the truth here: orbit errors, whose double-differenced effect is about
+//! baseline/range × orbit error, 0.25 mm at 5 km for 1 m, are not modelled). Klobuchar and
+//! Saastamoinen delays are evaluated at each receiver's own position and elevation; on top of
+//! them a per-satellite horizontal gradient of the vertical ionospheric delay,
+//! g ~ N(0, σ_g²) per axis (σ_g in ppm: mm of delay per km), drawn from the seed alone and
+//! therefore shared by every receiver, adds g·Δ_EN, Δ_EN the horizontal displacement from a
+//! common origin, mapped to the slant by the single-layer mapping function
+//! 1/√(1 − (R cos E/(R + 350 km))²): the between-receiver ionosphere decorrelates linearly with
+//! their distance.
+//!
+//! Cycle slips happen at a mean rate per receiver (a Bernoulli trial per epoch): one arc of a
+//! random satellite and band gains a random integer of ±1…±5 cycles, flagged with loss of
+//! lock unless configured otherwise. A new arc's phase carries an extra half cycle for its
+//! first seconds (a tracking loop locked before the navigation-data polarity is known), flagged
+//! as [`RawObservation::half_cycle`] (RINEX LLI bit 1), then the half cycle is removed.
 
 use alloc::collections::BTreeMap;
 use alloc::format;
@@ -36,17 +57,30 @@ use nalgebra::{Matrix3, Vector3};
 
 use super::error::{check, SimError};
 use super::rng::SimRng;
+use crate::earth::local::c_enu_e;
 use crate::earth::{c_ne, Ecef};
 use crate::gnss::atmosphere::{klobuchar_delay_m, saastamoinen_delay_m, KlobucharParams};
 use crate::gnss::ephemeris::{geometric_range, orbit_constants, EphemerisStore};
 use crate::gnss::spp::{Measurement, SignalKind};
 use crate::gnss::{Constellation, GpsTime, SatId, SPEED_OF_LIGHT_M_S};
-use crate::math::{asin, atan2, exp, floor, sin, sqrt};
+use crate::math::{asin, atan2, cos, exp, floor, sin, sqrt};
 
 /// Random stream of the receiver clock ([`SimRng::stream`]).
 pub const STREAM_RAW_CLOCK: u64 = 6;
 /// Random stream of the measurement noise, multipath and ambiguities.
 pub const STREAM_RAW_NOISE: u64 = 7;
+/// Random stream of the cycle slips.
+pub const STREAM_RAW_SLIP: u64 = 8;
+/// Random stream of the ionospheric gradients (shared by every receiver of a seed).
+pub const STREAM_RAW_IONO_GRADIENT: u64 = 9;
+/// Receiver `r` draws its clock, noise and slips from the streams above plus
+/// `r · RECEIVER_STREAM_STEP`.
+pub const RECEIVER_STREAM_STEP: u64 = 16;
+
+/// Height of the ionosphere's single layer for the slant mapping of the gradient, m.
+const IONO_LAYER_HEIGHT_M: f64 = 350e3;
+/// Earth radius of the single-layer mapping function, m.
+const IONO_EARTH_RADIUS_M: f64 = 6_371e3;
 
 /// GPS L1 frequency, the reference of the Klobuchar delay, Hz.
 const F_L1_HZ: f64 = 1_575.42e6;
@@ -134,6 +168,40 @@ impl Default for RawConfig {
     }
 }
 
+/// A horizontal gradient field of the vertical ionospheric delay (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IonoGradient {
+    /// 1-σ of each horizontal gradient component, ppm (mm of vertical L1 delay per km).
+    pub sigma_ppm: f64,
+    /// The common origin of the displacement, ECEF.
+    pub origin: Ecef,
+}
+
+/// Carrier-phase events of one receiver and the shared ionospheric gradient (module docs);
+/// the default has none of them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CarrierConfig {
+    /// Mean cycle slips per second of this receiver (0: none).
+    pub cycle_slip_rate_hz: f64,
+    /// Flag each slip with loss of lock (false: only the phase jump tells).
+    pub cycle_slip_lli: bool,
+    /// Seconds from the start of an arc during which its phase carries a half cycle (0: none).
+    pub half_cycle_s: f64,
+    /// The ionospheric gradient field, or `None`.
+    pub iono_gradient: Option<IonoGradient>,
+}
+
+impl Default for CarrierConfig {
+    fn default() -> Self {
+        Self {
+            cycle_slip_rate_hz: 0.0,
+            cycle_slip_lli: true,
+            half_cycle_s: 0.0,
+            iono_gradient: None,
+        }
+    }
+}
+
 /// One satellite's measurements on one band, with the truth terms they were built from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RawObservation {
@@ -155,8 +223,12 @@ pub struct RawObservation {
     pub elevation_rad: f64,
     /// Azimuth from north, rad (0…2π).
     pub azimuth_rad: f64,
-    /// A new carrier arc starts at this epoch (new ambiguity).
+    /// A new carrier arc starts at this epoch (new ambiguity), or a flagged cycle slip.
     pub loss_of_lock: bool,
+    /// The phase carries an unresolved half cycle (RINEX LLI bit 1).
+    pub half_cycle: bool,
+    /// Truth: a cycle slip happened at this epoch (flagged or not).
+    pub truth_cycle_slip: bool,
     /// Truth: Sagnac-corrected geometric range, m.
     pub truth_range_m: f64,
     /// Truth: range rate, m/s.
@@ -173,7 +245,7 @@ pub struct RawObservation {
     pub truth_tropo_m: f64,
     /// Truth: code multipath, m.
     pub truth_multipath_m: f64,
-    /// Truth: integer ambiguity, cycles.
+    /// Truth: ambiguity, cycles (an integer, plus ½ while [`Self::half_cycle`]).
     pub truth_ambiguity_cycles: f64,
 }
 
@@ -211,6 +283,10 @@ struct Arc {
     ambiguity_cycles: f64,
     multipath_unit: f64,
     last_epoch: u64,
+    /// Seconds since the arc started.
+    age_s: f64,
+    /// A cycle slip is pending for this arc's next epoch.
+    slipped: bool,
 }
 
 /// Generator of raw measurements, epoch by epoch, from a broadcast-ephemeris store.
@@ -226,6 +302,11 @@ pub struct RawGnssSimulator<'a> {
     dt_s: f64,
     epoch: u64,
     arcs: BTreeMap<(SatId, u8), Arc>,
+    carrier: CarrierConfig,
+    slip_rng: SimRng,
+    seed: u64,
+    /// East and north gradients per satellite (drawn once from the seed).
+    gradients: BTreeMap<SatId, (f64, f64)>,
 }
 
 /// The number of PRNs searched per constellation.
@@ -270,6 +351,31 @@ impl<'a> RawGnssSimulator<'a> {
     /// Errors: a non-finite or out-of-range parameter, an unsupported constellation (only
     /// GPS and Galileo), a band none of them has, or an empty store.
     pub fn new(eph: &'a EphemerisStore, config: RawConfig, seed: u64) -> Result<Self, SimError> {
+        Self::new_receiver(eph, config, CarrierConfig::default(), seed, 0)
+    }
+
+    /// Receiver number `receiver` of a scenario (0 is the one of [`Self::new`]): its own clock,
+    /// noise and slip streams, the gradients of `seed`, and the events of `carrier`.
+    ///
+    /// Errors: as [`Self::new`], and a negative or non-finite slip rate, half-cycle time or
+    /// gradient σ.
+    pub fn new_receiver(
+        eph: &'a EphemerisStore,
+        config: RawConfig,
+        carrier: CarrierConfig,
+        seed: u64,
+        receiver: u64,
+    ) -> Result<Self, SimError> {
+        for (name, v) in [
+            ("cycle_slip_rate_hz", carrier.cycle_slip_rate_hz),
+            ("half_cycle_s", carrier.half_cycle_s),
+            (
+                "iono_gradient.sigma_ppm",
+                carrier.iono_gradient.map_or(0.0, |g| g.sigma_ppm),
+            ),
+        ] {
+            check(name, v, v >= 0.0, "a non-negative value")?;
+        }
         let c = &config;
         check(
             "elevation_mask_rad",
@@ -335,10 +441,15 @@ impl<'a> RawGnssSimulator<'a> {
                     .into(),
             });
         }
+        let step = receiver.wrapping_mul(RECEIVER_STREAM_STEP);
         Ok(Self {
             eph,
-            clock_rng: SimRng::stream(seed, STREAM_RAW_CLOCK),
-            noise_rng: SimRng::stream(seed, STREAM_RAW_NOISE),
+            clock_rng: SimRng::stream(seed, STREAM_RAW_CLOCK.wrapping_add(step)),
+            noise_rng: SimRng::stream(seed, STREAM_RAW_NOISE.wrapping_add(step)),
+            slip_rng: SimRng::stream(seed, STREAM_RAW_SLIP.wrapping_add(step)),
+            carrier,
+            seed,
+            gradients: BTreeMap::new(),
             bias_s: c.clock.bias_s,
             drift_s_s: c.clock.drift_s_s,
             config,
@@ -389,10 +500,16 @@ impl<'a> RawGnssSimulator<'a> {
         self.advance_clock(t);
         self.last_t = Some(*t);
         self.epoch += 1;
+        self.draw_slip();
         let t_rx = t.add_seconds(self.bias_s);
         let cfg = self.config.clone();
         let c = SPEED_OF_LIGHT_M_S;
         let cne = c_ne(&lla);
+        let displacement_en_m = self.carrier.iono_gradient.and_then(|g| {
+            let origin = g.origin.to_lla().ok()?;
+            let d = c_enu_e(&origin) * (rx.vector() - g.origin.vector());
+            Some((d[0], d[1]))
+        });
         let mut any_ephemeris = false;
         let mut observations = Vec::new();
         for (sat, e) in usable_satellites(self.eph, &cfg.constellations, t) {
@@ -423,7 +540,8 @@ impl<'a> RawGnssSimulator<'a> {
             };
             let iono_l1 = cfg
                 .klobuchar
-                .map_or(0.0, |k| klobuchar_delay_m(&k, &lla, az, el, t_rx.sow()));
+                .map_or(0.0, |k| klobuchar_delay_m(&k, &lla, az, el, t_rx.sow()))
+                + displacement_en_m.map_or(0.0, |d| self.gradient_delay_m(sat, d, el));
             for &band in &cfg.bands {
                 let (Some(f), Some(tgd)) =
                     (system.band_frequency_hz(band, None), e.group_delay_s(band))
@@ -446,6 +564,8 @@ impl<'a> RawGnssSimulator<'a> {
                 let range_rate = u.dot(&(st.vel_ecef_m_s - v_ecef_m_s))
                     + w * (vxs * rx.y() + xs * v_ecef_m_s[1] - vys * rx.x() - ys * v_ecef_m_s[0]);
                 let (arc, new_arc) = self.arc(sat, band);
+                let half_cycle = arc.age_s < self.carrier.half_cycle_s;
+                let ambiguity_cycles = arc.ambiguity_cycles + if half_cycle { 0.5 } else { 0.0 };
                 let mp = cfg.multipath_sigma_m * arc.multipath_unit / sin_el;
                 let clock_m = c * (self.bias_s - st.clock_s);
                 let rng = &mut self.noise_rng;
@@ -458,7 +578,7 @@ impl<'a> RawGnssSimulator<'a> {
                     + cfg.code_sigma_m / sin_el * rng.normal();
                 let carrier_cycles = (rho_b + clock_m - iono
                     + tropo
-                    + arc.ambiguity_cycles * lambda
+                    + ambiguity_cycles * lambda
                     + cfg.phase_multipath_ratio * mp
                     + cfg.phase_sigma_m / sin_el * rng.normal())
                     / lambda;
@@ -475,7 +595,9 @@ impl<'a> RawGnssSimulator<'a> {
                         - (cfg.cn0_zenith_dbhz - cfg.cn0_horizon_dbhz) * (1.0 - sin_el),
                     elevation_rad: el,
                     azimuth_rad: az,
-                    loss_of_lock: new_arc,
+                    loss_of_lock: new_arc || (arc.slipped && self.carrier.cycle_slip_lli),
+                    half_cycle,
+                    truth_cycle_slip: arc.slipped,
                     truth_range_m: rho_b,
                     truth_range_rate_m_s: range_rate,
                     truth_sat_clock_s: st.clock_s,
@@ -484,7 +606,7 @@ impl<'a> RawGnssSimulator<'a> {
                     truth_iono_m: iono,
                     truth_tropo_m: tropo,
                     truth_multipath_m: mp,
-                    truth_ambiguity_cycles: arc.ambiguity_cycles,
+                    truth_ambiguity_cycles: ambiguity_cycles,
                 });
             }
         }
@@ -521,6 +643,44 @@ impl<'a> RawGnssSimulator<'a> {
         })
     }
 
+    /// With probability rate·Δt, a cycle slip of ±1…±5 cycles on one random arc, applied at
+    /// that arc's next measurement.
+    fn draw_slip(&mut self) {
+        let p = self.carrier.cycle_slip_rate_hz * self.dt_s;
+        if p <= 0.0 || self.arcs.is_empty() || self.slip_rng.uniform() >= p {
+            return;
+        }
+        let n = self.arcs.len();
+        let index = ((self.slip_rng.uniform() * n as f64) as usize).min(n - 1);
+        let cycles = 1.0 + floor(self.slip_rng.uniform() * 5.0);
+        let sign = if self.slip_rng.uniform() < 0.5 {
+            -1.0
+        } else {
+            1.0
+        };
+        if let Some(arc) = self.arcs.values_mut().nth(index) {
+            arc.ambiguity_cycles += sign * cycles;
+            arc.slipped = true;
+        }
+    }
+
+    /// The slant L1 delay of the gradient field (module docs) of `sat` at a horizontal
+    /// displacement `d_en_m` from its origin and elevation `el` (rad), m.
+    fn gradient_delay_m(&mut self, sat: SatId, d_en_m: (f64, f64), el: f64) -> f64 {
+        let Some(g) = self.carrier.iono_gradient else {
+            return 0.0;
+        };
+        let seed = self.seed;
+        let (g_e, g_n) = *self.gradients.entry(sat).or_insert_with(|| {
+            let key = (u64::from(u32::from(sat.system.letter())) << 8) | u64::from(sat.prn);
+            let mut rng = SimRng::stream(seed, STREAM_RAW_IONO_GRADIENT ^ (key << 32));
+            let sigma = g.sigma_ppm * 1e-6;
+            (sigma * rng.normal(), sigma * rng.normal())
+        });
+        let x = IONO_EARTH_RADIUS_M * cos(el) / (IONO_EARTH_RADIUS_M + IONO_LAYER_HEIGHT_M);
+        (g_e * d_en_m.0 + g_n * d_en_m.1) / sqrt(1.0 - x * x)
+    }
+
     /// The arc of `sat`/`band` at the current epoch (advancing its multipath), and whether it
     /// starts now.
     fn arc(&mut self, sat: SatId, band: u8) -> (Arc, bool) {
@@ -533,13 +693,18 @@ impl<'a> RawGnssSimulator<'a> {
                 let phi = if tau > 0.0 { exp(-dt / tau) } else { 0.0 };
                 a.multipath_unit = phi * a.multipath_unit + sqrt(1.0 - phi * phi) * rng.normal();
                 a.last_epoch = epoch;
-                (*a, false)
+                a.age_s += dt;
+                let out = *a;
+                a.slipped = false;
+                (out, false)
             }
             _ => {
                 let a = Arc {
                     ambiguity_cycles: floor(rng.uniform() * 2e6) - 1e6,
                     multipath_unit: rng.normal(),
                     last_epoch: epoch,
+                    age_s: 0.0,
+                    slipped: false,
                 };
                 self.arcs.insert((sat, band), a);
                 (a, true)
