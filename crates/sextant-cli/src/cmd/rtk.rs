@@ -11,7 +11,7 @@ use anyhow::bail;
 use sextant_io::export::rtklib_pos::{write_header, write_record};
 use sextant_pipeline::atomic::{self, Outputs};
 use sextant_pipeline::rtk::{
-    rtk_columns, Rtk, RtkConfig, RtkEpoch, RtkMode, RtkSummary, DEFAULT_FREQUENCIES,
+    rtk_columns, Rtk, RtkConfig, HEADING_COLUMNS, RtkEpoch, RtkMode, RtkSummary, DEFAULT_FREQUENCIES,
     DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS,
 };
 use sextant_pipeline::spp::{self, DEFAULT_ELEVATION_MASK_DEG};
@@ -85,6 +85,10 @@ pub struct Args {
     /// Also write the solution as an RTKLIB `.pos` file (ECEF) here.
     #[arg(long, value_name = "FILE.pos")]
     pub pos_out: Option<PathBuf>,
+    /// Also write the baseline's heading and pitch with their σ here (the heading CSV of
+    /// `sextant ins --heading`; for two antennas on one vehicle, with --mode moving-base).
+    #[arg(long, value_name = "FILE.csv")]
+    pub heading_out: Option<PathBuf>,
     /// Print the run's summary as JSON on standard output instead of text on standard error.
     #[arg(long)]
     pub json: bool,
@@ -125,6 +129,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
     let config = config(args)?;
     let mut outputs = vec![args.output.as_path()];
     outputs.extend(args.pos_out.as_deref());
+    outputs.extend(args.heading_out.as_deref());
     atomic::refuse_overwriting(&config.inputs(), &outputs)?;
     let mut run = Rtk::open(&config, &mut note)?;
     let mut files = Outputs::new();
@@ -143,8 +148,15 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
         None => None,
     };
+    let mut heading = match &args.heading_out {
+        Some(path) => Some(files.csv(path, &HEADING_COLUMNS)?),
+        None => None,
+    };
     let mut write = |e: &RtkEpoch| -> anyhow::Result<()> {
         out.write_row(&e.row())?;
+        if let Some(h) = heading.as_mut() {
+            h.write_row(&e.heading_row())?;
+        }
         if let (Some(w), Some(r)) = (pos.as_mut(), e.pos_record()) {
             write_record(w, &r)?;
         }
@@ -160,6 +172,9 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         }
     }
     out.flush()?;
+    if let Some(h) = heading.as_mut() {
+        h.flush()?;
+    }
     if let Some(w) = pos.as_mut() {
         w.flush()?;
     }
@@ -209,6 +224,7 @@ fn summary_json(summary: &RtkSummary, args: &Args) -> serde_json::Value {
             "first": first,
         })).collect::<Vec<_>>(),
         "skipped": summary.skipped,
+        "time_to_first_fix_s": summary.time_to_first_fix_s,
     })
 }
 

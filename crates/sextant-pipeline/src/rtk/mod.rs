@@ -11,6 +11,7 @@
 
 mod combine;
 mod config;
+mod heading;
 mod output;
 
 use std::collections::BTreeMap;
@@ -29,6 +30,7 @@ pub use combine::combine;
 pub use config::{
     RtkConfig, RtkMode, DEFAULT_FREQUENCIES, DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS,
 };
+pub use heading::{baseline_attitude, HEADING_COLUMNS};
 pub use output::{quality, rtk_columns, N_RTK_COLUMNS};
 
 use crate::gnss_input::{navigation, ObsSource};
@@ -78,6 +80,10 @@ pub struct RtkSummary {
     pub failures: Vec<(String, usize, String)>,
     /// The rover file's skipped records.
     pub skipped: Vec<String>,
+    /// Time to first fix: from the first rover epoch to the first fixed one, s.
+    pub time_to_first_fix_s: Option<f64>,
+    /// Time of the first rover epoch.
+    pub first_epoch: Option<GpsTime>,
 }
 
 /// One epoch's inputs, ready for the filter (kept in memory for the combined passes).
@@ -312,6 +318,10 @@ impl Rtk {
     }
 
     fn count(&mut self, e: &RtkEpoch) {
+        let first = *self.summary.first_epoch.get_or_insert(e.time);
+        if matches!(e.solution, Solution::Fixed(_)) && self.summary.time_to_first_fix_s.is_none() {
+            self.summary.time_to_first_fix_s = Some(e.time.diff(&first));
+        }
         match e.solution {
             Solution::Fixed(_) => self.summary.n_fixed += 1,
             Solution::Float(_) => self.summary.n_float += 1,
