@@ -11,8 +11,8 @@ use anyhow::bail;
 use sextant_io::export::rtklib_pos::{write_header, write_record};
 use sextant_pipeline::atomic::{self, Outputs};
 use sextant_pipeline::rtk::{
-    rtk_columns, Rtk, RtkConfig, HEADING_COLUMNS, RtkEpoch, RtkMode, RtkSummary, DEFAULT_FREQUENCIES,
-    DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS,
+    rtk_columns, Rtk, RtkConfig, RtkEpoch, RtkMode, RtkSummary, DEFAULT_FREQUENCIES,
+    DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS, HEADING_COLUMNS,
 };
 use sextant_pipeline::spp::{self, DEFAULT_ELEVATION_MASK_DEG};
 

@@ -25,10 +25,7 @@ pub const HEADING_COLUMNS: [&str; 7] = [
 
 /// Heading, pitch and their 1-σ of a baseline `b_enu_m` with covariance `p_enu_m2`, rad
 /// (`None` for a vertical or zero baseline).
-pub fn baseline_attitude(
-    b_enu_m: &Vector3<f64>,
-    p_enu_m2: &Matrix3<f64>,
-) -> Option<[f64; 4]> {
+pub fn baseline_attitude(b_enu_m: &Vector3<f64>, p_enu_m2: &Matrix3<f64>) -> Option<[f64; 4]> {
     let (e, n, u) = (b_enu_m[0], b_enu_m[1], b_enu_m[2]);
     let h2 = e * e + n * n;
     let l2 = h2 + u * u;

@@ -1,0 +1,150 @@
+//! `sextant simulate` with `[gnss_raw.base]` and `[gnss_raw.second_antenna]` into `sextant rtk`,
+//! a reduced version of bench/rtk/sim.sh (one seed, 120 s, no slips or half cycles; the
+//! bench's 20 seeds and their numbers are in bench/rtk/sim_results.md):
+//!
+//! * the RINEX files are written and `rtk` reads them as they are (base position from the
+//!   base file's header, as the bench takes it);
+//! * a 1 m moving baseline (second antenna 1 m ahead): `rtk --mode moving-base --heading-out`
+//!   writes a heading CSV that `sextant_io::nav_input::HeadingCsvReader` (the reader of
+//!   `sextant ins --heading`) reads; its fixed headings agree with the truth yaw within 1.5°
+//!   RMS, and the reported σ is about carrier-phase σ over the length (eq. 1.5: a few mm over
+//!   1 m, between 0.05° and 1°);
+//! * a half-cycle flag (LLI bit 1) in the files: those phases are skipped, so no epoch is
+//!   fixed before the half cycles resolve.
+
+mod common;
+
+use common::{arg, json_of, scratch, stdout_of};
+use sextant_io::nav_input::{HeadingCsvReader, RecordSource};
+
+const SCENARIO: &str = r#"seed = 2
+[trajectory]
+start_lat_deg = 35.1656
+start_lon_deg = 139.6134
+start_alt_m = 70.0
+start_heading_deg = 60.0
+start_speed_m_s = 0.0
+[imu]
+grade = "industrial"
+rate_hz = 10.0
+[gnss_raw]
+rate_hz = 1.0
+constellations = ["GPS"]
+bands = [1, 2]
+start_gps_week = 1316
+start_gps_sow = 518400.0
+ionosphere = true
+troposphere = true
+multipath_sigma_m = 0.2
+multipath_tau_s = 5.0
+half_cycle_s = 4.0
+[gnss_raw.base]
+offset_ned_m = [300.0, 400.0, 0.0]
+[gnss_raw.second_antenna]
+lever_arm_b_m = [1.0, 0.0, 0.0]
+[[segment]]
+type = "hold"
+duration_s = 20.0
+[[segment]]
+type = "accelerate"
+speed_m_s = 10.0
+[[segment]]
+type = "turn"
+by_deg = 90.0
+radius_m = 60.0
+[[segment]]
+type = "hold"
+duration_s = 60.0
+"#;
+
+/// Column `name` of a CSV header.
+fn col(header: &str, name: &str) -> usize {
+    header
+        .split(',')
+        .position(|c| c == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+}
+
+#[test]
+fn simulated_moving_baseline_heading_reads_into_ins() {
+    let dir = scratch("rtk_sim", "compass");
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, SCENARIO).unwrap();
+    let sim = dir.join("sim");
+    stdout_of(&["simulate", arg(&scenario), "-o", arg(&sim), "--quiet"]);
+    for f in ["rover.obs", "base.obs", "antenna2.obs", "nav.rnx"] {
+        assert!(sim.join(f).exists(), "{f}");
+    }
+    let base_header = std::fs::read_to_string(sim.join("base.obs")).unwrap();
+    let base: Vec<&str> = base_header
+        .lines()
+        .find(|l| l.contains("APPROX POSITION XYZ"))
+        .unwrap()
+        .split_whitespace()
+        .take(3)
+        .collect();
+    let base_pos = format!("--base-pos={}", base.join(","));
+    let nav = sim.join("nav.rnx");
+    let kin = json_of(&[
+        "rtk",
+        "--rover",
+        arg(&sim.join("rover.obs")),
+        "--base",
+        arg(&sim.join("base.obs")),
+        &base_pos,
+        "--nav",
+        arg(&nav),
+        "-o",
+        arg(&dir.join("rtk.csv")),
+        "--json",
+    ]);
+    let ttff = kin["time_to_first_fix_s"].as_f64().expect("a fix");
+    assert!(
+        ttff >= 4.0,
+        "fixed at {ttff} s, before the half cycles resolve"
+    );
+    let heading = dir.join("heading.csv");
+    let mb = json_of(&[
+        "rtk",
+        "--rover",
+        arg(&sim.join("antenna2.obs")),
+        "--base",
+        arg(&sim.join("rover.obs")),
+        "--mode",
+        "moving-base",
+        "--nav",
+        arg(&nav),
+        "-o",
+        arg(&dir.join("mb.csv")),
+        "--heading-out",
+        arg(&heading),
+        "--json",
+    ]);
+    let epochs = mb["epochs"].as_u64().unwrap();
+    let fixed = mb["fixed"].as_u64().unwrap();
+    assert!(fixed * 2 >= epochs, "{fixed} of {epochs} fixed");
+    // Truth yaw at the heading epochs (truth at 10 Hz from scenario time 0 = first epoch).
+    let truth = std::fs::read_to_string(sim.join("truth.csv")).unwrap();
+    let mut lines = truth.lines();
+    let yaw_col = col(lines.next().unwrap(), "yaw_deg");
+    let yaw: Vec<f64> = lines
+        .map(|l| l.split(',').nth(yaw_col).unwrap().parse().unwrap())
+        .collect();
+    let mut reader = HeadingCsvReader::open(&heading).unwrap();
+    let (mut t0, mut n, mut sq, mut sigma_sq) = (None, 0usize, 0.0, 0.0);
+    while let Some(r) = reader.next_record().unwrap() {
+        let t0 = *t0.get_or_insert(r.t_s.floor());
+        let k = ((r.t_s - t0) * 10.0).round() as usize;
+        let e = (r.heading_rad.to_degrees() - yaw[k] + 540.0).rem_euclid(360.0) - 180.0;
+        sq += e * e;
+        sigma_sq += r.sigma_heading_rad.to_degrees().powi(2);
+        assert!(r.pitch_rad.is_some());
+        n += 1;
+    }
+    assert_eq!(n as u64, fixed, "one valid heading per fixed epoch");
+    let rms = (sq / n as f64).sqrt();
+    let sigma = (sigma_sq / n as f64).sqrt();
+    assert!(rms < 1.5, "heading RMS {rms}°");
+    assert!((0.05..1.0).contains(&sigma), "σ RMS {sigma}°");
+    let _ = std::fs::remove_dir_all(&dir);
+}
