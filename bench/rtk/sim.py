@@ -107,12 +107,13 @@ def one(binary, seed, out):
 def main():
     binary, first, n, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
     results = [one(binary, s, out) for s in range(first, first + n)]
+    ttff = lambda t: "none" if t is None else f"{t:.0f}"
     print("| seed | epochs | fixed | fix rate | wrong fixes | TTFF s | rover slips | "
           "compass fixed | heading RMS ° | max ° | σ RMS ° | pitch RMS ° |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         print(f"| {r['seed']} | {r['epochs']} | {r['fixed']} | {100 * r['fixed'] / r['epochs']:.1f} % "
-              f"| {r['wrong']} | {r['ttff_s']} | {r['rover_slips']} | "
+              f"| {r['wrong']} | {ttff(r['ttff_s'])} | {r['rover_slips']} | "
               f"{100 * r['mb_fixed'] / r['mb_epochs']:.1f} % | {r['heading_rms_deg']:.3f} | "
               f"{r['heading_max_deg']:.2f} | {r['sigma_rms_deg']:.3f} | {r['pitch_rms_deg']:.3f} |")
     epochs = sum(r["epochs"] for r in results)

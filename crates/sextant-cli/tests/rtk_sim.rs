@@ -6,7 +6,7 @@
 //!   base file's header, as the bench takes it);
 //! * a 1 m moving baseline (second antenna 1 m ahead): `rtk --mode moving-base --heading-out`
 //!   writes a heading CSV that `sextant_io::nav_input::HeadingCsvReader` (the reader of
-//!   `sextant ins --heading`) reads; its fixed headings agree with the truth yaw within 1.5°
+//!   `sextant ins --heading`) reads; its fixed headings agree with the truth yaw within 0.5°
 //!   RMS, and the reported σ is about carrier-phase σ over the length (eq. 1.5: a few mm over
 //!   1 m, between 0.05° and 1°);
 //! * a half-cycle flag (LLI bit 1) in the files: those phases are skipped, so no epoch is
@@ -130,10 +130,13 @@ fn simulated_moving_baseline_heading_reads_into_ins() {
     let yaw: Vec<f64> = lines
         .map(|l| l.split(',').nth(yaw_col).unwrap().parse().unwrap())
         .collect();
+    // Scenario time 0 is the first row's epoch (valid or not; the reader skips invalid ones).
+    let text = std::fs::read_to_string(&heading).unwrap();
+    let first = text.lines().nth(1).unwrap().split(',').next().unwrap();
+    let t0 = first.parse::<f64>().unwrap().floor();
     let mut reader = HeadingCsvReader::open(&heading).unwrap();
-    let (mut t0, mut n, mut sq, mut sigma_sq) = (None, 0usize, 0.0, 0.0);
+    let (mut n, mut sq, mut sigma_sq) = (0usize, 0.0, 0.0);
     while let Some(r) = reader.next_record().unwrap() {
-        let t0 = *t0.get_or_insert(r.t_s.floor());
         let k = ((r.t_s - t0) * 10.0).round() as usize;
         let e = (r.heading_rad.to_degrees() - yaw[k] + 540.0).rem_euclid(360.0) - 180.0;
         sq += e * e;
@@ -144,7 +147,7 @@ fn simulated_moving_baseline_heading_reads_into_ins() {
     assert_eq!(n as u64, fixed, "one valid heading per fixed epoch");
     let rms = (sq / n as f64).sqrt();
     let sigma = (sigma_sq / n as f64).sqrt();
-    assert!(rms < 1.5, "heading RMS {rms}°");
+    assert!(rms < 0.5, "heading RMS {rms}°");
     assert!((0.05..1.0).contains(&sigma), "σ RMS {sigma}°");
     let _ = std::fs::remove_dir_all(&dir);
 }
