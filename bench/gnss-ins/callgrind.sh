@@ -1,19 +1,49 @@
 #!/usr/bin/env bash
-# Instructions executed (valgrind's callgrind, all threads) by a forward `ins` run on
-# dev_city_outage, for each binary given: a count that does not drift with the machine's load,
-# to compare two builds (say main's and a branch's) side by side. Run from the repository root:
+# Instructions executed (valgrind's callgrind) by a forward `ins` run on dev_city_outage, for
+# each binary given: a count that does not drift with the machine's load, to compare two builds
+# (say main's and a branch's) side by side. Run from the repository root:
 #
-#   bash bench/gnss-ins/callgrind.sh BIN [BIN…]
+#   bash bench/gnss-ins/callgrind.sh [--kf-gins] BIN [BIN…]
 #
-# Prints one line per binary: its path and the total instruction count (Ir).
+# Without --kf-gins the run reads the gnss-ins-sim folder; with it, KF-GINS's own files
+# (imu.txt, gnss.txt, kf-gins.yaml copied to a scratch folder), the command of
+# kf_gins_speed.py: `ins --kf-gins kf-gins.yaml --kf-gins-initial-state -o nav.csv`.
+# Prints one line per binary: its path, the total instruction count (Ir) and the count of each
+# thread (main: setup and the filter; then, by start order, the IMU reader and the CSV writer
+# and any other), since on two cores the wall time follows both the total and the largest.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 data=../shared/data/gnss-ins-sim/dev_city_outage
+kf_gins=false
+if [[ "${1:-}" == --kf-gins ]]; then
+    kf_gins=true
+    shift
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+if $kf_gins; then
+    cp "$data"/kf-gins/{imu.txt,gnss.txt,kf-gins.yaml} "$work/"
+fi
 for bin in "$@"; do
-    valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" \
-        "$bin" ins --gnss-ins-sim "$data" -o "$work/nav.csv" --quiet >/dev/null 2>"$work/log"
-    ir=$(sed -n 's/^summary: *//p' "$work/cg.out")
-    printf '%s\t%s instructions\n' "$bin" "$ir"
+    bin=$(realpath "$bin")
+    rm -f "$work"/cg.out*
+    if $kf_gins; then
+        (cd "$work" && valgrind --tool=callgrind --separate-threads=yes \
+            --callgrind-out-file="$work/cg.out" "$bin" ins --kf-gins kf-gins.yaml \
+            --kf-gins-initial-state -o nav.csv --quiet >/dev/null 2>"$work/log")
+    else
+        valgrind --tool=callgrind --separate-threads=yes --callgrind-out-file="$work/cg.out" \
+            "$bin" ins --gnss-ins-sim "$data" -o "$work/nav.csv" --quiet >/dev/null 2>"$work/log"
+    fi
+    total=0
+    threads=""
+    for f in "$work"/cg.out-*; do
+        ir=$(sed -n 's/^summary: *//p' "$f")
+        total=$((total + ir))
+        # Threads that only wait (signal handling) are left out of the list.
+        if ((ir > 1000000)); then
+            threads="$threads $ir"
+        fi
+    done
+    printf '%s\t%s instructions\tthreads:%s\n' "$bin" "$total" "$threads"
 done

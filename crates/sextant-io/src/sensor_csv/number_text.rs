@@ -125,7 +125,9 @@ impl NumberText {
 #[derive(Debug, Clone, Copy)]
 pub(super) struct ColumnText {
     format: ColumnFormat,
-    bits: Option<u64>,
+    /// The bits of the value whose text is held (a column starts with the text of +0.0, so
+    /// the check of a repeated value is one comparison).
+    bits: u64,
     scaled: Option<(u64, bool)>,
     /// For a fixed-decimal text, its integer part and sign: a value that keeps them only
     /// rewrites the decimals.
@@ -134,15 +136,18 @@ pub(super) struct ColumnText {
 }
 
 impl ColumnText {
-    /// A column written in `format`, nothing written yet.
-    pub(super) const fn new(format: ColumnFormat) -> Self {
-        Self {
+    /// A column written in `format`, holding the text of +0.0.
+    pub(super) fn new(format: ColumnFormat) -> Self {
+        let mut column = Self {
             format,
-            bits: None,
+            bits: 0,
             scaled: None,
             whole: None,
             text: NumberText::EMPTY,
-        }
+        };
+        // +0.0 fits every format's fast path, so this cannot fail.
+        column.update_changed(0.0, &mut ryu::Buffer::new());
+        column
     }
 
     /// The column's format.
@@ -156,7 +161,7 @@ impl ColumnText {
     /// text).
     #[inline(always)]
     pub(super) fn update(&mut self, v: f64, ryu: &mut ryu::Buffer) -> bool {
-        self.bits == Some(v.to_bits()) || self.update_changed(v, ryu)
+        self.bits == v.to_bits() || self.update_changed(v, ryu)
     }
 
     /// [`ColumnText::update`] for a value whose bits differ from the last one.
@@ -203,13 +208,59 @@ impl ColumnText {
                 self.whole = None;
             }
         }
-        self.bits = Some(bits);
+        self.bits = bits;
         true
     }
 
     /// The current text.
     pub(super) fn text(&self) -> &NumberText {
         &self.text
+    }
+}
+
+/// The most flag columns of one [`FlagText`].
+pub(super) const MAX_FLAGS: usize = 64;
+
+/// The text of a row's trailing 0/1 columns (`0,1,0,…,`, each followed by a comma) for one
+/// flag word, rebuilt only when the word changes: flags change a few times a second in a
+/// navigation log, so a row copies them in one constant-size move instead of formatting each.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct FlagText {
+    count: usize,
+    word: u64,
+    bytes: [u8; 2 * MAX_FLAGS],
+}
+
+impl FlagText {
+    /// The text of `count` (at most [`MAX_FLAGS`]) cleared flags.
+    pub(super) fn new(count: usize) -> Self {
+        let mut t = Self {
+            count: count.min(MAX_FLAGS),
+            word: 0,
+            bytes: [b','; 2 * MAX_FLAGS],
+        };
+        t.rebuild();
+        t
+    }
+
+    /// How many flag columns the text holds.
+    pub(super) fn count(&self) -> usize {
+        self.count
+    }
+
+    /// Makes the text that of `word` (bit `i`: column `i`, 1 when set).
+    #[inline(always)]
+    pub(super) fn update(&mut self, word: u64) {
+        if word != self.word {
+            self.word = word;
+            self.rebuild();
+        }
+    }
+
+    fn rebuild(&mut self) {
+        for i in 0..self.count {
+            self.bytes[2 * i] = b'0' + ((self.word >> i) & 1) as u8;
+        }
     }
 }
 
@@ -252,6 +303,14 @@ impl LineBuffer {
         self.bytes[self.len..self.len + STAGE].copy_from_slice(&t.bytes);
         self.bytes[end] = separator;
         self.len = end + 1;
+    }
+
+    /// Appends the flag columns of `f` (each followed by a comma).
+    #[inline(always)]
+    pub(super) fn push_flags(&mut self, f: &FlagText) {
+        self.room(f.bytes.len());
+        self.bytes[self.len..self.len + f.bytes.len()].copy_from_slice(&f.bytes);
+        self.len += 2 * f.count;
     }
 
     /// Ends a line of fields each followed by a separator: the last separator becomes LF

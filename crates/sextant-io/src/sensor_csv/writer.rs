@@ -8,7 +8,7 @@ use std::path::Path;
 use nalgebra::Vector3;
 
 use super::error::{CsvError, CsvErrorKind};
-use super::number_text::{ColumnText, LineBuffer};
+use super::number_text::{ColumnText, FlagText, LineBuffer, MAX_FLAGS};
 use super::schema::{
     triad_names, AccelUnit, GyroUnit, MagUnit, SensorSchema, SensorUnit, TimeUnit,
 };
@@ -27,6 +27,8 @@ pub struct NumericCsvWriter<W: Write> {
     buf: LineBuffer,
     /// Per column, its format, the last value written and its text.
     memos: Vec<ColumnText>,
+    /// The trailing flag columns of [`NumericCsvWriter::write_row_with_flags`].
+    flags: FlagText,
 }
 
 /// How a [`NumericCsvWriter`] column writes its values.
@@ -126,6 +128,61 @@ mod tests {
     }
 
     #[test]
+    fn flag_columns_write_what_fixed_zero_writes_for_zero_and_one() {
+        // Random flag words (mostly repeats) after two numeric columns: each line must equal
+        // the line `write_row` gives for the same values and the flags as 0.0 / 1.0 in
+        // `Fixed(0)`.
+        let names: Vec<String> = (0..40).map(|i| format!("c{i}")).collect();
+        let decimals: Vec<usize> = [3, 4].into_iter().chain([0; 38]).collect();
+        let open = || {
+            NumericCsvWriter::new(Vec::new(), "flags", &names)
+                .unwrap()
+                .with_decimals(&decimals)
+                .unwrap()
+        };
+        let (mut fast, mut plain) = (open(), open());
+        let mut x: u64 = 0x9E37_79B9_7F4A_7C15;
+        let mut word = 0u64;
+        for k in 0..5_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            if x % 7 == 0 {
+                word = x & ((1 << 38) - 1);
+            }
+            let values = [k as f64 * 0.01, -(k as f64) * 1e-3];
+            fast.write_row_with_flags(&values, word).unwrap();
+            let row: Vec<f64> = values
+                .into_iter()
+                .chain((0..38).map(|i| ((word >> i) & 1) as f64))
+                .collect();
+            plain.write_row(&row).unwrap();
+        }
+        assert_eq!(fast.into_inner().unwrap(), plain.into_inner().unwrap());
+    }
+
+    #[test]
+    fn flag_rows_refuse_stray_bits_and_too_many_flags() {
+        let mut w = NumericCsvWriter::new(Vec::new(), "flags", &["a", "f0", "f1"]).unwrap();
+        let e = w.write_row_with_flags(&[1.0], 0b100).unwrap_err();
+        assert!(e.to_string().contains("beyond its 2 flag columns"), "{e}");
+        w.write_row_with_flags(&[1.0], 0b10).unwrap();
+        let e = w.write_row_with_flags(&[1.0; 4], 0).unwrap_err();
+        assert!(
+            e.to_string().contains("row has 4 values for 3 columns"),
+            "{e}"
+        );
+        let names: Vec<String> = (0..66).map(|i| format!("c{i}")).collect();
+        let mut wide = NumericCsvWriter::new(Vec::new(), "wide", &names).unwrap();
+        let e = wide.write_row_with_flags(&[1.0], 0).unwrap_err();
+        assert!(e.to_string().contains("at most 64"), "{e}");
+        assert_eq!(
+            String::from_utf8(w.into_inner().unwrap()).unwrap(),
+            "a,f0,f1\n1.0,0,1\n"
+        );
+    }
+
+    #[test]
     fn repeated_values_write_the_same_text_as_fresh_ones() {
         let mut w = NumericCsvWriter::new(Vec::new(), "memo", &["a", "b", "c"])
             .unwrap()
@@ -221,6 +278,7 @@ impl<W: Write> NumericCsvWriter<W> {
             line_no: 0,
             buf: LineBuffer::new(),
             memos: Vec::new(),
+            flags: FlagText::new(0),
         };
         writer.memos = vec![ColumnText::new(ColumnFormat::Shortest); writer.columns.len()];
         let header = writer.columns.join(",");
@@ -274,6 +332,47 @@ impl<W: Write> NumericCsvWriter<W> {
         if values.len() != self.columns.len() {
             return self.write_row_with_text(values, &[]);
         }
+        self.push_values(values);
+        self.buf.end_fields();
+        self.finish_line()
+    }
+
+    /// Writes one row whose first columns hold `values` and whose remaining columns (at most
+    /// 64) are flags: column `values.len() + i` is `1` when bit `i` of `flags` is set, else
+    /// `0`, whatever its format (the text [`ColumnFormat::Fixed`]`(0)` gives 1.0 and 0.0).
+    /// The flags' text is kept from row to row and rebuilt only when they change.
+    pub fn write_row_with_flags(&mut self, values: &[f64], flags: u64) -> Result<(), CsvError> {
+        let count = self.columns.len().saturating_sub(values.len());
+        if values.len() > self.columns.len() || count > MAX_FLAGS {
+            return Err(self.error(
+                None,
+                format!(
+                    "row has {} values for {} columns; the rest, at most {MAX_FLAGS}, are flags",
+                    values.len(),
+                    self.columns.len()
+                ),
+            ));
+        }
+        if count < MAX_FLAGS && flags >> count != 0 {
+            return Err(self.error(
+                None,
+                format!("flag word {flags:#x} has bits beyond its {count} flag columns"),
+            ));
+        }
+        if self.flags.count() != count {
+            self.flags = FlagText::new(count);
+        }
+        self.flags.update(flags);
+        self.push_values(values);
+        self.buf.push_flags(&self.flags);
+        self.buf.end_fields();
+        self.finish_line()
+    }
+
+    /// Appends `values` to the line, column by column from the first, each followed by a
+    /// comma.
+    #[inline(always)]
+    fn push_values(&mut self, values: &[f64]) {
         let mut ryu = ryu::Buffer::new();
         self.buf.reserve_fields(values.len());
         for (k, (column, &v)) in self.memos.iter_mut().zip(values).enumerate() {
@@ -284,8 +383,6 @@ impl<W: Write> NumericCsvWriter<W> {
                 self.buf.reserve_fields(values.len() - k);
             }
         }
-        self.buf.end_fields();
-        self.finish_line()
     }
 
     /// Writes one row in which the columns listed in `text` (column index, text) hold text

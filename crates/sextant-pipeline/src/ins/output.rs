@@ -193,6 +193,14 @@ impl RowFlags {
             self.gnss_spoofing_suspected,
         ]
     }
+
+    /// The flag columns as one word: bit `i` is column `i` of [`RowFlags::columns`].
+    pub(super) fn bits(self) -> u32 {
+        self.columns()
+            .iter()
+            .enumerate()
+            .fold(0, |acc, (i, &b)| acc | (u32::from(b) << i))
+    }
 }
 
 /// One-σ values of a row, in SI units (m, m/s, rad, rad/s, m/s²).
@@ -308,10 +316,15 @@ struct NavFields {
     accel_bias_m_s2: Vector3<f64>,
 }
 
+/// The numeric columns of a row, before the flags ([`RowFlags::columns`]).
+const VALUE_COLUMNS: usize = 31;
+const _: () = assert!(VALUE_COLUMNS + 26 == COLUMNS.len());
+
 impl NavSample {
-    /// The row in [`COLUMNS`] order and units.
-    fn columns(&self) -> [f64; 57] {
-        let mut r = [f64::NAN; 57];
+    /// The row's numeric columns in [`COLUMNS`] order and units; the flags follow them
+    /// ([`RowFlags::bits`]).
+    fn values(&self) -> [f64; VALUE_COLUMNS] {
+        let mut r = [f64::NAN; VALUE_COLUMNS];
         r[0] = self.t_s;
         if let Some(n) = &self.nav {
             let e = Euler321::from_quat(&n.q_nb);
@@ -339,17 +352,15 @@ impl NavSample {
                 r[28 + i] = sigmas.accel_bias_m_s2[i] * M_S2_TO_MG;
             }
         }
-        for (i, b) in self.flags.columns().into_iter().enumerate() {
-            r[31 + i] = f64::from(u8::from(b));
-        }
         r
     }
 }
 
 /// Writes rows of the navigation CSV. Formatting the numbers costs about as much as the
 /// filter, so a second thread formats and writes while the filter runs: samples go over in
-/// batches of 2048 rows, and the emptied batches come back for reuse (no allocation per
-/// row).
+/// batches of [`BATCH_ROWS`] rows, and the emptied batches come back for reuse (no
+/// allocation per row). The 26 flag columns go as one word, whose text the CSV writer keeps
+/// from row to row.
 pub struct NavWriter {
     point: OutputPoint,
     batch: Vec<NavSample>,
@@ -375,7 +386,7 @@ impl NavWriter {
                 NumericCsvWriter::on_file(file, name, &COLUMNS)?.with_decimals(&DECIMALS)?;
             for mut batch in samples {
                 for s in &batch {
-                    csv.write_row(&s.columns())?;
+                    csv.write_row_with_flags(&s.values(), u64::from(s.flags.bits()))?;
                 }
                 batch.clear();
                 // The receiver is gone only when the writer is being dropped.

@@ -42,14 +42,7 @@ pub(super) enum SampleStore {
     },
 }
 
-fn flag_bits(f: &RowFlags) -> u32 {
-    f.columns()
-        .iter()
-        .enumerate()
-        .fold(0, |acc, (i, &b)| acc | (u32::from(b) << i))
-}
-
-/// The flags of [`flag_bits`] (bit i: column i of [`RowFlags::columns`]).
+/// The flags of [`RowFlags::bits`] (bit i: column i of [`RowFlags::columns`]).
 fn flags_of(bits: u32) -> RowFlags {
     let b = |i: u32| bits & (1 << i) != 0;
     let part = |i: u32| PartFlags {
@@ -110,7 +103,7 @@ fn pack(s: &StoredSample) -> [f64; VALUES] {
         v[12 + 3 * k..15 + 3 * k].copy_from_slice(x.as_slice());
     }
     v[AIDING_AT..AIDING_AT + AIDING_STATES].copy_from_slice(&st.aiding.to_array());
-    v[VALUES - 1] = f64::from(flag_bits(&s.flags));
+    v[VALUES - 1] = f64::from(s.flags.bits());
     v
 }
 
