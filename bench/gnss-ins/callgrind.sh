@@ -3,34 +3,40 @@
 # each binary given: a count that does not drift with the machine's load, to compare two builds
 # (say main's and a branch's) side by side. Run from the repository root:
 #
-#   bash bench/gnss-ins/callgrind.sh [--kf-gins] BIN [BIN…]
+#   bash bench/gnss-ins/callgrind.sh [--kf-gins | --ahrs] BIN [BIN…]
 #
-# Without --kf-gins the run reads the gnss-ins-sim folder; with it, KF-GINS's own files
+# Without an option the run reads the gnss-ins-sim folder; with --kf-gins, KF-GINS's own files
 # (imu.txt, gnss.txt, kf-gins.yaml copied to a scratch folder), the command of
-# kf_gins_speed.py: `ins --kf-gins kf-gins.yaml --kf-gins-initial-state -o nav.csv`.
+# kf_gins_speed.py: `ins --kf-gins kf-gins.yaml --kf-gins-initial-state -o nav.csv`; with
+# --ahrs, `sextant ahrs` on the first BROAD trial (the check that the shared CSV writer does
+# not slow the AHRS output).
 # Prints one line per binary: its path, the total instruction count (Ir) and the count of each
 # thread (main: setup and the filter; then, by start order, the IMU reader and the CSV writer
 # and any other), since on two cores the wall time follows both the total and the largest.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 data=../shared/data/gnss-ins-sim/dev_city_outage
-kf_gins=false
-if [[ "${1:-}" == --kf-gins ]]; then
-    kf_gins=true
-    shift
-fi
+mode=sim
+case "${1:-}" in
+    --kf-gins) mode=kf-gins; shift ;;
+    --ahrs) mode=ahrs; shift ;;
+esac
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-if $kf_gins; then
+if [[ $mode == kf-gins ]]; then
     cp "$data"/kf-gins/{imu.txt,gnss.txt,kf-gins.yaml} "$work/"
 fi
 for bin in "$@"; do
     bin=$(realpath "$bin")
     rm -f "$work"/cg.out*
-    if $kf_gins; then
+    if [[ $mode == kf-gins ]]; then
         (cd "$work" && valgrind --tool=callgrind --separate-threads=yes \
             --callgrind-out-file="$work/cg.out" "$bin" ins --kf-gins kf-gins.yaml \
             --kf-gins-initial-state -o nav.csv --quiet >/dev/null 2>"$work/log")
+    elif [[ $mode == ahrs ]]; then
+        valgrind --tool=callgrind --separate-threads=yes --callgrind-out-file="$work/cg.out" \
+            "$bin" ahrs ../shared/data/broad/01_undisturbed_slow_rotation_A.csv \
+            -o "$work/att.csv" --frame enu >/dev/null 2>"$work/log"
     else
         valgrind --tool=callgrind --separate-threads=yes --callgrind-out-file="$work/cg.out" \
             "$bin" ins --gnss-ins-sim "$data" -o "$work/nav.csv" --quiet >/dev/null 2>"$work/log"

@@ -27,8 +27,9 @@ pub struct NumericCsvWriter<W: Write> {
     buf: LineBuffer,
     /// Per column, its format, the last value written and its text.
     memos: Vec<ColumnText>,
-    /// The trailing flag columns of [`NumericCsvWriter::write_row_with_flags`].
-    flags: FlagText,
+    /// The trailing flag columns of [`NumericCsvWriter::write_row_with_flags`] (boxed, so
+    /// that the enums holding a writer stay small).
+    flags: Box<FlagText>,
 }
 
 /// How a [`NumericCsvWriter`] column writes its values.
@@ -278,7 +279,7 @@ impl<W: Write> NumericCsvWriter<W> {
             line_no: 0,
             buf: LineBuffer::new(),
             memos: Vec::new(),
-            flags: FlagText::new(0),
+            flags: Box::new(FlagText::new(0)),
         };
         writer.memos = vec![ColumnText::new(ColumnFormat::Shortest); writer.columns.len()];
         let header = writer.columns.join(",");
@@ -360,7 +361,7 @@ impl<W: Write> NumericCsvWriter<W> {
             ));
         }
         if self.flags.count() != count {
-            self.flags = FlagText::new(count);
+            *self.flags = FlagText::new(count);
         }
         self.flags.update(flags);
         self.push_values(values);

@@ -358,7 +358,7 @@ impl NavSample {
 
 /// Writes rows of the navigation CSV. Formatting the numbers costs about as much as the
 /// filter, so a second thread formats and writes while the filter runs: samples go over in
-/// batches of [`BATCH_ROWS`] rows, and the emptied batches come back for reuse (no
+/// batches of `BATCH_ROWS` rows, and the emptied batches come back for reuse (no
 /// allocation per row). The 26 flag columns go as one word, whose text the CSV writer keeps
 /// from row to row.
 pub struct NavWriter {
