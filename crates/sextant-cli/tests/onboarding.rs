@@ -239,6 +239,7 @@ fn python_imports_are_in_the_requirements() {
         "io",
         "itertools",
         "json",
+        "calendar",
         "math",
         "os",
         "pathlib",
@@ -261,20 +262,34 @@ fn python_imports_are_in_the_requirements() {
         "__future__",
     ];
     let root = repo();
-    let pinned: Vec<String> = std::fs::read_to_string(root.join("bench/requirements.txt"))
-        .expect("bench/requirements.txt")
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .map(|l| l.split("==").next().unwrap().trim().to_lowercase())
-        .collect();
+    // bench/python/ measures the Python package: its peers are pinned with the package's
+    // test requirements.
+    let pinned_in = |file: &str| -> Vec<String> {
+        std::fs::read_to_string(root.join(file))
+            .expect(file)
+            .lines()
+            .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+            .map(|l| {
+                let name = l.split("==").next().unwrap();
+                name.split('[').next().unwrap().trim().to_lowercase()
+            })
+            .collect()
+    };
+    let pinned = pinned_in("bench/requirements.txt");
+    let pinned_python = pinned_in("python/requirements-test.txt");
     assert!(pinned.iter().all(|p| !p.is_empty()));
     let listing = Command::new("git")
         .args(["ls-files", "bench/*.py", "tools/*.py"])
         .current_dir(&root)
         .output()
         .expect("git runs");
+    let listing = String::from_utf8_lossy(&listing.stdout).into_owned();
+    let script_names: Vec<String> = listing
+        .lines()
+        .filter_map(|l| l.rsplit('/').next().map(str::to_string))
+        .collect();
     let mut missing = Vec::new();
-    for script in String::from_utf8_lossy(&listing.stdout).lines() {
+    for script in listing.lines() {
         let path = root.join(script);
         let text = std::fs::read_to_string(&path).unwrap();
         for line in text.lines() {
@@ -292,7 +307,17 @@ fn python_imports_are_in_the_requirements() {
             if STDLIB.contains(&module) || sibling || own || module.is_empty() {
                 continue;
             }
-            if !pinned.iter().any(|p| p == &module.to_lowercase()) {
+            // A module of another bench folder, put on sys.path by the script.
+            let bench_module = script_names.contains(&format!("{module}.py"));
+            if bench_module {
+                continue;
+            }
+            let pins = if script.starts_with("bench/python/") {
+                &pinned_python
+            } else {
+                &pinned
+            };
+            if !pins.iter().any(|p| p == &module.to_lowercase()) {
                 missing.push(format!("{script}: {module}"));
             }
         }
