@@ -145,7 +145,13 @@ fn ins_and_report_write_self_contained_reports_of_the_walk() {
     );
     let t = titles(&embedded(&std::fs::read_to_string(&from_files).unwrap()));
     assert!(
-        !t.iter().any(|x| x.starts_with("GNSS innovations")),
+        !t.iter().any(|x| x.starts_with("GNSS innovations:")),
+        "{t:?}"
+    );
+    // … and a note says where they are.
+    assert!(
+        t.iter()
+            .any(|x| x == "GNSS innovations and calibration states"),
         "{t:?}"
     );
     assert!(
