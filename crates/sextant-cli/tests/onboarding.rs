@@ -300,16 +300,12 @@ fn python_imports_are_in_the_requirements() {
                 }
                 _ => continue,
             };
-            let sibling = path.with_file_name(format!("{module}.py")).exists();
-            // The repository's own Python package (python/sextant) and example modules.
-            let own = root.join("python").join(module).is_dir()
+            // A bench or tool module (beside the script, or put on sys.path by it), the
+            // repository's own Python package (python/sextant) and example modules.
+            let own = script_names.contains(&format!("{module}.py"))
+                || root.join("python").join(module).is_dir()
                 || root.join(format!("examples/python/{module}.py")).exists();
-            if STDLIB.contains(&module) || sibling || own || module.is_empty() {
-                continue;
-            }
-            // A module of another bench folder, put on sys.path by the script.
-            let bench_module = script_names.contains(&format!("{module}.py"));
-            if bench_module {
+            if STDLIB.contains(&module) || own || module.is_empty() {
                 continue;
             }
             let pins = if script.starts_with("bench/python/") {

@@ -165,6 +165,7 @@ pub fn run_heading(args: &HeadingArgs) -> Result<()> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sextant_pipeline::budget::heading::HeadingReport;
 
     #[test]
     fn heading_outputs() {
@@ -203,11 +204,7 @@ mod tests {
             ..a
         };
         let imu = refused.gyrocompass_imu();
-        let e = heading_json(
-            &sextant_pipeline::budget::heading::HeadingReport::default(),
-            imu.as_ref(),
-        )
-        .unwrap_err();
+        let e = heading_json(&HeadingReport::default(), imu.as_ref()).unwrap_err();
         assert!(format!("{e:#}").contains("gyrocompassing refused"), "{e:#}");
     }
 }
