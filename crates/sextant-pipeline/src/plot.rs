@@ -7,6 +7,8 @@ use std::path::Path;
 
 use anyhow::{bail, Result};
 
+use sextant_io::sensor_csv::BadRowPolicy;
+
 use crate::progress::Silent;
 use crate::series::{read_columns, Column};
 
@@ -149,7 +151,7 @@ pub(crate) struct Table {
 impl Table {
     /// Reads `names` from the CSV at `path` (the sensor CSV rules: header with units, `t_s`).
     pub(crate) fn read(path: &Path, names: &[&str]) -> Result<Self> {
-        let columns = read_columns(path, names, &Silent)?;
+        let columns = read_columns(path, names, BadRowPolicy::Stop, &Silent)?;
         if columns.first().is_none_or(|c| c.values.is_empty()) {
             bail!("{}: no rows to plot", path.display());
         }

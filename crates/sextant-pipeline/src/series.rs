@@ -8,7 +8,7 @@ use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use sextant_io::sensor_csv::{SensorCsvReader, SensorSample, SensorUnit, Triad};
+use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample, SensorUnit, Triad};
 
 use crate::progress::Progress;
 
@@ -127,8 +127,15 @@ const PARALLEL_MIN_BYTES: u64 = 16 << 20;
 /// each parsed by its own [`SensorCsvReader`] behind a copy of the header; any error, or time
 /// going backwards across a cut, makes it re-read the file sequentially, so errors carry the
 /// true file line. Each column's vector has room for one more value, so
-/// `PhaseRecord::from_rate_vec` integrates it without reallocating.
-pub fn read_columns(path: &Path, names: &[&str], progress: &dyn Progress) -> Result<Vec<Column>> {
+/// `PhaseRecord::from_rate_vec` integrates it without reallocating. Bad rows are handled by
+/// `bad_rows`; the parallel read always stops at one, so skipped rows are counted (and their
+/// lines named) by the sequential read.
+pub fn read_columns(
+    path: &Path,
+    names: &[&str],
+    bad_rows: BadRowPolicy,
+    progress: &dyn Progress,
+) -> Result<Vec<Column>> {
     let len = std::fs::metadata(path)
         .with_context(|| format!("opening {}", path.display()))?
         .len();
@@ -152,7 +159,8 @@ pub fn read_columns(path: &Path, names: &[&str], progress: &dyn Progress) -> Res
             // Start the count again for the sequential pass.
             progress.start(&what, len);
             let file = File::open(path).with_context(|| format!("opening {}", path.display()))?;
-            read_range(path, names, Box::new(Counted(file, progress)), true)?.0
+            let input = Box::new(Counted(file, progress));
+            read_range(path, names, input, Some(bad_rows))?.0
         }
     };
     progress.finish();
@@ -219,7 +227,7 @@ fn read_parallel(
                     f.seek(SeekFrom::Start(start))?;
                     let range = Counted(f.take(end - start), progress);
                     let body = std::io::Cursor::new(header.clone()).chain(range);
-                    read_range(path, names, Box::new(body), false)
+                    read_range(path, names, Box::new(body), None)
                 })
             })
             .collect();
@@ -276,18 +284,20 @@ impl<R: Read> Read for Counted<'_, R> {
 }
 
 /// Parses one input (a whole file, or a copy of the header followed by a byte range) into the
-/// named columns; `whole` (the whole file) leaves room for the integral's extra value.
-/// Returns the columns and the first and last time read.
+/// named columns. `whole` is the bad-row policy of a whole file, which also leaves room for
+/// the integral's extra value; a byte range (`None`) stops at a bad row. Returns the columns
+/// and the first and last time read.
 fn read_range(
     path: &Path,
     names: &[&str],
     input: Box<dyn Read + Send + '_>,
-    whole: bool,
+    whole: Option<BadRowPolicy>,
 ) -> Result<Chunk> {
     let mut reader = SensorCsvReader::new(
         BufReader::with_capacity(1 << 16, input),
         path.display().to_string(),
     )?;
+    reader.set_bad_row_policy(whole.unwrap_or_default());
     let schema = reader.schema().clone();
     let sources: Vec<Source> = names
         .iter()
@@ -308,7 +318,7 @@ fn read_range(
             column.values.push(source.value(&sample));
         }
     }
-    if whole {
+    if whole.is_some() {
         // Room for the integral's extra value (see `read_columns`).
         columns.iter_mut().for_each(|c| c.values.reserve_exact(1));
     }
@@ -355,7 +365,8 @@ mod tests {
                 .unwrap()
                 .unwrap();
             let file = File::open(&path).unwrap();
-            let (seq, _) = read_range(&path, &names, Box::new(file), true).unwrap();
+            let (seq, _) =
+                read_range(&path, &names, Box::new(file), Some(BadRowPolicy::Stop)).unwrap();
             for (p, s) in par.iter().zip(&seq) {
                 assert_eq!(p.kind, s.kind);
                 assert_eq!(p.values, s.values, "{workers} workers");
@@ -381,7 +392,7 @@ mod tests {
             let r = read_parallel(&path, &["t_s"], back.len() as u64, workers, &Silent).unwrap();
             assert!(r.is_none());
         }
-        let err = read_columns(&path, &["t_s"], &Silent)
+        let err = read_columns(&path, &["t_s"], BadRowPolicy::Stop, &Silent)
             .unwrap_err()
             .to_string();
         assert!(
@@ -393,9 +404,33 @@ mod tests {
         assert!(read_parallel(&path, &["t_s"], bad.len() as u64, 3, &Silent)
             .unwrap()
             .is_none());
-        let err = format!("{:#}", read_columns(&path, &["t_s"], &Silent).unwrap_err());
+        let err = format!(
+            "{:#}",
+            read_columns(&path, &["t_s"], BadRowPolicy::Stop, &Silent).unwrap_err()
+        );
         // Sample k is on line 3 + k (blank line 1, header line 2) plus the blank lines after
         // samples 0, 97, …, 2910 (31 of them) for k = 3000.
         assert!(err.contains(":3034:"), "{err}");
+    }
+
+    #[test]
+    fn skipped_rows_are_left_out_of_the_columns() {
+        // The bad row of the test above, skipped: every other sample, in order.
+        let bad = rows(4000, |k| k as f64).replacen("3000,6000", "3000,x", 1);
+        let path = write("skipped", &bad);
+        let t = read_columns(&path, &["t_s"], BadRowPolicy::Skip, &Silent).unwrap();
+        let expected: Vec<f64> = (0..4000).filter(|&k| k != 3000).map(f64::from).collect();
+        assert_eq!(t[0].values, expected);
+        // The parallel read of a file over its threshold stops at the row and leaves the
+        // count to the sequential one.
+        assert!(read_parallel(&path, &["t_s"], bad.len() as u64, 2, &Silent)
+            .unwrap()
+            .is_none());
+        let warnings = sextant_io::warnings::take_matching("sextant-columns-skipped");
+        assert_eq!(warnings.len(), 1, "{warnings:?}");
+        assert!(
+            warnings[0].contains("1 bad row skipped, at line 3034;"),
+            "{warnings:?}"
+        );
     }
 }

@@ -35,7 +35,7 @@ fn calibrate_mag<'py>(
     field_norm: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let record = if let Ok(path) = mag.extract::<PathBuf>() {
-        py.detach(|| calibrate::read_mag(&path, &[], &Silent))
+        py.detach(|| calibrate::read_mag(&path, &[], Default::default(), &Silent))
             .map_err(to_py)?
     } else {
         let a = array2(mag, "mag", 3)?;

@@ -58,6 +58,8 @@ pub struct Args {
     /// reports it, and wall-clock time) to stderr; the filter is run repeatedly for it.
     #[arg(long)]
     pub timing: bool,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
     /// Also write the run's self-contained HTML report (Euler angles, heading σ,
     /// magnetometer flags, gyro bias) here.
     #[arg(long, value_name = "REPORT.html")]
@@ -105,6 +107,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             Mode::RealTime
         },
         timing: args.timing,
+        bad_rows: args.bad_rows.policy(),
     };
     let mut html = args.html.as_ref().map(|_| AhrsCollector::default());
     let report = pipeline::run_observed(&run, |t_s, e| {

@@ -57,6 +57,8 @@ pub struct Args {
     /// Sample rate in Hz (default: from the median step of the `t_s` column).
     #[arg(long)]
     pub rate_hz: Option<f64>,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
 }
 
 /// The deviation to compute.
@@ -112,6 +114,7 @@ pub fn run(args: &Args) -> Result<()> {
         per_decade: args.per_decade,
         confidence: args.confidence,
         rate_hz: args.rate_hz,
+        bad_rows: args.bad_rows.policy(),
     };
     let selection = allan::select(&config)?;
     if args.kind != Kind::Adev && (args.report || args.json || args.noise_toml.is_some()) {

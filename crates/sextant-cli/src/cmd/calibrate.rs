@@ -38,6 +38,8 @@ pub enum What {
 pub struct MagArgs {
     /// Input CSV with magnetometer columns (`mag_x_uT, mag_y_uT, mag_z_uT` or `mag_*_gauss`).
     pub input: PathBuf,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
     /// 2D calibration (rotations about gravity with the sensor level; z left as is).
     #[arg(long = "2d")]
     pub two_d: bool,
@@ -74,6 +76,8 @@ pub struct MagArgs {
 pub struct ImuArgs {
     /// Input CSV with `t_s`, `gyr_{x,y,z}_rad_s`, `acc_{x,y,z}_m_s2` of a multi-position tumble.
     pub input: PathBuf,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
     /// Output TOML.
     #[arg(short, long)]
     pub output: PathBuf,
@@ -135,7 +139,12 @@ pub fn run(args: &Args) -> Result<()> {
 
 fn run_mag(a: &MagArgs) -> Result<()> {
     refuse_overwriting(&a.input, &a.output, a.plot.as_deref())?;
-    let record = calibrate::read_mag(&a.input, &a.columns, &Bar::new(Unit::Bytes))?;
+    let record = calibrate::read_mag(
+        &a.input,
+        &a.columns,
+        a.bad_rows.policy(),
+        &Bar::new(Unit::Bytes),
+    )?;
     let t_range_s = match a.t_range_s[..] {
         [] => None,
         [start, end] if start < end => Some((start, end)),
@@ -321,6 +330,7 @@ fn run_imu(a: &ImuArgs) -> Result<()> {
         min_duration_s: a.min_duration_s,
         g_sensitivity: a.g_sensitivity,
         temp_order: a.temp_order,
+        bad_rows: a.bad_rows.policy(),
     };
     let run = calibrate::calibrate_imu(&config, &Bar::new(Unit::Bytes), &mut |note| {
         eprintln!("note: {note}");

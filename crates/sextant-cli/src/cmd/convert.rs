@@ -119,6 +119,8 @@ pub struct Args {
     /// Print no summary on standard error (warnings still are).
     #[arg(long)]
     pub quiet: bool,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
 }
 
 impl std::convert::From<From> for InputFormat {
@@ -197,6 +199,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                     .map_or(GeoidSeparation::Egm96, GeoidSeparation::ConstantM),
             ),
         },
+        bad_rows: args.bad_rows.policy(),
     };
     let input = pipeline::read_input(&args.input, from, &opts)?;
     let summary = !(args.quiet || args.json);

@@ -3,6 +3,7 @@
 pub mod ahrs;
 pub mod allan;
 pub mod attitude;
+pub mod bad_rows;
 pub mod bar;
 pub mod budget;
 pub mod calibrate;

@@ -29,6 +29,8 @@ pub struct Args {
     /// Output HTML file (one file; scripts and styles inline).
     #[arg(short, long)]
     pub output: PathBuf,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
 }
 
 /// Runs `sextant report`.
@@ -39,6 +41,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         truth: args.truth.clone(),
         imu: args.imu.clone(),
         summary: args.summary.clone(),
+        bad_rows: args.bad_rows.policy(),
     };
     document(&files, None)?.write(&args.output)
 }

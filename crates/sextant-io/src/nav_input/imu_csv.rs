@@ -14,7 +14,7 @@ use nalgebra::Vector3;
 use super::error::{NavInputError, NavInputErrorKind};
 use super::records::{ImuData, ImuRecord, RecordSource};
 use super::text::check_time;
-use crate::sensor_csv::{SensorCsvReader, SensorSample};
+use crate::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample};
 
 /// The increment columns of an IMU CSV, in the order Δθ x y z, Δv x y z (after `t_s`).
 pub const INCREMENTS: [&str; 6] = [
@@ -39,7 +39,15 @@ pub struct ImuCsvReader {
 impl ImuCsvReader {
     /// Opens `path` and checks that it has either rates or increments.
     pub fn open(path: impl AsRef<Path>) -> Result<Self, NavInputError> {
-        let reader = SensorCsvReader::open(path)?;
+        Self::open_with(path, BadRowPolicy::Stop)
+    }
+
+    /// Like [`open`](Self::open), with `policy` for bad rows: under [`BadRowPolicy::Skip`]
+    /// the rows the sensor CSV reader skips, and rows with a non-finite increment or a time
+    /// that does not increase, are skipped and counted in one summary.
+    pub fn open_with(path: impl AsRef<Path>, policy: BadRowPolicy) -> Result<Self, NavInputError> {
+        let mut reader = SensorCsvReader::open(path)?;
+        reader.set_bad_row_policy(policy);
         let schema = reader.schema();
         let header_error =
             |field: &str, kind| NavInputError::new(reader.source_name(), 1, Some(field), kind);
@@ -119,12 +127,23 @@ impl RecordSource for ImuCsvReader {
     type Item = ImuRecord;
 
     fn next_record(&mut self) -> Result<Option<ImuRecord>, NavInputError> {
-        if !self.reader.read_sample(&mut self.sample)? {
-            return Ok(None);
+        loop {
+            if !self.reader.read_sample(&mut self.sample)? {
+                return Ok(None);
+            }
+            match self.check_row() {
+                Ok(data) => return Ok(Some(self.record(data))),
+                Err(err) if self.reader.skip_row(&err) => continue,
+                Err(err) => return Err(err),
+            }
         }
+    }
+}
+
+impl ImuCsvReader {
+    /// The current sample's IMU data, once its increments are finite and its time increases.
+    fn check_row(&mut self) -> Result<ImuData, NavInputError> {
         let s = &self.sample;
-        check_time(&mut self.previous_t, s.t_s, true)
-            .map_err(|k| self.error(&self.time_column, k))?;
         let data = match self.increments {
             Some(idx) => {
                 let mut v = [0.0; 6];
@@ -149,11 +168,18 @@ impl RecordSource for ImuCsvReader {
                 acc_m_s2: s.acc_m_s2.unwrap_or_default(),
             },
         };
-        Ok(Some(ImuRecord {
+        check_time(&mut self.previous_t, s.t_s, true)
+            .map_err(|k| self.error(&self.time_column, k))?;
+        Ok(data)
+    }
+
+    fn record(&self, data: ImuData) -> ImuRecord {
+        let s = &self.sample;
+        ImuRecord {
             t_s: s.t_s,
             data,
             mag_ut: s.mag_ut,
             line: self.reader.line_number(),
-        }))
+        }
     }
 }

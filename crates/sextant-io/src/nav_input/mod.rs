@@ -51,7 +51,9 @@ pub use kf_gins::{
 };
 pub use mcap::{is_ros2_bag, mcap_files, nav_sat_fix_sigma_ned_m, McapGnssReader, McapImuReader};
 pub use observations::{GnssRawCsvReader, ObservationEpoch};
-pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
+pub use open::{
+    open_gnss, open_imu, open_imu_with, open_truth, GnssSource, ImuSource, TruthSource,
+};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{GeoidSeparation, PosFormat, PosHeight, PosTimeScale, RtklibPosReader};
 pub use truth::TruthCsvReader;

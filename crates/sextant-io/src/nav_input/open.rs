@@ -10,6 +10,7 @@ use super::{
     is_ros2_bag, GnssCsvReader, GnssInsSim, ImuCsvReader, KfGinsGnssReader, KfGinsImuReader,
     KfGinsNavReader, McapGnssReader, McapImuReader, RtklibPosReader, TruthCsvReader,
 };
+use crate::sensor_csv::BadRowPolicy;
 
 /// A boxed IMU source.
 pub type ImuSource = Box<dyn RecordSource<Item = ImuRecord>>;
@@ -41,7 +42,29 @@ fn unknown(path: &Path, expected: &str) -> NavInputError {
 /// folder → gnss-ins-sim (`time.csv`, `gyro-0.csv`, …); `.csv` → the sensor CSV schema
 /// ([`ImuCsvReader`]); `.txt`/`.imu` → KF-GINS `imu.txt`.
 pub fn open_imu(path: impl AsRef<Path>) -> Result<ImuSource, NavInputError> {
+    open_imu_with(path, BadRowPolicy::Stop)
+}
+
+/// Like [`open_imu`], with `policy` for bad rows of a sensor CSV
+/// ([`ImuCsvReader::open_with`]). Skipping is for sensor CSVs only: with
+/// [`BadRowPolicy::Skip`] any other format is an error rather than a flag without effect.
+pub fn open_imu_with(
+    path: impl AsRef<Path>,
+    policy: BadRowPolicy,
+) -> Result<ImuSource, NavInputError> {
     let path = path.as_ref();
+    let csv = !path.is_dir() && extension(path) == "csv";
+    if policy == BadRowPolicy::Skip && !csv {
+        return Err(NavInputError::new(
+            &path.display().to_string(),
+            0,
+            None,
+            NavInputErrorKind::Syntax {
+                problem: "skipping bad rows applies to a sensor CSV (.csv) IMU input only"
+                    .to_string(),
+            },
+        ));
+    }
     if is_ros2_bag(path) || extension(path) == "mcap" {
         return Ok(Box::new(McapImuReader::open(path)?));
     }
@@ -49,7 +72,7 @@ pub fn open_imu(path: impl AsRef<Path>) -> Result<ImuSource, NavInputError> {
         return Ok(Box::new(GnssInsSim::new(path).imu()?));
     }
     match extension(path).as_str() {
-        "csv" => Ok(Box::new(ImuCsvReader::open(path)?)),
+        "csv" => Ok(Box::new(ImuCsvReader::open_with(path, policy)?)),
         "txt" | "imu" => Ok(Box::new(KfGinsImuReader::open(path)?)),
         _ => Err(unknown(
             path,

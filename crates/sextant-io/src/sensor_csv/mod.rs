@@ -28,6 +28,8 @@
 //! - Numbers use Rust float syntax (`1.5`, `-2e-3`, `.5`). Writers use the shortest text that
 //!   reads back to the same f64 (`ryu`), so writing and reading in library units is bit-exact.
 //! - Every error names the source, the 1-based line (header = 1), the column and the problem.
+//!   A reader stops at the first bad data row, or, under [`BadRowPolicy::Skip`], skips and
+//!   counts bad rows and reports the count and their first lines ([`SkippedRows`]).
 //!
 //! # Reading and writing
 //!
@@ -36,6 +38,7 @@
 //! sensors, units and extras) on top of [`NumericCsvWriter`], which writes any named f64
 //! columns (e.g. navigation results).
 
+mod bad_rows;
 mod error;
 mod number_text;
 mod reader;
@@ -44,6 +47,7 @@ mod writer;
 
 use nalgebra::Vector3;
 
+pub use bad_rows::{BadRowPolicy, SkippedRows, SKIPPED_LINES_KEPT};
 pub use error::{CsvError, CsvErrorKind};
 pub use reader::SensorCsvReader;
 pub use schema::{

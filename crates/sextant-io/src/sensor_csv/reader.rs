@@ -6,6 +6,7 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
+use super::bad_rows::{BadRowPolicy, SkippedRows};
 use super::error::{quote, CsvError, CsvErrorKind};
 use super::schema::{SensorSchema, SensorUnit, Target, TimeUnit};
 use super::SensorSample;
@@ -34,6 +35,10 @@ pub struct SensorCsvReader<R> {
     line: Vec<u8>,
     line_no: u64,
     previous_t: Option<f64>,
+    /// The rows skipped so far, when bad rows are skipped ([`BadRowPolicy::Skip`]).
+    skipped: Option<SkippedRows>,
+    /// Whether the summary of skipped rows went to the warning channel (once, at the end).
+    skipped_reported: bool,
 }
 
 impl SensorCsvReader<BufReader<File>> {
@@ -102,12 +107,55 @@ impl<R: BufRead> SensorCsvReader<R> {
             line,
             line_no,
             previous_t: None,
+            skipped: None,
+            skipped_reported: false,
         })
     }
 
     /// The schema read from the header.
     pub fn schema(&self) -> &SensorSchema {
         &self.schema
+    }
+
+    /// Sets what [`read_sample`](Self::read_sample) does with a bad data row (see
+    /// [`BadRowPolicy`]); the default stops with the row's error. With
+    /// [`BadRowPolicy::Skip`] the summary ([`skipped_rows`](Self::skipped_rows)) is also
+    /// sent to the warning channel when the end of the input is reached, if any row was
+    /// skipped.
+    pub fn set_bad_row_policy(&mut self, policy: BadRowPolicy) {
+        self.skipped = match policy {
+            BadRowPolicy::Stop => None,
+            BadRowPolicy::Skip => Some(SkippedRows::new(self.file.clone())),
+        };
+    }
+
+    /// The rows skipped so far (`None` unless bad rows are skipped).
+    pub fn skipped_rows(&self) -> Option<&SkippedRows> {
+        self.skipped.as_ref()
+    }
+
+    /// Counts the current line as skipped when bad rows are skipped; returns whether it was
+    /// (otherwise the caller stops with `problem`). For readers built on this one that check
+    /// more of a row (the IMU reader's increments).
+    pub(crate) fn skip_row(&mut self, problem: &dyn std::fmt::Display) -> bool {
+        match &mut self.skipped {
+            Some(skipped) => {
+                skipped.skip(self.line_no, problem);
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// At the end of the input: the summary of skipped rows goes to the warning channel, once.
+    fn end_of_input(&mut self) -> Result<bool, CsvError> {
+        if let Some(skipped) = &self.skipped {
+            if skipped.count > 0 && !self.skipped_reported {
+                crate::warnings::warn(skipped.to_string());
+                self.skipped_reported = true;
+            }
+        }
+        Ok(false)
     }
 
     /// The source name used in errors.
@@ -121,7 +169,8 @@ impl<R: BufRead> SensorCsvReader<R> {
     }
 
     /// Reads the next sample into `sample` (reusing its `extras` buffer). Returns `Ok(false)` at
-    /// the end of the input. Blank lines are skipped. A line that lies whole in the reader's
+    /// the end of the input. Blank lines are skipped, and so are bad data rows under
+    /// [`BadRowPolicy::Skip`]. A line that lies whole in the reader's
     /// buffer is parsed where it is; one that crosses the buffer's end is copied first, under
     /// [`crate::line`]'s policy (a length limit, a last line without a line end dropped with
     /// a warning).
@@ -139,7 +188,7 @@ impl<R: BufRead> SensorCsvReader<R> {
                     .fill_buf()
                     .map_err(|e| io_error(e, self.line_no))?;
                 if buffered.is_empty() {
-                    return Ok(false);
+                    return self.end_of_input();
                 }
                 memchr::memchr(b'\n', buffered)
             };
@@ -168,7 +217,7 @@ impl<R: BufRead> SensorCsvReader<R> {
                         kind: e.into(),
                     })?;
                     if !more {
-                        return Ok(false);
+                        return self.end_of_input();
                     }
                     (&self.line[..], 0)
                 }
@@ -183,16 +232,29 @@ impl<R: BufRead> SensorCsvReader<R> {
             let mut values = [0.0; 9];
             let parsed = parse_line(&line[..len], &self.targets, &mut values, &mut sample.extras);
             self.reader.consume(consumed);
-            let t = parsed.map_err(|(column, kind)| self.error(column, kind))?;
+            let t = match parsed {
+                Ok(t) => t,
+                Err((column, kind)) => {
+                    let err = self.error(column, kind);
+                    if self.skip_row(&err) {
+                        continue;
+                    }
+                    return Err(err);
+                }
+            };
             if let Some(previous) = self.previous_t {
                 if t < previous {
-                    return Err(self.error(
+                    let err = self.error(
                         Some(self.schema.time.0),
                         CsvErrorKind::TimeBackwards {
                             previous,
                             current: t,
                         },
-                    ));
+                    );
+                    if self.skip_row(&err) {
+                        continue;
+                    }
+                    return Err(err);
                 }
             }
             self.previous_t = Some(t);

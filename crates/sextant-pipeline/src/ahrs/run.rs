@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use sextant::fusion::ahrs::{run_batch, smooth, Ahrs, AhrsEstimate, AhrsSample, Params};
-use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
+use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample};
 
 use super::rows::{estimate_row, to_input, Frame, COLUMNS};
 
@@ -75,6 +75,8 @@ pub struct Run {
     pub mode: Mode,
     /// Measure the filter's compute time (the filter is run repeatedly for it).
     pub timing: bool,
+    /// What to do with a bad row of the input: stop (the default) or skip and count it.
+    pub bad_rows: BadRowPolicy,
 }
 
 impl Run {
@@ -88,6 +90,7 @@ impl Run {
             use_mag: true,
             mode: Mode::default(),
             timing: false,
+            bad_rows: BadRowPolicy::Stop,
         }
     }
 }
@@ -142,6 +145,7 @@ pub fn run_observed(
 ) -> anyhow::Result<RunReport> {
     crate::atomic::refuse_overwriting(&[&run.input], &[&run.output])?;
     let mut reader = SensorCsvReader::open(&run.input)?;
+    reader.set_bad_row_policy(run.bad_rows);
     if reader.schema().gyr.is_none() || reader.schema().acc.is_none() {
         bail!(
             "{}: an AHRS needs gyroscope and accelerometer columns (gyr_x_rad_s…, acc_x_m_s2…)",

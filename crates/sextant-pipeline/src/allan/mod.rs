@@ -18,6 +18,8 @@ use anyhow::{bail, Context, Result};
 use sextant::sensors::allan::{identify_noise, PhaseRecord};
 
 use crate::progress::Progress;
+use sextant_io::sensor_csv::BadRowPolicy;
+
 use crate::series::{read_columns, read_schema, triad_column_names, Column, ColumnKind};
 use sextant_io::sensor_csv::{SensorSchema, SensorUnit, Triad};
 
@@ -51,11 +53,14 @@ pub struct AllanConfig {
     pub confidence: f64,
     /// Sample rate in Hz (`None`: from the median step of the time column).
     pub rate_hz: Option<f64>,
+    /// What to do with a bad row of the input: stop (the default) or skip and count it.
+    pub bad_rows: BadRowPolicy,
 }
 
 impl AllanConfig {
     /// The [`DEFAULT_KIND`] deviation of every gyroscope and accelerometer column of `input`,
-    /// [`DEFAULT_PER_DECADE`] points per decade, [`DEFAULT_CONFIDENCE`] band, rate from `t_s`.
+    /// [`DEFAULT_PER_DECADE`] points per decade, [`DEFAULT_CONFIDENCE`] band, rate from `t_s`,
+    /// stopping at a bad row.
     pub fn new(input: impl Into<PathBuf>) -> Self {
         Self {
             input: input.into(),
@@ -64,6 +69,7 @@ impl AllanConfig {
             per_decade: DEFAULT_PER_DECADE,
             confidence: DEFAULT_CONFIDENCE,
             rate_hz: None,
+            bad_rows: BadRowPolicy::Stop,
         }
     }
 
@@ -246,7 +252,7 @@ pub fn run(
     if rate_given.is_none() {
         names.insert(0, selection.time_column.as_str());
     }
-    let mut data = read_columns(&config.input, &names, read)?;
+    let mut data = read_columns(&config.input, &names, config.bad_rows, read)?;
     let tau0_s = match rate_given {
         Some(tau0_s) => tau0_s,
         None => median_step(&data.remove(0).values).with_context(|| {

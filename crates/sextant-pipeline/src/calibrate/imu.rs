@@ -13,6 +13,8 @@ use sextant::sensors::imu_calibration::{
 
 use super::vectors;
 use crate::progress::Progress;
+use sextant_io::sensor_csv::BadRowPolicy;
+
 use crate::series::{read_columns, read_schema, triad_column_names};
 
 pub use sextant::sensors::imu_calibration::ImuCalibration;
@@ -47,6 +49,8 @@ pub struct ImuCalConfig {
     /// Order of the bias temperature polynomials (`None`: 1 when the file has a `temp_c` or
     /// `temperature_c` column, else 0; 0 turns them off).
     pub temp_order: Option<usize>,
+    /// What to do with a bad row of the input: stop (the default) or skip and count it.
+    pub bad_rows: BadRowPolicy,
 }
 
 impl ImuCalConfig {
@@ -62,6 +66,7 @@ impl ImuCalConfig {
             min_duration_s: DEFAULT_MIN_DURATION_S,
             g_sensitivity: false,
             temp_order: None,
+            bad_rows: BadRowPolicy::Stop,
         }
     }
 }
@@ -130,7 +135,7 @@ pub fn calibrate_imu(
     let mut names: Vec<&str> = vec![schema.columns[schema.time.0].as_str()];
     names.extend(gyr.iter().chain(&acc).map(String::as_str));
     names.extend(temp_name);
-    let mut cols = read_columns(input, &names, progress)?;
+    let mut cols = read_columns(input, &names, config.bad_rows, progress)?;
     if cols[0].values.len() < 2 {
         bail!("{}: fewer than two samples", input.display());
     }

@@ -12,6 +12,8 @@ use sextant_io::sensor_csv::SensorUnit;
 
 use super::vectors;
 use crate::progress::Progress;
+use sextant_io::sensor_csv::BadRowPolicy;
+
 use crate::series::{read_columns, read_schema, triad_column_names, ColumnKind};
 
 pub use sextant::sensors::mag_calibration::MagFit;
@@ -28,8 +30,13 @@ pub struct MagRecord {
 }
 
 /// Reads the time and the three magnetometer columns of `path` in one pass: `columns` (x, y,
-/// z) when given, else the header's `mag_*` triad.
-pub fn read_mag(path: &Path, columns: &[String], progress: &dyn Progress) -> Result<MagRecord> {
+/// z) when given, else the header's `mag_*` triad; bad rows are handled by `bad_rows`.
+pub fn read_mag(
+    path: &Path,
+    columns: &[String],
+    bad_rows: BadRowPolicy,
+    progress: &dyn Progress,
+) -> Result<MagRecord> {
     let schema = read_schema(path)?;
     let names: Vec<String> = if columns.is_empty() {
         match triad_column_names(&schema, &schema.mag) {
@@ -51,7 +58,7 @@ pub fn read_mag(path: &Path, columns: &[String], progress: &dyn Progress) -> Res
     };
     let mut refs: Vec<&str> = vec![schema.columns[schema.time.0].as_str()];
     refs.extend(names.iter().map(String::as_str));
-    let mut read = read_columns(path, &refs, progress)?;
+    let mut read = read_columns(path, &refs, bad_rows, progress)?;
     let t_s = read.remove(0).values;
     let mut samples = vectors(&read);
     let unit = match (&schema.mag, read[0].kind) {

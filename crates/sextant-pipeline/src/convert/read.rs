@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use sextant_io::nav_input::{is_ros2_bag, PosHeight};
-use sextant_io::sensor_csv::{SensorCsvReader, SensorSample};
+use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample};
 
 use super::read_mcap::read_mcap;
 use super::read_nav::{read_nav_csv, read_pos, read_track, NavRead, Track};
@@ -22,6 +22,9 @@ pub struct ReadOptions {
     pub epoch_utc: Option<f64>,
     /// What the height column of an RTKLIB `.pos` is measured from.
     pub pos_heights: PosHeight,
+    /// What to do with a bad row of a sensor CSV: stop (the default) or skip and count it;
+    /// skipping is refused for the other formats.
+    pub bad_rows: BadRowPolicy,
 }
 
 /// Reads `path` as `format`; see the module documentation of [`super`].
@@ -31,6 +34,12 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
         format: Some(format),
         ..Default::default()
     };
+    if opts.bad_rows == BadRowPolicy::Skip && format != InputFormat::SensorCsv {
+        bail!(
+            "{}: skipping bad rows applies to a sensor CSV input only",
+            path.display()
+        );
+    }
     let nav = match format {
         InputFormat::Raw => {
             let raw = read_raw(path, opts.rate_hz)?;
@@ -46,7 +55,7 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
             }
         }
         InputFormat::SensorCsv => {
-            input.samples = read_sensor_csv(path)?;
+            input.samples = read_sensor_csv(path, opts.bad_rows)?;
             NavRead::default()
         }
         InputFormat::NavCsv => read_nav_csv(path, opts.epoch_utc)?,
@@ -65,8 +74,9 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
     Ok(input)
 }
 
-fn read_sensor_csv(path: &Path) -> anyhow::Result<Vec<SensorSample>> {
+fn read_sensor_csv(path: &Path, bad_rows: BadRowPolicy) -> anyhow::Result<Vec<SensorSample>> {
     let mut r = SensorCsvReader::open(path)?;
+    r.set_bad_row_policy(bad_rows);
     let mut out = vec![];
     let mut s = SensorSample::default();
     while r.read_sample(&mut s)? {

@@ -17,6 +17,7 @@ use sextant::fusion::ins::{
     StateLayout, Verdict,
 };
 use sextant_io::nav_input::{GnssRecord, KfGinsConfig};
+use sextant_io::sensor_csv::BadRowPolicy;
 
 use super::config::{Config, InitialState, Settings};
 use super::errors::ErrorTable;
@@ -96,6 +97,9 @@ pub struct Job {
     /// Raw GNSS observations with their ephemerides (instead of GNSS fixes), loosely or
     /// tightly coupled.
     pub raw: Option<super::raw::RawGnssInput>,
+    /// What to do with a bad row of the IMU CSV: stop (the default) or skip and count it
+    /// (the count and first lines go to the readers' warning channel).
+    pub bad_rows: BadRowPolicy,
 }
 
 impl Job {
@@ -116,6 +120,7 @@ impl Job {
             allow_partial: false,
             events: None,
             raw: None,
+            bad_rows: BadRowPolicy::Stop,
         }
     }
 
@@ -481,7 +486,12 @@ impl Report {
 pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
     let start = Instant::now();
     crate::atomic::refuse_overwriting(&job.inputs(None), &job.outputs())?;
-    let inputs = sources::open(&job.source, job.heading.as_deref(), job.aiding.as_deref())?;
+    let inputs = sources::open(
+        &job.source,
+        job.heading.as_deref(),
+        job.aiding.as_deref(),
+        job.bad_rows,
+    )?;
     crate::atomic::refuse_overwriting(&job.inputs(inputs.kf_gins.as_ref()), &job.outputs())?;
     let mut params = cfg.params;
     if let Some(k) = &inputs.kf_gins {
@@ -508,7 +518,7 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
         }
     }
     let time_offset = if cfg.settings.estimate_time_offset {
-        super::time_offset::estimate(&job.source)?
+        super::time_offset::estimate(&job.source, job.bad_rows)?
     } else {
         None
     };

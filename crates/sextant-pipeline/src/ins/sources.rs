@@ -4,10 +4,11 @@ use std::path::{Path, PathBuf};
 
 use super::batch_pool::BatchPool;
 use sextant_io::nav_input::{
-    self as nav_input, open_gnss, open_imu, AidingCsvReader, AidingRecord, GnssInsSim, GnssRecord,
-    HeadingCsvReader, HeadingRecord, ImuRecord, KfGinsConfig, NavInputError, RecordSource,
-    TruthRecord,
+    self as nav_input, open_gnss, open_imu_with, AidingCsvReader, AidingRecord, GnssInsSim,
+    GnssRecord, HeadingCsvReader, HeadingRecord, ImuRecord, KfGinsConfig, NavInputError,
+    RecordSource, TruthRecord,
 };
+use sextant_io::sensor_csv::BadRowPolicy;
 
 /// Where a run's IMU samples and GNSS fixes come from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -217,12 +218,16 @@ pub fn open_truth(truth: Option<&Truth>) -> anyhow::Result<Option<Stream<TruthRe
 }
 
 /// Opens `source`, the dual-antenna `heading` CSV and the `aiding` CSV; the IMU is read on
-/// its own thread.
+/// its own thread, with `bad_rows` for the bad rows of an IMU CSV.
 pub fn open(
     source: &Source,
     heading: Option<&Path>,
     aiding: Option<&Path>,
+    bad_rows: BadRowPolicy,
 ) -> anyhow::Result<Inputs> {
+    if bad_rows == BadRowPolicy::Skip && !matches!(source, Source::Files { .. }) {
+        anyhow::bail!("skipping bad rows applies to an IMU CSV input only");
+    }
     let heading = match heading {
         Some(p) => Some(boxed(HeadingCsvReader::open(p)?)),
         None => None,
@@ -263,7 +268,7 @@ pub fn open(
         Source::Files { imu, gnss } => Inputs {
             imu: {
                 let path = imu.clone();
-                boxed(ThreadedImu::spawn(move || open_imu(path)))
+                boxed(ThreadedImu::spawn(move || open_imu_with(path, bad_rows)))
             },
             gnss: gnss.as_deref().map(open_gnss).transpose()?,
             heading,

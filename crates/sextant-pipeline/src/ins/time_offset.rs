@@ -37,9 +37,13 @@ pub const POSITION_VELOCITY_HALF_SPAN_S: f64 = 1.0;
 
 /// The offset of `source`'s records (`None` when the record has too few turns at speed).
 /// GNSS velocity comes from the receiver, or, when it has none, from the positions
-/// [`POSITION_VELOCITY_HALF_SPAN_S`] before and after each fix.
-pub fn estimate(source: &Source) -> anyhow::Result<Option<TimeOffset>> {
-    let mut inputs = sources::open(source, None, None)?;
+/// [`POSITION_VELOCITY_HALF_SPAN_S`] before and after each fix. Bad IMU rows are handled by
+/// `bad_rows`, as in the run.
+pub fn estimate(
+    source: &Source,
+    bad_rows: sextant_io::sensor_csv::BadRowPolicy,
+) -> anyhow::Result<Option<TimeOffset>> {
+    let mut inputs = sources::open(source, None, None, bad_rows)?;
     let mut est = TimeOffsetEstimator::new();
     let mut prev_t: Option<f64> = None;
     while let Some(rec) = inputs.imu.next_record()? {

@@ -27,6 +27,8 @@ use crate::ins::output::COLUMNS;
 use crate::ins::truth::TruthCursor;
 use crate::ins::Report;
 use crate::progress::Silent;
+use sextant_io::sensor_csv::BadRowPolicy;
+
 use crate::series::{read_columns, read_schema, triad_column_names};
 
 /// The files a GNSS/INS report is made from.
@@ -42,6 +44,8 @@ pub struct InsFiles {
     pub imu: Option<PathBuf>,
     /// The run's summary as JSON (`sextant ins --json`), shown as a table.
     pub summary: Option<PathBuf>,
+    /// What to do with a bad row of the IMU input: stop (the default) or skip and count it.
+    pub bad_rows: BadRowPolicy,
 }
 
 /// The navigation CSV's columns in memory, by [`COLUMNS`] index.
@@ -51,7 +55,7 @@ struct Nav {
 
 impl Nav {
     fn read(path: &Path) -> Result<Self> {
-        let columns = read_columns(path, &COLUMNS, &Silent)
+        let columns = read_columns(path, &COLUMNS, BadRowPolicy::Stop, &Silent)
             .with_context(|| format!("{}: a navigation CSV of `sextant ins`", path.display()))?
             .into_iter()
             .map(|c| c.values)
@@ -257,7 +261,7 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
     }
     panels.push(events(&nav, &rel_t, &outages, run));
     if let Some(imu) = &files.imu {
-        panels.extend(imu_charts(imu, frame.t0_s)?);
+        panels.extend(imu_charts(imu, files.bad_rows, frame.t0_s)?);
     }
     Ok(Document {
         title: format!("Sextant GNSS/INS report: {}", file_name(&files.nav)),
@@ -863,8 +867,9 @@ fn flatten(prefix: &str, value: &serde_json::Value, rows: &mut Vec<(String, Stri
     }
 }
 
-/// The IMU's angular rates (°/s) and specific forces (m/s²) against time.
-fn imu_charts(path: &Path, t0_s: f64) -> Result<Vec<Panel>> {
+/// The IMU's angular rates (°/s) and specific forces (m/s²) against time (bad rows handled
+/// by `bad_rows`).
+fn imu_charts(path: &Path, bad_rows: BadRowPolicy, t0_s: f64) -> Result<Vec<Panel>> {
     let schema = read_schema(path)?;
     let mut names: Vec<String> = vec![schema.columns[schema.time.0].clone()];
     let gyr = triad_column_names(&schema, &schema.gyr);
@@ -873,7 +878,7 @@ fn imu_charts(path: &Path, t0_s: f64) -> Result<Vec<Panel>> {
         names.extend(t.iter().cloned());
     }
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let cols = read_columns(path, &refs, &Silent)?;
+    let cols = read_columns(path, &refs, bad_rows, &Silent)?;
     let rel_t: Vec<f64> = cols[0].values.iter().map(|t| t - t0_s).collect();
     let ranges = bucket_ranges(rel_t.len(), TIME_BUCKETS);
     let x = reduce_x(&rel_t, &ranges);
@@ -924,6 +929,7 @@ impl InsFiles {
             },
             imu: None,
             summary: None,
+            bad_rows: job.bad_rows,
         }
     }
 }

@@ -91,6 +91,8 @@ pub struct Args {
     /// instead of failing.
     #[arg(long)]
     pub allow_partial: bool,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
     /// Print the run's summary (counts, alignment, mounting with 1-σ, error tables) as JSON
     /// on standard output.
     #[arg(long)]
@@ -255,6 +257,7 @@ impl Args {
             no_mag: self.no_mag,
             allow_partial: self.allow_partial,
             events: self.events.clone(),
+            bad_rows: self.bad_rows.policy(),
         })
     }
 }
