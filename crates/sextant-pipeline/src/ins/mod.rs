@@ -72,6 +72,7 @@ pub mod run;
 mod sample_store;
 mod smoother;
 pub mod sources;
+mod span_store;
 pub mod time_offset;
 pub mod track;
 pub mod truth;

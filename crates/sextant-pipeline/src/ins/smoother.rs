@@ -2,12 +2,14 @@
 //!
 //! The forward pass stores every sample's nominal state and the filter's smoother nodes: in
 //! memory, or (`smoother_store = "file"`) in files of a private scratch folder
-//! (`crate::atomic::ScratchDir`, removed at the end and on SIGINT/SIGTERM). The smoothed spans
-//! stay in memory, 8(2 + 3N) bytes per node. `bench/memory.sh` measures the peak per sample. The backward Rauch–Tung–Striebel pass turns the nodes into
-//! smoothed corrections; a last pass applies them to the stored samples — between two nodes the
-//! correction is blended linearly in time — and writes the output.
+//! (`crate::atomic::ScratchDir`, removed at the end and on SIGINT/SIGTERM). The backward
+//! Rauch–Tung–Striebel pass turns the nodes into smoothed corrections, 8(2 + 3N) bytes per
+//! node, kept in the same store ([`super::span_store`]); a last pass applies them to the
+//! stored samples — between two nodes the correction is blended linearly in time — and writes
+//! the output. With the file store the memory used does not grow with the log
+//! (`crates/sextant-cli/tests/memory_growth.rs` and `bench/memory.sh` measure it).
 
-use nalgebra::{SVector, Vector3};
+use nalgebra::Vector3;
 use sextant::attitude::Euler321;
 use sextant::estimate::rts::{smooth, MemoryStore, RtsStore, SmoothedNode, TempFileStore};
 use sextant::estimate::RtsNode;
@@ -19,18 +21,10 @@ use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
 use super::run::Job;
 use super::sample_store::{SampleStore, StoredSample};
 use super::sources;
+use super::span_store::{SmoothedSpan, SpanStore};
 use super::track::TrackCollector;
 use super::truth::{pose_from, TruthCursor};
 use crate::atomic::{Outputs, ScratchDir};
-
-/// The smoothed correction between two nodes, compact.
-struct SmoothedSpan<const N: usize> {
-    t_s: f64,
-    t_next_s: f64,
-    dx: SVector<f64, N>,
-    e_next: SVector<f64, N>,
-    sigma: SVector<f64, N>,
-}
 
 enum NodeStore<const N: usize> {
     Memory(MemoryStore<N>),
@@ -51,6 +45,7 @@ impl<const N: usize> NodeStore<N> {
 pub(super) struct Recorder<const N: usize> {
     nodes: NodeStore<N>,
     samples: SampleStore,
+    spans: SpanStore<N>,
     /// The private folder of a file store (dropped after it, which removes the folder).
     _scratch: Option<ScratchDir>,
 }
@@ -70,6 +65,10 @@ impl<const N: usize> Recorder<N> {
             samples: match &scratch {
                 None => SampleStore::memory(),
                 Some(dir) => SampleStore::in_dir(dir.path())?,
+            },
+            spans: match &scratch {
+                None => SpanStore::memory(),
+                Some(dir) => SpanStore::in_dir(dir.path())?,
             },
             _scratch: scratch,
         })
@@ -106,9 +105,10 @@ impl<const N: usize> Recorder<N> {
         if let Some((node, _)) = ekf.finish_node() {
             self.nodes.push(&node)?;
         }
-        let spans = backward(&mut self.nodes)?;
+        backward(&mut self.nodes, &mut self.spans)?;
         let truth = sources::open_truth(job.truth.as_ref())?.map(TruthCursor::new);
-        smoothed_output(job, settings, &mut self.samples, &spans, truth, track, outs)
+        let spans = self.spans.reader()?;
+        smoothed_output(job, settings, &mut self.samples, spans, truth, track, outs)
     }
 }
 
@@ -117,7 +117,7 @@ fn smoothed_output<const N: usize>(
     job: &Job,
     settings: &Settings,
     samples: &mut SampleStore,
-    spans: &[SmoothedSpan<N>],
+    mut spans: super::span_store::SpanReader<'_, N>,
     mut truth: Option<TruthCursor>,
     mut track: Option<&mut TrackCollector>,
     outs: &mut Outputs,
@@ -126,14 +126,17 @@ fn smoothed_output<const N: usize>(
     let mut nav = NavWriter::create(&job.output, point)?;
     let mut errors = TrajectoryErrors::new();
     let mut decimate = Decimator::new(job.rate_hz);
-    let mut k = 0usize;
+    // The span at or before the sample (the first one before the first node) and the next.
+    let mut span = spans.next_span()?;
+    let mut next = spans.next_span()?;
     samples.for_each(|s| {
         let t = s.t_s;
         let flags = s.flags;
-        while k + 1 < spans.len() && spans[k + 1].t_s <= t {
-            k += 1;
+        while let Some(n) = next.filter(|n| n.t_s <= t) {
+            span = Some(n);
+            next = spans.next_span()?;
         }
-        let smoothed = match spans.get(k) {
+        let smoothed = match &span {
             Some(sp) if flags.aligned && t >= sp.t_s => {
                 let w = if sp.t_next_s > sp.t_s {
                     ((t - sp.t_s) / (sp.t_next_s - sp.t_s)).min(1.0)
@@ -141,7 +144,7 @@ fn smoothed_output<const N: usize>(
                     0.0
                 };
                 let dx = sp.dx + (sp.e_next - sp.dx) * w;
-                let next_sigma = spans.get(k + 1).map_or(sp.sigma, |n| n.sigma);
+                let next_sigma = next.as_ref().map_or(sp.sigma, |n| n.sigma);
                 let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w)
                     + next_sigma.component_mul(&next_sigma) * w;
                 Some((GnssIns::<N>::inject(&s.state, &dx), var.map(f64::sqrt)))
@@ -182,22 +185,27 @@ fn smoothed_output<const N: usize>(
     Ok(truth.map(|_| errors.table()))
 }
 
-/// The backward RTS pass over the stored nodes, as compact spans in forward order.
-fn backward<const N: usize>(store: &mut NodeStore<N>) -> anyhow::Result<Vec<SmoothedSpan<N>>> {
-    let mut spans = Vec::new();
-    let mut collect = |_: usize, s: &SmoothedNode<N>| {
-        spans.push(SmoothedSpan {
+/// The backward RTS pass over the stored nodes, into `spans` as compact spans (last first).
+fn backward<const N: usize>(
+    store: &mut NodeStore<N>,
+    spans: &mut SpanStore<N>,
+) -> anyhow::Result<()> {
+    let mut stored = Ok(());
+    let mut collect = |k: usize, s: &SmoothedNode<N>| {
+        let span = SmoothedSpan {
             t_s: s.t_s,
             t_next_s: s.t_next_s,
             dx: s.dx_smoothed,
             e_next: s.e_next,
             sigma: s.p_smoothed.diagonal().map(|v| v.max(0.0).sqrt()),
-        })
+        };
+        if stored.is_ok() {
+            stored = spans.push(k, span);
+        }
     };
     match store {
         NodeStore::Memory(s) => smooth(s, &mut collect)?,
         NodeStore::File(s) => smooth(s, &mut collect)?,
     }
-    spans.reverse();
-    Ok(spans)
+    stored
 }
