@@ -1,0 +1,146 @@
+//! Memory that does not grow with the log: the peak resident set (`wait4`'s `ru_maxrss` of the
+//! child process) of the streaming commands on the same drive simulated for two lengths
+//! (2 and 8 minutes at 200 Hz). The growth per IMU sample, (peak_long − peak_short) /
+//! (samples_long − samples_short), must stay below [`MAX_GROWTH_B_PER_SAMPLE`] for the
+//! real-time `ahrs`, the forward `ins` and `ins --smooth` with `smoother_store = "file"`.
+//! Before the smoother kept its smoothed corrections in the file store, the last grew by
+//! 376 B per 0.1 s node (19 B per sample at 200 Hz); the forward `ins` keeps one record per
+//! GNSS fix for its report (about 200 B per fix, 5 B per sample at 5 Hz GNSS). The noise of
+//! the measurement is a few hundred kB, a few B per sample over these lengths.
+#![cfg(target_os = "linux")]
+
+mod common;
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+use common::arg as s;
+
+/// The bound on the growth per IMU sample, bytes.
+const MAX_GROWTH_B_PER_SAMPLE: f64 = 10.0;
+
+/// The drive of `bench/memory.sh` with `cruise_s` of straight driving.
+fn scenario(cruise_s: f64) -> String {
+    format!(
+        "seed = 5\n[trajectory]\nstart_lat_deg = 47.3769\nstart_lon_deg = 8.5417\n\
+         start_alt_m = 410.0\n[imu]\ngrade = \"industrial\"\nrate_hz = 200.0\n[gnss]\n\
+         rate_hz = 5.0\n[[segment]]\ntype = \"hold\"\nduration_s = 3.0\n[[segment]]\n\
+         type = \"accelerate\"\nspeed_m_s = 10.0\n[[segment]]\ntype = \"turn\"\nby_deg = 90.0\n\
+         radius_m = 60.0\n[[segment]]\ntype = \"hold\"\nduration_s = {cruise_s:?}\n"
+    )
+}
+
+/// Peak resident set of `sextant args`, kB, which must succeed.
+fn peak_kb(args: &[&str]) -> i64 {
+    let child = Command::new(env!("CARGO_BIN_EXE_sextant"))
+        .args(args)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .expect("the sextant binary runs");
+    let pid = child.id() as libc::pid_t;
+    let mut status = 0;
+    // SAFETY: `rusage` is plain data, valid when zeroed; `wait4` writes it and the status of
+    // our own child, which nothing else waits for (`child` is dropped without waiting).
+    let mut usage: libc::rusage = unsafe { std::mem::zeroed() };
+    let waited = unsafe { libc::wait4(pid, &mut status, 0, &mut usage) };
+    assert_eq!(waited, pid, "wait4 on sextant {args:?}");
+    assert!(
+        libc::WIFEXITED(status) && libc::WEXITSTATUS(status) == 0,
+        "sextant {args:?} failed (status {status})"
+    );
+    usage.ru_maxrss // kB on Linux
+}
+
+#[test]
+fn streaming_commands_do_not_grow_with_the_log() {
+    let dir = common::scratch("memory", "growth");
+    let file_store = dir.join("file.toml");
+    std::fs::write(&file_store, "smoother_store = \"file\"\n").unwrap();
+    let mut sims = Vec::new();
+    for cruise_s in [120.0, 480.0] {
+        let d = dir.join(format!("d{cruise_s}"));
+        std::fs::create_dir_all(&d).unwrap();
+        let sim = common::simulate_into(&d, &scenario(cruise_s));
+        let rows = std::fs::read_to_string(sim.join("imu.csv"))
+            .unwrap()
+            .lines()
+            .count()
+            - 1;
+        sims.push((sim, rows));
+    }
+    let runs: [(&str, &dyn Fn(&Path) -> Vec<String>); 3] = [
+        ("ahrs (real time)", &|sim| {
+            let imu = sim.join("imu.csv");
+            let out = sim.join("att.csv");
+            ["ahrs", s(&imu), "-o", s(&out), "--no-mag"]
+                .map(String::from)
+                .to_vec()
+        }),
+        ("ins (forward filter)", &|sim| {
+            let (imu, gnss, out) = (
+                sim.join("imu.csv"),
+                sim.join("gnss.csv"),
+                sim.join("nav.csv"),
+            );
+            [
+                "ins",
+                "--imu",
+                s(&imu),
+                "--gnss",
+                s(&gnss),
+                "-o",
+                s(&out),
+                "--quiet",
+            ]
+            .map(String::from)
+            .to_vec()
+        }),
+        ("ins --smooth (file store)", &|sim| {
+            let (imu, gnss, out) = (
+                sim.join("imu.csv"),
+                sim.join("gnss.csv"),
+                sim.join("nav.csv"),
+            );
+            let cfg = file_store.clone();
+            [
+                "ins",
+                "--imu",
+                s(&imu),
+                "--gnss",
+                s(&gnss),
+                "-o",
+                s(&out),
+                "--quiet",
+                "--smooth",
+                "--config",
+                s(&cfg),
+            ]
+            .map(String::from)
+            .to_vec()
+        }),
+    ];
+    let mut failures = Vec::new();
+    for (name, args) in runs {
+        let peaks: Vec<i64> = sims
+            .iter()
+            .map(|(sim, _)| {
+                let a = args(sim);
+                peak_kb(&a.iter().map(String::as_str).collect::<Vec<_>>())
+            })
+            .collect();
+        let samples = (sims[1].1 - sims[0].1) as f64;
+        let per_sample = (peaks[1] - peaks[0]) as f64 * 1024.0 / samples;
+        eprintln!(
+            "{name}: {} kB at {} samples, {} kB at {} samples: {per_sample:.1} B per sample",
+            peaks[0], sims[0].1, peaks[1], sims[1].1
+        );
+        if per_sample >= MAX_GROWTH_B_PER_SAMPLE {
+            failures.push(format!("{name}: {per_sample:.1} B per sample"));
+        }
+    }
+    assert!(
+        failures.is_empty(),
+        "growth at or above {MAX_GROWTH_B_PER_SAMPLE} B per sample: {failures:?}"
+    );
+}
