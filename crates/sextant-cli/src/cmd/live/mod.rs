@@ -17,7 +17,7 @@ mod io;
 mod output;
 mod summary;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -152,6 +152,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         bail!("--json prints on stdout: send the --out stream to a file or socket, not `-`");
     }
     let filter = make_filter(filter_kind(args)?)?;
+    // An output file or recording that is an input file is refused before anything is opened.
+    let files = args.inputs.iter().filter_map(|i| i.strip_prefix("file:"));
+    let replays = args.replay.iter().map(PathBuf::as_path);
+    let inputs: Vec<&Path> = replays.chain(files.map(Path::new)).collect();
+    let outputs = args.outputs.iter().filter_map(|o| output::file_target(o));
+    let outputs: Vec<&Path> = outputs.chain(args.record.as_deref()).collect();
+    sextant_pipeline::atomic::refuse_overwriting(&inputs, &outputs)?;
     let outputs = args
         .outputs
         .iter()

@@ -17,3 +17,13 @@ pub fn parse(spec: &str) -> anyhow::Result<Output> {
     };
     Ok(Output::new(format, Box::new(Sink::parse(target)?)))
 }
+
+/// The file `FORMAT=TARGET` writes, if its target is a file (not `-`, a serial port or a
+/// socket; see [`Sink::parse`]).
+pub fn file_target(spec: &str) -> Option<&std::path::Path> {
+    let (_, target) = spec.split_once('=')?;
+    let device = ["serial:", "tcp-listen:", "udp:"]
+        .iter()
+        .any(|p| target.starts_with(p));
+    (target != "-" && !device).then(|| std::path::Path::new(target))
+}
