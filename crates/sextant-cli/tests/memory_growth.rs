@@ -30,7 +30,34 @@ fn scenario(cruise_s: f64) -> String {
     )
 }
 
+/// The arguments of run `name` on the drive simulated in `sim`.
+fn command(name: &str, sim: &Path, file_store: &Path) -> Vec<String> {
+    let file = |f: &str| sim.join(f).display().to_string();
+    let mut ins = [
+        "ins",
+        "--imu",
+        &file("imu.csv"),
+        "--gnss",
+        &file("gnss.csv"),
+    ]
+    .map(String::from)
+    .to_vec();
+    ins.extend(["-o", &file("nav.csv"), "--quiet"].map(String::from));
+    match name {
+        "ahrs (real time)" => ["ahrs", &file("imu.csv"), "-o", &file("att.csv"), "--no-mag"]
+            .map(String::from)
+            .to_vec(),
+        "ins (forward filter)" => ins,
+        _ => {
+            ins.extend(["--smooth", "--config", s(file_store)].map(String::from));
+            ins
+        }
+    }
+}
+
 /// Peak resident set of `sextant args`, kB, which must succeed.
+// The child is reaped by `wait4` (which gives its rusage), not by `Child::wait`.
+#[allow(clippy::zombie_processes)]
 fn peak_kb(args: &[&str]) -> i64 {
     let child = Command::new(env!("CARGO_BIN_EXE_sextant"))
         .args(args)
@@ -69,63 +96,17 @@ fn streaming_commands_do_not_grow_with_the_log() {
             - 1;
         sims.push((sim, rows));
     }
-    let runs: [(&str, &dyn Fn(&Path) -> Vec<String>); 3] = [
-        ("ahrs (real time)", &|sim| {
-            let imu = sim.join("imu.csv");
-            let out = sim.join("att.csv");
-            ["ahrs", s(&imu), "-o", s(&out), "--no-mag"]
-                .map(String::from)
-                .to_vec()
-        }),
-        ("ins (forward filter)", &|sim| {
-            let (imu, gnss, out) = (
-                sim.join("imu.csv"),
-                sim.join("gnss.csv"),
-                sim.join("nav.csv"),
-            );
-            [
-                "ins",
-                "--imu",
-                s(&imu),
-                "--gnss",
-                s(&gnss),
-                "-o",
-                s(&out),
-                "--quiet",
-            ]
-            .map(String::from)
-            .to_vec()
-        }),
-        ("ins --smooth (file store)", &|sim| {
-            let (imu, gnss, out) = (
-                sim.join("imu.csv"),
-                sim.join("gnss.csv"),
-                sim.join("nav.csv"),
-            );
-            let cfg = file_store.clone();
-            [
-                "ins",
-                "--imu",
-                s(&imu),
-                "--gnss",
-                s(&gnss),
-                "-o",
-                s(&out),
-                "--quiet",
-                "--smooth",
-                "--config",
-                s(&cfg),
-            ]
-            .map(String::from)
-            .to_vec()
-        }),
+    let runs = [
+        "ahrs (real time)",
+        "ins (forward filter)",
+        "ins --smooth (file store)",
     ];
     let mut failures = Vec::new();
-    for (name, args) in runs {
+    for name in runs {
         let peaks: Vec<i64> = sims
             .iter()
             .map(|(sim, _)| {
-                let a = args(sim);
+                let a = command(name, sim, &file_store);
                 peak_kb(&a.iter().map(String::as_str).collect::<Vec<_>>())
             })
             .collect();
