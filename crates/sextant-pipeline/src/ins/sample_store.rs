@@ -42,6 +42,21 @@ pub(super) enum SampleStore {
     },
 }
 
+/// Creates the new file `path`, readable and writable by its owner only (mode 0600), for
+/// reading and writing.
+pub(super) fn create_private(path: &Path) -> anyhow::Result<File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true).write(true).create_new(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.mode(0o600);
+    }
+    options
+        .open(path)
+        .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))
+}
+
 /// The flags of [`RowFlags::bits`] (bit i: column i of [`RowFlags::columns`]).
 fn flags_of(bits: u32) -> RowFlags {
     let b = |i: u32| bits & (1 << i) != 0;
@@ -144,16 +159,7 @@ impl SampleStore {
     /// A store in the file `samples.bin` of the private folder `dir`.
     pub(super) fn in_dir(dir: &Path) -> anyhow::Result<Self> {
         let path = dir.join("samples.bin");
-        let mut options = std::fs::OpenOptions::new();
-        options.write(true).create_new(true);
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::OpenOptionsExt;
-            options.mode(0o600);
-        }
-        let file = options
-            .open(&path)
-            .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?;
+        let file = create_private(&path)?;
         Ok(Self::File {
             writer: BufWriter::with_capacity(BUFFER_BYTES, file),
             path,

@@ -89,16 +89,7 @@ impl<const N: usize> SpanStore<N> {
     /// A store in the file `spans.bin` of the private folder `dir`.
     pub(super) fn in_dir(dir: &Path) -> anyhow::Result<Self> {
         let path = dir.join("spans.bin");
-        let mut options = std::fs::OpenOptions::new();
-        options.read(true).write(true).create_new(true);
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::OpenOptionsExt;
-            options.mode(0o600);
-        }
-        let file = options
-            .open(&path)
-            .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?;
+        let file = super::sample_store::create_private(&path)?;
         Ok(Self::File {
             file,
             path,
