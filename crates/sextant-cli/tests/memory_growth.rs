@@ -1,12 +1,13 @@
 //! Memory that does not grow with the log: the peak resident set (`wait4`'s `ru_maxrss` of the
-//! child process) of the streaming commands on the same drive simulated for two lengths
-//! (2 and 8 minutes at 200 Hz). The growth per IMU sample, (peak_long − peak_short) /
-//! (samples_long − samples_short), must stay below [`MAX_GROWTH_B_PER_SAMPLE`] for the
-//! real-time `ahrs`, the forward `ins` and `ins --smooth` with `smoother_store = "file"`.
-//! Before the smoother kept its smoothed corrections in the file store, the last grew by
-//! 376 B per 0.1 s node (19 B per sample at 200 Hz); the forward `ins` keeps one record per
-//! GNSS fix for its report (about 200 B per fix, 5 B per sample at 5 Hz GNSS). The noise of
-//! the measurement is a few hundred kB, a few B per sample over these lengths.
+//! child process, the smaller of two runs) of the streaming commands on the same drive
+//! simulated for two lengths (2 and 16 minutes at 100 Hz, 1 Hz GNSS). The growth per IMU
+//! sample, (peak_long − peak_short) / (samples_long − samples_short), must stay below
+//! [`MAX_GROWTH_B_PER_SAMPLE`] for the real-time `ahrs`, the forward `ins` and `ins --smooth`
+//! with `smoother_store = "file"`. Before the smoother kept its smoothed corrections in the
+//! file store, the last grew by 376 B per 0.1 s node (38 B per sample at 100 Hz); the forward
+//! `ins` keeps one record per GNSS fix for its report (about 150 B per fix, 1.5 B per sample
+//! here). Two runs of the same command differ by up to about 500 kB, 6 B per sample over
+//! these lengths, hence the smaller of two.
 #![cfg(target_os = "linux")]
 
 mod common;
@@ -17,14 +18,14 @@ use std::process::{Command, Stdio};
 use common::arg as s;
 
 /// The bound on the growth per IMU sample, bytes.
-const MAX_GROWTH_B_PER_SAMPLE: f64 = 10.0;
+const MAX_GROWTH_B_PER_SAMPLE: f64 = 16.0;
 
-/// The drive of `bench/memory.sh` with `cruise_s` of straight driving.
+/// The drive of `bench/memory.sh` at 100 Hz and 1 Hz GNSS, with `cruise_s` of straight driving.
 fn scenario(cruise_s: f64) -> String {
     format!(
         "seed = 5\n[trajectory]\nstart_lat_deg = 47.3769\nstart_lon_deg = 8.5417\n\
-         start_alt_m = 410.0\n[imu]\ngrade = \"industrial\"\nrate_hz = 200.0\n[gnss]\n\
-         rate_hz = 5.0\n[[segment]]\ntype = \"hold\"\nduration_s = 3.0\n[[segment]]\n\
+         start_alt_m = 410.0\n[imu]\ngrade = \"industrial\"\nrate_hz = 100.0\n[gnss]\n\
+         rate_hz = 1.0\n[[segment]]\ntype = \"hold\"\nduration_s = 3.0\n[[segment]]\n\
          type = \"accelerate\"\nspeed_m_s = 10.0\n[[segment]]\ntype = \"turn\"\nby_deg = 90.0\n\
          radius_m = 60.0\n[[segment]]\ntype = \"hold\"\nduration_s = {cruise_s:?}\n"
     )
@@ -85,7 +86,7 @@ fn streaming_commands_do_not_grow_with_the_log() {
     let file_store = dir.join("file.toml");
     std::fs::write(&file_store, "smoother_store = \"file\"\n").unwrap();
     let mut sims = Vec::new();
-    for cruise_s in [120.0, 480.0] {
+    for cruise_s in [120.0, 960.0] {
         let d = dir.join(format!("d{cruise_s}"));
         std::fs::create_dir_all(&d).unwrap();
         let sim = common::simulate_into(&d, &scenario(cruise_s));
@@ -107,7 +108,8 @@ fn streaming_commands_do_not_grow_with_the_log() {
             .iter()
             .map(|(sim, _)| {
                 let a = command(name, sim, &file_store);
-                peak_kb(&a.iter().map(String::as_str).collect::<Vec<_>>())
+                let a: Vec<&str> = a.iter().map(String::as_str).collect();
+                peak_kb(&a).min(peak_kb(&a))
             })
             .collect();
         let samples = (sims[1].1 - sims[0].1) as f64;
