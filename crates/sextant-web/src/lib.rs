@@ -33,9 +33,9 @@ use axum::response::{Html, IntoResponse, Response};
 use axum::routing::get;
 use axum::Router;
 use serde_json::json;
-use sextant_pipeline::live::bind_addr;
 pub use sextant_pipeline::live::View as LiveView;
 use sextant_pipeline::live::View;
+use sextant_pipeline::live::{bind_addr, thread_cpu_s};
 use tokio::sync::{mpsc, oneshot};
 
 /// Highest rate at which views are pushed, Hz.
@@ -106,7 +106,32 @@ struct Shared {
     next_id: Mutex<u64>,
     options: WebOptions,
     dropped: std::sync::atomic::AtomicU64,
+    /// Views fanned out so far.
+    views_sent: std::sync::atomic::AtomicU64,
+    /// CPU time of the server's threads, ns, added by each as it stops.
+    cpu_ns: std::sync::atomic::AtomicU64,
     log: Log,
+}
+
+impl Shared {
+    /// Adds the calling thread's CPU time to [`Shared::cpu_ns`].
+    fn add_thread_cpu(&self) {
+        if let Some(s) = thread_cpu_s() {
+            self.cpu_ns
+                .fetch_add((s * 1e9) as u64, std::sync::atomic::Ordering::Relaxed);
+        }
+    }
+}
+
+/// What the server did, from [`Dashboard::finish`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ServerStats {
+    /// CPU time of the server's threads over its life, s (accepting viewers, their first
+    /// events, serializing and writing every view); `None` where Linux's per-thread
+    /// `schedstat` is missing.
+    pub cpu_s: Option<f64>,
+    /// Views fanned out to the viewers.
+    pub views_sent: u64,
 }
 
 fn lock<T>(m: &Mutex<T>) -> MutexGuard<'_, T> {
@@ -160,6 +185,8 @@ impl Dashboard {
             next_id: Mutex::new(0),
             options,
             dropped: Default::default(),
+            views_sent: Default::default(),
+            cpu_ns: Default::default(),
             log,
         });
         let (views, views_rx) = mpsc::channel(PUBLISH_QUEUE);
@@ -167,13 +194,19 @@ impl Dashboard {
         let runtime = tokio::runtime::Builder::new_multi_thread()
             .worker_threads(1)
             .thread_name("sextant-web")
+            .on_thread_stop({
+                let shared = shared.clone();
+                move || shared.add_thread_cpu()
+            })
             .enable_all()
             .build()?;
         let served = shared.clone();
         let thread = std::thread::Builder::new()
             .name("sextant-web".into())
             .spawn(move || {
-                runtime.block_on(serve(listener, served, views_rx, stop_rx));
+                runtime.block_on(serve(listener, served.clone(), views_rx, stop_rx));
+                drop(runtime);
+                served.add_thread_cpu();
             })?;
         Ok(Dashboard {
             shared,
@@ -237,14 +270,36 @@ impl Dashboard {
     }
 }
 
-impl Drop for Dashboard {
-    fn drop(&mut self) {
+impl Dashboard {
+    /// Stops the server and says what it did.
+    pub fn finish(mut self) -> ServerStats {
+        self.stop_server();
+        let cpu_ns = self
+            .shared
+            .cpu_ns
+            .load(std::sync::atomic::Ordering::Relaxed);
+        ServerStats {
+            cpu_s: thread_cpu_s().map(|_| cpu_ns as f64 * 1e-9),
+            views_sent: self
+                .shared
+                .views_sent
+                .load(std::sync::atomic::Ordering::Relaxed),
+        }
+    }
+
+    fn stop_server(&mut self) {
         if let Some(stop) = self.stop.take() {
             let _ = stop.send(());
         }
         if let Some(t) = self.thread.take() {
             let _ = t.join();
         }
+    }
+}
+
+impl Drop for Dashboard {
+    fn drop(&mut self) {
+        self.stop_server();
     }
 }
 
@@ -311,6 +366,9 @@ async fn fan_out(shared: Arc<Shared>, mut views: mpsc::Receiver<View>) {
             Err(_) => continue,
         };
         remember(&mut lock(&shared.history), view);
+        shared
+            .views_sent
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut viewers = lock(&shared.viewers);
         viewers.retain(|v| match v.tx.try_send(message.clone()) {
             Ok(()) => true,

@@ -234,8 +234,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             serde_json::to_string_pretty(&summary::to_json(&live, warning.as_deref()))?
         );
     }
-    if status.web.is_some() {
+    if let Some(d) = status.web.take() {
         std::thread::sleep(Duration::from_secs_f64(args.web_hold_s.max(0.0)));
+        let s = d.finish();
+        let cpu = s
+            .cpu_s
+            .map_or(String::new(), |c| format!(" server_cpu_s={c:.4}"));
+        eprintln!("sextant live: web: views_sent={}{cpu}", s.views_sent);
     }
     Ok(())
 }
