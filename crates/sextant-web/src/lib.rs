@@ -1,6 +1,6 @@
-//! The live dashboard of `sextant live --web`: an HTTP server (axum on a one-thread tokio
-//! runtime of its own) that serves one page, inlined in the binary, and pushes the pipeline's
-//! [`View`]s to every open page over server-sent events.
+//! The live dashboard of `sextant live --web`: an HTTP server (axum on a current-thread tokio
+//! runtime of its own: one thread, no worker pool) that serves one page, inlined in the
+//! binary, and pushes the pipeline's [`View`]s to every open page over server-sent events.
 //!
 //! - `GET /` is the page (`dashboard.html`: canvas drawing, no outside resources).
 //! - `GET /favicon.ico` is empty (204), so that a browser logs no error for it.
@@ -11,9 +11,13 @@
 //! The run never waits for a viewer, and its thread does no dashboard work beyond building
 //! the view: [`Dashboard::publish`] hands the view to the fan-out task through a bounded queue
 //! (a view that finds it full is skipped and counted) and returns; the task, on the server's
-//! thread, adds it to the history new viewers get, serializes it once and offers it to each
-//! viewer's bounded queue ([`VIEWER_QUEUE`] messages) without waiting. A viewer whose queue is full is dropped (and
-//! logged): its browser reconnects on its own once it can keep up. The number of viewers is
+//! thread, adds it to the history new viewers get and encodes it once into the bytes of a
+//! complete server-sent event. The views that are waiting when the task wakes are encoded into
+//! one frame, and the frame's bytes (reference-counted, never copied per viewer) are offered to
+//! each viewer's bounded queue ([`VIEWER_QUEUE`] frames) without waiting, so that a viewer
+//! costs one queue push and one socket write per wake-up. A viewer whose queue is full is
+//! dropped (and logged): its browser reconnects on its own once it can keep up. After
+//! [`KEEP_ALIVE`] without a view, every viewer gets one shared comment frame. The number of viewers is
 //! bounded ([`WebOptions::max_viewers`]); one more is answered 503.
 //!
 //! The server binds to loopback unless [`WebOptions::any_address`] is set: a dashboard shows
@@ -26,9 +30,9 @@ use std::sync::{Arc, Mutex, MutexGuard};
 use std::time::{Duration, Instant};
 
 use anyhow::Context;
+use axum::body::{Body, Bytes};
 use axum::extract::State;
 use axum::http::{header, StatusCode};
-use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{Html, IntoResponse, Response};
 use axum::routing::get;
 use axum::Router;
@@ -41,8 +45,12 @@ use tokio::sync::{mpsc, oneshot};
 /// Highest rate at which views are pushed, Hz.
 pub const MAX_RATE_HZ: f64 = 20.0;
 
-/// Messages a viewer may have queued before it is dropped as too slow.
+/// Frames a viewer may have queued before it is dropped as too slow.
 pub const VIEWER_QUEUE: usize = 32;
+
+/// Time without a view after which every viewer gets a comment frame, so that an idle stream
+/// is not taken for a dead one.
+pub const KEEP_ALIVE: Duration = Duration::from_secs(5);
 
 /// Views waiting for the fan-out task; past this a view is skipped (counted), never waited
 /// for.
@@ -78,8 +86,9 @@ impl Default for WebOptions {
     }
 }
 
-/// What a viewer's stream gets.
-type Message = Arc<str>;
+/// What a viewer's stream gets: the bytes of one or more complete server-sent events, shared
+/// by every viewer.
+type Message = Bytes;
 
 /// A log line sink (viewers refused or dropped, server errors).
 pub type Log = Arc<dyn Fn(&str) + Send + Sync>;
@@ -108,17 +117,17 @@ struct Shared {
     dropped: std::sync::atomic::AtomicU64,
     /// Views fanned out so far.
     views_sent: std::sync::atomic::AtomicU64,
-    /// CPU time of the server's threads, ns, added by each as it stops.
+    /// CPU time of the server's thread, ns, stored as it stops.
     cpu_ns: std::sync::atomic::AtomicU64,
     log: Log,
 }
 
 impl Shared {
-    /// Adds the calling thread's CPU time to [`Shared::cpu_ns`].
-    fn add_thread_cpu(&self) {
+    /// Stores the calling thread's CPU time in [`Shared::cpu_ns`].
+    fn store_thread_cpu(&self) {
         if let Some(s) = thread_cpu_s() {
             self.cpu_ns
-                .fetch_add((s * 1e9) as u64, std::sync::atomic::Ordering::Relaxed);
+                .store((s * 1e9) as u64, std::sync::atomic::Ordering::Relaxed);
         }
     }
 }
@@ -126,9 +135,9 @@ impl Shared {
 /// What the server did, from [`Dashboard::finish`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ServerStats {
-    /// CPU time of the server's threads over its life, s (accepting viewers, their first
-    /// events, serializing and writing every view); `None` where Linux's per-thread
-    /// `schedstat` is missing.
+    /// CPU time of the server's thread over its life, s (accepting viewers, their first
+    /// events, encoding and writing every view); `None` where Linux's per-thread `schedstat`
+    /// is missing.
     pub cpu_s: Option<f64>,
     /// Views fanned out to the viewers.
     pub views_sent: u64,
@@ -191,13 +200,7 @@ impl Dashboard {
         });
         let (views, views_rx) = mpsc::channel(PUBLISH_QUEUE);
         let (stop, stop_rx) = oneshot::channel();
-        let runtime = tokio::runtime::Builder::new_multi_thread()
-            .worker_threads(1)
-            .thread_name("sextant-web")
-            .on_thread_stop({
-                let shared = shared.clone();
-                move || shared.add_thread_cpu()
-            })
+        let runtime = tokio::runtime::Builder::new_current_thread()
             .enable_all()
             .build()?;
         let served = shared.clone();
@@ -205,8 +208,7 @@ impl Dashboard {
             .name("sextant-web".into())
             .spawn(move || {
                 runtime.block_on(serve(listener, served.clone(), views_rx, stop_rx));
-                drop(runtime);
-                served.add_thread_cpu();
+                served.store_thread_cpu();
             })?;
         Ok(Dashboard {
             shared,
@@ -357,18 +359,44 @@ fn remember(history: &mut History, view: View) {
     h.latest = Some(view);
 }
 
-/// For each new view: remembers it, serializes it once and offers it to every viewer's queue;
-/// drops the viewers whose queue is full.
+/// Appends the server-sent event `name` whose data is `value` as JSON (one line: JSON
+/// without line breaks needs no `data:` continuation) to `frame`; leaves `frame` as it was if
+/// `value` cannot be serialized.
+fn encode_event(frame: &mut Vec<u8>, name: &str, value: &impl serde::Serialize) {
+    let start = frame.len();
+    frame.extend_from_slice(b"event: ");
+    frame.extend_from_slice(name.as_bytes());
+    frame.extend_from_slice(b"\ndata: ");
+    if serde_json::to_writer(&mut *frame, value).is_ok() {
+        frame.extend_from_slice(b"\n\n");
+    } else {
+        frame.truncate(start);
+    }
+}
+
+/// For each wake-up: remembers the views waiting, encodes them once into one frame and offers
+/// it to every viewer's queue; drops the viewers whose queue is full. After [`KEEP_ALIVE`]
+/// without a view, the frame is a comment.
 async fn fan_out(shared: Arc<Shared>, mut views: mpsc::Receiver<View>) {
-    while let Some(view) = views.recv().await {
-        let message: Message = match serde_json::to_string(&view) {
-            Ok(s) => s.into(),
-            Err(_) => continue,
-        };
-        remember(&mut lock(&shared.history), view);
-        shared
-            .views_sent
-            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let mut frame = Vec::with_capacity(4096);
+    loop {
+        frame.clear();
+        match tokio::time::timeout(KEEP_ALIVE, views.recv()).await {
+            Ok(None) => return,
+            Err(_) => frame.extend_from_slice(b":\n\n"),
+            Ok(Some(view)) => {
+                let mut next = Some(view);
+                while let Some(view) = next {
+                    encode_event(&mut frame, "view", &view);
+                    remember(&mut lock(&shared.history), view);
+                    shared
+                        .views_sent
+                        .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                    next = views.try_recv().ok();
+                }
+            }
+        }
+        let message = Bytes::copy_from_slice(&frame);
         let mut viewers = lock(&shared.viewers);
         viewers.retain(|v| match v.tx.try_send(message.clone()) {
             Ok(()) => true,
@@ -377,7 +405,7 @@ async fn fan_out(shared: Arc<Shared>, mut views: mpsc::Receiver<View>) {
                     .dropped
                     .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
                 (shared.log)(&format!(
-                    "web: viewer {} dropped (too slow: {VIEWER_QUEUE} views queued)",
+                    "web: viewer {} dropped (too slow: {VIEWER_QUEUE} frames queued)",
                     v.id
                 ));
                 false
@@ -410,23 +438,53 @@ async fn events(State(shared): State<Arc<Shared>>) -> Response {
         };
         viewers.push(Viewer { id, tx });
         let h = lock(&shared.history);
-        json!({ "track": h.track, "events": h.events, "view": h.latest }).to_string()
+        let mut frame = vec![];
+        let init = json!({ "track": h.track, "events": h.events, "view": h.latest });
+        encode_event(&mut frame, "init", &init);
+        Bytes::from(frame)
     };
-    let first = futures_util::stream::once(async move {
-        Ok::<Event, Infallible>(Event::default().event("init").data(init))
-    });
+    let first = futures_util::stream::once(async move { Ok::<Bytes, Infallible>(init) });
     let rest = futures_util::stream::unfold(rx, |mut rx| async move {
         let m = rx.recv().await?;
-        Some((Ok(Event::default().event("view").data(&*m)), rx))
+        Some((Ok(m), rx))
     });
-    Sse::new(futures_util::StreamExt::chain(first, rest))
-        .keep_alive(KeepAlive::new().interval(Duration::from_secs(5)))
+    let body = Body::from_stream(futures_util::StreamExt::chain(first, rest));
+    (
+        [
+            (header::CONTENT_TYPE, "text/event-stream"),
+            (header::CACHE_CONTROL, "no-cache"),
+        ],
+        body,
+    )
         .into_response()
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn views_encoded_into_one_frame_are_complete_events() {
+        let mut frame = vec![];
+        for chunks in [1, 2] {
+            let view = View {
+                chunks,
+                status: "line one\nline two".into(),
+                ..View::default()
+            };
+            encode_event(&mut frame, "view", &view);
+        }
+        let text = std::str::from_utf8(&frame).unwrap();
+        let events: Vec<&str> = text.split_terminator("\n\n").collect();
+        assert_eq!(events.len(), 2, "{text}");
+        for (k, e) in events.iter().enumerate() {
+            let data = e.strip_prefix("event: view\ndata: ").expect(e);
+            assert!(!data.contains('\n'), "one data line: {e}");
+            let v: serde_json::Value = serde_json::from_str(data).unwrap();
+            assert_eq!(v["chunks"], k as u64 + 1);
+            assert_eq!(v["status"], "line one\nline two");
+        }
+    }
 
     #[test]
     fn only_loopback_without_the_explicit_flag() {
