@@ -72,6 +72,22 @@ printf 'estimate_scale_factors = true\nestimate_lever_arm = true\n' >"$OUT/estim
   --html "$OUT/walk_estimates.html"
 check "$OUT/walk_estimates.html" ins_walk_estimates --min-panels 16
 
+# Tightly coupled on a simulated car (raw pseudoranges and Doppler): the per-satellite
+# innovation panels are there and drawn.
+"$S" simulate examples/scenarios/gnss_raw.toml -o "$OUT/raw" --seed 1 >/dev/null
+"$S" ins --imu "$OUT/raw/imu.csv" --gnss-raw "$OUT/raw/gnss_raw.csv" \
+  --nav examples/scenarios/data/07590920.05n --coupling tight --profile car \
+  -o "$OUT/raw/nav.csv" --quiet --html "$OUT/tight.html"
+check "$OUT/tight.html" ins_tight --min-panels 12 --panel "Pseudorange innovation per satellite" \
+  --panel "Range-rate (Doppler) innovation per satellite"
+
+# Dual-antenna headings on the simulated drone survey: the heading innovation panel.
+"$S" simulate examples/scenarios/drone_survey.toml -o "$OUT/drone" --seed 1 >/dev/null
+printf 'heading_baseline_b_m = [0.5, 0.0, 0.0]\n' >"$OUT/heading.toml"
+"$S" ins --config "$OUT/heading.toml" --imu "$OUT/drone/imu.csv" --gnss "$OUT/drone/gnss.csv" \
+  --heading "$OUT/drone/dual_antenna.csv" -o "$OUT/drone/nav.csv" --quiet --html "$OUT/heading.html"
+check "$OUT/heading.html" ins_heading --min-panels 12 --panel "Dual-antenna heading innovation"
+
 # One hour at 100 Hz: size and load to the last chart drawn.
 "$S" simulate tools/browser/report_car_1h.toml -o "$OUT/car" --seed 1 >/dev/null
 "$S" ins --profile car --imu "$OUT/car/imu.csv" --gnss "$OUT/car/gnss.csv" --truth "$OUT/car/truth.csv" \

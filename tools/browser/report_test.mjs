@@ -7,6 +7,8 @@
 //   - still true after zooming every chart to half its x range (and y for scatter charts)
 //     and after a mouse drag-zoom on the first time-series chart;
 //   - every panel drawn once scrolled into view (charts are built as they near the viewport);
+//   - for each --panel TEXT, a panel whose title contains TEXT (so that a run's own panels,
+//     e.g. the tight-coupling innovations, are checked to be there and drawn, not just absent);
 //   - load to the first drawing of every chart of the first screen (window.sextantReadyMs,
 //     from navigation start; the median of three loads) within --max-ready-ms (default 5000 ms; the one-hour
 //     report of .ci/report_test.sh is held to 2000 ms).
@@ -14,7 +16,7 @@
 // <name>_zoomed.png (after the zooms), and one JSON line
 // with the measurements to standard output.
 //
-//   node tools/browser/report_test.mjs REPORT.html NAME [--min-panels N] [--max-bytes B] [--max-ready-ms MS]
+//   node tools/browser/report_test.mjs REPORT.html NAME [--min-panels N] [--max-bytes B] [--max-ready-ms MS] [--panel TEXT]…
 import { statSync, mkdirSync } from 'node:fs';
 import { resolve, dirname, join } from 'node:path';
 import { fileURLToPath, pathToFileURL } from 'node:url';
@@ -32,6 +34,7 @@ const opt = (key, dflt) => {
 const maxBytes = opt('--max-bytes', 5e6);
 const maxReadyMs = opt('--max-ready-ms', 5000);
 const minPanels = opt('--min-panels', 1);
+const required = rest.flatMap((v, i) => (rest[i - 1] === '--panel' ? [v] : []));
 const repo = resolve(dirname(fileURLToPath(import.meta.url)), '..', '..');
 const shots = join(repo, 'target', 'report-screenshots');
 mkdirSync(shots, { recursive: true });
@@ -70,6 +73,9 @@ const panels = () => page.evaluate(() => [...document.querySelectorAll('section.
 })));
 const checkPanels = (when, list) => {
   if (list.length < minPanels) failures.push(`${when}: ${list.length} panels, fewer than ${minPanels}`);
+  for (const text of required) {
+    if (!list.some((p) => p.title.includes(text))) failures.push(`${when}: no panel titled "…${text}…"`);
+  }
   for (const p of list) {
     if (p.drawn !== '1' || !(p.points > 0)) failures.push(`${when}: panel "${p.title}" drew no data (points ${p.points})`);
   }

@@ -433,6 +433,8 @@ impl<const N: usize> Forward<'_, N> {
                 sigma_pitch_rad: h.sigma_pitch_rad,
                 baseline_b_m: self.settings.heading_baseline_b_m,
             });
+            let update = super::innovations::heading_update(&o, &self.gates);
+            self.report.heading_updates.extend(update);
             if o.used() {
                 self.report.heading.used += 1;
             } else if o.rejected() {

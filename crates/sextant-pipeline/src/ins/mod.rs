@@ -64,6 +64,7 @@ pub mod datasheet;
 pub mod errors;
 pub mod estimates;
 mod forward;
+pub mod innovations;
 pub mod output;
 pub mod plot;
 pub mod profile;

@@ -313,6 +313,10 @@ pub struct Report {
     /// The scale-factor and lever-arm states with their 1-σ after every GNSS fix handed to
     /// the aligned filter (empty when neither block is estimated).
     pub calibration_states: Vec<super::estimates::CalibrationStates>,
+    /// Every satellite's pseudorange and range-rate update of a tightly coupled run.
+    pub satellite_updates: Vec<super::innovations::SatelliteUpdate>,
+    /// Every dual-antenna heading update the aligned filter processed.
+    pub heading_updates: Vec<super::innovations::ScalarUpdate>,
     /// Raw GNSS epochs (with [`Job::raw`]).
     pub raw: Option<super::raw::RawSummary>,
     /// What became of the aiding measurements, and the aiding states at the end.

@@ -167,6 +167,12 @@ pub fn calibration_panels(run: &Report, t0_s: f64) -> Vec<Panel> {
                 ),
                 ("1-σ (ms)".into(), cell(t.sigma_s * 1e3, 2)),
                 ("GNSS epochs in the match".into(), t.epochs.to_string()),
+                (
+                    "estimated".into(),
+                    "before the filter run, from the record's turns (GNSS course against \
+                     the integrated gyro rate about the vertical)"
+                        .into(),
+                ),
             ],
         )
         .panel(),
@@ -322,10 +328,20 @@ mod tests {
             }),
             ..Report::default()
         };
-        let kinds: Vec<&str> = panel_titles(&calibration_panels(&run, 0.0))
-            .iter()
-            .map(|k| k.1)
-            .collect();
+        let panels = calibration_panels(&run, 0.0);
+        let kinds: Vec<&str> = panel_titles(&panels).iter().map(|k| k.1).collect();
         assert_eq!(kinds, ["note", "note", "chart", "table"]);
+        // The offset and its σ, in ms, as the run estimated them before the filter ran.
+        let Panel::Table(t) = &panels[3] else {
+            unreachable!()
+        };
+        let row = |k: usize| (t.rows[k][0].as_str(), t.rows[k][1].as_str());
+        assert_eq!(row(0), ("offset added to the GNSS time tags (ms)", "12.00"));
+        assert_eq!(row(1), ("1-σ (ms)", "2.00"));
+        assert!(
+            row(3).1.starts_with("before the filter run"),
+            "{:?}",
+            t.rows
+        );
     }
 }

@@ -21,7 +21,8 @@ use sextant_io::nav_input::{self, GnssQuality, GnssRecord};
 
 use super::downsample::{bucket_ranges, path_indices, reduce_x, reduce_y};
 use super::{
-    cell, filter, since, Chart, Document, Note, Panel, Series, Table, PALETTE, TIME_BUCKETS,
+    cell, filter, innovations, since, Chart, Document, Note, Panel, Series, Table, PALETTE,
+    TIME_BUCKETS,
 };
 use crate::ins::output::COLUMNS;
 use crate::ins::truth::TruthCursor;
@@ -193,6 +194,8 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
         Some(r) => {
             panels.extend(nis_chart(r, frame.t0_s));
             panels.extend(filter::innovation_charts(r, frame.t0_s));
+            panels.extend(innovations::satellite_charts(r, frame.t0_s));
+            panels.extend(innovations::heading_chart(r, frame.t0_s));
         }
         None => panels.push(Note::panel(
             "GNSS innovations and calibration states",

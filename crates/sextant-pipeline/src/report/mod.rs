@@ -18,6 +18,7 @@ pub mod allan;
 pub mod calibrate;
 pub mod downsample;
 pub mod filter;
+pub mod innovations;
 pub mod ins;
 pub mod spp;
 

@@ -6,6 +6,7 @@ use sextant::earth::{c_ne, Ecef};
 use sextant::fusion::ins::{RangeEpochOutcome, Verdict};
 use sextant_io::nav_input::ObservationEpoch;
 
+use super::super::innovations::SatelliteUpdate;
 use super::super::raw::{RawGnss, RawSummary};
 use super::Forward;
 
@@ -114,7 +115,12 @@ impl<const N: usize> Forward<'_, N> {
             return Ok(());
         };
         let ranges = feed.gnss.ranges(epoch, &rx)?;
-        let o = self.ekf.satellite_ranges(epoch.t_s + latency, &ranges);
+        let (records, gates) = (&mut self.report.satellite_updates, &self.gates);
+        let o = self
+            .ekf
+            .satellite_ranges_recorded(epoch.t_s + latency, &ranges, |u| {
+                records.push(SatelliteUpdate::new(ranges[u.satellite].sat, u, gates));
+            });
         let verdict = epoch_verdict(&o);
         self.report
             .gnss_position

@@ -32,6 +32,7 @@ mod integrity;
 pub mod measurement;
 mod params;
 mod process;
+mod range_update;
 mod state;
 #[cfg(feature = "alloc")]
 mod time_offset;
@@ -53,6 +54,7 @@ pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
 pub use measurement::pseudorange::ReceiverClock;
 pub use params::{InsParams, MagnetometerUse, StateLayout, ATT, BA, BG, POS, VEL};
+pub use range_update::{RangeKind, RangeUpdate};
 pub use state::NominalState;
 #[cfg(feature = "alloc")]
 pub use time_offset::{TimeOffset, TimeOffsetEstimator};

@@ -23,6 +23,7 @@ use super::super::history::Snapshot;
 use super::super::measurement::pseudorange::{
     pseudorange, range_rate, ReceiverClock, CLOCK_BIAS, CLOCK_DRIFT, CLOCK_ISB,
 };
+use super::super::range_update::{RangeKind, RangeUpdate};
 use super::GnssIns;
 use crate::gnss::ranging::SatelliteRange;
 use crate::gnss::SPEED_OF_LIGHT_M_S;
@@ -134,6 +135,17 @@ impl<const N: usize> GnssIns<N> {
     /// [`super::super::InsParams::estimate_receiver_clock`] and an aligned filter; the
     /// alignment takes position fixes ([`GnssIns::gnss`]).
     pub fn satellite_ranges(&mut self, t_s: f64, sats: &[SatelliteRange]) -> RangeEpochOutcome {
+        self.satellite_ranges_recorded(t_s, sats, |_| {})
+    }
+
+    /// [`GnssIns::satellite_ranges`], handing `record` every satellite's pseudorange and range
+    /// rate update as it is made (for reports; no allocation).
+    pub fn satellite_ranges_recorded(
+        &mut self,
+        t_s: f64,
+        sats: &[SatelliteRange],
+        mut record: impl FnMut(&RangeUpdate<'_>),
+    ) -> RangeEpochOutcome {
         let t_valid = t_s - self.params.gnss_latency_s;
         let Some(k) = self.layout.clock else {
             return RangeEpochOutcome::skipped(t_valid, Verdict::Unused);
@@ -181,6 +193,12 @@ impl<const N: usize> GnssIns<N> {
                 &sats[i],
             );
             let o = self.update(lin, delay, force);
+            record(&RangeUpdate {
+                t_valid_s: t_valid,
+                satellite: i,
+                kind: RangeKind::Pseudorange,
+                outcome: &o,
+            });
             out.pseudoranges.count(&o);
             if o.verdict == Verdict::RejectedGate {
                 out.excluded |= 1 << i;
@@ -192,6 +210,12 @@ impl<const N: usize> GnssIns<N> {
             let clock = (k, &self.state.clock);
             if let Some(lin) = range_rate::<N>(&self.layout, &s, &lever, clock, &sats[i]) {
                 let o = self.update(lin, delay, force);
+                record(&RangeUpdate {
+                    t_valid_s: t_valid,
+                    satellite: i,
+                    kind: RangeKind::RangeRate,
+                    outcome: &o,
+                });
                 out.range_rates.count(&o);
             }
         }
