@@ -7,7 +7,9 @@
 //! during GNSS outages and the alignment point; position (ENU), velocity (NED) and attitude
 //! against time with their ±3σ bands; errors against the reference with ±3σ and RMS / max per
 //! GNSS outage; the GNSS position and velocity NIS against their χ² gates and each
-//! innovation component against its ±√S (from the run); gyro and accelerometer biases with
+//! innovation component against its ±√S (from the run); with tight coupling, each satellite's
+//! pseudorange and range-rate innovation against ±√S and the gate, and with dual-antenna
+//! headings their innovation ([`super::innovations`]); gyro and accelerometer biases with
 //! ±3σ; the scale factors, lever arm and time offset with their σ (from the run, a one-line
 //! note when not estimated); the mounting with 1-σ; an events table (alignment, outages,
 //! rejections, ZUPT spans and the run's resets, forced updates, corrections and integrity
