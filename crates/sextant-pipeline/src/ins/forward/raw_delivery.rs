@@ -118,7 +118,7 @@ impl<const N: usize> Forward<'_, N> {
         let (records, gates) = (&mut self.report.satellite_updates, &self.gates);
         let o = self
             .ekf
-            .satellite_ranges_recorded(epoch.t_s + latency, &ranges, |u| {
+            .satellite_ranges(epoch.t_s + latency, &ranges, |u| {
                 records.push(SatelliteUpdate::new(ranges[u.satellite].sat, u, gates));
             });
         let verdict = epoch_verdict(&o);

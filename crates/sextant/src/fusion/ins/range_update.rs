@@ -1,5 +1,5 @@
 //! One satellite's measurement update within a tightly coupled epoch, as
-//! [`GnssIns::satellite_ranges_recorded`](super::GnssIns::satellite_ranges_recorded) hands it
+//! [`GnssIns::satellite_ranges`](super::GnssIns::satellite_ranges) hands it
 //! to its caller: which satellite, which kind, and the gate's outcome (innovation, `√S`, NIS,
 //! verdict). Nothing is stored in the filter; the caller keeps what it wants.
 

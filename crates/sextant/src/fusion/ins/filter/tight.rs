@@ -133,14 +133,10 @@ impl<const N: usize> GnssIns<N> {
     /// time tag `t_s` (time of validity `t_s − gnss_latency_s`), applied satellite by
     /// satellite with exclusion of the ones that fail their gate (module docs). Needs
     /// [`super::super::InsParams::estimate_receiver_clock`] and an aligned filter; the
-    /// alignment takes position fixes ([`GnssIns::gnss`]).
-    pub fn satellite_ranges(&mut self, t_s: f64, sats: &[SatelliteRange]) -> RangeEpochOutcome {
-        self.satellite_ranges_recorded(t_s, sats, |_| {})
-    }
-
-    /// [`GnssIns::satellite_ranges`], handing `record` every satellite's pseudorange and range
-    /// rate update as it is made (for reports; no allocation).
-    pub fn satellite_ranges_recorded(
+    /// alignment takes position fixes ([`GnssIns::gnss`]). Every satellite's pseudorange and
+    /// range-rate update is handed to `record` as it is made (for reports; nothing is stored
+    /// or allocated; `|_| {}` to ignore them).
+    pub fn satellite_ranges(
         &mut self,
         t_s: f64,
         sats: &[SatelliteRange],
