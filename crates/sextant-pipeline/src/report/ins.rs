@@ -7,7 +7,9 @@
 //! during GNSS outages and the alignment point; position (ENU), velocity (NED) and attitude
 //! against time with their ±3σ bands; errors against the reference with ±3σ and RMS / max per
 //! GNSS outage; the GNSS position and velocity NIS against their χ² gates and each
-//! innovation component against its ±√S (from the run); gyro and accelerometer biases with
+//! innovation component against its ±√S (from the run); with tight coupling, each satellite's
+//! pseudorange and range-rate innovation against ±√S and the gate, and with dual-antenna
+//! headings their innovation ([`super::innovations`]); gyro and accelerometer biases with
 //! ±3σ; the scale factors, lever arm and time offset with their σ (from the run, a one-line
 //! note when not estimated); the mounting with 1-σ; an events table (alignment, outages,
 //! rejections, ZUPT spans and the run's resets, forced updates, corrections and integrity
@@ -21,7 +23,8 @@ use sextant_io::nav_input::{self, GnssQuality, GnssRecord};
 
 use super::downsample::{bucket_ranges, path_indices, reduce_x, reduce_y};
 use super::{
-    cell, filter, since, Chart, Document, Note, Panel, Series, Table, PALETTE, TIME_BUCKETS,
+    cell, filter, innovations, since, Chart, Document, Note, Panel, Series, Table, PALETTE,
+    TIME_BUCKETS,
 };
 use crate::ins::output::COLUMNS;
 use crate::ins::truth::TruthCursor;
@@ -197,6 +200,8 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
         Some(r) => {
             panels.extend(nis_chart(r, frame.t0_s));
             panels.extend(filter::innovation_charts(r, frame.t0_s));
+            panels.extend(innovations::satellite_charts(r, frame.t0_s));
+            panels.extend(innovations::heading_chart(r, frame.t0_s));
         }
         None => panels.push(Note::panel(
             "GNSS innovations and calibration states",

@@ -23,6 +23,7 @@ use super::super::history::Snapshot;
 use super::super::measurement::pseudorange::{
     pseudorange, range_rate, ReceiverClock, CLOCK_BIAS, CLOCK_DRIFT, CLOCK_ISB,
 };
+use super::super::range_update::{RangeKind, RangeUpdate};
 use super::GnssIns;
 use crate::gnss::ranging::SatelliteRange;
 use crate::gnss::SPEED_OF_LIGHT_M_S;
@@ -132,8 +133,15 @@ impl<const N: usize> GnssIns<N> {
     /// time tag `t_s` (time of validity `t_s − gnss_latency_s`), applied satellite by
     /// satellite with exclusion of the ones that fail their gate (module docs). Needs
     /// [`super::super::InsParams::estimate_receiver_clock`] and an aligned filter; the
-    /// alignment takes position fixes ([`GnssIns::gnss`]).
-    pub fn satellite_ranges(&mut self, t_s: f64, sats: &[SatelliteRange]) -> RangeEpochOutcome {
+    /// alignment takes position fixes ([`GnssIns::gnss`]). Every satellite's pseudorange and
+    /// range-rate update is handed to `record` as it is made (for reports; nothing is stored
+    /// or allocated; `|_| {}` to ignore them).
+    pub fn satellite_ranges(
+        &mut self,
+        t_s: f64,
+        sats: &[SatelliteRange],
+        mut record: impl FnMut(&RangeUpdate<'_>),
+    ) -> RangeEpochOutcome {
         let t_valid = t_s - self.params.gnss_latency_s;
         let Some(k) = self.layout.clock else {
             return RangeEpochOutcome::skipped(t_valid, Verdict::Unused);
@@ -181,6 +189,12 @@ impl<const N: usize> GnssIns<N> {
                 &sats[i],
             );
             let o = self.update(lin, delay, force);
+            record(&RangeUpdate {
+                t_valid_s: t_valid,
+                satellite: i,
+                kind: RangeKind::Pseudorange,
+                outcome: &o,
+            });
             out.pseudoranges.count(&o);
             if o.verdict == Verdict::RejectedGate {
                 out.excluded |= 1 << i;
@@ -192,6 +206,12 @@ impl<const N: usize> GnssIns<N> {
             let clock = (k, &self.state.clock);
             if let Some(lin) = range_rate::<N>(&self.layout, &s, &lever, clock, &sats[i]) {
                 let o = self.update(lin, delay, force);
+                record(&RangeUpdate {
+                    t_valid_s: t_valid,
+                    satellite: i,
+                    kind: RangeKind::RangeRate,
+                    outcome: &o,
+                });
                 out.range_rates.count(&o);
             }
         }
