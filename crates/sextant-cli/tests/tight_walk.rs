@@ -241,3 +241,120 @@ fn tight_coupling_bridges_three_satellites_on_the_real_walk() {
         "loose {loose:.2} m, tight {tight:.2} m (datum {shift:?})"
     );
 }
+
+/// The columns of a nav.csv compared between the UBX and the RINEX run, with the tolerance
+/// of each: the RINEX file rounds pseudoranges, phases and Dopplers to 1 mm (and 1 mm/s)
+/// where RXM-RAWX carries them in double precision, which moves the solution by about 1 mm
+/// (measured: 1e-8° in latitude and longitude, 2 mm in height, 1 mm/s in velocity); the
+/// tolerances are ten times that. Flag columns must be equal.
+const SAME_WITHIN: [(&str, f64); 10] = [
+    ("lat_deg", 1e-7),
+    ("lon_deg", 1e-7),
+    ("alt_m", 0.02),
+    ("vn_m_s", 0.01),
+    ("ve_m_s", 0.01),
+    ("vd_m_s", 0.01),
+    ("aligned", 0.0),
+    ("gnss_used", 0.0),
+    ("gnss_rejected", 0.0),
+    ("gnss_outage", 0.0),
+];
+
+/// `ins --coupling tight --gnss-raw gnss_1730.ubx` without `--nav` (RXM-RAWX epochs, the
+/// ephemerides of the log's RXM-SFRBX) gives the solution of the same log converted to RINEX
+/// (`sextant convert`, what bench/tight/walk.py runs), within the rounding of the RINEX file.
+#[test]
+fn tight_coupling_from_the_ubx_log_equals_its_rinex_conversion() {
+    let dir = scratch("tight_walk", "ubx");
+    let (obs, nav) = (dir.join("obs.rnx"), dir.join("obs.nav"));
+    stdout_of(&["convert", arg(&data("gnss_1730.ubx")), "-o", arg(&obs)]);
+    let imu = data("sextant-csv/imu.csv");
+    let setup = [
+        "--coupling",
+        "tight",
+        "--profile",
+        "pedestrian",
+        "--gyro-noise",
+        "0.0038deg/s/rtHz",
+        "--accel-noise",
+        "70ug/rtHz",
+        "--lever-arm-m=0,0,0",
+        "--json",
+    ];
+    let run = |gnss: &[&str], out: &Path| {
+        let head = ["ins", "--imu", arg(&imu), "-o", arg(out)];
+        json_of(&[&head[..], gnss, &setup[..]].concat())
+    };
+    let (from_rinex, from_ubx) = (dir.join("rinex.csv"), dir.join("ubx.csv"));
+    let json_rinex = run(&["--obs", arg(&obs), "--nav", arg(&nav)], &from_rinex);
+    let json_ubx = run(&["--gnss-raw", arg(&data("gnss_1730.ubx"))], &from_ubx);
+    assert_eq!(json_ubx["raw"]["epochs"].as_u64(), Some(536));
+    assert!(json_ubx["raw"]["tight_epochs"].as_u64() > Some(300));
+    for key in [
+        "epochs",
+        "fixes",
+        "tight_epochs",
+        "epochs_by_satellites_used",
+    ] {
+        assert_eq!(json_ubx["raw"][key], json_rinex["raw"][key], "{key}");
+    }
+    assert_eq!(json_ubx["aligned"], json_rinex["aligned"]);
+
+    let table = |p: &Path| {
+        let text = std::fs::read_to_string(p).expect("nav.csv");
+        let mut lines = text.lines();
+        let names: Vec<String> = lines
+            .next()
+            .expect("header")
+            .split(',')
+            .map(String::from)
+            .collect();
+        let rows: Vec<Vec<f64>> = lines
+            .map(|l| {
+                l.split(',')
+                    .map(|f| f.parse().unwrap_or(f64::NAN))
+                    .collect()
+            })
+            .collect();
+        (names, rows)
+    };
+    let ((names, rinex), (_, ubx)) = (table(&from_rinex), table(&from_ubx));
+    assert_eq!(rinex.len(), ubx.len(), "rows");
+    assert!(rinex.len() > 20_000, "{} rows", rinex.len());
+    for (name, tolerance) in SAME_WITHIN {
+        let c = names.iter().position(|n| n == name).expect(name);
+        let worst = rinex
+            .iter()
+            .zip(&ubx)
+            .map(|(a, b)| (a[c] - b[c]).abs())
+            .filter(|d| !d.is_nan())
+            .fold(0.0, f64::max);
+        assert!(
+            worst <= tolerance,
+            "{name}: differs by {worst} (tolerance {tolerance})"
+        );
+    }
+}
+
+/// A gnss_raw.csv carries no ephemerides: without `--nav` the run fails and says so.
+#[test]
+fn simulated_raw_gnss_needs_a_navigation_file() {
+    let dir = scratch("tight_walk", "no_nav");
+    let csv = dir.join("gnss_raw.csv");
+    std::fs::write(&csv, "t_s,sat\n").expect("written");
+    let err = common::stderr_of_failure(&[
+        "ins",
+        "--imu",
+        arg(&data("sextant-csv/imu.csv")),
+        "--coupling",
+        "tight",
+        "--gnss-raw",
+        arg(&csv),
+        "-o",
+        arg(&dir.join("nav.csv")),
+    ]);
+    assert!(
+        err.contains("gnss_raw.csv") && err.contains("--nav"),
+        "{err}"
+    );
+}

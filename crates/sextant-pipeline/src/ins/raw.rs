@@ -1,7 +1,8 @@
 //! Raw GNSS inputs of a GNSS/INS run: observation epochs ([`ObservationEpoch`], from a RINEX
-//! observation file or `sextant simulate`'s `gnss_raw.csv`; any other receiver log plugs in
-//! by implementing [`ObservationSource`]) with broadcast ephemerides from RINEX navigation
-//! files. Each epoch becomes either a single-point fix (`gnss::spp::solve`, for the alignment
+//! observation file, a u-blox UBX log's RXM-RAWX (decoded as `rtk` and `convert` decode it,
+//! [`crate::gnss_input::ObsSource`]) or `sextant simulate`'s `gnss_raw.csv`; any other
+//! receiver log plugs in by implementing [`ObservationSource`]) with broadcast ephemerides
+//! from RINEX navigation files or, without any, from the UBX log's own RXM-SFRBX. Each epoch becomes either a single-point fix (`gnss::spp::solve`, for the alignment
 //! and for loosely coupled runs) or, tightly coupled, corrected satellite ranges
 //! (`gnss::spp::satellite_ranges`, the same corrections as the fix) for the filter's
 //! pseudorange and Doppler updates.
@@ -17,9 +18,9 @@ use sextant::gnss::ranging::SatelliteRange;
 use sextant::gnss::spp::{satellite_ranges, solve, IonoModel, RaimOptions, SppOptions};
 use sextant::gnss::Constellation;
 use sextant_io::nav_input::{GnssQuality, GnssRawCsvReader, GnssRecord, ObservationEpoch};
-use sextant_io::rinex::{measurements, ObsReader};
+use sextant_io::rinex::measurements;
 
-use crate::gnss_input::navigation;
+use crate::gnss_input::{is_ubx, navigation, ObsSource};
 use crate::spp::{collect_navigation, Navigation};
 
 /// How GNSS aids the filter.
@@ -49,15 +50,28 @@ impl std::str::FromStr for Coupling {
 pub enum Observations {
     /// A RINEX 2/3 observation file (epoch times become GPST seconds since 1970).
     Rinex(PathBuf),
+    /// A u-blox UBX log: its RXM-RAWX epochs (GPST seconds since 1970, as RINEX) and, when no
+    /// navigation file is given, the ephemerides of its RXM-SFRBX.
+    Ubx(PathBuf),
     /// `sextant simulate`'s `gnss_raw.csv` (its `t_s` column is the run's time base).
     SimulatedCsv(PathBuf),
 }
 
 impl Observations {
+    /// A raw GNSS file of either kind that `ins --gnss-raw` takes: a UBX log when
+    /// [`is_ubx`] says so, a `gnss_raw.csv` otherwise.
+    pub fn raw(path: PathBuf) -> Self {
+        if is_ubx(&path) {
+            Self::Ubx(path)
+        } else {
+            Self::SimulatedCsv(path)
+        }
+    }
+
     /// The observation file.
     pub fn path(&self) -> &std::path::Path {
         match self {
-            Self::Rinex(p) | Self::SimulatedCsv(p) => p,
+            Self::Rinex(p) | Self::Ubx(p) | Self::SimulatedCsv(p) => p,
         }
     }
 }
@@ -67,7 +81,8 @@ impl Observations {
 pub struct RawGnssInput {
     /// The observations.
     pub observations: Observations,
-    /// RINEX navigation files (broadcast ephemerides, Klobuchar coefficients).
+    /// RINEX navigation files (broadcast ephemerides, Klobuchar coefficients); may be empty
+    /// for a UBX log, whose RXM-SFRBX are used then.
     pub nav: Vec<PathBuf>,
     /// Loosely (single-point fixes) or tightly coupled.
     pub coupling: Coupling,
@@ -158,9 +173,9 @@ impl ObservationSource for GnssRawCsvReader {
 /// GPS seconds between 1970-01-01 and the GPS epoch 1980-01-06 (calendar seconds).
 const GPS_EPOCH_UNIX_S: f64 = 315_964_800.0;
 
-/// RINEX observations as epochs on the GPST-since-1970 time base.
+/// RINEX observations or UBX RXM-RAWX epochs as epochs on the GPST-since-1970 time base.
 struct RinexObservations {
-    reader: ObsReader,
+    reader: ObsSource,
     systems: Vec<Constellation>,
 }
 
@@ -214,9 +229,32 @@ impl RawGnss {
                 input.constellations
             );
         }
+        let path = input.observations.path();
+        let name = path.display().to_string();
+        let (source, nav): (Box<dyn ObservationSource>, _) = match &input.observations {
+            Observations::Rinex(p) | Observations::Ubx(p) => {
+                let reader = ObsSource::open(p)?;
+                let nav = navigation(&input.nav, &[&reader])?;
+                let systems = input.constellations.clone();
+                (Box::new(RinexObservations { reader, systems }), nav)
+            }
+            Observations::SimulatedCsv(p) => {
+                if input.nav.is_empty() {
+                    bail!(
+                        "{}: a gnss_raw.csv carries no ephemerides; give the scenario's \
+                         navigation file (--nav)",
+                        p.display()
+                    );
+                }
+                (
+                    Box::new(GnssRawCsvReader::open(p, input.band)?),
+                    navigation(&input.nav, &[])?,
+                )
+            }
+        };
         let Navigation {
             store, klobuchar, ..
-        } = collect_navigation(navigation(&input.nav, &[])?, note)?;
+        } = collect_navigation(nav, note)?;
         let iono = match klobuchar {
             Some(k) if k.is_set() => IonoModel::Klobuchar(k),
             _ => {
@@ -229,15 +267,6 @@ impl RawGnss {
             iono,
             raim: Some(RaimOptions::default()),
             ..SppOptions::default()
-        };
-        let path = input.observations.path();
-        let name = path.display().to_string();
-        let source: Box<dyn ObservationSource> = match &input.observations {
-            Observations::Rinex(p) => Box::new(RinexObservations {
-                reader: ObsReader::open(p)?,
-                systems: input.constellations.clone(),
-            }),
-            Observations::SimulatedCsv(p) => Box::new(GnssRawCsvReader::open(p, input.band)?),
         };
         Ok(Self {
             source,

@@ -157,13 +157,9 @@ pub struct Args {
     /// 1970, the IMU's time base must be the same).
     #[arg(long, value_name = "OBS", requires = "nav", conflicts_with_all = ["gnss", "gnss_raw"])]
     pub obs: Option<PathBuf>,
-    /// Raw GNSS: `sextant simulate`'s gnss_raw.csv (with --nav, the scenario's navigation file).
-    #[arg(
-        long,
-        value_name = "gnss_raw.csv",
-        requires = "nav",
-        conflicts_with = "gnss"
-    )]
+    /// Raw GNSS: `sextant simulate`'s gnss_raw.csv (with --nav, the scenario's navigation
+    /// file) or a u-blox UBX log (RXM-RAWX; without --nav, the ephemerides of its RXM-SFRBX).
+    #[arg(long, value_name = "gnss_raw.csv|log.ubx", conflicts_with = "gnss")]
     pub gnss_raw: Option<PathBuf>,
     /// RINEX navigation file(s) of --obs or --gnss-raw (repeatable).
     #[arg(long, value_name = "NAV")]
@@ -233,9 +229,9 @@ impl Args {
         let coupling = self.coupling.unwrap_or_default();
         let raw = match (&self.obs, &self.gnss_raw) {
             (Some(obs), _) => Some(Observations::Rinex(obs.clone())),
-            (None, Some(csv)) => Some(Observations::SimulatedCsv(csv.clone())),
+            (None, Some(raw)) => Some(Observations::raw(raw.clone())),
             (None, None) if coupling == Coupling::Tight => bail!(
-                "--coupling tight needs raw observations: --obs OBS --nav NAV or --gnss-raw gnss_raw.csv --nav NAV"
+                "--coupling tight needs raw observations: --obs OBS --nav NAV, --gnss-raw log.ubx or --gnss-raw gnss_raw.csv --nav NAV"
             ),
             (None, None) => None,
         }
