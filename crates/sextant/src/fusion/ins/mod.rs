@@ -13,6 +13,8 @@
 //! * [`MeasurementOutcome`]: what became of each measurement (accepted, down-weighted,
 //!   rejected, with its NIS).
 //! * [`SpoofingMonitor`]: CUSUM of the GNSS innovations and position jumps (spoofing).
+//! * [`JammingMonitor`]: a C/N0 drop on every satellite at once, with the receiver's RF
+//!   monitors when present (jamming).
 //! * [`NominalState`] and its ⊕ ([`NominalState::inject`]); smoother nodes
 //!   ([`crate::estimate::RtsNode`]).
 //! * `TimeOffsetEstimator` (with `alloc`): the IMU–GNSS time offset of a record from its
@@ -29,6 +31,7 @@ mod gating;
 mod gyrocompass;
 mod history;
 mod integrity;
+mod jamming;
 pub mod measurement;
 mod params;
 mod process;
@@ -49,6 +52,7 @@ pub use gyrocompass::{
     gyrocompass_sigma_rad, gyrocompass_sigma_within_limit_rad, gyrocompass_yaw_rad,
 };
 pub use integrity::{IntegrityEvent, SpoofingMonitor, SpoofingParams};
+pub use jamming::{JammingEvent, JammingMonitor, JammingParams, RfIndicators, MAX_SIGNALS};
 pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
 pub use measurement::pseudorange::ReceiverClock;
