@@ -178,3 +178,39 @@ fn walk_log_round_trips_through_rinex() {
         }
     }
 }
+
+/// Every GPS and Galileo pseudorange of the walk's RXM-RAWX epochs comes with the C/N0 of the
+/// same signal (RXM-RAWX `cno`, the `S` observation of its band and attribute), at a level a
+/// tracking receiver reports (u-blox tracks down to about 10 dB-Hz, at most 63).
+#[test]
+fn walk_log_carries_the_c_n0_of_every_signal() {
+    use sextant_io::rinex::{measurements, signal_cn0};
+    let Some(path) = walk_log() else { return };
+    let mut reader = UbxObsReader::open(&path).expect("UBX log");
+    let header = reader.header().clone();
+    let systems = [Constellation::Gps, Constellation::Galileo];
+    let (mut epochs, mut signals) = (0, 0);
+    while let Some(e) = reader.next_epoch().expect("epoch") {
+        let cn0 = signal_cn0(&header, &e, &systems);
+        for m in measurements(&header, &e, &systems, false) {
+            let band = match m.signal {
+                sextant::gnss::spp::SignalKind::Single { band } => band,
+                other => panic!("{other:?}"),
+            };
+            assert!(
+                cn0.iter().any(|c| c.sat == m.sat && c.band == band),
+                "{:?} band {band} has no C/N0 at byte {}",
+                m.sat,
+                e.line
+            );
+        }
+        assert!(
+            cn0.iter().all(|c| (10.0..=63.0).contains(&c.cn0_dbhz)),
+            "{cn0:?}"
+        );
+        signals += cn0.len();
+        epochs += 1;
+    }
+    assert_eq!(epochs, 536);
+    assert!(signals > 536 * 10, "{signals} signals");
+}

@@ -50,7 +50,7 @@ pub use kf_gins::{
     KfGinsConfig, KfGinsGnssReader, KfGinsImuNoise, KfGinsImuReader, KfGinsNavReader,
 };
 pub use mcap::{is_ros2_bag, mcap_files, nav_sat_fix_sigma_ned_m, McapGnssReader, McapImuReader};
-pub use observations::{GnssRawCsvReader, ObservationEpoch};
+pub use observations::{GnssRawCsvReader, ObservationEpoch, SignalCn0};
 pub use open::{open_gnss, open_imu, open_truth, GnssSource, ImuSource, TruthSource};
 pub use records::{GnssQuality, GnssRecord, ImuData, ImuRecord, RecordSource, TruthRecord};
 pub use rtklib_pos::{GeoidSeparation, PosFormat, PosHeight, PosTimeScale, RtklibPosReader};

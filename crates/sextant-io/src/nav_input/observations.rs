@@ -1,5 +1,5 @@
-//! Per-epoch raw GNSS observations (pseudorange, Doppler, carrier of each satellite) for
-//! tightly coupled runs: the one epoch type every raw source produces ([`ObservationEpoch`]),
+//! Per-epoch raw GNSS observations (pseudorange, Doppler, carrier of each satellite, and the
+//! C/N0 of each satellite's signals, [`SignalCn0`]) for tightly coupled runs: the one epoch type every raw source produces ([`ObservationEpoch`]),
 //! and the reader of `sextant simulate`'s `gnss_raw.csv` ([`GnssRawCsvReader`], schema in
 //! docs/simulate.md). RINEX observation files give the same epochs through
 //! [`crate::rinex::measurements`].
@@ -26,6 +26,23 @@ pub struct ObservationEpoch {
     pub line: u64,
     /// One measurement per satellite (and signal).
     pub measurements: Vec<Measurement>,
+    /// The carrier-to-noise density of each satellite's signals (RINEX `S` observations,
+    /// RXM-RAWX `cno`, gnss_raw.csv `cn0_dbhz`); empty when the source has none.
+    pub cn0: Vec<SignalCn0>,
+}
+
+/// The carrier-to-noise density of one satellite's signal at an epoch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SignalCn0 {
+    /// The satellite.
+    pub sat: SatId,
+    /// RINEX band digit.
+    pub band: u8,
+    /// RINEX tracking attribute (`C`, `W`, `Q`, …), `None` where the source gives only the
+    /// band (gnss_raw.csv).
+    pub attribute: Option<char>,
+    /// C/N0, dB-Hz.
+    pub cn0_dbhz: f64,
 }
 
 const fn want(names: &'static [(&'static str, f64)], required: bool) -> Want {
@@ -37,8 +54,9 @@ const fn want(names: &'static [(&'static str, f64)], required: bool) -> Want {
     }
 }
 
-/// Columns: week, seconds of week, t_s, band, frequency, pseudorange, carrier, Doppler, LLI.
-static WANTS: [Want; 9] = [
+/// Columns: week, seconds of week, t_s, band, frequency, pseudorange, carrier, Doppler, LLI,
+/// C/N0.
+static WANTS: [Want; 10] = [
     want(&[("t_gps_week", 1.0)], true),
     want(&[("t_gps_s", 1.0)], true),
     want(&[("t_s", 1.0)], true),
@@ -48,16 +66,17 @@ static WANTS: [Want; 9] = [
     want(&[("carrier_cycles", 1.0)], false),
     want(&[("doppler_hz", 1.0)], false),
     want(&[("loss_of_lock", 1.0)], false),
+    want(&[("cn0_dbhz", 1.0)], false),
 ];
 
 /// Streams `gnss_raw.csv` epoch by epoch, keeping the rows of one band (the `truth_*`
 /// columns are never read).
 pub struct GnssRawCsvReader {
-    csv: NamedCsv<9>,
+    csv: NamedCsv<10>,
     sat_column: usize,
     band: u8,
     /// The first row of the next epoch (values, satellite, line).
-    pending: Option<([f64; 9], SatId, u64)>,
+    pending: Option<([f64; 10], SatId, u64)>,
     previous_t: Option<f64>,
 }
 
@@ -96,7 +115,7 @@ impl GnssRawCsvReader {
     }
 
     /// The next row of the wanted band.
-    fn next_row(&mut self) -> Result<Option<([f64; 9], SatId, u64)>, NavInputError> {
+    fn next_row(&mut self) -> Result<Option<([f64; 10], SatId, u64)>, NavInputError> {
         loop {
             let Some(v) = self.csv.next_row()? else {
                 return Ok(None);
@@ -148,18 +167,31 @@ impl GnssRawCsvReader {
             time,
             line,
             measurements: vec![self.measurement(&v, sat)],
+            cn0: Vec::new(),
         };
+        epoch.cn0.extend(self.cn0(&v, sat));
         while let Some((w, sat, line)) = self.next_row()? {
             if w[2] != epoch.t_s {
                 self.pending = Some((w, sat, line));
                 break;
             }
             epoch.measurements.push(self.measurement(&w, sat));
+            epoch.cn0.extend(self.cn0(&w, sat));
         }
         Ok(Some(epoch))
     }
 
-    fn measurement(&self, v: &[f64; 9], sat: SatId) -> Measurement {
+    /// The row's C/N0, when the file has the column and the row a value.
+    fn cn0(&self, v: &[f64; 10], sat: SatId) -> Option<SignalCn0> {
+        (!v[9].is_nan()).then_some(SignalCn0 {
+            sat,
+            band: self.band,
+            attribute: None,
+            cn0_dbhz: v[9],
+        })
+    }
+
+    fn measurement(&self, v: &[f64; 10], sat: SatId) -> Measurement {
         let some = |x: f64| (!x.is_nan()).then_some(x);
         Measurement {
             sat,
@@ -211,6 +243,32 @@ mod tests {
         assert_eq!((e.t_s, e.measurements.len()), (1.0, 1));
         assert_eq!(e.measurements[0].doppler_hz, None);
         assert!(r.next_epoch().unwrap().is_none());
+    }
+
+    #[test]
+    fn carries_the_c_n0_of_each_row_of_the_band() {
+        let path = scratch(
+            "cn0",
+            "t_gps_week,t_gps_s,t_s,sat,band,frequency_hz,pseudorange_m,cn0_dbhz\n\
+             1316,518400,0,G05,1,1575420000,21000000.5,44.5\n\
+             1316,518400,0,G05,2,1227600000,21000001.5,38.25\n\
+             1316,518400,0,G07,1,1575420000,22000000.5,\n",
+        );
+        let e = GnssRawCsvReader::open(&path, 1)
+            .unwrap()
+            .next_epoch()
+            .unwrap()
+            .unwrap();
+        assert_eq!(e.measurements.len(), 2);
+        assert_eq!(
+            e.cn0,
+            [SignalCn0 {
+                sat: e.measurements[0].sat,
+                band: 1,
+                attribute: None,
+                cn0_dbhz: 44.5
+            }]
+        );
     }
 
     #[test]

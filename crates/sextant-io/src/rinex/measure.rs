@@ -1,13 +1,15 @@
 //! Turning an observation epoch into pseudorange [`Measurement`]s for
 //! [`sextant::gnss::spp`]: per constellation, the primary band's pseudorange with the best
 //! tracking attribute (GPS/QZSS L1 C/A first, Galileo E1 C, BeiDou B1I), its Doppler, and
-//! optionally the ionosphere-free combination with the secondary band.
+//! optionally the ionosphere-free combination with the secondary band; and the C/N0 of every
+//! signal ([`signal_cn0`]).
 
 use sextant::gnss::atmosphere::iono_free;
 use sextant::gnss::spp::{Measurement, SignalKind};
 use sextant::gnss::{Constellation, ObsCode, ObsKind};
 
 use super::obs::{ObsEpoch, ObsHeader, SatObs};
+use crate::nav_input::SignalCn0;
 
 /// Pseudorange tracking attributes in order of preference, per constellation and band.
 fn attribute_priority(system: Constellation, band: u8) -> &'static str {
@@ -158,4 +160,33 @@ fn phase(header: &ObsHeader, s: &SatObs, code: ObsCode) -> (Option<f64>, bool) {
         },
         None => (None, false),
     }
+}
+
+/// The C/N0 of every signal of `epoch` for the constellations in `systems`: each `S`
+/// observation with a positive value (blank and zero count as missing).
+pub fn signal_cn0(
+    header: &ObsHeader,
+    epoch: &ObsEpoch,
+    systems: &[Constellation],
+) -> Vec<SignalCn0> {
+    let mut out = Vec::new();
+    for s in epoch
+        .sats
+        .iter()
+        .filter(|s| systems.contains(&s.sat.system))
+    {
+        let codes = header.codes_for(s.sat.system);
+        for (code, value) in codes.iter().zip(&s.values) {
+            match value {
+                Some(v) if code.kind == ObsKind::Snr && *v > 0.0 => out.push(SignalCn0 {
+                    sat: s.sat,
+                    band: code.band,
+                    attribute: Some(code.attribute),
+                    cn0_dbhz: *v,
+                }),
+                _ => {}
+            }
+        }
+    }
+    out
 }

@@ -28,7 +28,7 @@ use std::path::Path;
 use crate::line::{read_line, too_long, LineError, LineTooLong};
 
 pub use carrier::raw_observations;
-pub use measure::measurements;
+pub use measure::{measurements, signal_cn0};
 pub use nav::{read_nav, read_nav_from, NavData};
 pub use obs::{ObsEpoch, ObsHeader, ObsReader, SatObs};
 pub use write::{write_nav, write_obs_epoch, write_obs_header};

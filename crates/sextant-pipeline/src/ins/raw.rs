@@ -18,7 +18,7 @@ use sextant::gnss::ranging::SatelliteRange;
 use sextant::gnss::spp::{satellite_ranges, solve, IonoModel, RaimOptions, SppOptions};
 use sextant::gnss::Constellation;
 use sextant_io::nav_input::{GnssQuality, GnssRawCsvReader, GnssRecord, ObservationEpoch};
-use sextant_io::rinex::measurements;
+use sextant_io::rinex::{measurements, signal_cn0};
 
 use crate::gnss_input::{is_ubx, navigation, ObsSource};
 use crate::spp::{collect_navigation, Navigation};
@@ -189,6 +189,7 @@ impl ObservationSource for RinexObservations {
             time: e.time,
             line: e.line,
             measurements: measurements(self.reader.header(), &e, &self.systems, false),
+            cn0: signal_cn0(self.reader.header(), &e, &self.systems),
         }))
     }
 }
@@ -287,6 +288,7 @@ impl RawGnss {
         if let Some(e) = e.as_mut() {
             e.measurements
                 .retain(|m| self.systems.contains(&m.sat.system));
+            e.cn0.retain(|c| self.systems.contains(&c.sat.system));
         }
         Ok(e)
     }
