@@ -91,6 +91,7 @@ fn clean(systems: &[Constellation]) -> RawConfig {
         phase_multipath_ratio: 0.0,
         cn0_zenith_dbhz: 48.0,
         cn0_horizon_dbhz: 35.0,
+        jamming: Vec::new(),
     }
 }
 

@@ -38,27 +38,29 @@ pub enum SmootherStore {
     File,
 }
 
-/// What a run does with GNSS while spoofing is suspected
-/// ([`sextant::fusion::ins::SpoofingMonitor`]).
+/// What a run does with GNSS while an integrity monitor suspects it: spoofing
+/// ([`sextant::fusion::ins::SpoofingMonitor`], `spoofing_policy`) or jamming
+/// ([`sextant::fusion::ins::JammingMonitor`], `jamming_policy`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
 #[serde(rename_all = "lowercase")]
-pub enum SpoofingPolicy {
-    /// Flag the rows (`gnss_spoofing_suspected`) and keep using GNSS.
+pub enum IntegrityPolicy {
+    /// Flag the rows (`gnss_spoofing_suspected`, `gnss_jamming`) and keep using GNSS.
     #[default]
     Flag,
-    /// Flag the rows and hand the filter no GNSS until the suspicion clears (the fixes are
-    /// still tested against the INS prediction, without updating it).
+    /// Flag the rows and hand the filter no GNSS until the suspicion clears (spoofing: the
+    /// fixes are still tested against the INS prediction, without updating it; jamming: the
+    /// raw epochs still feed the jamming monitor).
     Exclude,
 }
 
-impl std::str::FromStr for SpoofingPolicy {
+impl std::str::FromStr for IntegrityPolicy {
     type Err = anyhow::Error;
 
     fn from_str(s: &str) -> anyhow::Result<Self> {
         match s {
             "flag" => Ok(Self::Flag),
             "exclude" => Ok(Self::Exclude),
-            other => anyhow::bail!("spoofing policy \"{other}\": expected flag or exclude"),
+            other => anyhow::bail!("policy \"{other}\": expected flag or exclude"),
         }
     }
 }
@@ -93,12 +95,15 @@ pub struct Settings {
     /// Zenith 1-σ of a Doppler range rate of raw GNSS (scaled by 1/sin E), m/s.
     pub range_rate_sigma_m_s: f64,
     /// What to do with GNSS while spoofing is suspected.
-    pub spoofing_policy: SpoofingPolicy,
+    pub spoofing_policy: IntegrityPolicy,
+    /// What to do with GNSS while jamming is suspected.
+    pub jamming_policy: IntegrityPolicy,
 }
 
 impl Default for Settings {
     /// The IMU as output point, σ from the source, GNSS velocity and float fixes used, nodes
-    /// in memory, the heading baseline along the body x axis (1 m), spoofing flagged only.
+    /// in memory, the heading baseline along the body x axis (1 m), spoofing and jamming
+    /// flagged only.
     fn default() -> Self {
         Self {
             output_point: OutputPoint::Imu,
@@ -111,7 +116,8 @@ impl Default for Settings {
             heading_baseline_b_m: nalgebra::Vector3::x(),
             estimate_time_offset: false,
             range_rate_sigma_m_s: super::raw::DEFAULT_RANGE_RATE_SIGMA_M_S,
-            spoofing_policy: SpoofingPolicy::Flag,
+            spoofing_policy: IntegrityPolicy::Flag,
+            jamming_policy: IntegrityPolicy::Flag,
         }
     }
 }
@@ -144,7 +150,9 @@ pub struct Overrides {
     /// Align the heading by gyrocompassing (sets `gyrocompass`).
     pub gyrocompass: bool,
     /// What to do with GNSS while spoofing is suspected (overrides `spoofing_policy`).
-    pub spoofing_policy: Option<SpoofingPolicy>,
+    pub spoofing_policy: Option<IntegrityPolicy>,
+    /// What to do with GNSS while jamming is suspected (overrides `jamming_policy`).
+    pub jamming_policy: Option<IntegrityPolicy>,
 }
 
 /// An initial state given in the configuration (degrees, metres, m/s).
@@ -248,7 +256,8 @@ overlay! {
         smoother_store: SmootherStore,
         heading_baseline_b_m: [f64; 3],
         estimate_time_offset: bool,
-        spoofing_policy: SpoofingPolicy,
+        spoofing_policy: IntegrityPolicy,
+        jamming_policy: IntegrityPolicy,
         profile: String,
         imu_grade: String,
         auto_mounting: bool,
@@ -475,6 +484,10 @@ pub fn load_with(path: Option<&Path>, o: &Overrides) -> anyhow::Result<Config> {
             .spoofing_policy
             .or(file.spoofing_policy)
             .unwrap_or(defaults.spoofing_policy),
+        jamming_policy: o
+            .jamming_policy
+            .or(file.jamming_policy)
+            .unwrap_or(defaults.jamming_policy),
     };
     Ok(Config {
         params,

@@ -8,7 +8,7 @@
 //! IMU sample (or at the job's output rate).
 //!
 //! Every fix also goes to the spoofing detector (the CUSUM of its innovations against the INS
-//! prediction, and position jumps); with [`SpoofingPolicy::Exclude`] a fix that arrives while
+//! prediction, and position jumps); with [`IntegrityPolicy::Exclude`] a fix that arrives while
 //! spoofing is suspected is tested on a copy of the filter and not applied.
 //!
 //! When smoothing, the pass also records every sample's nominal state and the filter's smoother
@@ -18,14 +18,14 @@ use anyhow::{bail, Context};
 use nalgebra::Vector3;
 use sextant::earth::{Lla, Radii};
 use sextant::fusion::ins::{
-    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, MagnetometerUse,
-    MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
+    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, JammingMonitor,
+    JammingParams, MagnetometerUse, MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
 };
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
 
 use super::aiding::AidingFeed;
-use super::config::{Settings, SpoofingPolicy};
+use super::config::{IntegrityPolicy, Settings};
 use super::errors::TrajectoryErrors;
 use super::estimates::CalibrationStates;
 use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
@@ -36,6 +36,7 @@ use super::track::TrackCollector;
 use super::truth::{pose_from, TruthCursor};
 use crate::atomic::Outputs;
 
+mod jamming;
 mod raw_delivery;
 
 /// The next record of an optional input (`None` without one or at its end).
@@ -94,6 +95,8 @@ struct Forward<'a, const N: usize> {
     raw: Option<raw_delivery::RawFeed>,
     /// The spoofing detector.
     spoofing: SpoofingMonitor,
+    /// The jamming detector (raw GNSS with C/N0 only).
+    jamming: JammingMonitor,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -172,6 +175,7 @@ pub(super) fn run<const N: usize>(
         time_offset_s,
         raw: raw.map(raw_delivery::RawFeed::new),
         spoofing: SpoofingMonitor::new(SpoofingParams::default()),
+        jamming: JammingMonitor::new(JammingParams::default()),
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -337,7 +341,7 @@ impl<const N: usize> Forward<'_, N> {
             });
         self.integrity_event(t_s, jump);
         let exclude =
-            self.settings.spoofing_policy == SpoofingPolicy::Exclude && self.spoofing.suspected();
+            self.settings.spoofing_policy == IntegrityPolicy::Exclude && self.spoofing.suspected();
         let before = self.ekf.solution();
         let o = if exclude {
             self.ekf.clone().gnss(m)
@@ -466,6 +470,7 @@ impl<const N: usize> Forward<'_, N> {
         flags.is_static = sol.flags.static_detected;
         flags.heading_observable = sol.flags.heading_observable;
         flags.gnss_spoofing_suspected = self.spoofing.suspected();
+        flags.gnss_jamming = self.jamming.suspected();
         if let Some(r) = self.recorder.as_mut() {
             r.take_nodes(&mut self.ekf)?;
             r.push_sample(t_s, sol.state, flags)?;

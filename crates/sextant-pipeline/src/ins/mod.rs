@@ -77,7 +77,7 @@ pub mod track;
 pub mod truth;
 
 pub use config::{
-    Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore, SpoofingPolicy,
+    Config, InitialState, IntegrityPolicy, OutputPoint, Overrides, Settings, SmootherStore,
 };
 pub use datasheet::Datasheet;
 pub use errors::{ErrorTable, Pose, TrajectoryErrors};

@@ -8,8 +8,10 @@
 //! `static`, `heading_observable`, the GNSS position and velocity parts' `used`, `downweighted`,
 //! `rejected`, then the same three for the aiding sensors (`odometer_`, `airspeed_`, `dvl_`,
 //! `baro_`: a measurement of that sensor used / down-weighted / rejected since the previous
-//! row), and last `gnss_spoofing_suspected` (the spoofing detector's CUSUM is above its
-//! threshold at the row, [`sextant::fusion::ins::SpoofingMonitor`]). Rows before the alignment
+//! row), `gnss_spoofing_suspected` (the spoofing detector's CUSUM is above its threshold at the
+//! row, [`sextant::fusion::ins::SpoofingMonitor`]) and last `gnss_jamming` (the jamming
+//! monitor suspects jamming at the row, [`sextant::fusion::ins::JammingMonitor`]; always 0
+//! without raw GNSS carrying C/N0). Rows before the alignment
 //! completes carry NaN (empty)
 //! navigation fields and `aligned` = 0, so that there is one row per output epoch.
 //!
@@ -33,7 +35,7 @@ use super::batch_pool::BatchPool;
 use super::config::OutputPoint;
 
 /// Output column names, in order.
-pub const COLUMNS: [&str; 57] = [
+pub const COLUMNS: [&str; 58] = [
     "t_s",
     "lat_deg",
     "lon_deg",
@@ -91,15 +93,16 @@ pub const COLUMNS: [&str; 57] = [
     "baro_downweighted",
     "baro_rejected",
     "gnss_spoofing_suspected",
+    "gnss_jamming",
 ];
 
 /// Decimals per column: time to 0.1 ms, latitude/longitude to 1e-8° (about 1 mm), height to
 /// 1 mm, velocity to 1 mm/s, angles to 1e-4° (0.4″); σ to the same resolution, biases to
 /// 0.001 °/h and 1 µg. Enough for any navigation-grade solution, and each digit fewer is
 /// formatting time saved (the CSV is the largest cost of a run).
-const DECIMALS: [usize; 57] = [
+const DECIMALS: [usize; 58] = [
     4, 8, 8, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 4, 4, 4, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 3, 0,
-    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
+    0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0,
 ];
 
 const RAD_S_TO_DEG_H: f64 = 180.0 / std::f64::consts::PI * 3600.0;
@@ -130,6 +133,8 @@ pub struct RowFlags {
     pub aiding: AidingFlags,
     /// The spoofing detector suspects the GNSS at this row.
     pub gnss_spoofing_suspected: bool,
+    /// The jamming monitor suspects jamming at this row.
+    pub gnss_jamming: bool,
 }
 
 /// What became of each aiding sensor's measurements since the previous row.
@@ -158,8 +163,8 @@ pub struct PartFlags {
 }
 
 impl RowFlags {
-    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_spoofing_suspected`).
-    pub(super) fn columns(self) -> [bool; 26] {
+    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_jamming`).
+    pub(super) fn columns(self) -> [bool; 27] {
         let (p, v) = (self.gnss_pos, self.gnss_vel);
         let a = self.aiding;
         let part = |f: PartFlags| [f.used, f.down_weighted, f.rejected];
@@ -191,6 +196,7 @@ impl RowFlags {
             b[1],
             b[2],
             self.gnss_spoofing_suspected,
+            self.gnss_jamming,
         ]
     }
 
@@ -318,7 +324,7 @@ struct NavFields {
 
 /// The numeric columns of a row, before the flags ([`RowFlags::columns`]).
 const VALUE_COLUMNS: usize = 31;
-const _: () = assert!(VALUE_COLUMNS + 26 == COLUMNS.len());
+const _: () = assert!(VALUE_COLUMNS + 27 == COLUMNS.len());
 
 impl NavSample {
     /// The row's numeric columns in [`COLUMNS`] order and units; the flags follow them
@@ -359,7 +365,7 @@ impl NavSample {
 /// Writes rows of the navigation CSV. Formatting the numbers costs about as much as the
 /// filter, so a second thread formats and writes while the filter runs: samples go over in
 /// batches of `BATCH_ROWS` rows, and the emptied batches come back for reuse (no
-/// allocation per row). The 26 flag columns go as one word, whose text the CSV writer keeps
+/// allocation per row). The 27 flag columns go as one word, whose text the CSV writer keeps
 /// from row to row.
 pub struct NavWriter {
     point: OutputPoint,

@@ -218,7 +218,8 @@ pub struct Event {
     pub kind: EventKind,
     /// Its size: the position correction, m, for a correction; the rejected fixes before a
     /// forced update; the outage length, s, for an outage end; the CUSUM statistic when
-    /// spoofing becomes suspected; the jump, m, for a GNSS position jump.
+    /// spoofing becomes suspected; the jump, m, for a GNSS position jump; the mean C/N0 drop,
+    /// dB, when jamming becomes suspected (NaN when every signal was lost).
     pub value: f64,
     /// The correction in units of the σ before it (NaN when not a correction).
     pub sigmas: f64,
@@ -244,6 +245,11 @@ pub enum EventKind {
     SpoofingCleared,
     /// A GNSS fix jumped from the previous one beyond what their velocities explain.
     GnssPositionJump,
+    /// The jamming monitor saw the C/N0 of every tracked signal drop at once (at the raw
+    /// epoch's time of validity).
+    GnssJammingSuspected,
+    /// The jamming monitor's suspicion cleared.
+    GnssJammingCleared,
 }
 
 impl EventKind {
@@ -257,6 +263,8 @@ impl EventKind {
             Self::SpoofingSuspected => "spoofing_suspected",
             Self::SpoofingCleared => "spoofing_cleared",
             Self::GnssPositionJump => "gnss_position_jump",
+            Self::GnssJammingSuspected => "gnss_jamming_suspected",
+            Self::GnssJammingCleared => "gnss_jamming_cleared",
         }
     }
 }
@@ -276,14 +284,21 @@ pub struct Report {
     /// What became of the GNSS velocities.
     pub gnss_velocity: PartCounts,
     /// Resets, forced updates, corrections beyond 3 σ, outage ends and the integrity events
-    /// (spoofing suspected and cleared, GNSS position jumps), in time order.
+    /// (spoofing suspected and cleared, GNSS position jumps, jamming suspected and cleared),
+    /// in time order.
     pub events: Vec<Event>,
     /// GNSS fixes not handed to the filter because spoofing was suspected
-    /// ([`crate::ins::SpoofingPolicy::Exclude`]).
+    /// ([`crate::ins::IntegrityPolicy::Exclude`]).
     pub spoofing_excluded: u64,
     /// GNSS fixes tested while the spoofing detector was armed (its innovations consistent
     /// enough for the CUSUM, [`sextant::fusion::ins::SpoofingMonitor::armed`]).
     pub spoofing_armed_fixes: u64,
+    /// Raw GNSS epochs whose C/N0 went to the jamming monitor (0: jamming not monitored, the
+    /// GNSS input has no C/N0).
+    pub jamming_epochs: u64,
+    /// Raw GNSS epochs not handed to the filter because jamming was suspected
+    /// ([`crate::ins::IntegrityPolicy::Exclude`] as `jamming_policy`).
+    pub jamming_excluded: u64,
     /// What became of the dual-antenna headings (`dropped`, `skipped` unused).
     pub heading: Counts,
     /// Time alignment completed, s, and how heading was found.

@@ -75,6 +75,7 @@ fn flags_of(bits: u32) -> RowFlags {
             baro: part(22),
         },
         gnss_spoofing_suspected: b(25),
+        gnss_jamming: b(26),
     }
 }
 

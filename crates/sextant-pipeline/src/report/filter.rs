@@ -205,6 +205,11 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
                     "fix jumped {} m beyond what the velocities explain",
                     cell(e.value, 2)
                 ),
+                EventKind::GnssJammingSuspected => format!(
+                    "C/N0 of the tracked satellites dropped together, by {} dB on average",
+                    cell(e.value, 1)
+                ),
+                EventKind::GnssJammingCleared => "C/N0 back to its levels".into(),
             };
             Some((e.t_s - t0_s, e.kind.name().replace('_', " "), detail))
         })

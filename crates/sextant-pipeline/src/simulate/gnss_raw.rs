@@ -14,7 +14,7 @@ use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::ephemeris::KeplerEphemeris;
 use sextant::gnss::{Constellation, GpsTime};
 use sextant::sim::gnss_raw::{
-    CarrierConfig, ClockConfig, IonoGradient, RawConfig, RawGnssSimulator,
+    CarrierConfig, ClockConfig, IonoGradient, JammingWindow, RawConfig, RawGnssSimulator,
 };
 use sextant::sim::truth::TruthState;
 use sextant_io::sensor_csv::NumericCsvWriter;
@@ -56,6 +56,41 @@ impl RawPlan {
             ..self.carrier
         }
     }
+}
+
+/// Default C/N0 drop of a `jamming_s` window, dB: a broadband jammer that a receiver still
+/// tracks through (48 → 33 dB-Hz at zenith), so that every satellite stays in the data.
+pub const DEFAULT_JAMMING_CN0_DROP_DB: f64 = 15.0;
+
+/// The `jamming_s` windows (scenario seconds, `[start, end]`) with `jamming_cn0_drop_db`, on
+/// the GPS time of scenario time 0 `start`.
+fn jamming_windows(
+    t: &GnssRawToml,
+    start: GpsTime,
+    at: &Located,
+) -> anyhow::Result<Vec<JammingWindow>> {
+    let drop_db = at.non_negative(
+        "jamming_cn0_drop_db",
+        Some(t.jamming_cn0_drop_db.unwrap_or(DEFAULT_JAMMING_CN0_DROP_DB)),
+    )?;
+    t.jamming_s
+        .iter()
+        .flatten()
+        .map(|&[a, b]| {
+            if a.is_finite() && b.is_finite() && b >= a && a >= 0.0 {
+                Ok(JammingWindow {
+                    from: start.add_seconds(a),
+                    to: start.add_seconds(b),
+                    cn0_drop_db: drop_db,
+                })
+            } else {
+                Err(at.bad(
+                    "jamming_s",
+                    format!("window [{a}, {b}] s is invalid: expected 0 ≤ start ≤ end"),
+                ))
+            }
+        })
+        .collect()
 }
 
 /// The built-in navigation file: GPS broadcast ephemerides of 2005-04-02 (toe from 2005-04-01
@@ -172,6 +207,7 @@ pub(super) fn gnss_raw_plan(
             t.cn0_horizon_dbhz,
             dflt.cn0_horizon_dbhz,
         )?,
+        jamming: Vec::new(),
     };
     let start =
         match (t.start_gps_week, t.start_gps_sow) {
@@ -184,6 +220,10 @@ pub(super) fn gnss_raw_plan(
                 "give both start_gps_week and start_gps_sow, or neither (start at the first toe)",
             )),
         };
+    let config = RawConfig {
+        jamming: jamming_windows(t, start, at)?,
+        ..config
+    };
     // Validate the parameters now rather than in every run.
     RawGnssSimulator::new(&eph, config.clone(), 0).map_err(|e| match &e {
         sextant::sim::SimError::InvalidField { field, .. } if *field == "bands" => {

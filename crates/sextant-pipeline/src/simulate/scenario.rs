@@ -48,6 +48,8 @@ pub(super) struct GnssRawToml {
     pub(super) phase_multipath_ratio: Option<f64>,
     pub(super) cn0_zenith_dbhz: Option<f64>,
     pub(super) cn0_horizon_dbhz: Option<f64>,
+    pub(super) jamming_s: Option<Vec<[f64; 2]>>,
+    pub(super) jamming_cn0_drop_db: Option<f64>,
     pub(super) cycle_slips_per_hour: Option<f64>,
     pub(super) cycle_slip_lli: Option<bool>,
     pub(super) half_cycle_s: Option<f64>,

@@ -63,7 +63,7 @@ use crate::gnss::atmosphere::{klobuchar_delay_m, saastamoinen_delay_m, Klobuchar
 use crate::gnss::ephemeris::{geometric_range, orbit_constants, EphemerisStore};
 use crate::gnss::spp::{Measurement, SignalKind};
 use crate::gnss::{Constellation, GpsTime, SatId, SPEED_OF_LIGHT_M_S};
-use crate::math::{asin, atan2, cos, exp, floor, sin, sqrt};
+use crate::math::{asin, atan2, cos, exp, floor, powf, sin, sqrt};
 
 /// Random stream of the receiver clock ([`SimRng::stream`]).
 pub const STREAM_RAW_CLOCK: u64 = 6;
@@ -143,6 +143,22 @@ pub struct RawConfig {
     pub cn0_zenith_dbhz: f64,
     /// C/N0 at the horizon, dB-Hz.
     pub cn0_horizon_dbhz: f64,
+    /// Jammers (none by default): windows of lowered C/N0 on every satellite.
+    pub jamming: Vec<JammingWindow>,
+}
+
+/// A broadband jammer: from `from` until `to` (true GPS time) the C/N0 of every satellite and
+/// band falls by `cn0_drop_db`, and the code, carrier and Doppler white noise grow by
+/// 10^(drop/20), the thermal-noise σ of a tracking loop scaling as 1/√(C/N0) (primer section
+/// 5.2; Kaplan & Hegarty 2017, section 8.3.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct JammingWindow {
+    /// Start.
+    pub from: GpsTime,
+    /// End (exclusive).
+    pub to: GpsTime,
+    /// C/N0 drop, dB (≥ 0).
+    pub cn0_drop_db: f64,
 }
 
 impl Default for RawConfig {
@@ -164,6 +180,7 @@ impl Default for RawConfig {
             phase_multipath_ratio: 0.01,
             cn0_zenith_dbhz: 48.0,
             cn0_horizon_dbhz: 35.0,
+            jamming: Vec::new(),
         }
     }
 }
@@ -510,6 +527,12 @@ impl<'a> RawGnssSimulator<'a> {
             let d = c_enu_e(&origin) * (rx.vector() - g.origin.vector());
             Some((d[0], d[1]))
         });
+        let t_s = t.seconds_since_epoch();
+        let jam_db: f64 = (cfg.jamming.iter())
+            .filter(|j| (j.from.seconds_since_epoch()..j.to.seconds_since_epoch()).contains(&t_s))
+            .map(|j| j.cn0_drop_db)
+            .sum();
+        let noise = powf(10.0, jam_db / 20.0);
         let mut any_ephemeris = false;
         let mut observations = Vec::new();
         for (sat, e) in usable_satellites(self.eph, &cfg.constellations, t) {
@@ -575,15 +598,15 @@ impl<'a> RawGnssSimulator<'a> {
                     + iono
                     + tropo
                     + mp
-                    + cfg.code_sigma_m / sin_el * rng.normal();
+                    + noise * cfg.code_sigma_m / sin_el * rng.normal();
                 let carrier_cycles = (rho_b + clock_m - iono
                     + tropo
                     + ambiguity_cycles * lambda
                     + cfg.phase_multipath_ratio * mp
-                    + cfg.phase_sigma_m / sin_el * rng.normal())
+                    + noise * cfg.phase_sigma_m / sin_el * rng.normal())
                     / lambda;
                 let doppler_hz = -(range_rate + c * (self.drift_s_s - st.clock_drift_s_s)) / lambda
-                    + cfg.doppler_sigma_hz / sin_el * rng.normal();
+                    + noise * cfg.doppler_sigma_hz / sin_el * rng.normal();
                 observations.push(RawObservation {
                     sat,
                     band,
@@ -592,7 +615,8 @@ impl<'a> RawGnssSimulator<'a> {
                     carrier_cycles,
                     doppler_hz,
                     cn0_dbhz: cfg.cn0_zenith_dbhz
-                        - (cfg.cn0_zenith_dbhz - cfg.cn0_horizon_dbhz) * (1.0 - sin_el),
+                        - (cfg.cn0_zenith_dbhz - cfg.cn0_horizon_dbhz) * (1.0 - sin_el)
+                        - jam_db,
                     elevation_rad: el,
                     azimuth_rad: az,
                     loss_of_lock: new_arc || (arc.slipped && self.carrier.cycle_slip_lli),

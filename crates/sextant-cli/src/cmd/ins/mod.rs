@@ -12,7 +12,7 @@ use anyhow::{bail, Context};
 
 use super::plot::draw_figure;
 use sextant_pipeline::ins::raw::{Coupling, Observations, RawGnssInput};
-use sextant_pipeline::ins::{Datasheet, Job, Overrides, Source, SpoofingPolicy, Truth, Window};
+use sextant_pipeline::ins::{Datasheet, IntegrityPolicy, Job, Overrides, Source, Truth, Window};
 
 /// Arguments of `sextant ins`.
 #[derive(clap::Args, Debug, Clone)]
@@ -139,7 +139,12 @@ pub struct Args {
     /// While spoofing is suspected (CUSUM of the GNSS innovations): `flag` the rows only, or
     /// `exclude` GNSS from the filter until the suspicion clears [default: flag].
     #[arg(long, value_name = "flag|exclude")]
-    pub spoofing_policy: Option<SpoofingPolicy>,
+    pub spoofing_policy: Option<IntegrityPolicy>,
+    /// While jamming is suspected (C/N0 of every satellite dropping at once; raw GNSS only):
+    /// `flag` the rows only, or `exclude` GNSS from the filter until the suspicion clears
+    /// [default: flag].
+    #[arg(long, value_name = "flag|exclude")]
+    pub jamming_policy: Option<IntegrityPolicy>,
     /// Also write the run's self-contained HTML report (track, states with ±3σ, errors,
     /// NIS against the gate, biases, mounting, events) here.
     #[arg(long, value_name = "REPORT.html")]
@@ -196,6 +201,7 @@ impl Args {
             lever_arm_b_m: self.lever_arm_m,
             gyrocompass: self.gyrocompass,
             spoofing_policy: self.spoofing_policy,
+            jamming_policy: self.jamming_policy,
         }
     }
 

@@ -4,14 +4,19 @@ use sextant_pipeline::ins::aiding::AidingReport;
 use sextant_pipeline::ins::raw::RawSummary;
 use sextant_pipeline::ins::{ErrorTable, EventKind, PartCounts, Report};
 
-/// Integrity events (spoofing suspected and cleared, GNSS position jumps) the summary lists.
+/// Integrity events (spoofing suspected and cleared, GNSS position jumps, jamming suspected
+/// and cleared) the summary lists.
 const INTEGRITY_EVENTS_SHOWN: usize = 10;
 
 /// Whether `kind` is an integrity event.
 fn integrity(kind: EventKind) -> bool {
     matches!(
         kind,
-        EventKind::SpoofingSuspected | EventKind::SpoofingCleared | EventKind::GnssPositionJump
+        EventKind::SpoofingSuspected
+            | EventKind::SpoofingCleared
+            | EventKind::GnssPositionJump
+            | EventKind::GnssJammingSuspected
+            | EventKind::GnssJammingCleared
     )
 }
 
@@ -72,8 +77,17 @@ pub fn summary(report: &Report, time_offset_asked: bool) -> String {
     }
     let events: Vec<_> = report.events.iter().filter(|e| integrity(e.kind)).collect();
     if g.read > 0 {
+        let jamming = match report.jamming_epochs {
+            0 => {
+                "jamming not monitored (needs raw GNSS with C/N0: --obs or --gnss-raw)".to_string()
+            }
+            n => format!(
+                "jamming monitored on {n} epoch(s), {} excluded while jamming was suspected",
+                report.jamming_excluded
+            ),
+        };
         s += &format!(
-            "integrity: spoofing detector armed on {} fix(es); {} event(s), {} fix(es) excluded while spoofing was suspected\n",
+            "integrity: spoofing detector armed on {} fix(es); {} event(s), {} fix(es) excluded while spoofing was suspected; {jamming}\n",
             report.spoofing_armed_fixes,
             events.len(),
             report.spoofing_excluded
@@ -216,6 +230,8 @@ pub fn json(report: &Report) -> serde_json::Value {
         })).collect::<Vec<_>>(),
         "spoofing_excluded": report.spoofing_excluded,
         "spoofing_armed_fixes": report.spoofing_armed_fixes,
+        "jamming_epochs": report.jamming_epochs,
+        "jamming_excluded": report.jamming_excluded,
         "aligned": report.aligned.as_ref().map(|(t, how)| serde_json::json!({"t_s": t, "method": how})),
         "mounting": report.mounting.map(|m| serde_json::json!({
             "imu_mounting_rpy_deg": m.rpy_deg,

@@ -66,15 +66,21 @@ impl<const N: usize> Forward<'_, N> {
                 return Ok(());
             };
             let tight = feed.gnss.tight && self.ekf.is_aligned();
-            let summary = self.report.raw.get_or_insert_with(RawSummary::default);
-            summary.epochs += 1;
+            self.report
+                .raw
+                .get_or_insert_with(RawSummary::default)
+                .epochs += 1;
             self.report.gnss.read += 1;
             if self.job.drop_gnss.iter().any(|w| w.contains(epoch.t_s)) {
                 self.report.gnss.dropped += 1;
                 continue;
             }
+            if self.jamming_withholds(&epoch) {
+                continue;
+            }
             if tight {
-                if let Some(clock) = feed.gnss.take_fix_clock() {
+                let clock = self.raw.as_mut().and_then(|f| f.gnss.take_fix_clock());
+                if let (Some(clock), Some(summary)) = (clock, self.report.raw.as_mut()) {
                     summary.clock_resets += u64::from(self.ekf.start_receiver_clock(&clock));
                 }
                 self.apply_ranges(&epoch, latency)?;
