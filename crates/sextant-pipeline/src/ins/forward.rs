@@ -36,6 +36,7 @@ use super::track::TrackCollector;
 use super::truth::{pose_from, TruthCursor};
 use crate::atomic::Outputs;
 
+mod clock_time;
 mod jamming;
 mod raw_delivery;
 

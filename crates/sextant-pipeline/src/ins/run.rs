@@ -219,7 +219,8 @@ pub struct Event {
     /// Its size: the position correction, m, for a correction; the rejected fixes before a
     /// forced update; the outage length, s, for an outage end; the CUSUM statistic when
     /// spoofing becomes suspected; the jump, m, for a GNSS position jump; the mean C/N0 drop,
-    /// dB, when jamming becomes suspected (NaN when every signal was lost).
+    /// dB, when jamming becomes suspected (NaN when every signal was lost); the step, s, of a
+    /// time tag going backwards or jumping; the change of the clock bias, m, for a clock jump.
     pub value: f64,
     /// The correction in units of the σ before it (NaN when not a correction).
     pub sigmas: f64,
@@ -250,6 +251,14 @@ pub enum EventKind {
     GnssJammingSuspected,
     /// The jamming monitor's suspicion cleared.
     GnssJammingCleared,
+    /// A raw GNSS epoch's time of validity was not after the previous one's (the epoch was
+    /// left out).
+    GnssTimeBackwards,
+    /// A receiver time tag advanced differently from the run's time base.
+    GnssTimeJump,
+    /// The tightly coupled filter re-initialized its receiver clock bias (a jump beyond its
+    /// prediction).
+    GnssClockJump,
 }
 
 impl EventKind {
@@ -265,6 +274,9 @@ impl EventKind {
             Self::GnssPositionJump => "gnss_position_jump",
             Self::GnssJammingSuspected => "gnss_jamming_suspected",
             Self::GnssJammingCleared => "gnss_jamming_cleared",
+            Self::GnssTimeBackwards => "gnss_time_backwards",
+            Self::GnssTimeJump => "gnss_time_jump",
+            Self::GnssClockJump => "gnss_clock_jump",
         }
     }
 }
@@ -284,8 +296,8 @@ pub struct Report {
     /// What became of the GNSS velocities.
     pub gnss_velocity: PartCounts,
     /// Resets, forced updates, corrections beyond 3 σ, outage ends and the integrity events
-    /// (spoofing suspected and cleared, GNSS position jumps, jamming suspected and cleared),
-    /// in time order.
+    /// (spoofing suspected and cleared, GNSS position jumps, jamming suspected and cleared,
+    /// time-tag and clock jumps), in time order.
     pub events: Vec<Event>,
     /// GNSS fixes not handed to the filter because spoofing was suspected
     /// ([`crate::ins::IntegrityPolicy::Exclude`]).

@@ -210,6 +210,18 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
                     cell(e.value, 1)
                 ),
                 EventKind::GnssJammingCleared => "C/N0 back to its levels".into(),
+                EventKind::GnssTimeBackwards => format!(
+                    "GNSS epoch {} s after the previous one, left out",
+                    cell(e.value, 3)
+                ),
+                EventKind::GnssTimeJump => format!(
+                    "receiver time tag jumped {} s against the run's time base",
+                    cell(e.value, 6)
+                ),
+                EventKind::GnssClockJump => format!(
+                    "receiver clock bias re-initialized, {} m from its prediction",
+                    cell(e.value, 1)
+                ),
             };
             Some((e.t_s - t0_s, e.kind.name().replace('_', " "), detail))
         })

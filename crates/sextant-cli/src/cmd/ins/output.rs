@@ -5,7 +5,7 @@ use sextant_pipeline::ins::raw::RawSummary;
 use sextant_pipeline::ins::{ErrorTable, EventKind, PartCounts, Report};
 
 /// Integrity events (spoofing suspected and cleared, GNSS position jumps, jamming suspected
-/// and cleared) the summary lists.
+/// and cleared, time-tag and clock jumps) the summary lists.
 const INTEGRITY_EVENTS_SHOWN: usize = 10;
 
 /// Whether `kind` is an integrity event.
@@ -17,6 +17,9 @@ fn integrity(kind: EventKind) -> bool {
             | EventKind::GnssPositionJump
             | EventKind::GnssJammingSuspected
             | EventKind::GnssJammingCleared
+            | EventKind::GnssTimeBackwards
+            | EventKind::GnssTimeJump
+            | EventKind::GnssClockJump
     )
 }
 

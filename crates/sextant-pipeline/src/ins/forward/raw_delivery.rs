@@ -7,6 +7,7 @@ use sextant::fusion::ins::{RangeEpochOutcome, Verdict};
 use sextant_io::nav_input::ObservationEpoch;
 
 use super::super::raw::{RawGnss, RawSummary};
+use super::clock_time::ClockTimeChecks;
 use super::Forward;
 
 /// The raw observations of a run and the next epoch.
@@ -14,6 +15,8 @@ pub(in crate::ins) struct RawFeed {
     gnss: RawGnss,
     next: Option<ObservationEpoch>,
     done: bool,
+    /// The clock and time-tag checks.
+    pub(super) checks: ClockTimeChecks,
 }
 
 impl RawFeed {
@@ -22,6 +25,7 @@ impl RawFeed {
             gnss,
             next: None,
             done: false,
+            checks: ClockTimeChecks::default(),
         }
     }
 
@@ -71,6 +75,9 @@ impl<const N: usize> Forward<'_, N> {
                 .get_or_insert_with(RawSummary::default)
                 .epochs += 1;
             self.report.gnss.read += 1;
+            if self.time_tag_rejects(&epoch) {
+                continue;
+            }
             if self.job.drop_gnss.iter().any(|w| w.contains(epoch.t_s)) {
                 self.report.gnss.dropped += 1;
                 continue;
@@ -80,8 +87,12 @@ impl<const N: usize> Forward<'_, N> {
             }
             if tight {
                 let clock = self.raw.as_mut().and_then(|f| f.gnss.take_fix_clock());
-                if let (Some(clock), Some(summary)) = (clock, self.report.raw.as_mut()) {
-                    summary.clock_resets += u64::from(self.ekf.start_receiver_clock(&clock));
+                if let (Some(clock), Some(feed)) = (clock, self.raw.as_mut()) {
+                    let started = self.ekf.start_receiver_clock(&clock);
+                    feed.checks.clock_started |= started;
+                    if let Some(summary) = self.report.raw.as_mut() {
+                        summary.clock_resets += u64::from(started);
+                    }
                 }
                 self.apply_ranges(&epoch, latency)?;
                 continue;
@@ -120,7 +131,9 @@ impl<const N: usize> Forward<'_, N> {
             return Ok(());
         };
         let ranges = feed.gnss.ranges(epoch, &rx)?;
+        let bias_before_m = st.clock.bias_m;
         let o = self.ekf.satellite_ranges(epoch.t_s + latency, &ranges);
+        self.clock_jump_check(&o, bias_before_m);
         let verdict = epoch_verdict(&o);
         self.report
             .gnss_position
