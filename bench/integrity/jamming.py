@@ -15,12 +15,13 @@ must raise none.
 Run from the repository root. Exits 1 when a requirement fails (detection within 3 s in every
 jammed seed, no false alarm anywhere).
 """
-import argparse
 import csv
 import os
 import subprocess
 import sys
-import tempfile
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from spoofing import bench_args  # noqa: E402
 
 ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
 SCENARIO = os.path.join(ROOT, "examples", "scenarios", "gnss_raw.toml")
@@ -49,12 +50,7 @@ def scenario(work, jam):
 
 
 def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("sextant")
-    ap.add_argument("--runs", type=int, default=20)
-    ap.add_argument("--work", default=None)
-    a = ap.parse_args()
-    work = a.work or tempfile.mkdtemp(prefix="sextant-jamming-")
+    a, work = bench_args(__doc__, "sextant-jamming-")
     ok = True
     for jam in (True, False):
         name = "jammed" if jam else "clean"

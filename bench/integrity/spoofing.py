@@ -34,13 +34,19 @@ def ins(exe, args, events):
     return suspected_times(events)
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def bench_args(doc, prefix):
+    """The command line of an integrity benchmark (the binary, --runs, --work) and its work
+    folder (a fresh temporary one named `prefix…` without --work)."""
+    ap = argparse.ArgumentParser(description=doc.splitlines()[0])
     ap.add_argument("sextant")
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--work", default=None)
     a = ap.parse_args()
-    work = a.work or tempfile.mkdtemp(prefix="sextant-integrity-")
+    return a, a.work or tempfile.mkdtemp(prefix=prefix)
+
+
+def main():
+    a, work = bench_args(__doc__, "sextant-integrity-")
     ok = True
     for name in ("drag_off", "clean"):
         out = os.path.join(work, name)

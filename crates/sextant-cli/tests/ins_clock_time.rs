@@ -26,52 +26,28 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// gnss_raw.csv with `change(t_s, column, value)` applied to every field.
+/// gnss_raw.csv with `change(t_s, column, value)` applied to every numeric field.
 fn edit(src: &Path, dst: &Path, change: impl Fn(f64, &str, f64) -> f64) {
-    let text = std::fs::read_to_string(src).expect("gnss_raw.csv");
-    let mut lines = text.lines();
-    let header = lines.next().expect("header");
-    let names: Vec<&str> = header.split(',').collect();
-    let ct = names.iter().position(|h| *h == "t_s").expect("t_s");
-    let mut out = format!("{header}\n");
-    for l in lines {
-        let f: Vec<&str> = l.split(',').collect();
-        let t: f64 = f[ct].parse().expect("t_s");
-        let row: Vec<String> = f
-            .iter()
-            .zip(&names)
-            .map(|(v, n)| match v.parse::<f64>() {
-                Ok(x) if change(t, n, x) != x => format!("{:.6}", change(t, n, x)),
-                _ => v.to_string(),
-            })
-            .collect();
-        out += &row.join(",");
-        out.push('\n');
-    }
-    std::fs::write(dst, out).expect("written");
+    common::edit_csv_rows(src, dst, |names, fields| {
+        let ct = names.iter().position(|h| *h == "t_s").expect("t_s");
+        let t: f64 = fields[ct].parse().expect("t_s");
+        for (v, n) in fields.iter_mut().zip(names) {
+            match v.parse::<f64>() {
+                Ok(x) if change(t, n, x) != x => *v = format!("{:.6}", change(t, n, x)),
+                _ => {}
+            }
+        }
+    });
 }
 
 /// The (event, t_s, value) of the summary's clock and time events.
 fn clock_time_events(json: &serde_json::Value) -> Vec<(String, f64, f64)> {
-    json["integrity_events"]
-        .as_array()
-        .expect("integrity_events")
-        .iter()
-        .filter_map(|e| {
-            let name = e["event"].as_str()?;
-            matches!(
-                name,
-                "gnss_clock_jump" | "gnss_time_jump" | "gnss_time_backwards"
-            )
-            .then(|| {
-                (
-                    name.to_string(),
-                    e["t_s"].as_f64().expect("t_s"),
-                    e["value"].as_f64().unwrap_or(f64::NAN),
-                )
-            })
-        })
-        .collect()
+    common::integrity_events(json, |name| {
+        matches!(
+            name,
+            "gnss_clock_jump" | "gnss_time_jump" | "gnss_time_backwards"
+        )
+    })
 }
 
 #[test]
@@ -79,15 +55,7 @@ fn clock_steps_and_time_tag_jumps_are_events() {
     let dir = scratch("ins_clock_time", "sim");
     let sim = dir.join("sim");
     let scenario = repo().join("examples/scenarios/gnss_raw.toml");
-    stdout_of(&[
-        "simulate",
-        arg(&scenario),
-        "-o",
-        arg(&sim),
-        "--seed",
-        "1",
-        "--quiet",
-    ]);
+    common::simulate_seed(&scenario, &sim, 1);
     let clean = sim.join("gnss_raw.csv");
     let stepped = sim.join("clock_step.csv");
     edit(&clean, &stepped, |t, c, x| match c {

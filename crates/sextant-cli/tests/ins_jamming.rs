@@ -15,7 +15,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{arg, json_of, scratch, stdout_of};
+use common::{arg, json_of, scratch};
 
 const NAV: &str = "examples/scenarios/data/07590920.05n";
 const WALK: &str = "../shared/data/real/rtklibexplorer-walk_0827";
@@ -43,16 +43,13 @@ fn simulate(dir: &Path, seed: u32, jam: bool) -> PathBuf {
     let scenario = dir.join(format!("scenario_{seed}_{jam}.toml"));
     std::fs::write(&scenario, text).expect("scenario written");
     let sim = dir.join(format!("sim_{seed}_{jam}"));
-    stdout_of(&[
-        "simulate",
-        arg(&scenario),
-        "-o",
-        arg(&sim),
-        "--seed",
-        &seed.to_string(),
-        "--quiet",
-    ]);
+    common::simulate_seed(&scenario, &sim, u64::from(seed));
     sim
+}
+
+/// The arguments of a tightly coupled car run on the scenario's navigation file `nav`.
+fn tight_car(nav: &Path) -> [&str; 6] {
+    ["--nav", arg(nav), "--coupling", "tight", "--profile", "car"]
 }
 
 /// `sextant ins` on raw GNSS (`--gnss-raw FILE` plus `extra`): the nav.csv and the summary.
@@ -72,16 +69,8 @@ fn ins(imu: &Path, raw: &Path, extra: &[&str], out: &Path) -> serde_json::Value 
 
 /// The (event, t_s) of the summary's jamming events.
 fn jamming_events(json: &serde_json::Value) -> Vec<(String, f64)> {
-    json["integrity_events"]
-        .as_array()
-        .expect("integrity_events")
-        .iter()
-        .filter_map(|e| {
-            let name = e["event"].as_str()?;
-            name.starts_with("gnss_jamming")
-                .then(|| (name.to_string(), e["t_s"].as_f64().expect("t_s")))
-        })
-        .collect()
+    let events = common::integrity_events(json, |name| name.starts_with("gnss_jamming"));
+    events.into_iter().map(|(name, t, _)| (name, t)).collect()
 }
 
 /// The (t_s, value) of column `name` of a nav.csv.
@@ -134,7 +123,7 @@ fn simulated_jamming_is_detected_within_seconds_and_clears_after_it() {
                 let inside = t > on + 0.05 && t < off;
                 let outside = t < on || t > off + 0.05;
                 assert!(
-                    !(inside && flag != 1.0) && !(outside && flag != 0.0),
+                    !(inside && flag != 1.0 || outside && flag != 0.0),
                     "seed {seed} {coupling}: gnss_jamming {flag} at {t}"
                 );
             }
@@ -143,16 +132,7 @@ fn simulated_jamming_is_detected_within_seconds_and_clears_after_it() {
     // Excluding GNSS while jammed: no GNSS used between the events.
     let sim = dir.join("sim_1_true");
     let out = sim.join("nav_exclude.csv");
-    let args = [
-        "--nav",
-        arg(&nav),
-        "--coupling",
-        "tight",
-        "--profile",
-        "car",
-        "--jamming-policy",
-        "exclude",
-    ];
+    let args = [&tight_car(&nav)[..], &["--jamming-policy", "exclude"]].concat();
     let json = ins(&sim.join("imu.csv"), &sim.join("gnss_raw.csv"), &args, &out);
     let events = jamming_events(&json);
     let (on, off) = (events[0].1, events[1].1);
@@ -168,24 +148,15 @@ fn simulated_jamming_is_detected_within_seconds_and_clears_after_it() {
 
 /// gnss_raw.csv with the C/N0 of satellite `sat` lowered by `drop_db` inside [`JAM_S`].
 fn block(src: &Path, dst: &Path, sat: &str, drop_db: f64) {
-    let text = std::fs::read_to_string(src).expect("gnss_raw.csv");
-    let mut lines = text.lines();
-    let header = lines.next().expect("header");
-    let names: Vec<&str> = header.split(',').collect();
-    let col = |n: &str| names.iter().position(|h| *h == n).expect(n);
-    let (ct, cs, cc) = (col("t_s"), col("sat"), col("cn0_dbhz"));
-    let mut out = format!("{header}\n");
-    for l in lines {
-        let mut f: Vec<String> = l.split(',').map(String::from).collect();
+    common::edit_csv_rows(src, dst, |names, f| {
+        let col = |n: &str| names.iter().position(|h| *h == n).expect(n);
+        let (ct, cs, cc) = (col("t_s"), col("sat"), col("cn0_dbhz"));
         let t: f64 = f[ct].parse().expect("t_s");
         if f[cs] == sat && (JAM_S.0..JAM_S.1).contains(&t) {
             let c: f64 = f[cc].parse().expect("cn0");
             f[cc] = format!("{}", c - drop_db);
         }
-        out += &f.join(",");
-        out.push('\n');
-    }
-    std::fs::write(dst, out).expect("written");
+    });
 }
 
 #[test]
@@ -195,14 +166,7 @@ fn clean_seeds_and_one_blocked_satellite_raise_no_jamming() {
     for seed in 1..=5 {
         let sim = simulate(&dir, seed, false);
         let out = sim.join("nav.csv");
-        let args = [
-            "--nav",
-            arg(&nav),
-            "--coupling",
-            "tight",
-            "--profile",
-            "car",
-        ];
+        let args = tight_car(&nav);
         let json = ins(&sim.join("imu.csv"), &sim.join("gnss_raw.csv"), &args, &out);
         assert!(json["jamming_epochs"].as_u64() > Some(150), "seed {seed}");
         assert_eq!(jamming_events(&json), [], "seed {seed}");

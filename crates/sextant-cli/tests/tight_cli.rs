@@ -18,7 +18,7 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{arg, json_of, scratch, stdout_of};
+use common::{arg, json_of, scratch};
 
 const NAV: &str = "examples/scenarios/data/07590920.05n";
 
@@ -139,15 +139,7 @@ fn tight_coupling_bridges_a_canyon_excludes_a_faulty_satellite_and_matches_loose
     let dir = scratch("tight", "canyon");
     let scenario = repo().join("examples/scenarios/gnss_raw.toml");
     let sim = dir.join("sim");
-    stdout_of(&[
-        "simulate",
-        arg(&scenario),
-        "-o",
-        arg(&sim),
-        "--seed",
-        "1",
-        "--quiet",
-    ]);
+    common::simulate_seed(&scenario, &sim, 1);
     let full = sim.join("gnss_raw.csv");
     let truth = sim.join("truth.csv");
 

@@ -25,6 +25,17 @@ const DATA: &str = "../shared/data/real/rtklibexplorer-walk_0827";
 const FIRST_EPOCH_S: f64 = 1_756_402_239.748;
 const WINDOW_S: (f64, f64) = (FIRST_EPOCH_S + 59.0, FIRST_EPOCH_S + 74.0);
 const KEEP: [&str; 3] = ["E26", "E07", "G10"];
+/// The flags of bench/tight/walk.py's runs: the pedestrian profile, the data README's datasheet
+/// noise and lever arm.
+const WALK_SETUP: [&str; 7] = [
+    "--profile",
+    "pedestrian",
+    "--gyro-noise",
+    "0.0038deg/s/rtHz",
+    "--accel-noise",
+    "70ug/rtHz",
+    "--lever-arm-m=0,0,0",
+];
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -195,7 +206,7 @@ fn tight_coupling_bridges_three_satellites_on_the_real_walk() {
     for coupling in ["loose", "tight"] {
         let out = dir.join(format!("nav_{coupling}.csv"));
         let imu = data("sextant-csv/imu.csv");
-        let json = json_of(&[
+        let head = [
             "ins",
             "--imu",
             arg(&imu),
@@ -205,17 +216,11 @@ fn tight_coupling_bridges_three_satellites_on_the_real_walk() {
             arg(&nav),
             "--coupling",
             coupling,
-            "--profile",
-            "pedestrian",
-            "--gyro-noise",
-            "0.0038deg/s/rtHz",
-            "--accel-noise",
-            "70ug/rtHz",
-            "--lever-arm-m=0,0,0",
             "--json",
             "-o",
             arg(&out),
-        ]);
+        ];
+        let json = json_of(&[&head[..], &WALK_SETUP[..]].concat());
         let aligned = json["aligned"]["t_s"].as_f64().expect("aligned");
         assert!(
             (aligned - (WINDOW_S.0 - 5.0)).abs() < 0.1,
@@ -269,18 +274,7 @@ fn tight_coupling_from_the_ubx_log_equals_its_rinex_conversion() {
     let (obs, nav) = (dir.join("obs.rnx"), dir.join("obs.nav"));
     stdout_of(&["convert", arg(&data("gnss_1730.ubx")), "-o", arg(&obs)]);
     let imu = data("sextant-csv/imu.csv");
-    let setup = [
-        "--coupling",
-        "tight",
-        "--profile",
-        "pedestrian",
-        "--gyro-noise",
-        "0.0038deg/s/rtHz",
-        "--accel-noise",
-        "70ug/rtHz",
-        "--lever-arm-m=0,0,0",
-        "--json",
-    ];
+    let setup = [&WALK_SETUP[..], &["--coupling", "tight", "--json"]].concat();
     let run = |gnss: &[&str], out: &Path| {
         let head = ["ins", "--imu", arg(&imu), "-o", arg(out)];
         json_of(&[&head[..], gnss, &setup[..]].concat())

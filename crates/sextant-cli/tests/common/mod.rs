@@ -109,3 +109,56 @@ radius_m = 100.0
 type = "hold"
 duration_s = 5.0
 "#;
+
+/// Copies the CSV `src` to `dst` with `change(header, fields)` applied to every row's fields.
+pub fn edit_csv_rows(
+    src: &std::path::Path,
+    dst: &std::path::Path,
+    change: impl Fn(&[&str], &mut Vec<String>),
+) {
+    let text = std::fs::read_to_string(src).expect("CSV");
+    let mut lines = text.lines();
+    let header = lines.next().expect("header");
+    let names: Vec<&str> = header.split(',').collect();
+    let mut out = format!("{header}\n");
+    for l in lines {
+        let mut fields: Vec<String> = l.split(',').map(String::from).collect();
+        change(&names, &mut fields);
+        out += &fields.join(",");
+        out.push('\n');
+    }
+    std::fs::write(dst, out).expect("CSV written");
+}
+
+/// Simulates `scenario` into `out` with `seed` (quietly).
+pub fn simulate_seed(scenario: &std::path::Path, out: &std::path::Path, seed: u64) {
+    stdout_of(&[
+        "simulate",
+        arg(scenario),
+        "-o",
+        arg(out),
+        "--seed",
+        &seed.to_string(),
+        "--quiet",
+    ]);
+}
+
+/// The (event, t_s, value; NaN without one) of a `sextant ins --json` summary's integrity
+/// events whose names `keep` accepts.
+pub fn integrity_events(
+    json: &serde_json::Value,
+    keep: impl Fn(&str) -> bool,
+) -> Vec<(String, f64, f64)> {
+    json["integrity_events"]
+        .as_array()
+        .expect("integrity_events")
+        .iter()
+        .filter_map(|e| {
+            let name = e["event"].as_str()?;
+            keep(name).then(|| {
+                let t = e["t_s"].as_f64().expect("t_s");
+                (name.to_string(), t, e["value"].as_f64().unwrap_or(f64::NAN))
+            })
+        })
+        .collect()
+}

@@ -26,6 +26,7 @@
 //! Up to [`MAX_SIGNALS`] signals are followed (no heap); further ones are ignored.
 
 use crate::gnss::SatId;
+use crate::math::powf;
 
 /// Signals followed at once (satellites × bands).
 pub const MAX_SIGNALS: usize = 96;
@@ -297,7 +298,7 @@ impl JammingMonitor {
         let rise = |l: &Level, x: Option<f64>, test: &dyn Fn(f64, f64) -> bool| {
             x.is_some_and(|x| l.counts(&p) && test(x, l.value))
         };
-        let noise_factor = 10f64.powf(p.noise_rise_db / 10.0);
+        let noise_factor = powf(10.0, p.noise_rise_db / 10.0);
         let agrees = rf.receiver_jammed
             || rise(&self.noise, rf.noise_per_ms, &|x, l| x >= l * noise_factor)
             || rise(&self.agc, rf.agc_cnt, &|x, l| {
