@@ -158,7 +158,7 @@ fn filter_and_smoother_navigate_a_simulated_drive_through_an_outage() {
                  odometer_used,odometer_downweighted,odometer_rejected,\
                  airspeed_used,airspeed_downweighted,airspeed_rejected,\
                  dvl_used,dvl_downweighted,dvl_rejected,\
-                 baro_used,baro_downweighted,baro_rejected,gnss_spoofing_suspected"
+                 baro_used,baro_downweighted,baro_rejected,gnss_spoofing_suspected,gnss_jamming"
             ),
             "{header}"
         );
