@@ -51,6 +51,7 @@ def scenario(work, jam):
 
 def main():
     a, work = bench_args(__doc__, "sextant-jamming-")
+    os.makedirs(work, exist_ok=True)
     ok = True
     for jam in (True, False):
         name = "jammed" if jam else "clean"
