@@ -11,10 +11,11 @@
    noise (octave τ grid), best of ``--repeat`` by the wall clock (sextant sweeps its τ values
    on every core; the calling thread's CPU time of one call of each is recorded too); the
    largest relative difference of the two curves is printed (the criterion is 1e-9).
-3. A ``--mc-runs`` Monte Carlo (examples/python/montecarlo.py) sequentially in this process
-   and on a 2-worker ``LocalCluster`` as the script starts it: wall time of the sequential run,
-   of the cluster's start, of the run on the started cluster and of its shutdown, the ratios
-   without and with start and shutdown, and whether the aggregated numbers are identical.
+3. A ``--mc-runs`` Monte Carlo (examples/python/montecarlo.py) sequentially in this process,
+   on the 2-thread ``LocalCluster`` the script starts by default and on the 2-process one of
+   its ``--processes``, ``--repeat`` interleaved rounds: wall time with the cluster's start and
+   shutdown counted (and apart), the CPU time of this process, the ratios of the medians, and
+   whether the aggregated numbers are identical.
 
 The load average is printed before and after: the machine this runs on may be shared.
 
@@ -104,35 +105,41 @@ def allan(n: int, repeat: int) -> dict:
     }
 
 
-def montecarlo(runs: int) -> dict:
+def montecarlo(runs: int, repeat: int) -> dict:
     sys.path.insert(0, str(ROOT / "examples" / "python"))
-    import dask
-    from dask.distributed import Client, LocalCluster
-
+    import cluster
     import montecarlo as mc
 
     seeds = range(1, runs + 1)
-    t0 = time.perf_counter()
-    sequential = mc.run_all(seeds, workers=0)
-    t_seq = time.perf_counter() - t0
-    # The cluster as montecarlo.py starts it, its start, run and shutdown timed apart: the
-    # start (worker processes importing Python, numpy, dask, sextant) does not depend on N.
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
-        t0 = time.perf_counter()
-        cluster = LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None)
-        client = Client(cluster)
-        t_start = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        parallel = mc.run_all(seeds, client=client)
-        t_par = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        client.close()
-        cluster.close()
-        t_close = time.perf_counter() - t0
-    return {"runs": runs, "sequential_s": t_seq, "cluster_start_s": t_start, "cluster_s": t_par,
-            "cluster_close_s": t_close, "ratio": t_par / t_seq,
-            "ratio_with_start_and_close": (t_start + t_par + t_close) / t_seq,
-            "identical": parallel == sequential}
+    shapes = {"threads": False, "processes": True}
+    wall = {k: [] for k in ["sequential", *shapes]}
+    parts = {k: [] for k in shapes}  # (start, run, close) wall times
+    cpu = {"sequential": [], "threads": []}  # CPU time of this process, all its threads
+    identical = True
+    for _ in range(repeat):  # interleaved, so load changes hit every shape alike
+        c0, t0 = time.process_time(), time.perf_counter()
+        sequential = mc.run_all(seeds, workers=0)
+        wall["sequential"].append(time.perf_counter() - t0)
+        cpu["sequential"].append(time.process_time() - c0)
+        for name, processes in shapes.items():
+            # The cluster as montecarlo.py starts it by default (threads) or with --processes;
+            # its start (for processes: each importing Python, numpy, dask, sextant) is counted.
+            c0, t0 = time.process_time(), time.perf_counter()
+            with cluster.connect(workers=2, processes=processes) as client:
+                t1 = time.perf_counter()
+                parallel = mc.run_all(seeds, client=client)
+                t2 = time.perf_counter()
+            t3 = time.perf_counter()
+            wall[name].append(t3 - t0)
+            parts[name].append((t1 - t0, t2 - t1, t3 - t2))
+            if name in cpu:
+                cpu[name].append(time.process_time() - c0)
+            identical = identical and parallel == sequential
+    med = {k: float(np.median(v)) for k, v in wall.items()}
+    return {"runs": runs, "repeat": repeat, "wall_s": wall, "cpu_s": cpu, "start_run_close_s": parts,
+            "median_wall_s": med,
+            "ratio_with_start_and_close": {k: med[k] / med["sequential"] for k in shapes},
+            "identical": identical}
 
 
 def main() -> int:
@@ -158,11 +165,16 @@ def main() -> int:
               f"{r['allantools_s']:.2f} s, sextant.allan {r['sextant_s']:.3f} s ({r['ratio']:.1f}x); max "
               f"relative difference {r['max_rel_diff']:.1e}")
     if "montecarlo" not in args.skip:
-        r = out["montecarlo"] = montecarlo(args.mc_runs)
-        print(f"Monte Carlo, {r['runs']} runs: sequential {r['sequential_s']:.1f} s, on a started 2-worker "
-              f"LocalCluster {r['cluster_s']:.1f} s ({r['ratio']:.2f}x the sequential time); cluster start "
-              f"{r['cluster_start_s']:.1f} s and close {r['cluster_close_s']:.1f} s, with them "
-              f"{r['ratio_with_start_and_close']:.2f}x; identical numbers: {r['identical']}")
+        r = out["montecarlo"] = montecarlo(args.mc_runs, args.repeat)
+        med = r["median_wall_s"]
+        print(f"Monte Carlo, {r['runs']} runs, median of {r['repeat']} interleaved rounds (wall, start and close "
+              f"counted): sequential {med['sequential']:.1f} s, 2-thread LocalCluster {med['threads']:.1f} s "
+              f"({r['ratio_with_start_and_close']['threads']:.2f}x), 2-process LocalCluster {med['processes']:.1f} s "
+              f"({r['ratio_with_start_and_close']['processes']:.2f}x); identical numbers: {r['identical']}")
+        for k in ("threads", "processes"):
+            print(f"  {k}: start/run/close " + ", ".join("/".join(f"{x:.1f}" for x in p) for p in r["start_run_close_s"][k]))
+        print("  CPU time of this process: " + ", ".join(f"{k} " + "/".join(f"{x:.1f}" for x in v)
+                                                        for k, v in r["cpu_s"].items()))
     out["load_after"] = os.getloadavg()
     print(f"load average {out['load_after'][0]:.1f}")
     if args.json:

@@ -10,10 +10,11 @@ truth, the smoother's horizontal RMS, 95 % and maximum error. A log that fails (
 file, never aligned) gets its error message in the table and makes the script exit 1.
 
     python3 examples/python/fleet.py DIR -o summary.csv [--scheduler tcp://host:8786]
-        [--workers 2] [--config ins.toml] [--profile car]
+        [--workers 2] [--processes] [--config ins.toml] [--profile car]
 
-Without ``--scheduler`` a ``LocalCluster`` of ``--workers`` single-threaded processes runs the
-tasks (``--workers 0``: in this process, without Dask).
+Without ``--scheduler`` a ``LocalCluster`` of ``--workers`` threads in this process runs the
+tasks (``sextant.ins`` releases the GIL; ``--processes``: single-threaded worker processes;
+``--workers 0``: in this process, without Dask).
 """
 
 from __future__ import annotations
@@ -24,6 +25,8 @@ import sys
 from pathlib import Path
 
 import sextant
+
+import cluster
 
 COLUMNS = [
     "log", "imu_samples", "gnss_used", "gnss_rejected", "aligned_s", "run_time_s",
@@ -66,26 +69,23 @@ def run_log(log: str, config: str | None = None, profile: str | None = None) -> 
     return row
 
 
-def run_fleet(directory, scheduler: str | None = None, workers: int = 2, config=None, profile=None) -> list[dict]:
-    """Every log of ``directory`` as one task; the rows in log order."""
+def run_fleet(directory, scheduler: str | None = None, workers: int = 2, config=None, profile=None,
+              processes: bool = False) -> list[dict]:
+    """Every log of ``directory`` as one task; the rows in log order. Without ``scheduler`` a
+    ``LocalCluster`` of ``workers`` threads in this process runs them (``processes``: worker
+    processes; ``cluster.connect``)."""
     logs = [str(p) for p in logs_in(Path(directory))]
     config = None if config is None else str(config)
     if workers == 0 and scheduler is None:
         return [run_log(p, config, profile) for p in logs]
-    from dask.distributed import Client, LocalCluster
-
-    cluster = None if scheduler else LocalCluster(n_workers=workers, threads_per_worker=1, processes=True)
     if __name__ != "__main__":
         # Imported as a module: send its functions by value, so that workers on any host
         # need the sextant package only, not this file.
         import cloudpickle
 
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
-    with Client(scheduler or cluster) as client:
-        rows = client.gather(client.map(run_log, logs, config=config, profile=profile, pure=False))
-    if cluster is not None:
-        cluster.close()
-    return rows
+    with cluster.connect(scheduler, workers, processes) as client:
+        return client.gather(client.map(run_log, logs, config=config, profile=profile, pure=False))
 
 
 def main(argv=None) -> int:
@@ -93,11 +93,13 @@ def main(argv=None) -> int:
     ap.add_argument("dir", type=Path, help="folder of log folders")
     ap.add_argument("-o", "--output", type=Path, required=True, help="summary CSV")
     ap.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
-    ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (0: no Dask)")
+    ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker threads (0: no Dask)")
+    ap.add_argument("--processes", action="store_true",
+                    help="LocalCluster of --workers single-threaded processes instead of threads")
     ap.add_argument("--config", help="INS configuration TOML for every log")
     ap.add_argument("--profile", help="vehicle profile for every log (car, pedestrian, uav, boat, static)")
     args = ap.parse_args(argv)
-    rows = run_fleet(args.dir, args.scheduler, args.workers, args.config, args.profile)
+    rows = run_fleet(args.dir, args.scheduler, args.workers, args.config, args.profile, args.processes)
     with open(args.output, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=COLUMNS)
         w.writeheader()

@@ -10,8 +10,9 @@ of a consistent filter lies, with 95 % probability, inside the two-sided χ² bo
 [χ²(0.025; 3N), χ²(0.975; 3N)] / N (Bar-Shalom, Li & Kirubarajan 2001, section 5.4.2).
 
 The tasks run on any Dask cluster: ``--scheduler tcp://host:8786`` connects to one, without it
-a ``LocalCluster`` of ``--workers`` single-threaded processes is started (``--workers 0`` runs
-the same runs in this process, one after the other, without Dask). The seeds go to the
+a ``LocalCluster`` of ``--workers`` threads in this process is started (the runs release the
+GIL; ``--processes``: single-threaded worker processes; ``--workers 0`` runs the same runs in
+this process, one after the other, without Dask). The seeds go to the
 workers in about four tasks per worker. Runs are deterministic: the same seeds give the same
 numbers on any cluster.
 
@@ -32,6 +33,8 @@ from pathlib import Path
 import numpy as np
 
 import sextant
+
+import cluster
 
 HERE = Path(__file__).resolve().parent
 SCENARIO = HERE / "montecarlo.toml"
@@ -113,10 +116,11 @@ def chunks(seeds: list[int], workers: int) -> list[list[int]]:
 
 
 def run_all(seeds, scheduler: str | None = None, workers: int = 2, scenario=SCENARIO, config=CONFIG,
-            client=None) -> dict:
+            client=None, processes: bool = False) -> dict:
     """Every seed on the cluster (``workers`` = 0: in this process, in order), in tasks of
-    several seeds (:func:`chunks`). ``client``: an existing ``dask.distributed.Client`` to use
-    instead of connecting to ``scheduler`` or starting a ``LocalCluster``."""
+    several seeds (:func:`chunks`). Without ``scheduler`` a ``LocalCluster`` of ``workers``
+    threads in this process runs them (``processes``: worker processes; ``cluster.connect``).
+    ``client``: an existing ``dask.distributed.Client`` to use instead."""
     args = (str(scenario), str(config))
     seeds = list(seeds)
     if workers == 0 and scheduler is None and client is None:
@@ -129,17 +133,8 @@ def run_all(seeds, scheduler: str | None = None, workers: int = 2, scenario=SCEN
         cloudpickle.register_pickle_by_value(sys.modules[__name__])
     if client is not None:
         return aggregate(_gather(client, seeds, args))
-    import dask
-    from dask.distributed import Client, LocalCluster
-
-    # The workers' statistical profiler takes the GIL every 10 ms; the runs do not need it.
-    with dask.config.set({"distributed.worker.profile.enabled": False}):
-        if scheduler:
-            with Client(scheduler) as c:
-                return aggregate(_gather(c, seeds, args))
-        with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                          dashboard_address=None) as cluster, Client(cluster) as c:
-            return aggregate(_gather(c, seeds, args))
+    with cluster.connect(scheduler, workers, processes) as c:
+        return aggregate(_gather(c, seeds, args))
 
 
 def _gather(client, seeds: list[int], args: tuple[str, str]) -> list[dict]:
@@ -177,14 +172,17 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("-n", "--runs", type=int, default=20, help="number of runs (seeds 1..N)")
     ap.add_argument("--scheduler", help="address of a running Dask scheduler (default: a LocalCluster)")
-    ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (0: no Dask)")
+    ap.add_argument("--workers", type=int, default=2, help="LocalCluster worker threads (0: no Dask)")
+    ap.add_argument("--processes", action="store_true",
+                    help="LocalCluster of --workers single-threaded processes instead of threads")
     ap.add_argument("--scenario", default=str(SCENARIO))
     ap.add_argument("--config", default=str(CONFIG))
     ap.add_argument("--plot", help="write the RMS and NEES plot here (PNG)")
     ap.add_argument("--json", help="write the aggregated results here")
     args = ap.parse_args(argv)
     start = time.perf_counter()
-    result = run_all(range(1, args.runs + 1), args.scheduler, args.workers, args.scenario, args.config)
+    result = run_all(range(1, args.runs + 1), args.scheduler, args.workers, args.scenario, args.config,
+                     processes=args.processes)
     elapsed = time.perf_counter() - start
     lo, hi = result["anees_bounds"]
     print(f"{result['runs']} runs in {elapsed:.1f} s; horizontal RMS over runs and time "

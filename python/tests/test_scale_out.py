@@ -1,5 +1,7 @@
 """examples/python/montecarlo.py and fleet.py on a 2-worker LocalCluster give the numbers of a
-sequential run in this process."""
+sequential run in this process: the Monte Carlo on the default cluster (two threads in this
+process), the fleet on two worker processes (``processes=True``), so both cluster shapes of
+``cluster.connect`` run."""
 
 import csv
 import sys
@@ -38,7 +40,7 @@ def test_fleet_cluster_equals_sequential(tmp_path, root):
     (broken / "gnss.csv").write_text("")
     config = root / "examples" / "python" / "montecarlo_ins.toml"
     drop_time = lambda rows: [{k: v for k, v in r.items() if k != "run_time_s"} for r in rows]
-    parallel = fleet.run_fleet(tmp_path, workers=2, config=config)
+    parallel = fleet.run_fleet(tmp_path, workers=2, config=config, processes=True)
     sequential = fleet.run_fleet(tmp_path, workers=0, config=config)
     assert drop_time(parallel) == drop_time(sequential)
     assert [r["log"] for r in parallel] == ["car_1", "car_2", "car_3", "car_9"]
