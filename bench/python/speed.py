@@ -9,7 +9,8 @@
    returns (quaternion, bias, its σ, flags; ``euler=False``) and with its 3-2-1 Euler angles too.
 2. ``sextant.allan`` against ``allantools.oadev`` on 10⁷ samples of white plus random-walk
    noise (octave τ grid), best of ``--repeat`` by the wall clock (sextant sweeps its τ values
-   on every core; the calling thread's CPU time of one call of each is recorded too); the
+   on every core; the calling thread's CPU time of one call of each and sextant's CPU time on
+   all its threads are recorded too); the
    largest relative difference of the two curves is printed (the criterion is 1e-9).
 3. A ``--mc-runs`` Monte Carlo (examples/python/montecarlo.py) sequentially in this process,
    on the 2-thread ``LocalCluster`` the script starts by default and on the 2-process one of
@@ -100,6 +101,8 @@ def allan(n: int, repeat: int) -> dict:
         "sextant_s": t_ours,
         "allantools_thread_cpu_s": best(ref_fn, 1),
         "sextant_thread_cpu_s": best(ours_fn, 1),
+        # All of this process's threads (the τ sweep's too): sextant's CPU time on any core.
+        "sextant_process_cpu_s": best(ours_fn, repeat, time.process_time),
         "ratio": t_ref / t_ours,
         "max_rel_diff": float(np.max(np.abs(ours / ref - 1))),
     }
@@ -164,6 +167,8 @@ def main() -> int:
         print(f"Allan deviation of {r['samples']:.0e} samples (wall clock): allantools.oadev "
               f"{r['allantools_s']:.2f} s, sextant.allan {r['sextant_s']:.3f} s ({r['ratio']:.1f}x); max "
               f"relative difference {r['max_rel_diff']:.1e}")
+        print(f"  CPU time: allantools {r['allantools_thread_cpu_s']:.2f} s, sextant {r['sextant_process_cpu_s']:.3f} s "
+              f"on all its threads ({r['allantools_thread_cpu_s'] / r['sextant_process_cpu_s']:.1f}x)")
     if "montecarlo" not in args.skip:
         r = out["montecarlo"] = montecarlo(args.mc_runs, args.repeat)
         med = r["median_wall_s"]

@@ -15,7 +15,7 @@ use sextant_pipeline::ahrs::{estimate, load_params, AhrsEstimate, AhrsSample, Fr
 use sextant_pipeline::ahrs::{Params, Status};
 
 use crate::arrays::{array2, matrix, vector};
-use crate::euler::QuatColumns;
+use crate::euler::EulerRows;
 use crate::{bad, to_py};
 
 /// Declares the scalar parameters a keyword argument may set: each name is the [`Params`]
@@ -110,9 +110,9 @@ fn parse_frame(frame: &str) -> PyResult<Frame> {
 
 /// The batch outputs, one row per sample, filled without reallocation.
 struct Batch {
-    /// The NED quaternions for the Euler angles, converted after the loop (`crate::euler`);
-    /// `None` when the angles are not asked for.
-    q_ned: Option<QuatColumns>,
+    /// The Euler angles of the NED quaternions, converted a block at a time during the loop
+    /// (`crate::euler`); `None` when the angles are not asked for.
+    ypr_deg: Option<EulerRows>,
     quat: Vec<f64>,
     bias: Vec<f64>,
     bias_sigma: Vec<f64>,
@@ -126,7 +126,7 @@ struct Batch {
 impl Batch {
     fn with_capacity(n: usize, euler: bool) -> Self {
         Batch {
-            q_ned: euler.then(|| QuatColumns::with_capacity(n)),
+            ypr_deg: euler.then(|| EulerRows::with_capacity(n)),
             quat: Vec::with_capacity(4 * n),
             bias: Vec::with_capacity(3 * n),
             bias_sigma: Vec::with_capacity(3 * n),
@@ -144,8 +144,8 @@ impl Batch {
         let q = frame.express(&e.q_nb);
         let q = q.quaternion();
         self.quat.extend_from_slice(&[q.w, q.i, q.j, q.k]);
-        if let Some(q_ned) = &mut self.q_ned {
-            q_ned.push(&e.q_nb);
+        if let Some(ypr_deg) = &mut self.ypr_deg {
+            ypr_deg.push(&e.q_nb);
         }
         self.bias.extend_from_slice(e.gyr_bias_rad_s.as_slice());
         self.bias_sigma
@@ -161,9 +161,9 @@ impl Batch {
     fn into_dict(self, py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
         let d = PyDict::new(py);
         d.set_item("quat", matrix(py, self.quat, 4)?)?;
-        if let Some(q_ned) = &self.q_ned {
-            let ypr_deg = py.detach(|| q_ned.ypr_deg());
-            d.set_item("ypr_deg", matrix(py, ypr_deg, 3)?)?;
+        if let Some(ypr_deg) = self.ypr_deg {
+            // The last block (under BLOCK samples) is converted here.
+            d.set_item("ypr_deg", matrix(py, ypr_deg.finish(), 3)?)?;
         }
         d.set_item("bias", matrix(py, self.bias, 3)?)?;
         d.set_item("bias_sigma", matrix(py, self.bias_sigma, 3)?)?;

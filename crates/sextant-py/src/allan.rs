@@ -56,6 +56,29 @@ fn parse_grid(taus: &Bound<'_, PyAny>, rate_hz: f64) -> PyResult<TauGrid> {
     Ok(TauGrid::Factors(factors))
 }
 
+/// [`PhaseRecord::deviations_at`] compiled with AVX2: four values per register instead of the
+/// baseline's two, the same operations in the same order (no fused multiply-add), so the same
+/// numbers (measured in docs/scale-out.md).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn sweep_avx2(
+    record: &PhaseRecord,
+    kind: DeviationKind,
+    ms: &[usize],
+) -> Vec<Option<(f64, usize)>> {
+    record.deviations_at(kind, ms)
+}
+
+/// The sweep of one thread's factors: [`sweep_avx2`] where the CPU has AVX2.
+fn sweep(record: &PhaseRecord, kind: DeviationKind, ms: &[usize]) -> Vec<Option<(f64, usize)>> {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx2") {
+        // SAFETY: the CPU has AVX2 (checked just above).
+        return unsafe { sweep_avx2(record, kind, ms) };
+    }
+    record.deviations_at(kind, ms)
+}
+
 /// The curve of `kind` over `grid` of the rate samples `x` at `rate_hz`, GIL released, the
 /// factors swept on the available cores (`deviation_parallel`: the numbers do not depend on
 /// the thread count).
@@ -76,7 +99,7 @@ fn curve(
     let samples = x.as_slice()?;
     py.detach(|| {
         let record = PhaseRecord::from_rate(samples, 1.0 / rate_hz)?;
-        deviation_parallel(&record, kind, &grid, confidence)
+        deviation_parallel(&record, kind, &grid, confidence, sweep)
     })
     .map_err(|e| bad(format!("allan: {e}")))
 }

@@ -342,7 +342,10 @@ impl PhaseRecord {
     /// every `m` adds its terms while the block's part of `s` is still in cache, so the small
     /// factors cost one pass over `s` in all and a large factor streams only `s_{i+m}`, … .
     /// The summation order, hence the result, is exactly that of the per-`m` evaluation, so
-    /// any split of the factors (over threads, say) gives the same numbers.
+    /// any split of the factors (over threads, say) gives the same numbers. Always inlined, so
+    /// a caller compiled for wider vector registers (the Python package's AVX2 sweep) gets the
+    /// loops in them, with the same arithmetic in the same order.
+    #[inline(always)]
     pub fn deviations_at(&self, kind: DeviationKind, ms: &[usize]) -> Vec<Option<(f64, usize)>> {
         if !self.nan_at.is_empty() || kind == DeviationKind::Modified {
             return ms.iter().map(|&m| self.deviation_at(kind, m)).collect();
@@ -529,6 +532,7 @@ pub fn allan_deviation(
 /// Σ term(parts[·][i])² over equal-length slices: blocks of 256 summed plainly in [`LANES`]
 /// lanes (so the loop vectorizes and does not wait on one addition chain), the block sums
 /// compensated.
+#[inline(always)]
 fn blocked_sum_squares<const K: usize>(
     total: &mut Kahan,
     parts: [&[f64]; K],
