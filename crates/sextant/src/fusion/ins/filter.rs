@@ -3,6 +3,7 @@
 //! sequential scalar Joseph updates, feedback of every correction into the nominal state.
 
 mod aiding;
+mod rest;
 
 use super::alignment::{
     attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,
@@ -158,6 +159,8 @@ pub struct GnssIns<const N: usize> {
     node_pending: Option<(RtsNode<N>, NominalState)>,
     node_ready: Option<(RtsNode<N>, NominalState)>,
     gnss_error: GnssErrorModel,
+    /// The longest static span before the alignment (gyro bias at rest).
+    rest: Option<rest::RestRate>,
 }
 
 /// Largest 1-σ yaw of a velocity match that starts the navigation (2 σ_v / Δv), rad (8.6°:
@@ -278,6 +281,7 @@ impl<const N: usize> GnssIns<N> {
                 params.gnss_error_corr_time_s,
                 params.gnss_error_share,
             ),
+            rest: None,
             params,
         })
     }
@@ -364,7 +368,9 @@ impl<const N: usize> GnssIns<N> {
             if let Some(w) = window {
                 self.last_static = w.is_static;
                 self.align.last_window_f_b = Some(w.mean_f_b);
-                if !w.is_static {
+                if w.is_static {
+                    self.keep_rest(t_s);
+                } else {
                     let last = self.align.last_window_f_b;
                     let (fix_v, fix_next) = (self.align.fix_v, self.align.fix_next);
                     self.align = AlignSums::new();
@@ -646,7 +652,11 @@ impl<const N: usize> GnssIns<N> {
         }
         let course_sigma = self.si.align_course_sigma_rad.max(sigma_v / speed_h);
         if self.params.auto_mounting {
-            return Ok(self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma));
+            let aligned = self.align_with_mounting(t_s, &fix, &lla, &v, sigma_v, course_sigma);
+            if aligned {
+                self.seed_gyro_bias_from_rest(t_s);
+            }
+            return Ok(aligned);
         }
         // Tilt from the last window's mean specific force against the GNSS acceleration
         // minus gravity; without them, the flight-path angle and no roll.
@@ -696,6 +706,7 @@ impl<const N: usize> GnssIns<N> {
             ]),
             HeadingSource::Course,
         );
+        self.seed_gyro_bias_from_rest(t_s);
         Ok(true)
     }
 
