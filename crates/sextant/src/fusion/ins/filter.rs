@@ -361,6 +361,7 @@ impl<const N: usize> GnssIns<N> {
             if self.params.auto_mounting {
                 self.sensor_align.imu(&dth, &dv);
             }
+            self.turn_since_rest(&dth);
             self.align.sum_f_b += f_b;
             self.align.sum_omega_b += omega_b;
             self.align.n += 1.0;

@@ -2,23 +2,24 @@
 //!
 //! A consumer gyro's turn-on bias (hundreds of °/h) tilts the solution by degrees within
 //! seconds, and once the filter navigates it is observable only slowly, through the GNSS
-//! velocity's response to that tilt. At rest the gyros measure bias plus Earth rate (primer
-//! section 3.3, equation 3.26 with zero body motion), so the mean rate of the last static span
-//! before the platform set off is a direct measurement of the bias (Groves 2013, section
-//! 14.2.3, "quasi-stationary calibration"). The Earth rate's vertical component
-//! (`ω_ie sin L` along the measured up direction) is removed; its horizontal one
-//! (`ω_ie cos L`, azimuth unknown before the heading is) stays in the measurement's variance,
-//! with the angle random walk over the span and the Gauss–Markov bias drift since its end. The
-//! filter fuses this measurement with its prior turn-on bias (zero mean, σ
-//! `gyro_bias_turn_on`), so that an industrial gyro whose prior is tighter than the Earth
-//! rate is barely moved.
+//! velocity's response to that tilt. At rest the gyros measure bias plus Earth rate
+//! (`ω_ib = ω_ie + ω_eb` with `ω_eb = 0`; Groves 2013, section 5.6, initialization at rest),
+//! so the mean rate of the longest static span before the in-motion alignment measures the
+//! bias. The Earth rate is removed through the attitude found at the alignment, carried back
+//! to the rest by the gyro increments integrated since; the measurement's variance is the
+//! angle random walk over the span, the Gauss–Markov drift since the span's middle and the
+//! Earth rate times the alignment's attitude 1-σ. The filter fuses it with its zero-mean
+//! turn-on prior when its 1-σ is under half the prior's (a consumer gyro),
+//! and otherwise leaves the prior alone (an industrial gyro, whose prior is already tighter
+//! than the Earth rate through an uncertain attitude).
 
-use super::super::params::BG;
+use super::super::params::{ATT, BG};
 use super::GnssIns;
 use crate::math::{exp, sin_cos, sqrt};
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
-/// Mean sensor-frame rate and specific force of one static span.
+/// Mean sensor-frame rate and specific force of one static span, and how the sensor turned
+/// since its end.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct RestRate {
     /// Mean angular rate, sensor frame, rad/s.
@@ -29,9 +30,13 @@ pub(super) struct RestRate {
     span_s: f64,
     /// End of the span, s.
     end_t_s: f64,
+    /// The sensor frame now relative to the sensor frame at the end of the span (its gyro
+    /// increments integrated since), so that the Earth rate at rest can be resolved from the
+    /// attitude at the alignment.
+    turned: UnitQuaternion<f64>,
 }
 
-/// What the fusion needs of the filter's noise model.
+/// What the fusion needs of the filter's noise model and alignment.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct RestNoise {
     /// Gyro angle random walk, rad/√s.
@@ -41,6 +46,8 @@ struct RestNoise {
     corr_time_s: f64,
     /// Prior (turn-on) 1-σ of the bias, rad/s.
     prior_rad_s: f64,
+    /// Largest 1-σ of the attitude at the alignment, rad.
+    attitude_rad: f64,
 }
 
 impl RestRate {
@@ -57,15 +64,22 @@ impl RestRate {
             f_s_m_s2: c_bs.transpose() * mean_f_b,
             span_s,
             end_t_s,
+            turned: UnitQuaternion::identity(),
         }
     }
 
+    /// One gyro increment after the span, sensor frame, rad.
+    fn turn(&mut self, dtheta_s_rad: &Vector3<f64>) {
+        self.turned *= UnitQuaternion::from_scaled_axis(*dtheta_s_rad);
+    }
+
     /// The bias in the body frame of `c_bs` and its per-axis variance after fusing with the
-    /// zero-mean prior, at time `t_s` and latitude `lat_rad`; `None` when the span is empty or
-    /// the specific force is not gravity-like.
+    /// zero-mean prior, at time `t_s`, latitude `lat_rad` and body attitude `c_nb`; `None`
+    /// when the span is empty or its specific force is not gravity-like.
     fn fused_bias(
         &self,
         c_bs: &Matrix3<f64>,
+        c_nb: &Matrix3<f64>,
         lat_rad: f64,
         t_s: f64,
         noise: &RestNoise,
@@ -74,28 +88,37 @@ impl RestRate {
         if self.span_s <= 0.0 || !(5.0..15.0).contains(&g) {
             return None;
         }
-        let up_s = self.f_s_m_s2 / g;
         let (sin_lat, cos_lat) = sin_cos(lat_rad);
         let w = crate::earth::wgs84::OMEGA_IE_RAD_S;
-        let bias_s = self.omega_s_rad_s - up_s * (w * sin_lat);
+        // Earth rate at rest, resolved in the sensor frame of then: C_s0,s C_sn ω_ie^n.
+        let c_ns = c_nb * c_bs;
+        let earth_s =
+            self.turned * (c_ns.transpose() * Vector3::new(w * cos_lat, 0.0, -w * sin_lat));
+        let bias_s = self.omega_s_rad_s - earth_s;
+        // The mean over the span is the bias at its middle; it drifts from there.
+        let mid_t_s = self.end_t_s - 0.5 * self.span_s;
         let drift = noise.instability_rad_s
             * noise.instability_rad_s
-            * (1.0 - exp(-2.0 * (t_s - self.end_t_s).max(0.0) / noise.corr_time_s.max(1e-9)));
+            * (1.0 - exp(-2.0 * (t_s - mid_t_s).max(0.0) / noise.corr_time_s.max(1e-9)));
         let white = noise.arw_rad_per_sqrt_s * noise.arw_rad_per_sqrt_s / self.span_s;
-        let horizontal = w * cos_lat * w * cos_lat;
-        // A horizontal vector of length h and unknown azimuth has variance h²(1 − u_i²)/2
-        // along sensor axis i; the body axes see the sensor axes' variances rotated.
-        let var_s = Vector3::from_fn(|i, _| {
-            white + drift + 0.5 * horizontal * (1.0 - up_s[i] * up_s[i])
-        });
+        // The Earth rate resolved through an attitude known to σ is off by about |ω_ie| σ.
+        let earth = (w * noise.attitude_rad) * (w * noise.attitude_rad);
+        let var_s = Vector3::repeat(white + drift + earth);
         let var_b = c_bs.abs().component_mul(&c_bs.abs()) * var_s;
         let bias_b = c_bs * bias_s;
         let prior = noise.prior_rad_s * noise.prior_rad_s;
+        // Its error is correlated with the attitude error at the alignment (through the Earth
+        // rate), which the covariance does not carry: it is used only where it determines the
+        // bias to better than half the prior σ, and then dominates that correlation.
+        if var_b.iter().any(|v| *v * 4.0 > prior) {
+            return None;
+        }
         let gain = var_b.map(|v| prior / (prior + v));
         let fused = bias_b.component_mul(&gain);
         let var = var_b.map(|v| prior * v / (prior + v));
-        (fused.iter().all(|x| x.is_finite()) && var.iter().all(|v| *v > 0.0 && sqrt(*v).is_finite()))
-            .then_some((fused, var))
+        (fused.iter().all(|x| x.is_finite())
+            && var.iter().all(|v| *v > 0.0 && sqrt(*v).is_finite()))
+        .then_some((fused, var))
     }
 }
 
@@ -113,6 +136,15 @@ impl<const N: usize> GnssIns<N> {
         }
     }
 
+    /// Tracks the turn of the sensor since the kept rest (`dtheta_b` a body-frame increment
+    /// before the alignment).
+    pub(super) fn turn_since_rest(&mut self, dtheta_b_rad: &Vector3<f64>) {
+        let c_sb = self.c_bs.transpose();
+        if let Some(r) = self.rest.as_mut() {
+            r.turn(&(c_sb * dtheta_b_rad));
+        }
+    }
+
     /// After an in-motion alignment at `t_s`: the gyro bias state and its variance from the
     /// kept rest, fused with the turn-on prior (see the module documentation).
     pub(super) fn seed_gyro_bias_from_rest(&mut self, t_s: f64) {
@@ -124,9 +156,13 @@ impl<const N: usize> GnssIns<N> {
             instability_rad_s: self.si.gyro_bias_sigma_rad_s,
             corr_time_s: self.tau.0,
             prior_rad_s: self.si.gyro_bias_init_rad_s,
+            attitude_rad: (0..3)
+                .map(|i| sqrt(self.p[(ATT + i, ATT + i)]))
+                .fold(0.0, f64::max),
         };
+        let c_nb = self.state.q_nb.to_rotation_matrix().into_inner();
         let Some((bias, var)) =
-            rest.fused_bias(&self.c_bs, self.state.lla.lat_rad(), t_s, &noise)
+            rest.fused_bias(&self.c_bs, &c_nb, self.state.lla.lat_rad(), t_s, &noise)
         else {
             return;
         };
@@ -151,40 +187,67 @@ mod tests {
         instability_rad_s: 1e-5,
         corr_time_s: 300.0,
         prior_rad_s: 1e-2,
+        attitude_rad: 0.01,
     };
 
     #[test]
     fn a_large_turn_on_bias_is_found_and_the_earth_rate_removed() {
-        // Sensor z down in the body, up along sensor −z at rest; bias 700 °/h on x.
-        let c_bs = Matrix3::from_diagonal(&Vector3::new(1.0, -1.0, -1.0));
+        // At rest heading 30°, then turned by 90° before the alignment; bias 700 °/h on x.
         let lat = 0.7_f64;
         let w = crate::earth::wgs84::OMEGA_IE_RAD_S;
-        let bias_s = Vector3::new(700.0_f64.to_radians() / 3600.0, 0.0, 0.0);
-        let omega_s = bias_s + Vector3::new(0.0, 0.0, -w * lat.sin());
-        let f_s = Vector3::new(0.0, 0.0, -9.8);
-        let rest = RestRate::new(&c_bs, &(c_bs * omega_s), &(c_bs * f_s), 5.0, 10.0);
-        let (b, var) = rest.fused_bias(&c_bs, lat, 12.0, &NOISE).unwrap();
-        let expected = c_bs * bias_s;
-        // The prior (1e-2 rad/s) is far looser than the measurement (~Earth rate): the bias is
-        // found to within 1 %, and its σ is about the horizontal Earth rate.
-        assert!((b - expected).norm() < 0.01 * expected.norm(), "{b} vs {expected}");
-        let h = w * lat.cos();
-        assert!(var[2] < 0.05 * h * h, "vertical axis: no horizontal Earth rate: {var}");
-        assert!(var[0] > 0.4 * h * h && var[0] < 0.6 * h * h, "{var}");
+        let yaw = |deg: f64| {
+            *nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), deg.to_radians()).matrix()
+        };
+        let c_nb_rest = yaw(30.0);
+        let earth_n = Vector3::new(w * lat.cos(), 0.0, -w * lat.sin());
+        let bias_b = Vector3::new(700.0_f64.to_radians() / 3600.0, 0.0, 0.0);
+        let omega_b = bias_b + c_nb_rest.transpose() * earth_n;
+        let f_b = c_nb_rest.transpose() * Vector3::new(0.0, 0.0, -9.8);
+        let c_bs = Matrix3::identity();
+        let mut rest = RestRate::new(&c_bs, &omega_b, &f_b, 5.0, 10.0);
+        for _ in 0..90 {
+            rest.turn(&Vector3::new(0.0, 0.0, 1f64.to_radians()));
+        }
+        let (b, var) = rest
+            .fused_bias(&c_bs, &yaw(120.0), lat, 12.0, &NOISE)
+            .unwrap();
+        // The prior (1e-2 rad/s) is far looser than the measurement: the bias is found to
+        // 0.1 % and the whole Earth rate removed (left in, it would be 1.5 % of it).
+        assert!(
+            (b - bias_b).norm() < 1e-3 * bias_b.norm(),
+            "{b} vs {bias_b}"
+        );
+        // ARW² / span, |ω_ie|² σ_att², and the Gauss–Markov drift over the 4.5 s since the
+        // middle of the rest.
+        let (white, earth) = (1e-10 / 5.0, (w * 0.01) * (w * 0.01));
+        let drift = 1e-10 * (1.0 - (-9.0_f64 / 300.0).exp());
+        let expected = white + earth + drift;
+        for v in var.iter() {
+            assert!((v - expected).abs() < 0.01 * expected, "{var}");
+        }
+        // Without the turn the horizontal Earth rate would be resolved 90° off.
+        let unturned = RestRate::new(&c_bs, &omega_b, &f_b, 5.0, 10.0);
+        let (b0, _) = unturned
+            .fused_bias(&c_bs, &yaw(120.0), lat, 12.0, &NOISE)
+            .unwrap();
+        assert!((b0 - bias_b).norm() > 0.5 * w * lat.cos(), "{b0}");
     }
 
     #[test]
-    fn a_tight_prior_is_barely_moved_and_a_non_gravity_span_is_refused() {
+    fn a_tight_prior_is_left_alone_and_a_non_gravity_span_is_refused() {
         let c_bs = Matrix3::identity();
         let tight = RestNoise {
             prior_rad_s: 1e-7,
             ..NOISE
         };
         let omega = Vector3::new(1e-3, 0.0, 0.0);
+        let level = Matrix3::identity();
         let rest = RestRate::new(&c_bs, &omega, &Vector3::new(0.0, 0.0, -9.8), 5.0, 10.0);
-        let (b, _) = rest.fused_bias(&c_bs, 0.7, 12.0, &tight).unwrap();
-        assert!(b.norm() < 1e-3 * omega.norm(), "{b}");
+        assert!(rest.fused_bias(&c_bs, &level, 0.7, 12.0, &tight).is_none());
+        assert!(rest.fused_bias(&c_bs, &level, 0.7, 12.0, &NOISE).is_some());
         let falling = RestRate::new(&c_bs, &omega, &Vector3::new(0.0, 0.0, -1.0), 5.0, 10.0);
-        assert!(falling.fused_bias(&c_bs, 0.7, 12.0, &NOISE).is_none());
+        assert!(falling
+            .fused_bias(&c_bs, &level, 0.7, 12.0, &NOISE)
+            .is_none());
     }
 }
