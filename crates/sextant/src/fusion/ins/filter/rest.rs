@@ -8,10 +8,12 @@
 //! bias. The Earth rate is removed through the attitude found at the alignment, carried back
 //! to the rest by the gyro increments integrated since; the measurement's variance is the
 //! angle random walk over the span, the Gauss–Markov drift since the span's middle and the
-//! Earth rate times the alignment's attitude 1-σ. The filter fuses it with its zero-mean
-//! turn-on prior when its 1-σ is under half the prior's (a consumer gyro),
-//! and otherwise leaves the prior alone (an industrial gyro, whose prior is already tighter
-//! than the Earth rate through an uncertain attitude).
+//! Earth rate times the alignment's attitude 1-σ. When the bias is far outside the zero-mean
+//! turn-on prior (χ²(3) beyond the filter's gate) the prior is wrong for this unit and the
+//! measurement is taken alone; otherwise it is fused with the prior when its 1-σ is under a
+//! quarter of the prior's (a consumer gyro), and the prior is left alone when not (an
+//! industrial gyro, whose prior is already about as tight as the Earth rate resolved through
+//! an uncertain attitude).
 
 use super::super::params::{ATT, BG};
 use super::GnssIns;
@@ -48,6 +50,8 @@ struct RestNoise {
     prior_rad_s: f64,
     /// Largest 1-σ of the attitude at the alignment, rad.
     attitude_rad: f64,
+    /// The χ²(3) gate of the filter's updates.
+    gate_nis_3: f64,
 }
 
 impl RestRate {
@@ -103,22 +107,28 @@ impl RestRate {
         let white = noise.arw_rad_per_sqrt_s * noise.arw_rad_per_sqrt_s / self.span_s;
         // The Earth rate resolved through an attitude known to σ is off by about |ω_ie| σ.
         let earth = (w * noise.attitude_rad) * (w * noise.attitude_rad);
-        let var_s = Vector3::repeat(white + drift + earth);
-        let var_b = c_bs.abs().component_mul(&c_bs.abs()) * var_s;
+        let var = white + drift + earth;
         let bias_b = c_bs * bias_s;
         let prior = noise.prior_rad_s * noise.prior_rad_s;
-        // Its error is correlated with the attitude error at the alignment (through the Earth
-        // rate), which the covariance does not carry: it is used only where it determines the
-        // bias to better than half the prior σ, and then dominates that correlation.
-        if var_b.iter().any(|v| *v * 4.0 > prior) {
+        // A turn-on bias far outside the prior (a datasheet or grade figure below what this
+        // unit has; the χ²(3) gate of the updates, `gate_probability`) discredits the prior:
+        // the rest's measurement is then taken alone. Otherwise it is fused only where it
+        // determines the bias to better than a quarter of the prior σ: its error is correlated
+        // with the attitude error at the alignment (through the Earth rate), which the
+        // covariance does not carry, and a measurement about as tight as the prior adds little
+        // beyond that correlation.
+        let (fused, var) = if bias_b.norm_squared() / (prior + var) > noise.gate_nis_3 {
+            (bias_b, var)
+        } else if var * 16.0 <= prior {
+            (
+                bias_b * (prior / (prior + var)),
+                prior * var / (prior + var),
+            )
+        } else {
             return None;
-        }
-        let gain = var_b.map(|v| prior / (prior + v));
-        let fused = bias_b.component_mul(&gain);
-        let var = var_b.map(|v| prior * v / (prior + v));
-        (fused.iter().all(|x| x.is_finite())
-            && var.iter().all(|v| *v > 0.0 && sqrt(*v).is_finite()))
-        .then_some((fused, var))
+        };
+        (fused.iter().all(|x| x.is_finite()) && var > 0.0 && sqrt(var).is_finite())
+            .then_some((fused, Vector3::repeat(var)))
     }
 }
 
@@ -156,6 +166,7 @@ impl<const N: usize> GnssIns<N> {
             instability_rad_s: self.si.gyro_bias_sigma_rad_s,
             corr_time_s: self.tau.0,
             prior_rad_s: self.si.gyro_bias_init_rad_s,
+            gate_nis_3: self.si.gate_nis[2],
             attitude_rad: (0..3)
                 .map(|i| sqrt(self.p[(ATT + i, ATT + i)]))
                 .fold(0.0, f64::max),
@@ -188,6 +199,7 @@ mod tests {
         corr_time_s: 300.0,
         prior_rad_s: 1e-2,
         attitude_rad: 0.01,
+        gate_nis_3: 17.73,
     };
 
     #[test]
@@ -234,18 +246,34 @@ mod tests {
     }
 
     #[test]
-    fn a_tight_prior_is_left_alone_and_a_non_gravity_span_is_refused() {
+    fn a_tight_prior_is_left_alone_unless_the_rest_contradicts_it() {
         let c_bs = Matrix3::identity();
-        let tight = RestNoise {
-            prior_rad_s: 1e-7,
+        let level = Matrix3::identity();
+        let w = crate::earth::wgs84::OMEGA_IE_RAD_S;
+        let earth_b = Vector3::new(w * 0.7_f64.cos(), 0.0, -w * 0.7_f64.sin());
+        let f_b = Vector3::new(0.0, 0.0, -9.8);
+        // Prior 3 °/h (an industrial gyro), the rest's σ about 2 °/h (attitude 0.1 rad): not
+        // four times tighter, so a 2 °/h bias consistent with the prior is left alone …
+        let industrial = RestNoise {
+            prior_rad_s: 3.0_f64.to_radians() / 3600.0,
+            attitude_rad: 0.1,
             ..NOISE
         };
-        let omega = Vector3::new(1e-3, 0.0, 0.0);
-        let level = Matrix3::identity();
-        let rest = RestRate::new(&c_bs, &omega, &Vector3::new(0.0, 0.0, -9.8), 5.0, 10.0);
-        assert!(rest.fused_bias(&c_bs, &level, 0.7, 12.0, &tight).is_none());
-        assert!(rest.fused_bias(&c_bs, &level, 0.7, 12.0, &NOISE).is_some());
-        let falling = RestRate::new(&c_bs, &omega, &Vector3::new(0.0, 0.0, -1.0), 5.0, 10.0);
+        let small = Vector3::new(2.0_f64.to_radians() / 3600.0, 0.0, 0.0);
+        let rest = RestRate::new(&c_bs, &(small + earth_b), &f_b, 5.0, 10.0);
+        assert!(rest
+            .fused_bias(&c_bs, &level, 0.7, 12.0, &industrial)
+            .is_none());
+        // … but a 300 °/h one, 100 σ of the prior, is taken as measured, with its own σ.
+        let large = small * 150.0;
+        let rest = RestRate::new(&c_bs, &(large + earth_b), &f_b, 5.0, 10.0);
+        let (b, var) = rest
+            .fused_bias(&c_bs, &level, 0.7, 12.0, &industrial)
+            .unwrap();
+        assert!((b - large).norm() < 1e-9, "{b}");
+        assert!(var[0] > (w * 0.1) * (w * 0.1), "{var}");
+        // A span whose specific force is not gravity is no rest.
+        let falling = RestRate::new(&c_bs, &large, &Vector3::new(0.0, 0.0, -1.0), 5.0, 10.0);
         assert!(falling
             .fused_bias(&c_bs, &level, 0.7, 12.0, &NOISE)
             .is_none());
