@@ -62,12 +62,19 @@ align_course_sigma_deg = 20.0
 """
 
 
+def parser(doc):
+    """An argument parser with the walk's --data (the shared walk) and --sextant (the release build)."""
+    root = os.path.normpath(os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
+    ap = argparse.ArgumentParser(description=doc, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default=os.path.join(root, "..", "shared", "data", "real", "rtklibexplorer-walk_0827", "sextant-csv"))
+    ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
+    return ap
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     root = os.path.normpath(os.path.join(here, "..", ".."))
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--data", default=os.path.join(root, "..", "shared", "data", "real", "rtklibexplorer-walk_0827", "sextant-csv"))
-    ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
+    ap = parser(__doc__)
     ap.add_argument("--window", type=float, default=15.0)
     ap.add_argument("--period", type=float, default=30.0)
     ap.add_argument("--lead", type=float, default=20.0)

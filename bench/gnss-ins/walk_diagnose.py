@@ -17,7 +17,6 @@ Usage: python3 bench/gnss-ins/walk_diagnose.py [--sextant PATH] [--data DIR] [--
 Python packages: bench/requirements.txt (python3 -m pip install -r bench/requirements.txt).
 """
 
-import argparse
 import json
 import os
 import subprocess
@@ -28,6 +27,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import score  # noqa: E402
+import walk as walk_py  # noqa: E402
 
 FLAGS = ["--profile", "pedestrian", "--gyro-noise", "0.0038deg/s/rtHz", "--accel-noise", "70ug/rtHz", "--lever-arm-m=0,0,0"]
 KEYS = ["roll_deg", "pitch_deg", "yaw_deg", "vn_m_s", "ve_m_s", "acc_bias_x_mg", "acc_bias_y_mg", "gyr_bias_x_deg_h", "gyr_bias_y_deg_h", "gyr_bias_z_deg_h"]
@@ -49,10 +49,7 @@ def walk(here, sextant, data, extra, tmp):
 
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
-    root = os.path.normpath(os.path.join(here, "..", ".."))
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--data", default=os.path.join(root, "..", "shared", "data", "real", "rtklibexplorer-walk_0827", "sextant-csv"))
-    ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
+    ap = walk_py.parser(__doc__)
     ap.add_argument("--shift", type=float, action="append", default=None, help="GNSS time shift, s (default -0.2, -0.1, 0.2)")
     args = ap.parse_args()
     data = os.path.abspath(args.data)

@@ -16,23 +16,20 @@ use sextant::sim::rng::SimRng;
 const RATE_HZ: f64 = 100.0;
 const DEG: f64 = std::f64::consts::PI / 180.0;
 
-/// Consumer-grade figures (primer Table 3.2 order of magnitude) with a 500 °/h turn-on σ.
-fn params() -> InsParams {
+/// The support's filter with a consumer gyro's noise, a 500 °/h turn-on σ and the mounting
+/// found by velocity matching at walking-speed thresholds.
+fn consumer_params() -> InsParams {
     InsParams {
         gyro_arw_deg_per_sqrt_hr: 0.3,
         accel_vrw_m_s_per_sqrt_hr: 0.1,
         gyro_bias_instability_deg_per_hr: 10.0,
-        gyro_bias_corr_time_s: 300.0,
-        accel_bias_instability_mg: 0.5,
         gyro_bias_init_deg_per_hr: 500.0,
         accel_bias_init_mg: 10.0,
-        compensation: sextant::ins::Compensation::Precompensated,
         magnetometer: MagnetometerUse::Off,
         auto_mounting: true,
         align_min_speed_m_s: 0.5,
         auto_mounting_min_dv_m_s: 0.8,
-        align_course_sigma_deg: 5.0,
-        ..InsParams::default()
+        ..params()
     }
 }
 
@@ -49,7 +46,7 @@ fn bias_after_alignment(mount_rpy_deg: [f64; 3], seed: u64) -> (Vector3<f64>, Ve
         accel_bias_m_s2: Vector3::new(3e-3, -2e-3, 4e-3) * 9.80665,
     };
     let mut rng = SimRng::stream(seed, 5);
-    let mut f = GnssIns::<15>::new(params()).unwrap();
+    let mut f = GnssIns::<15>::new(consumer_params()).unwrap();
     for (k, s) in truth.iter().enumerate().skip(1) {
         let mut inc = s.inc;
         inc.delta_theta_b_rad = c_sb * inc.delta_theta_b_rad;
