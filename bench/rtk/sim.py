@@ -6,6 +6,9 @@ second-antenna-vs-rover (moving base, --heading-out), and scores both against tr
 
 * fix rate: fixed epochs over all rover epochs; time to first fix from the run's JSON summary;
 * wrong fix: a fixed epoch whose 3-D position error exceeds 0.10 m (half an L1 wavelength);
+* float consistency: the same run with the ratio test out of reach (--ratio 1e9, every epoch
+  float), each float position error in north, east and down over its reported sigma; the RMS
+  of these normalized errors is 1 for an honest covariance (above 1: optimistic);
 * heading: fixed moving-baseline epochs, error against the truth yaw (the lever arm is along
   the body x axis, so the baseline heading is the yaw and its elevation the pitch), RMS of the
   error and of the reported sigma (eq. 1.5: sigma = baseline sigma / length).
@@ -59,6 +62,9 @@ def one(binary, seed, out):
     kin = json.loads(run([binary, "rtk", "--rover", j(d, "rover.obs"), "--base", j(d, "base.obs"),
                           f"--base-pos={base}", "--nav", j(d, "nav.rnx"), "-o", j(d, "rtk.csv"),
                           "--json"]))
+    run([binary, "rtk", "--rover", j(d, "rover.obs"), "--base", j(d, "base.obs"),
+         f"--base-pos={base}", "--nav", j(d, "nav.rnx"), "-o", j(d, "float.csv"), "--ratio", "1e9",
+         "--quiet"])
     mb = json.loads(run([binary, "rtk", "--rover", j(d, "antenna2.obs"), "--base",
                          j(d, "rover.obs"), "--mode", "moving-base", "--nav", j(d, "nav.rnx"),
                          "-o", j(d, "mb.csv"), "--heading-out", j(d, "heading.csv"), "--json"]))
@@ -77,6 +83,21 @@ def one(binary, seed, out):
         p = ecef(float(x["lat_deg"]), float(x["lon_deg"]), float(x["alt_m"]))
         q = (float(r["x_m"]), float(r["y_m"]), float(r["z_m"]))
         wrong += math.dist(p, q) > WRONG_FIX_M
+    normalized = []
+    for r in rows(j(d, "float.csv")):
+        x = truth_at(float(r["t_s"]))
+        if r["fix_quality"] != "2.0" or x is None:
+            continue
+        lat, lon = math.radians(float(r["lat_deg"])), math.radians(float(r["lon_deg"]))
+        p = ecef(float(x["lat_deg"]), float(x["lon_deg"]), float(x["alt_m"]))
+        dx = [float(r[k]) - p[i] for i, k in enumerate(("x_m", "y_m", "z_m"))]
+        north = (-math.sin(lat) * math.cos(lon) * dx[0] - math.sin(lat) * math.sin(lon) * dx[1]
+                 + math.cos(lat) * dx[2])
+        east = -math.sin(lon) * dx[0] + math.cos(lon) * dx[1]
+        down = -(math.cos(lat) * math.cos(lon) * dx[0] + math.cos(lat) * math.sin(lon) * dx[1]
+                 + math.sin(lat) * dx[2])
+        for e, k in ((north, "sigma_n_m"), (east, "sigma_e_m"), (down, "sigma_d_m")):
+            normalized.append(e / float(r[k]))
     errors, sigmas, pitch_errors = [], [], []
     for r in rows(j(d, "heading.csv")):
         x = truth_at(float(r["t_s"]))
@@ -100,7 +121,7 @@ def one(binary, seed, out):
         "mb_epochs": mb["epochs"], "mb_fixed": mb["fixed"], "heading_rms_deg": rms(errors),
         "heading_max_deg": max(map(abs, errors)) if errors else float("nan"),
         "sigma_rms_deg": rms(sigmas), "pitch_rms_deg": rms(pitch_errors),
-        "mb_ttff_s": mb["time_to_first_fix_s"],
+        "mb_ttff_s": mb["time_to_first_fix_s"], "float_z_rms": rms(normalized),
     }
 
 
@@ -109,11 +130,11 @@ def main():
     results = [one(binary, s, out) for s in range(first, first + n)]
     ttff = lambda t: "none" if t is None else f"{t:.0f}"
     print("| seed | epochs | fixed | fix rate | wrong fixes | TTFF s | rover slips | "
-          "compass fixed | heading RMS ° | max ° | σ RMS ° | pitch RMS ° |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "float z RMS | compass fixed | heading RMS ° | max ° | σ RMS ° | pitch RMS ° |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     for r in results:
         print(f"| {r['seed']} | {r['epochs']} | {r['fixed']} | {100 * r['fixed'] / r['epochs']:.1f} % "
-              f"| {r['wrong']} | {ttff(r['ttff_s'])} | {r['rover_slips']} | "
+              f"| {r['wrong']} | {ttff(r['ttff_s'])} | {r['rover_slips']} | {r['float_z_rms']:.2f} | "
               f"{100 * r['mb_fixed'] / r['mb_epochs']:.1f} % | {r['heading_rms_deg']:.3f} | "
               f"{r['heading_max_deg']:.2f} | {r['sigma_rms_deg']:.3f} | {r['pitch_rms_deg']:.3f} |")
     epochs = sum(r["epochs"] for r in results)

@@ -151,3 +151,102 @@ fn simulated_moving_baseline_heading_reads_into_ins() {
     assert!((0.05..1.0).contains(&sigma), "σ RMS {sigma}°");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// Rows of a CSV file as (header, rows of fields).
+fn csv_rows(path: &std::path::Path) -> (String, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().to_string();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|v| v.parse::<f64>().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// (seed, fewest fixed epochs): two of the held-out seeds 11–20 on which bench/rtk/sim.sh
+/// finds no wrong fix (334 and 354 of 502 fixed there; other seeds still have some, see
+/// bench/rtk/sim_results.md), so this guards what works against regressions.
+const SEEDS: [(u64, usize); 2] = [(11, 300), (15, 320)];
+
+/// The bench's car (bench/rtk/sim_car_base.toml: base 5 km away, GPS L1 + L2, about 10 cycle
+/// slips per receiver, half cycles, 1 ppm ionospheric gradient, code multipath 0.5 m with
+/// τ = 30 s), [`SEEDS`], kinematic: no fixed epoch more than 0.10 m from the truth (the
+/// bench's wrong-fix rule) and at least the fixed epochs bench/rtk/sim_results.md reports for
+/// these seeds, less a margin.
+#[test]
+fn simulated_car_has_no_wrong_fixes() {
+    let scenario =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench/rtk/sim_car_base.toml");
+    for (seed, min_fixed) in SEEDS {
+        let dir = scratch("rtk_sim", &format!("car{seed}"));
+        let sim = dir.join("sim");
+        let seed_arg = seed.to_string();
+        stdout_of(&[
+            "simulate",
+            arg(&scenario),
+            "-o",
+            arg(&sim),
+            "--seed",
+            &seed_arg,
+            "--quiet",
+        ]);
+        let base_header = std::fs::read_to_string(sim.join("base.obs")).unwrap();
+        let base: Vec<&str> = base_header
+            .lines()
+            .find(|l| l.contains("APPROX POSITION XYZ"))
+            .unwrap()
+            .split_whitespace()
+            .take(3)
+            .collect();
+        let base_pos = format!("--base-pos={}", base.join(","));
+        let out = dir.join("rtk.csv");
+        stdout_of(&[
+            "rtk",
+            "--rover",
+            arg(&sim.join("rover.obs")),
+            "--base",
+            arg(&sim.join("base.obs")),
+            &base_pos,
+            "--nav",
+            arg(&sim.join("nav.rnx")),
+            "-o",
+            arg(&out),
+            "--quiet",
+        ]);
+        let (th, truth) = csv_rows(&sim.join("truth.csv"));
+        let (lat_t, lon_t, alt_t) = (col(&th, "lat_deg"), col(&th, "lon_deg"), col(&th, "alt_m"));
+        let (h, sol) = csv_rows(&out);
+        let (t, q) = (col(&h, "t_s"), col(&h, "fix_quality"));
+        let (lat, lon, alt) = (col(&h, "lat_deg"), col(&h, "lon_deg"), col(&h, "alt_m"));
+        let t0 = sol[0][t].floor();
+        let (mut fixed, mut wrong) = (0, 0);
+        for r in &sol {
+            if r[q] != 1.0 {
+                continue;
+            }
+            fixed += 1;
+            // Truth at 10 Hz from scenario time 0 = the first epoch; local metres.
+            let x = &truth[((r[t] - t0) * 10.0).round() as usize];
+            let north = (r[lat] - x[lat_t]).to_radians() * 6.371e6;
+            let east = (r[lon] - x[lon_t]).to_radians() * 6.371e6 * x[lat_t].to_radians().cos();
+            let up = r[alt] - x[alt_t];
+            if (north * north + east * east + up * up).sqrt() > 0.10 {
+                wrong += 1;
+            }
+        }
+        assert_eq!(
+            wrong, 0,
+            "seed {seed}: {wrong} of {fixed} fixed epochs off by > 0.10 m"
+        );
+        assert!(
+            fixed >= min_fixed,
+            "seed {seed}: {fixed} of {} fixed",
+            sol.len()
+        );
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+}

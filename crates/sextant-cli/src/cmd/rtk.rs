@@ -11,8 +11,9 @@ use anyhow::bail;
 use sextant_io::export::rtklib_pos::{write_header, write_record};
 use sextant_pipeline::atomic::{self, Outputs};
 use sextant_pipeline::rtk::{
-    rtk_columns, Rtk, RtkConfig, RtkEpoch, RtkMode, RtkSummary, DEFAULT_FREQUENCIES,
-    DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS, HEADING_COLUMNS,
+    rtk_columns, Rtk, RtkConfig, RtkEpoch, RtkMode, RtkSummary, DEFAULT_CODE_CORRELATION_S,
+    DEFAULT_CODE_PHASE_RATIO, DEFAULT_FIX_VALIDATION_PROBABILITY, DEFAULT_FREQUENCIES,
+    DEFAULT_MIN_LOCK_EPOCHS, DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS, HEADING_COLUMNS,
 };
 use sextant_pipeline::spp::{self, DEFAULT_ELEVATION_MASK_DEG};
 
@@ -76,6 +77,20 @@ pub struct Args {
     /// Fix-and-hold: feed accepted fixes back into the float filter.
     #[arg(long)]
     pub fix_and_hold: bool,
+    /// Epochs an ambiguity must be tracked without a break (slip, new satellite, missing
+    /// phase) before it takes part in integer resolution.
+    #[arg(long, default_value_t = DEFAULT_MIN_LOCK_EPOCHS)]
+    pub min_lock: u32,
+    /// Probability of the post-fix test of the fixed solution's phase residuals (0: off).
+    #[arg(long, default_value_t = DEFAULT_FIX_VALIDATION_PROBABILITY)]
+    pub fix_validation: f64,
+    /// Correlation time of the code errors (multipath), s: the code variance is inflated so
+    /// that correlated code errors are not averaged as if white (0: white).
+    #[arg(long, default_value_t = DEFAULT_CODE_CORRELATION_S)]
+    pub code_correlation_s: f64,
+    /// Code noise over phase noise (the phase is 3 mm + 3 mm/sin(elevation)).
+    #[arg(long, default_value_t = DEFAULT_CODE_PHASE_RATIO)]
+    pub code_phase_ratio: f64,
     /// PPK: forward and backward passes combined, fixes validated across the directions.
     #[arg(long)]
     pub combined: bool,
@@ -120,6 +135,10 @@ fn config(args: &Args) -> anyhow::Result<RtkConfig> {
     c.ratio_threshold = args.ratio;
     c.partial_ar = !args.no_partial_ar;
     c.fix_and_hold = args.fix_and_hold;
+    c.min_lock_epochs = args.min_lock;
+    c.fix_validation_probability = args.fix_validation;
+    c.code_correlation_s = args.code_correlation_s;
+    c.code_phase_ratio = args.code_phase_ratio;
     c.combined = args.combined;
     Ok(c)
 }

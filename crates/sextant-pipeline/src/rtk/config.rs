@@ -11,6 +11,11 @@ pub const DEFAULT_RTK_CONSTELLATIONS: &str = "G,E,C,J";
 pub const DEFAULT_RATIO_THRESHOLD: f64 = 3.0;
 /// Default number of carriers.
 pub const DEFAULT_FREQUENCIES: usize = 2;
+/// Default code/phase noise ratio (RTKLIB's).
+pub const DEFAULT_CODE_PHASE_RATIO: f64 = 100.0;
+/// Default correlation time of the code errors, s.
+pub const DEFAULT_CODE_CORRELATION_S: f64 = 0.0;
+pub use sextant::gnss::rtk::filter::{DEFAULT_FIX_VALIDATION_PROBABILITY, DEFAULT_MIN_LOCK_EPOCHS};
 
 /// How the rover (and the base) move.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -52,14 +57,23 @@ pub struct RtkConfig {
     pub partial_ar: bool,
     /// Fix-and-hold.
     pub fix_and_hold: bool,
+    /// Epochs an ambiguity must be tracked without a break before it is resolved.
+    pub min_lock_epochs: u32,
+    /// Probability of the post-fix phase-residual test (0: off).
+    pub fix_validation_probability: f64,
+    /// Correlation time of the code errors (multipath), s (0: white).
+    pub code_correlation_s: f64,
+    /// Code noise over phase noise.
+    pub code_phase_ratio: f64,
     /// PPK: forward and backward passes combined, fixes validated across the directions.
     pub combined: bool,
 }
 
 impl RtkConfig {
     /// A kinematic run with the defaults: [`DEFAULT_RTK_CONSTELLATIONS`], dual frequency, 15°
-    /// elevation mask, no SNR mask, ratio 3, partial resolution on, fix-and-hold off, forward
-    /// only.
+    /// elevation mask, no SNR mask, ratio 3, partial resolution on, fix-and-hold off,
+    /// [`DEFAULT_MIN_LOCK_EPOCHS`], [`DEFAULT_FIX_VALIDATION_PROBABILITY`],
+    /// [`DEFAULT_CODE_CORRELATION_S`], [`DEFAULT_CODE_PHASE_RATIO`], forward only.
     pub fn new(
         rover: impl Into<PathBuf>,
         base: impl Into<PathBuf>,
@@ -82,6 +96,10 @@ impl RtkConfig {
             ratio_threshold: DEFAULT_RATIO_THRESHOLD,
             partial_ar: true,
             fix_and_hold: false,
+            min_lock_epochs: DEFAULT_MIN_LOCK_EPOCHS,
+            fix_validation_probability: DEFAULT_FIX_VALIDATION_PROBABILITY,
+            code_correlation_s: DEFAULT_CODE_CORRELATION_S,
+            code_phase_ratio: DEFAULT_CODE_PHASE_RATIO,
             combined: false,
         }
     }

@@ -28,7 +28,9 @@ use sextant_io::rinex::{measurements, raw_observations, ObsEpoch};
 
 pub use combine::combine;
 pub use config::{
-    RtkConfig, RtkMode, DEFAULT_FREQUENCIES, DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS,
+    RtkConfig, RtkMode, DEFAULT_CODE_CORRELATION_S, DEFAULT_CODE_PHASE_RATIO,
+    DEFAULT_FIX_VALIDATION_PROBABILITY, DEFAULT_FREQUENCIES, DEFAULT_MIN_LOCK_EPOCHS,
+    DEFAULT_RATIO_THRESHOLD, DEFAULT_RTK_CONSTELLATIONS,
 };
 pub use heading::{baseline_attitude, HEADING_COLUMNS};
 pub use output::{quality, rtk_columns, N_RTK_COLUMNS};
@@ -158,6 +160,10 @@ impl Rtk {
             ratio_threshold: config.ratio_threshold,
             partial_ar: config.partial_ar,
             fix_and_hold: config.fix_and_hold,
+            min_lock_epochs: config.min_lock_epochs,
+            fix_validation_probability: config.fix_validation_probability,
+            code_correlation_s: config.code_correlation_s,
+            code_phase_ratio: config.code_phase_ratio,
             ..RtkOptions::default()
         };
         let filter = RtkFilter::new(options)?;

@@ -33,7 +33,8 @@ use crate::earth::{c_ne, Ecef, Lla};
 use crate::gnss::ephemeris::{geometric_range, orbit_constants, transmit_state, EphemerisStore};
 use crate::gnss::signals::{Constellation, SatId, SPEED_OF_LIGHT_M_S};
 use crate::gnss::time::GpsTime;
-use crate::math::{abs, asin, sin};
+use crate::math::{abs, asin, exp, sin};
+use crate::stats::chi_square_quantile;
 
 /// How the rover's position evolves between epochs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,6 +64,16 @@ pub struct RtkOptions {
     pub fix_and_hold: bool,
     /// Fewest double-differenced ambiguities a fix may rest on.
     pub min_fix_ambiguities: usize,
+    /// Epochs an ambiguity must have been updated without a break (slip, new satellite, a
+    /// missing phase) before it takes part in integer resolution.
+    pub min_lock_epochs: u32,
+    /// Probability of the post-fix residual test: a fix is rejected when the χ² of the fixed
+    /// solution's phase residuals exceeds this quantile (0: no test).
+    pub fix_validation_probability: f64,
+    /// Correlation time of the code errors (multipath), s: the code variance is inflated by
+    /// (1 + ρ)/(1 − ρ), ρ = exp(−Δt/τ), so that a run of correlated code errors carries no
+    /// more information than it holds (0: white code errors).
+    pub code_correlation_s: f64,
     /// Phase noise: elevation-independent term a, m.
     pub phase_sigma_a_m: f64,
     /// Phase noise: elevation-dependent term b, m (σ² = a² + b²/sin²E).
@@ -87,6 +98,13 @@ pub struct RtkOptions {
     pub slips: SlipThresholds,
 }
 
+/// Fewest satellites (besides the pivots) whose double-differenced ambiguities a fix rests on.
+pub const MIN_FIX_SATELLITES: usize = 4;
+/// Default [`RtkOptions::min_lock_epochs`].
+pub const DEFAULT_MIN_LOCK_EPOCHS: u32 = 5;
+/// Default [`RtkOptions::fix_validation_probability`].
+pub const DEFAULT_FIX_VALIDATION_PROBABILITY: f64 = 0.999;
+
 impl Default for RtkOptions {
     /// Kinematic, dual frequency, 15° mask, no SNR mask, ratio 3, partial resolution on,
     /// fix-and-hold off, a = b = 3 mm, code/phase 100, 10⁻⁴ cycles/√s, 30 m and 30 cycles
@@ -102,6 +120,9 @@ impl Default for RtkOptions {
             partial_ar: true,
             fix_and_hold: false,
             min_fix_ambiguities: 3,
+            min_lock_epochs: DEFAULT_MIN_LOCK_EPOCHS,
+            fix_validation_probability: DEFAULT_FIX_VALIDATION_PROBABILITY,
+            code_correlation_s: 0.0,
             phase_sigma_a_m: 0.003,
             phase_sigma_b_m: 0.003,
             code_phase_ratio: 100.0,
@@ -153,6 +174,7 @@ impl RtkOptions {
         }
         let non_negative = [
             ("snr_mask_dbhz", self.snr_mask_dbhz),
+            ("code_correlation_s", self.code_correlation_s),
             ("phase_sigma_b_m", self.phase_sigma_b_m),
             ("ambiguity_noise", self.ambiguity_noise_cycles_per_sqrt_s),
         ];
@@ -160,6 +182,10 @@ impl RtkOptions {
             if !(v.is_finite() && v >= 0.0) {
                 return bad(what, v, "finite and non-negative");
             }
+        }
+        let p = self.fix_validation_probability;
+        if !(0.0..1.0).contains(&p) {
+            return bad("fix_validation_probability", p, "in [0, 1)");
         }
         if self.min_fix_ambiguities < 1 {
             return bad("min_fix_ambiguities", 0.0, "at least 1");
@@ -246,6 +272,8 @@ struct Slot {
     sat: SatId,
     freq: usize,
     last_seen: GpsTime,
+    /// Epochs updated since the ambiguity (re)started.
+    lock_epochs: u32,
 }
 
 /// The RTK filter: state, covariance, ambiguity slots and the two receivers' slip detectors.
@@ -266,12 +294,30 @@ fn az_el(rx: &Ecef, rx_lla: &Lla, sat: &Ecef) -> f64 {
     asin(-ned[2])
 }
 
-/// SD variance of one carrier at elevation `el`, m² (phase; code is ×ratio²).
-fn sd_variance_m2(o: &RtkOptions, el: f64, code: bool) -> f64 {
+/// SD variance of one carrier at elevation `el`, m² (phase; code is ×ratio² and ×
+/// `code_inflation`).
+fn sd_variance_m2(o: &RtkOptions, el: f64, code: bool, code_inflation: f64) -> f64 {
     let s = sin(el).max(0.05);
     let f = if code { o.code_phase_ratio } else { 1.0 };
     let (a, b) = (f * o.phase_sigma_a_m, f * o.phase_sigma_b_m);
-    2.0 * (a * a + b * b / (s * s))
+    let var = 2.0 * (a * a + b * b / (s * s));
+    if code {
+        var * code_inflation
+    } else {
+        var
+    }
+}
+
+/// The factor (1 + ρ)/(1 − ρ), ρ = exp(−Δt/τ), by which a first-order Gauss–Markov error of
+/// correlation time τ sampled every Δt inflates the variance of a mean over many samples
+/// against white noise of the same variance (the variance of the mean of an AR(1) sequence,
+/// Box & Jenkins 1976, §2.1); 1 for white errors (τ = 0) or no interval yet.
+fn correlation_inflation(tau_s: f64, dt_s: f64) -> f64 {
+    if tau_s <= 0.0 || dt_s <= 0.0 {
+        return 1.0;
+    }
+    let rho = exp(-dt_s / tau_s);
+    (1.0 + rho) / (1.0 - rho)
 }
 
 impl RtkFilter {
@@ -425,16 +471,23 @@ impl RtkFilter {
         }
         let mut restarted = 0;
         let var0 = o.initial_ambiguity_sigma_cycles * o.initial_ambiguity_sigma_cycles;
+        let previous = self.previous;
         for s in sats {
             for f in 0..N_FREQ {
                 let Some((sd_phase, sd_code, lambda_m)) = s.carriers[f] else {
                     continue;
                 };
+                // The slip detectors compare consecutive epochs, so a phase missing at the
+                // previous epoch (a half-cycle arc start whose loss-of-lock flag went with
+                // it, a short loss of track) may hide a slip: the ambiguity starts anew.
+                let continuous =
+                    |slot: &Slot| previous.is_some_and(|t| abs(slot.last_seen.diff(&t)) < 1e-6);
                 let existing = self.slot_of(s.sat, f);
                 let index = match existing {
-                    Some(k) if !s.slipped[f] => {
+                    Some(k) if !s.slipped[f] && self.slots[k].is_some_and(|s| continuous(&s)) => {
                         if let Some(slot) = self.slots[k].as_mut() {
                             slot.last_seen = input.time;
+                            slot.lock_epochs = slot.lock_epochs.saturating_add(1);
                         }
                         continue;
                     }
@@ -443,10 +496,20 @@ impl RtkFilter {
                         sat: s.sat,
                         freq: f,
                         last_seen: input.time,
+                        lock_epochs: 0,
                     }),
+                };
+                // At the first epoch every ambiguity is equally young: there is no established
+                // set for a young one to ride on, and the ratio test judges them together. The
+                // lock count guards an ambiguity that joins later.
+                let lock_epochs = if previous.is_none() {
+                    o.min_lock_epochs
+                } else {
+                    0
                 };
                 if let Some(slot) = self.slots[index - 3].as_mut() {
                     slot.last_seen = input.time;
+                    slot.lock_epochs = lock_epochs;
                 }
                 self.start_state(index, sd_phase - sd_code / lambda_m, var0);
                 restarted += 1;
@@ -455,8 +518,18 @@ impl RtkFilter {
         restarted
     }
 
+    /// Whether the ambiguity of `sat` on carrier `freq` has been locked long enough to be
+    /// resolved ([`RtkOptions::min_lock_epochs`]).
+    fn locked(&self, sat: SatId, freq: usize) -> bool {
+        self.slot_of(sat, freq)
+            .and_then(|k| self.slots[k])
+            .is_some_and(|s| s.lock_epochs >= self.options.min_lock_epochs)
+    }
+
     /// The double-difference groups of the epoch: per constellation and carrier with at least
-    /// two satellites, the highest satellite as pivot.
+    /// two satellites, the highest satellite whose ambiguity is locked long enough as pivot
+    /// (the highest of all when none is), so that a young pivot does not keep the group's
+    /// ambiguities out of resolution.
     fn groups(&self, sats: &[Common]) -> Vec<Group> {
         let mut groups: Vec<Group> = Vec::new();
         let mut systems: Vec<Constellation> = sats.iter().map(|s| s.sat.system).collect();
@@ -474,10 +547,12 @@ impl RtkFilter {
                 if members.len() < 2 {
                     continue;
                 }
-                let Some(&pivot) = members
-                    .iter()
-                    .max_by(|&&a, &&b| sats[a].elevation_rad.total_cmp(&sats[b].elevation_rad))
-                else {
+                let rank = |i: usize| (self.locked(sats[i].sat, f), sats[i].elevation_rad);
+                let Some(&pivot) = members.iter().max_by(|&&a, &&b| {
+                    let (la, ea) = rank(a);
+                    let (lb, eb) = rank(b);
+                    la.cmp(&lb).then(ea.total_cmp(&eb))
+                }) else {
                     continue;
                 };
                 let others = members.into_iter().filter(|&i| i != pivot).collect();
@@ -499,6 +574,8 @@ impl RtkFilter {
         store: &EphemerisStore,
     ) -> Result<RtkSolution, RtkError> {
         let sats = self.common(input, store);
+        let dt_s = self.previous.map_or(0.0, |t| abs(input.time.diff(&t)));
+        let code_inflation = correlation_inflation(self.options.code_correlation_s, dt_s);
         let n_restarted = self.predict(input, &sats);
         self.previous = Some(input.time);
         let groups = self.groups(&sats);
@@ -545,8 +622,7 @@ impl RtkFilter {
                 (rho + tropo - s.base_range_m, e)
             })
             .collect();
-        // Rows: (innovation, H row, group id, index of the non-pivot satellite, is code).
-        let mut rows: Vec<(f64, DVector<f64>, usize, usize, bool)> = Vec::new();
+        let mut rows: Vec<Row> = Vec::new();
         for (gi, g) in groups.iter().enumerate() {
             let f = g.freq;
             let Some((phase_p, code_p, lambda_m)) = sats[g.pivot].carriers[f] else {
@@ -575,9 +651,9 @@ impl RtkFilter {
                 let phase_v =
                     (phase_i - phase_p) * lambda_m - dd_range - lambda_m * (x[ni] - x[np]);
                 if abs(phase_v) <= self.options.max_innovation_m {
-                    rows.push((phase_v, hp, gi, i, false));
+                    rows.push((phase_v, hp, gi, i, false, (ni, np)));
                 }
-                rows.push((code_v, h, gi, i, true));
+                rows.push((code_v, h, gi, i, true, (ni, np)));
             }
         }
         let m = rows.len();
@@ -595,13 +671,17 @@ impl RtkFilter {
                     continue;
                 }
                 let pivot = groups[row.2].pivot;
-                let mut var = sd_variance_m2(&self.options, sats[pivot].elevation_rad, row.4);
+                let sd = |i: usize| {
+                    sd_variance_m2(&self.options, sats[i].elevation_rad, row.4, code_inflation)
+                };
+                let mut var = sd(pivot);
                 if row.3 == other.3 {
-                    var += sd_variance_m2(&self.options, sats[row.3].elevation_rad, row.4);
+                    var += sd(row.3);
                 }
                 r[(a, b)] = var;
             }
         }
+        let x_prior = x.clone();
         kalman_update(&mut x, &mut p, &h, &v, &r)?;
         let float_position = Ecef::new(x[0], x[1], x[2]);
         let float_cov = p.fixed_view::<3, 3>(0, 0).into_owned();
@@ -616,13 +696,32 @@ impl RtkFilter {
             else {
                 continue;
             };
+            if !self.locked(sats[g.pivot].sat, g.freq) {
+                continue;
+            }
             for &i in &g.others {
+                if !self.locked(sats[i].sat, g.freq) {
+                    continue;
+                }
                 if let Some(ni) = self.slot_of(sats[i].sat, g.freq).and_then(|k| col(3 + k)) {
                     dd.push((ni, np, sats[i].elevation_rad));
                 }
             }
         }
-        while dd.len() >= self.options.min_fix_ambiguities {
+        // A partial fix must pin the baseline by itself: its double differences span at least
+        // MIN_FIX_SATELLITES satellites besides the pivots, so that the fixed phases alone
+        // over-determine the three baseline coordinates (and the residual test has a degree
+        // of freedom). Fewer leave the position to the float ambiguities, whose errors a
+        // correct subset does not remove.
+        let n_satellites = |dd: &[(usize, usize, f64)]| {
+            let mut el: Vec<f64> = dd.iter().map(|e| e.2).collect();
+            el.sort_by(f64::total_cmp);
+            el.dedup();
+            el.len()
+        };
+        while dd.len() >= self.options.min_fix_ambiguities
+            && n_satellites(&dd) >= MIN_FIX_SATELLITES
+        {
             let nd = dd.len();
             let mut d = DMatrix::zeros(nd, na);
             for (k, &(ni, np, _)) in dd.iter().enumerate() {
@@ -643,10 +742,28 @@ impl RtkFilter {
                         "ambiguity covariance not positive definite",
                     ))?
                     .inverse();
-                let gain = q_ab.transpose() * &q_a_inv;
                 let fix = &candidates.fixes[0];
-                let db = &gain * (&a_float - fix);
-                position = Ecef::new(x[0] - db[0], x[1] - db[1], x[2] - db[2]);
+                // The whole state conditioned on the fixed ambiguities (Teunissen 1995,
+                // eq. 3); its first three entries are the fixed baseline.
+                let x_fixed = &x - dp.transpose() * (&q_a_inv * (&a_float - fix));
+                let fixed: Vec<(usize, usize)> = dd.iter().map(|e| (e.0, e.1)).collect();
+                let consistent = fixed_residuals_consistent(
+                    &rows,
+                    &r,
+                    &fixed,
+                    &(&x_fixed - &x_prior),
+                    self.options.fix_validation_probability,
+                );
+                if !consistent {
+                    if !self.options.partial_ar {
+                        break;
+                    }
+                    let lowest = dd.iter().map(|e| e.2).fold(f64::INFINITY, f64::min);
+                    dd.retain(|e| e.2 != lowest);
+                    continue;
+                }
+                let gain = q_ab.transpose() * &q_a_inv;
+                position = Ecef::new(x_fixed[0], x_fixed[1], x_fixed[2]);
                 let cov = float_cov - &gain * &q_ab;
                 covariance = Matrix3::from_fn(|i, j| cov[(i, j)]);
                 status = FixStatus::Fixed;
@@ -684,6 +801,48 @@ impl RtkFilter {
             n_restarted,
         })
     }
+}
+
+/// One double-difference measurement row: innovation (m), H row over the active states,
+/// group, index of the non-pivot satellite, whether code, and the state columns of the
+/// satellite's and the pivot's ambiguities.
+type Row = (f64, DVector<f64>, usize, usize, bool, (usize, usize));
+
+/// The post-fix residual test: the phase rows whose two ambiguities are among the `fixed`
+/// pairs of state columns, evaluated at the fixed state (`dx_fixed`, from the prior the
+/// innovations were taken at), must have χ² = vᵀ·R⁻¹·v within the `probability` quantile of
+/// χ² with (rows − 3) degrees of freedom, the three of the baseline (the test of the fixed
+/// solution of Teunissen 1998, "GPS carrier phase ambiguity fixing concepts", §8.5). A wrong
+/// integer set leaves whole-cycle misfits that phase noise cannot explain, where the ratio
+/// test only compares two candidates. A fix with too few rows to test is not accepted;
+/// `probability` 0 switches the test off.
+fn fixed_residuals_consistent(
+    rows: &[Row],
+    r: &DMatrix<f64>,
+    fixed: &[(usize, usize)],
+    dx_fixed: &DVector<f64>,
+    probability: f64,
+) -> bool {
+    if probability <= 0.0 {
+        return true;
+    }
+    let selected: Vec<usize> = (0..rows.len())
+        .filter(|&a| !rows[a].4 && fixed.contains(&rows[a].5))
+        .collect();
+    let n = selected.len();
+    let Some(threshold) = chi_square_quantile(probability, n.saturating_sub(3) as f64) else {
+        return false;
+    };
+    let v = DVector::from_iterator(
+        n,
+        selected
+            .iter()
+            .map(|&a| rows[a].0 - rows[a].1.dot(dx_fixed)),
+    );
+    let r_sel = DMatrix::from_fn(n, n, |i, j| r[(selected[i], selected[j])]);
+    r_sel
+        .cholesky()
+        .is_some_and(|c| v.dot(&c.solve(&v)) <= threshold)
 }
 
 /// The Kalman measurement update x += K·v, P = (I − K·H)·P (symmetrized), K = P·Hᵀ·S⁻¹,
