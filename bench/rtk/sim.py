@@ -13,7 +13,8 @@ second-antenna-vs-rover (moving base, --heading-out), and scores both against tr
   the body x axis, so the baseline heading is the yaw and its elevation the pitch), RMS of the
   error and of the reported sigma (eq. 1.5: sigma = baseline sigma / length).
 
-usage: sim.py SEXTANT_BINARY FIRST_SEED N_SEEDS OUT_DIR   (standard library only)
+usage: sim.py SEXTANT_BINARY FIRST_SEED N_SEEDS OUT_DIR [SCENARIO]   (standard library only;
+SCENARIO defaults to bench/rtk/sim_car_base.toml)
 """
 import csv
 import json
@@ -53,9 +54,8 @@ def run(cmd):
     return p.stdout
 
 
-def one(binary, seed, out):
+def one(binary, seed, out, scenario):
     d = os.path.join(out, f"seed_{seed:02d}")
-    scenario = os.path.join(os.path.dirname(os.path.abspath(__file__)), "sim_car_base.toml")
     run([binary, "simulate", scenario, "-o", d, "--seed", str(seed), "--quiet"])
     j = os.path.join
     base = header_position(j(d, "base.obs"))
@@ -127,7 +127,9 @@ def one(binary, seed, out):
 
 def main():
     binary, first, n, out = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), sys.argv[4]
-    results = [one(binary, s, out) for s in range(first, first + n)]
+    here = os.path.dirname(os.path.abspath(__file__))
+    scenario = sys.argv[5] if len(sys.argv) > 5 else os.path.join(here, "sim_car_base.toml")
+    results = [one(binary, s, out, scenario) for s in range(first, first + n)]
     ttff = lambda t: "none" if t is None else f"{t:.0f}"
     print("| seed | epochs | fixed | fix rate | wrong fixes | TTFF s | rover slips | "
           "float z RMS | compass fixed | heading RMS ° | max ° | σ RMS ° | pitch RMS ° |")
