@@ -870,3 +870,41 @@ fn kalman_update(
     *p = sym;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn correlation_inflation_is_the_ar1_mean_variance_factor() {
+        assert_eq!(correlation_inflation(0.0, 1.0), 1.0);
+        assert_eq!(correlation_inflation(30.0, 0.0), 1.0);
+        // ρ = e^(−1/30): (1 + ρ)/(1 − ρ) ≈ 2τ/Δt = 60 for Δt ≪ τ.
+        let k = correlation_inflation(30.0, 1.0);
+        assert!((k - 60.0056).abs() < 1e-3, "{k}");
+    }
+
+    /// Five phase rows of σ 1 cm (independent) on a one-state problem; `misfit_m` on the last.
+    fn residual_test(misfit_m: f64, fixed: &[(usize, usize)]) -> bool {
+        let rows: Vec<Row> = (0..5)
+            .map(|i| {
+                let v = if i == 4 { misfit_m } else { 0.0 };
+                (v, DVector::zeros(1), 0, i, false, (10 + i, 0))
+            })
+            .collect();
+        let r = DMatrix::from_diagonal_element(5, 5, 1e-4);
+        fixed_residuals_consistent(&rows, &r, fixed, &DVector::zeros(1), 0.999)
+    }
+
+    #[test]
+    fn fixed_residual_test_rejects_a_whole_cycle_misfit() {
+        let all: Vec<(usize, usize)> = (0..5).map(|i| (10 + i, 0)).collect();
+        // χ²(2) at 99.9 % is 13.8: 2 cm (χ² 4) passes, one L1 cycle (19 cm, χ² 361) fails.
+        assert!(residual_test(0.02, &all));
+        assert!(!residual_test(0.19, &all));
+        // Rows of ambiguities not in the fixed set are not tested; three rows leave no degree
+        // of freedom, so such a fix is not accepted.
+        assert!(!residual_test(0.19, &all[..3]));
+        assert!(residual_test(0.19, &all[..4]) == residual_test(0.0, &all[..4]));
+    }
+}
