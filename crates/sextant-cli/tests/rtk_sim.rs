@@ -14,7 +14,9 @@
 
 mod common;
 
-use common::{arg, json_of, scratch, stdout_of};
+use std::path::Path;
+
+use common::{arg, json_of, scratch, simulate_into, stdout_of};
 use sextant_io::nav_input::{HeadingCsvReader, RecordSource};
 
 const SCENARIO: &str = r#"seed = 2
@@ -57,6 +59,38 @@ type = "hold"
 duration_s = 60.0
 "#;
 
+/// The arguments of `sextant rtk`, kinematic, on the simulated folder `sim` into `out`, with
+/// the base position from the base file's header (as the bench takes it) and `flag`.
+fn kinematic_args(sim: &Path, out: &Path, flag: &str) -> Vec<String> {
+    let base_header = std::fs::read_to_string(sim.join("base.obs")).unwrap();
+    let base: Vec<&str> = base_header
+        .lines()
+        .find(|l| l.contains("APPROX POSITION XYZ"))
+        .unwrap()
+        .split_whitespace()
+        .take(3)
+        .collect();
+    let path = |p: &Path| arg(p).to_string();
+    vec![
+        "rtk".into(),
+        "--rover".into(),
+        path(&sim.join("rover.obs")),
+        "--base".into(),
+        path(&sim.join("base.obs")),
+        format!("--base-pos={}", base.join(",")),
+        "--nav".into(),
+        path(&sim.join("nav.rnx")),
+        "-o".into(),
+        path(out),
+        flag.into(),
+    ]
+}
+
+/// `args` as string slices.
+fn refs(args: &[String]) -> Vec<&str> {
+    args.iter().map(String::as_str).collect()
+}
+
 /// Column `name` of a CSV header.
 fn col(header: &str, name: &str) -> usize {
     header
@@ -68,36 +102,12 @@ fn col(header: &str, name: &str) -> usize {
 #[test]
 fn simulated_moving_baseline_heading_reads_into_ins() {
     let dir = scratch("rtk_sim", "compass");
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, SCENARIO).unwrap();
-    let sim = dir.join("sim");
-    stdout_of(&["simulate", arg(&scenario), "-o", arg(&sim), "--quiet"]);
+    let sim = simulate_into(&dir, SCENARIO);
     for f in ["rover.obs", "base.obs", "antenna2.obs", "nav.rnx"] {
         assert!(sim.join(f).exists(), "{f}");
     }
-    let base_header = std::fs::read_to_string(sim.join("base.obs")).unwrap();
-    let base: Vec<&str> = base_header
-        .lines()
-        .find(|l| l.contains("APPROX POSITION XYZ"))
-        .unwrap()
-        .split_whitespace()
-        .take(3)
-        .collect();
-    let base_pos = format!("--base-pos={}", base.join(","));
-    let nav = sim.join("nav.rnx");
-    let kin = json_of(&[
-        "rtk",
-        "--rover",
-        arg(&sim.join("rover.obs")),
-        "--base",
-        arg(&sim.join("base.obs")),
-        &base_pos,
-        "--nav",
-        arg(&nav),
-        "-o",
-        arg(&dir.join("rtk.csv")),
-        "--json",
-    ]);
+    let out = dir.join("rtk.csv");
+    let kin = json_of(&refs(&kinematic_args(&sim, &out, "--json")));
     let ttff = kin["time_to_first_fix_s"].as_f64().expect("a fix");
     assert!(
         ttff >= 4.0,
@@ -113,7 +123,7 @@ fn simulated_moving_baseline_heading_reads_into_ins() {
         "--mode",
         "moving-base",
         "--nav",
-        arg(&nav),
+        arg(&sim.join("nav.rnx")),
         "-o",
         arg(&dir.join("mb.csv")),
         "--heading-out",
@@ -183,40 +193,17 @@ fn simulated_car_has_no_wrong_fixes() {
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../bench/rtk/sim_car_base.toml");
     for (seed, min_fixed) in SEEDS {
         let dir = scratch("rtk_sim", &format!("car{seed}"));
-        let sim = dir.join("sim");
-        let seed_arg = seed.to_string();
-        stdout_of(&[
-            "simulate",
-            arg(&scenario),
-            "-o",
-            arg(&sim),
-            "--seed",
-            &seed_arg,
-            "--quiet",
-        ]);
-        let base_header = std::fs::read_to_string(sim.join("base.obs")).unwrap();
-        let base: Vec<&str> = base_header
-            .lines()
-            .find(|l| l.contains("APPROX POSITION XYZ"))
-            .unwrap()
-            .split_whitespace()
-            .take(3)
-            .collect();
-        let base_pos = format!("--base-pos={}", base.join(","));
+        let text = std::fs::read_to_string(&scenario).unwrap();
+        assert!(
+            text.contains("\nseed = 1\n"),
+            "the bench scenario sets seed = 1"
+        );
+        let sim = simulate_into(
+            &dir,
+            &text.replace("\nseed = 1\n", &format!("\nseed = {seed}\n")),
+        );
         let out = dir.join("rtk.csv");
-        stdout_of(&[
-            "rtk",
-            "--rover",
-            arg(&sim.join("rover.obs")),
-            "--base",
-            arg(&sim.join("base.obs")),
-            &base_pos,
-            "--nav",
-            arg(&sim.join("nav.rnx")),
-            "-o",
-            arg(&out),
-            "--quiet",
-        ]);
+        stdout_of(&refs(&kinematic_args(&sim, &out, "--quiet")));
         let (th, truth) = csv_rows(&sim.join("truth.csv"));
         let (lat_t, lon_t, alt_t) = (col(&th, "lat_deg"), col(&th, "lon_deg"), col(&th, "alt_m"));
         let (h, sol) = csv_rows(&out);
