@@ -42,6 +42,16 @@ pub(super) enum SampleStore {
     },
 }
 
+/// The little-endian `f64` values of a stored record, in order (the stores write each value
+/// with `to_le_bytes`).
+pub(super) fn le_f64s(bytes: &[u8]) -> impl Iterator<Item = f64> + '_ {
+    bytes.chunks_exact(8).map(|b| {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        f64::from_le_bytes(a)
+    })
+}
+
 /// Creates the new file `path`, readable and writable by its owner only (mode 0600), for
 /// reading and writing.
 pub(super) fn create_private(path: &Path) -> anyhow::Result<File> {
@@ -215,10 +225,8 @@ impl SampleStore {
                 let mut values = [0.0; VALUES];
                 for _ in 0..*len {
                     reader.read_exact(&mut bytes).map_err(io)?;
-                    for (v, b) in values.iter_mut().zip(bytes.chunks_exact(8)) {
-                        let mut a = [0u8; 8];
-                        a.copy_from_slice(b);
-                        *v = f64::from_le_bytes(a);
+                    for (v, x) in values.iter_mut().zip(le_f64s(&bytes)) {
+                        *v = x;
                     }
                     f(&unpack(&values, layout)?)?;
                 }

@@ -41,11 +41,7 @@ impl<const N: usize> SmoothedSpan<N> {
     }
 
     fn from_bytes(bytes: &[u8]) -> Self {
-        let mut values = bytes.chunks_exact(8).map(|b| {
-            let mut a = [0u8; 8];
-            a.copy_from_slice(b);
-            f64::from_le_bytes(a)
-        });
+        let mut values = super::sample_store::le_f64s(bytes);
         let mut next = || values.next().unwrap_or(f64::NAN);
         let (t_s, t_next_s) = (next(), next());
         let dx = SVector::from_fn(|_, _| next());

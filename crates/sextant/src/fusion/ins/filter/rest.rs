@@ -17,7 +17,8 @@
 
 use super::super::params::{ATT, BG};
 use super::GnssIns;
-use crate::math::{exp, sin_cos, sqrt};
+use crate::earth::{rates::earth_rate_ned, Lla};
+use crate::math::{exp, sqrt};
 use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 /// Mean sensor-frame rate and specific force of one static span, and how the sensor turned
@@ -78,13 +79,13 @@ impl RestRate {
     }
 
     /// The bias in the body frame of `c_bs` and its per-axis variance after fusing with the
-    /// zero-mean prior, at time `t_s`, latitude `lat_rad` and body attitude `c_nb`; `None`
+    /// zero-mean prior, at time `t_s`, position `at` and body attitude `c_nb`; `None`
     /// when the span is empty or its specific force is not gravity-like.
     fn fused_bias(
         &self,
         c_bs: &Matrix3<f64>,
         c_nb: &Matrix3<f64>,
-        lat_rad: f64,
+        at: &Lla,
         t_s: f64,
         noise: &RestNoise,
     ) -> Option<(Vector3<f64>, Vector3<f64>)> {
@@ -92,12 +93,10 @@ impl RestRate {
         if self.span_s <= 0.0 || !(5.0..15.0).contains(&g) {
             return None;
         }
-        let (sin_lat, cos_lat) = sin_cos(lat_rad);
         let w = crate::earth::wgs84::OMEGA_IE_RAD_S;
         // Earth rate at rest, resolved in the sensor frame of then: C_s0,s C_sn ω_ie^n.
         let c_ns = c_nb * c_bs;
-        let earth_s =
-            self.turned * (c_ns.transpose() * Vector3::new(w * cos_lat, 0.0, -w * sin_lat));
+        let earth_s = self.turned * (c_ns.transpose() * earth_rate_ned(at).0);
         let bias_s = self.omega_s_rad_s - earth_s;
         // The mean over the span is the bias at its middle; it drifts from there.
         let mid_t_s = self.end_t_s - 0.5 * self.span_s;
@@ -172,8 +171,7 @@ impl<const N: usize> GnssIns<N> {
                 .fold(0.0, f64::max),
         };
         let c_nb = self.state.q_nb.to_rotation_matrix().into_inner();
-        let Some((bias, var)) =
-            rest.fused_bias(&self.c_bs, &c_nb, self.state.lla.lat_rad(), t_s, &noise)
+        let Some((bias, var)) = rest.fused_bias(&self.c_bs, &c_nb, &self.state.lla, t_s, &noise)
         else {
             return;
         };
@@ -192,6 +190,10 @@ impl<const N: usize> GnssIns<N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn at(lat_rad: f64) -> Lla {
+        Lla::new(lat_rad, 0.0, 0.0).unwrap()
+    }
 
     const NOISE: RestNoise = RestNoise {
         arw_rad_per_sqrt_s: 1e-5,
@@ -221,7 +223,7 @@ mod tests {
             rest.turn(&Vector3::new(0.0, 0.0, 1f64.to_radians()));
         }
         let (b, var) = rest
-            .fused_bias(&c_bs, &yaw(120.0), lat, 12.0, &NOISE)
+            .fused_bias(&c_bs, &yaw(120.0), &at(lat), 12.0, &NOISE)
             .unwrap();
         // The prior (1e-2 rad/s) is far looser than the measurement: the bias is found to
         // 0.1 % and the whole Earth rate removed (left in, it would be 1.5 % of it).
@@ -240,7 +242,7 @@ mod tests {
         // Without the turn the horizontal Earth rate would be resolved 90° off.
         let unturned = RestRate::new(&c_bs, &omega_b, &f_b, 5.0, 10.0);
         let (b0, _) = unturned
-            .fused_bias(&c_bs, &yaw(120.0), lat, 12.0, &NOISE)
+            .fused_bias(&c_bs, &yaw(120.0), &at(lat), 12.0, &NOISE)
             .unwrap();
         assert!((b0 - bias_b).norm() > 0.5 * w * lat.cos(), "{b0}");
     }
@@ -262,20 +264,20 @@ mod tests {
         let small = Vector3::new(2.0_f64.to_radians() / 3600.0, 0.0, 0.0);
         let rest = RestRate::new(&c_bs, &(small + earth_b), &f_b, 5.0, 10.0);
         assert!(rest
-            .fused_bias(&c_bs, &level, 0.7, 12.0, &industrial)
+            .fused_bias(&c_bs, &level, &at(0.7), 12.0, &industrial)
             .is_none());
         // … but a 300 °/h one, 100 σ of the prior, is taken as measured, with its own σ.
         let large = small * 150.0;
         let rest = RestRate::new(&c_bs, &(large + earth_b), &f_b, 5.0, 10.0);
         let (b, var) = rest
-            .fused_bias(&c_bs, &level, 0.7, 12.0, &industrial)
+            .fused_bias(&c_bs, &level, &at(0.7), 12.0, &industrial)
             .unwrap();
         assert!((b - large).norm() < 1e-9, "{b}");
         assert!(var[0] > (w * 0.1) * (w * 0.1), "{var}");
         // A span whose specific force is not gravity is no rest.
         let falling = RestRate::new(&c_bs, &large, &Vector3::new(0.0, 0.0, -1.0), 5.0, 10.0);
         assert!(falling
-            .fused_bias(&c_bs, &level, 0.7, 12.0, &NOISE)
+            .fused_bias(&c_bs, &level, &at(0.7), 12.0, &NOISE)
             .is_none());
     }
 }
