@@ -369,12 +369,7 @@ impl<const N: usize> Forward<'_, N> {
             Some(IntegrityEvent::SpoofingCleared) => (EventKind::SpoofingCleared, f64::NAN),
             Some(IntegrityEvent::PositionJump { jump_m }) => (EventKind::GnssPositionJump, jump_m),
         };
-        self.report.events.push(Event {
-            t_s,
-            kind,
-            value,
-            sigmas: f64::NAN,
-        });
+        self.report.events.push(Event::at(t_s, kind, value));
     }
 
     /// The events of one GNSS fix applied at `t_s` (`before`: the solution before it): a
@@ -456,12 +451,9 @@ impl<const N: usize> Forward<'_, N> {
         let point = self.settings.output_point;
         let sol = self.ekf.solution();
         if sol.flags.aligned && self.report.aligned.is_none() {
-            self.report.events.push(Event {
-                t_s,
-                kind: EventKind::Aligned,
-                value: f64::NAN,
-                sigmas: f64::NAN,
-            });
+            self.report
+                .events
+                .push(Event::at(t_s, EventKind::Aligned, f64::NAN));
             let how = sol
                 .heading_source
                 .map_or("unknown".to_string(), |h| format!("{h:?}"));

@@ -231,6 +231,18 @@ pub struct Event {
     pub sigmas: f64,
 }
 
+impl Event {
+    /// An event that is not a correction (`sigmas` NaN).
+    pub fn at(t_s: f64, kind: EventKind, value: f64) -> Self {
+        Self {
+            t_s,
+            kind,
+            value,
+            sigmas: f64::NAN,
+        }
+    }
+}
+
 /// The kinds of [`Event`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
 #[serde(rename_all = "snake_case")]

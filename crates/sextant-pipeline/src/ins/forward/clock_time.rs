@@ -56,12 +56,7 @@ impl<const N: usize> Forward<'_, N> {
             feed.checks.previous = Some((epoch.t_s, tag_s));
         }
         if let Some((kind, value)) = event {
-            self.report.events.push(Event {
-                t_s: epoch.t_s,
-                kind,
-                value,
-                sigmas: f64::NAN,
-            });
+            self.report.events.push(Event::at(epoch.t_s, kind, value));
         }
         backwards
     }
@@ -74,12 +69,11 @@ impl<const N: usize> Forward<'_, N> {
         };
         if o.clock_reset && feed.checks.clock_started {
             let bias_m = self.ekf.solution().state.clock.bias_m;
-            self.report.events.push(Event {
-                t_s: o.t_valid_s,
-                kind: EventKind::GnssClockJump,
-                value: bias_m - bias_before_m,
-                sigmas: f64::NAN,
-            });
+            self.report.events.push(Event::at(
+                o.t_valid_s,
+                EventKind::GnssClockJump,
+                bias_m - bias_before_m,
+            ));
         }
         feed.checks.clock_started |= o.clock_reset;
     }

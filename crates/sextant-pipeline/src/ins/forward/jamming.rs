@@ -35,12 +35,7 @@ impl<const N: usize> Forward<'_, N> {
             Some(JammingEvent::Cleared) => (Some(EventKind::GnssJammingCleared), f64::NAN),
         };
         if let Some(kind) = kind {
-            self.report.events.push(Event {
-                t_s: epoch.t_s,
-                kind,
-                value,
-                sigmas: f64::NAN,
-            });
+            self.report.events.push(Event::at(epoch.t_s, kind, value));
         }
         let withhold =
             self.settings.jamming_policy == IntegrityPolicy::Exclude && self.jamming.suspected();
