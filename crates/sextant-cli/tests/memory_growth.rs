@@ -1,17 +1,22 @@
 //! Memory that does not grow with the log: the peak resident set (`wait4`'s `ru_maxrss` of the
-//! child process, the smaller of two runs) of the streaming commands on the same drive
-//! simulated for two lengths (2 and 16 minutes at 100 Hz, 1 Hz GNSS). The growth per IMU
+//! child process, the smaller of two runs side by side) of the streaming commands on the same drive
+//! simulated for two lengths (2 and 32 minutes at 100 Hz, 1 Hz GNSS). The growth per IMU
 //! sample, (peak_long − peak_short) / (samples_long − samples_short), must stay below
 //! [`MAX_GROWTH_B_PER_SAMPLE`] for the real-time `ahrs`, the forward `ins` and `ins --smooth`
 //! with `smoother_store = "file"`. Before the smoother kept its smoothed corrections in the
 //! file store, the last grew by 376 B per 0.1 s node (38 B per sample at 100 Hz); the forward
 //! `ins` keeps one record per GNSS fix for its report (about 150 B per fix, 1.5 B per sample
-//! here). Two runs of the same command differ by up to about 500 kB, 6 B per sample over
-//! these lengths, hence the smaller of two.
+//! here). The peak resident set is not the heap: it also holds the pages of the binary and of
+//! libc that the run touched and the allocator's free pages, and two runs of the same command
+//! differ by up to about 1.4 MB (heaptrack puts the smoother's heap growth at 120 kB over
+//! 84 000 samples). Hence the smaller of two runs, lengths far enough apart that 1.4 MB is
+//! 8 B per sample, and transparent huge pages turned off for the child (`PR_SET_THP_DISABLE`),
+//! whose 2 MB pages would otherwise make the figure depend on the machine's setting.
 #![cfg(target_os = "linux")]
 
 mod common;
 
+use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::process::{Command, Stdio};
 
@@ -60,12 +65,22 @@ fn command(name: &str, sim: &Path, file_store: &Path) -> Vec<String> {
 // The child is reaped by `wait4` (which gives its rusage), not by `Child::wait`.
 #[allow(clippy::zombie_processes)]
 fn peak_kb(args: &[&str]) -> i64 {
-    let child = Command::new(env!("CARGO_BIN_EXE_sextant"))
+    let mut command = Command::new(env!("CARGO_BIN_EXE_sextant"));
+    command
         .args(args)
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
-        .spawn()
-        .expect("the sextant binary runs");
+        .stderr(Stdio::null());
+    // SAFETY: `prctl` is async-signal-safe and touches only the calling (child) process.
+    unsafe {
+        command.pre_exec(|| {
+            if libc::prctl(libc::PR_SET_THP_DISABLE, 1, 0, 0, 0) == 0 {
+                Ok(())
+            } else {
+                Err(std::io::Error::last_os_error())
+            }
+        });
+    }
+    let child = command.spawn().expect("the sextant binary runs");
     let pid = child.id() as libc::pid_t;
     let mut status = 0;
     // SAFETY: `rusage` is plain data, valid when zeroed; `wait4` writes it and the status of
@@ -86,7 +101,7 @@ fn streaming_commands_do_not_grow_with_the_log() {
     let file_store = dir.join("file.toml");
     std::fs::write(&file_store, "smoother_store = \"file\"\n").unwrap();
     let mut sims = Vec::new();
-    for cruise_s in [120.0, 960.0] {
+    for cruise_s in [120.0, 1920.0] {
         let d = dir.join(format!("d{cruise_s}"));
         std::fs::create_dir_all(&d).unwrap();
         let sim = common::simulate_into(&d, &scenario(cruise_s));
@@ -109,7 +124,12 @@ fn streaming_commands_do_not_grow_with_the_log() {
             .map(|(sim, _)| {
                 let a = command(name, sim, &file_store);
                 let a: Vec<&str> = a.iter().map(String::as_str).collect();
-                peak_kb(&a).min(peak_kb(&a))
+                // The two runs side by side: the peak of one process does not depend on the other.
+                std::thread::scope(|scope| {
+                    let one = scope.spawn(|| peak_kb(&a));
+                    let two = peak_kb(&a);
+                    one.join().expect("the first run is measured").min(two)
+                })
             })
             .collect();
         let samples = (sims[1].1 - sims[0].1) as f64;
