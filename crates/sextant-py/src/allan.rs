@@ -4,9 +4,9 @@
 
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sextant::sensors::allan::{AllanPoint, PhaseRecord};
+use sextant::sensors::allan::{AllanPoint, PartRunner, PhaseRecord};
 use sextant_pipeline::allan::{
-    deviation_parallel, AllanCurve, DeviationKind, FittedLine, NoiseTerms, TauGrid,
+    deviation_parallel, AllanCurve, DeviationKind, FittedLine, NoiseTerms, RayonParts, TauGrid,
     DEFAULT_CONFIDENCE,
 };
 
@@ -79,8 +79,47 @@ fn sweep(record: &PhaseRecord, kind: DeviationKind, ms: &[usize]) -> Vec<Option<
     record.deviations_at(kind, ms)
 }
 
+/// The parts of the record's integration on the rayon pool ([`RayonParts`]), its phase buffer
+/// advised for transparent huge pages on Linux (`MADV_HUGEPAGE`): the parts' first touches of
+/// a long record then fault in 2 MiB pages instead of 4 KiB ones.
+struct HugePageParts;
+
+impl PartRunner for HugePageParts {
+    fn run<T: Send>(&self, items: &mut [T], work: &(dyn Fn(&mut T) + Sync)) {
+        RayonParts.run(items, work);
+    }
+
+    fn zeroed(&self, len: usize) -> Vec<f64> {
+        let buffer = vec![0.0; len];
+        #[cfg(target_os = "linux")]
+        advise_huge_pages(&buffer);
+        buffer
+    }
+}
+
+/// Advises the kernel to back the whole 4 KiB pages inside `buffer` with huge pages. Only
+/// advice: without transparent huge pages (or if it fails) nothing changes.
+#[cfg(target_os = "linux")]
+fn advise_huge_pages(buffer: &[f64]) {
+    const PAGE: usize = 4096;
+    let start = buffer.as_ptr() as usize;
+    let end = start + std::mem::size_of_val(buffer);
+    let (first, last) = (start.div_ceil(PAGE) * PAGE, end / PAGE * PAGE);
+    if last > first {
+        // SAFETY: [first, last) is page aligned and inside `buffer`'s allocation, which
+        // outlives the call; MADV_HUGEPAGE changes neither the contents nor the mapping.
+        unsafe {
+            libc::madvise(
+                first as *mut libc::c_void,
+                last - first,
+                libc::MADV_HUGEPAGE,
+            );
+        }
+    }
+}
+
 /// The curve of `kind` over `grid` of the rate samples `x` at `rate_hz`, GIL released, the
-/// factors swept on the available cores (`deviation_parallel`: the numbers do not depend on
+/// record integrated in parts and the factors swept on the available cores (`deviation_parallel`: the numbers do not depend on
 /// the thread count).
 fn curve(
     py: Python<'_>,
@@ -98,7 +137,7 @@ fn curve(
     let x = array1(x, "x")?;
     let samples = x.as_slice()?;
     py.detach(|| {
-        let record = PhaseRecord::from_rate(samples, 1.0 / rate_hz)?;
+        let record = PhaseRecord::from_rate_in_parts(samples, 1.0 / rate_hz, &HugePageParts)?;
         deviation_parallel(&record, kind, &grid, confidence, sweep)
     })
     .map_err(|e| bad(format!("allan: {e}")))

@@ -24,7 +24,7 @@ use crate::series::{read_columns, read_schema, triad_column_names, Column, Colum
 use sextant_io::sensor_csv::{SensorSchema, SensorUnit, Triad};
 
 pub use noise_table::{ImuNoiseSection, NoiseKeyError, NoiseTable, NoiseTableToml};
-pub use parallel::{deviation_parallel, Sweep};
+pub use parallel::{deviation_parallel, RayonParts, Sweep};
 pub use plot::{AllanPanel, AllanPlot, AllanPlotSeries};
 pub use sextant::sensors::allan::{
     AllanCurve, DeviationKind, FittedLine, ImuNoiseConfig, NoiseTerms, TauGrid,

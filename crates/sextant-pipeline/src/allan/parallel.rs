@@ -5,9 +5,23 @@
 //! compiled for a wider instruction set), and the curve is assembled as
 //! [`PhaseRecord::deviation`] does. Each factor's sum does not depend on the other factors of its
 //! sweep, so the numbers are those of the one-thread curve, bit for bit, for any thread count.
+//! [`RayonParts`] runs the parts of [`PhaseRecord::from_rate_in_parts`] on the same pool: the
+//! record integrated on every core, again bit for bit.
 
 use rayon::prelude::*;
-use sextant::sensors::allan::{AllanCurve, AllanError, DeviationKind, PhaseRecord, TauGrid};
+use sextant::sensors::allan::{
+    AllanCurve, AllanError, DeviationKind, PartRunner, PhaseRecord, TauGrid,
+};
+
+/// Runs the parts of [`PhaseRecord::from_rate_in_parts`] on the rayon pool.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct RayonParts;
+
+impl PartRunner for RayonParts {
+    fn run<T: Send>(&self, items: &mut [T], work: &(dyn Fn(&mut T) + Sync)) {
+        items.par_iter_mut().for_each(work);
+    }
+}
 
 /// The sweep of one thread's factors: [`PhaseRecord::deviations_at`] or a function with its
 /// results (the Python package passes it compiled with AVX2 where the CPU has it: the same

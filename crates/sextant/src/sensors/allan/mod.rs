@@ -32,11 +32,13 @@
 //! **Memory.** One `f64` per sample for `s` (plus the positions of the NaNs).
 //! [`PhaseRecord::from_rate`] borrows the input and copies it once into `s`;
 //! [`PhaseRecord::from_rate_vec`] integrates in the caller's vector, so 10⁸ samples need
-//! 800 MB in all.
+//! 800 MB in all. [`PhaseRecord::from_rate_in_parts`] gives `from_rate`'s phase bit for bit
+//! from independent parts that the caller may run on several threads.
 
 mod confidence;
 mod config;
 mod identify;
+mod parts;
 
 pub use confidence::{chi_squared_quantile, edf_greenhall, edf_simple, NoiseExponent};
 pub use config::{ImuNoiseConfig, SensorNoise};
@@ -44,6 +46,7 @@ pub use identify::{
     identify_noise, AccelDatasheet, BiasInstability, FittedLine, GyroDatasheet, NoiseTerms,
     MIN_FIT_POINTS,
 };
+pub use parts::{PartRunner, Sequential, PART_SAMPLES};
 
 use alloc::vec::Vec;
 
@@ -620,17 +623,7 @@ fn scan(rate: &[f64], tau0_s: f64) -> Result<(f64, Vec<usize>), AllanError> {
     }
     let mut total = Kahan::default();
     for block in rate.chunks(BLOCK) {
-        let mut lanes = [0.0f64; 4];
-        let mut quads = block.chunks_exact(4);
-        for q in &mut quads {
-            for (lane, &x) in lanes.iter_mut().zip(q) {
-                *lane += x;
-            }
-        }
-        for &x in quads.remainder() {
-            lanes[0] += x;
-        }
-        total.add((lanes[0] + lanes[1]) + (lanes[2] + lanes[3]));
+        total.add(block_sum(block));
     }
     let mut nan_at = Vec::new();
     let sum = if total.sum().is_finite() {
@@ -669,6 +662,22 @@ fn local_slope(raw: &[(usize, f64, usize)], idx: usize) -> f64 {
         return 0.0;
     }
     (log10(db) - log10(da)) / (log10(mb as f64) - log10(ma as f64))
+}
+
+/// The plain sum of one block of [`BLOCK`] samples, in four lanes.
+#[inline(always)]
+fn block_sum(block: &[f64]) -> f64 {
+    let mut lanes = [0.0f64; 4];
+    let mut quads = block.chunks_exact(4);
+    for q in &mut quads {
+        for (lane, &x) in lanes.iter_mut().zip(q) {
+            *lane += x;
+        }
+    }
+    for &x in quads.remainder() {
+        lanes[0] += x;
+    }
+    (lanes[0] + lanes[1]) + (lanes[2] + lanes[3])
 }
 
 /// One block of the integration: `phase[i] = offset + Σ_{j<i} (rate[j] − mean)` (NaN counted
