@@ -101,6 +101,7 @@ soak_s, viewers = float(sys.argv[1]), json.load(open(sys.argv[2]))
 rss = [int(x) for x in sys.argv[3:] if x]
 first = rss[max(1, len(rss) // 10)]
 print(f"soak {soak_s:.0f} s: RSS {first} KiB at 10 %, max after {max(rss[len(rss) // 10:])} KiB, last {rss[-1]} KiB ({len(rss)} samples every 5 s)")
+print("soak RSS by minute (KiB): " + " ".join(str(r) for r in rss[::12]))
 v = viewers["views"]
 print(f"soak viewers: {len(v)} connected, {viewers['refused']} refused, views per viewer {min(v)}..{max(v)}")
 PY
