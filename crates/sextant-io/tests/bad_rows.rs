@@ -7,7 +7,9 @@
 use std::io::BufReader;
 
 use sextant_io::nav_input::{ImuCsvReader, RecordSource};
-use sextant_io::sensor_csv::{BadRowPolicy, CsvErrorKind, SensorCsvReader, SensorSample};
+use sextant_io::sensor_csv::{
+    BadRowPolicy, CsvErrorKind, LineRange, SensorCsvReader, SensorSample, SkipReason,
+};
 
 /// Header (line 1), good rows at t = 0, 1, 2, 3, and a bad row of each kind between them.
 const TEXT: &str = "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,temp_c\n\
@@ -50,9 +52,28 @@ fn every_kind_of_bad_row_is_skipped_and_counted_or_stops_the_read() {
     reader.set_bad_row_policy(BadRowPolicy::Skip);
     // The NaN extra column of t = 1 is allowed, as without skipping.
     assert_eq!(times(&mut reader), [0.0, 1.0, 2.0, 3.0]);
-    let skipped = reader.skipped_rows().unwrap();
+    let skipped = reader.skipped_rows();
     assert_eq!(skipped.count, 7);
-    assert_eq!(skipped.first_lines, [3, 4, 6, 7, 8]);
+    assert_eq!(skipped.first_lines().collect::<Vec<_>>(), [3, 4, 6, 7, 8]);
+    // The reasons and columns of the rows written above, and their runs of lines.
+    let why: Vec<(SkipReason, Option<&str>)> = skipped
+        .first_rows
+        .iter()
+        .map(|r| (r.reason, r.field.as_deref()))
+        .collect();
+    assert_eq!(
+        why,
+        [
+            (SkipReason::NotFinite, Some("gyr_x_rad_s")),
+            (SkipReason::NonNumeric, Some("gyr_x_rad_s")),
+            (SkipReason::TimeBackwards, Some("t_s")),
+            (SkipReason::FieldCount, None),
+            (SkipReason::EmptyField, Some("gyr_x_rad_s")),
+        ]
+    );
+    let range = |first, last| LineRange { first, last };
+    assert_eq!(skipped.ranges, [range(3, 4), range(6, 9), range(11, 11)]);
+    assert_eq!(skipped.range_count, 3);
     assert!(skipped
         .first_problem
         .starts_with("rows.csv:3: column 'gyr_x_rad_s'"));
@@ -88,7 +109,8 @@ fn a_line_over_the_limit_stops_the_read_even_when_skipping() {
 #[test]
 fn the_imu_reader_skips_its_own_bad_rows_into_the_same_count() {
     // Increments: a NaN increment (an extra column to the sensor reader) and a repeated time
-    // (allowed by the sensor reader, not by an IMU) are the IMU reader's own checks.
+    // (allowed by the sensor reader, not by an IMU) are the IMU reader's own checks; the
+    // time going backwards on line 5 and the garbage on line 8 are the sensor reader's.
     let dir = std::env::temp_dir().join(format!("sextant-bad-rows-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("imu_bad.csv");
@@ -99,6 +121,7 @@ fn the_imu_reader_skips_its_own_bad_rows_into_the_same_count() {
          0.02,0,NaN,0,0,0,0.1\n\
          0.02,0,0,0,0,0,0.1\n\
          0.01,0,0,0,0,0,0.1\n\
+         0.03,0,0,0,0,0,0.1\n\
          0.03,0,0,0,0,0,0.1\n\
          oops\n\
          0.04,0,0,0,0,0,0.1\n",
@@ -114,11 +137,23 @@ fn the_imu_reader_skips_its_own_bad_rows_into_the_same_count() {
         t.push((r.t_s, r.line));
     }
     // The row at 0.02 after the skipped one with a NaN increment is the first at 0.02: kept.
-    assert_eq!(t, [(0.01, 2), (0.02, 4), (0.03, 6), (0.04, 8)]);
+    assert_eq!(t, [(0.01, 2), (0.02, 4), (0.03, 6), (0.04, 9)]);
+    let skipped = imu.skipped_rows().expect("a sensor CSV counts its skipped rows");
+    let why: Vec<(u64, SkipReason)> = skipped.first_rows.iter().map(|r| (r.line, r.reason)).collect();
+    assert_eq!(
+        why,
+        [
+            (3, SkipReason::NotFinite),
+            (5, SkipReason::TimeBackwards),
+            (7, SkipReason::TimeRepeated),
+            (8, SkipReason::NonNumeric)
+        ]
+    );
+    assert_eq!(skipped.first_rows[0].field.as_deref(), Some("dtheta_y_rad"));
     let warnings = sextant_io::warnings::take_matching("imu_bad.csv");
     assert_eq!(warnings.len(), 1, "{warnings:?}");
     assert!(
-        warnings[0].contains("imu_bad.csv: 3 bad rows skipped, at lines 3, 5, 7;"),
+        warnings[0].contains("imu_bad.csv: 4 bad rows skipped, at lines 3, 5, 7, 8;"),
         "{warnings:?}"
     );
     std::fs::remove_dir_all(&dir).unwrap();

@@ -14,7 +14,7 @@ use nalgebra::Vector3;
 use super::error::{NavInputError, NavInputErrorKind};
 use super::records::{ImuData, ImuRecord, RecordSource};
 use super::text::check_time;
-use crate::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample};
+use crate::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample, SkipReason, SkippedRows};
 
 /// The increment columns of an IMU CSV, in the order Δθ x y z, Δv x y z (after `t_s`).
 pub const INCREMENTS: [&str; 6] = [
@@ -133,14 +133,32 @@ impl RecordSource for ImuCsvReader {
             }
             match self.check_row() {
                 Ok(data) => return Ok(Some(self.record(data))),
-                Err(err) if self.reader.skip_row(&err) => continue,
+                Err(err) if self.skip(&err) => continue,
                 Err(err) => return Err(err),
             }
         }
     }
+
+    fn skipped_rows(&self) -> Option<&SkippedRows> {
+        Some(self.reader.skipped_rows())
+    }
 }
 
 impl ImuCsvReader {
+    /// Skips the current row for `err` (one of [`check_row`](Self::check_row)'s) when bad
+    /// rows are skipped; returns whether it was.
+    fn skip(&mut self, err: &NavInputError) -> bool {
+        let reason = match err.kind {
+            NavInputErrorKind::TimeBackwards {
+                previous, current, ..
+            } if previous == current => SkipReason::TimeRepeated,
+            NavInputErrorKind::TimeBackwards { .. } => SkipReason::TimeBackwards,
+            NavInputErrorKind::NotFinite { .. } => SkipReason::NotFinite,
+            _ => return false,
+        };
+        self.reader.skip_row(reason, err.field.as_deref(), err)
+    }
+
     /// The current sample's IMU data, once its increments are finite and its time increases.
     fn check_row(&mut self) -> Result<ImuData, NavInputError> {
         let s = &self.sample;

@@ -139,4 +139,12 @@ pub trait RecordSource {
     type Item;
     /// The next record in time order, or `None` at the end of the input.
     fn next_record(&mut self) -> Result<Option<Self::Item>, super::NavInputError>;
+
+    /// The rows skipped so far under [`BadRowPolicy::Skip`], for a source that can skip rows
+    /// (a sensor CSV); `None` for the others.
+    ///
+    /// [`BadRowPolicy::Skip`]: crate::sensor_csv::BadRowPolicy::Skip
+    fn skipped_rows(&self) -> Option<&crate::sensor_csv::SkippedRows> {
+        None
+    }
 }

@@ -2,6 +2,8 @@
 
 use std::fmt;
 
+use super::bad_rows::SkipReason;
+
 /// A CSV error with its location: the file (source name), the 1-based line (the header is
 /// line 1) and, where known, the column name.
 #[derive(Debug)]
@@ -144,6 +146,37 @@ pub enum CsvErrorKind {
         /// What does not match.
         problem: String,
     },
+}
+
+impl CsvErrorKind {
+    /// Why a data row with this error is skipped under [`BadRowPolicy::Skip`]
+    /// (`None`: the error is not a row's, and stops the read under any policy).
+    ///
+    /// [`BadRowPolicy::Skip`]: super::BadRowPolicy::Skip
+    pub fn skip_reason(&self) -> Option<SkipReason> {
+        Some(match self {
+            CsvErrorKind::NonNumeric { .. } | CsvErrorKind::BadNanoseconds { .. } => {
+                SkipReason::NonNumeric
+            }
+            CsvErrorKind::EmptyField => SkipReason::EmptyField,
+            CsvErrorKind::NotFinite { .. } => SkipReason::NotFinite,
+            CsvErrorKind::FieldCount { .. } => SkipReason::FieldCount,
+            CsvErrorKind::TimeBackwards { .. } => SkipReason::TimeBackwards,
+            CsvErrorKind::Io(_)
+            | CsvErrorKind::LineTooLong(_)
+            | CsvErrorKind::NoHeader
+            | CsvErrorKind::InvalidUtf8
+            | CsvErrorKind::EmptyColumnName
+            | CsvErrorKind::BadColumnName
+            | CsvErrorKind::UnknownUnit { .. }
+            | CsvErrorKind::DuplicateColumn { .. }
+            | CsvErrorKind::MissingAxis { .. }
+            | CsvErrorKind::MixedUnits { .. }
+            | CsvErrorKind::NoTimeColumn
+            | CsvErrorKind::TwoTimeColumns { .. }
+            | CsvErrorKind::RowMismatch { .. } => return None,
+        })
+    }
 }
 
 /// Shortens a field for an error message.

@@ -29,7 +29,8 @@
 //!   reads back to the same f64 (`ryu`), so writing and reading in library units is bit-exact.
 //! - Every error names the source, the 1-based line (header = 1), the column and the problem.
 //!   A reader stops at the first bad data row, or, under [`BadRowPolicy::Skip`], skips and
-//!   counts bad rows and reports the count and their first lines ([`SkippedRows`]).
+//!   counts bad rows and reports the count, the first lines with their reason and the runs
+//!   of lines they sit in ([`SkippedRows`]).
 //!
 //! # Reading and writing
 //!
@@ -47,7 +48,10 @@ mod writer;
 
 use nalgebra::Vector3;
 
-pub use bad_rows::{BadRowPolicy, SkippedRows, SKIPPED_LINES_KEPT};
+pub use bad_rows::{
+    BadRowPolicy, LineRange, SkipReason, SkippedRow, SkippedRows, SKIPPED_LINES_KEPT,
+    SKIPPED_RANGES_KEPT,
+};
 pub use error::{CsvError, CsvErrorKind};
 pub use reader::SensorCsvReader;
 pub use schema::{

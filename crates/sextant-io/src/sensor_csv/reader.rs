@@ -6,7 +6,7 @@ use std::path::Path;
 
 use nalgebra::Vector3;
 
-use super::bad_rows::{BadRowPolicy, SkippedRows};
+use super::bad_rows::{BadRowPolicy, SkipReason, SkippedRows};
 use super::error::{quote, CsvError, CsvErrorKind};
 use super::schema::{SensorSchema, SensorUnit, Target, TimeUnit};
 use super::SensorSample;
@@ -35,8 +35,10 @@ pub struct SensorCsvReader<R> {
     line: Vec<u8>,
     line_no: u64,
     previous_t: Option<f64>,
-    /// The rows skipped so far, when bad rows are skipped ([`BadRowPolicy::Skip`]).
-    skipped: Option<SkippedRows>,
+    /// Whether bad rows are skipped ([`BadRowPolicy::Skip`]) rather than stop the read.
+    skip: bool,
+    /// The rows skipped so far (none unless `skip`).
+    skipped: SkippedRows,
     /// Whether the summary of skipped rows went to the warning channel (once, at the end).
     skipped_reported: bool,
 }
@@ -107,7 +109,8 @@ impl<R: BufRead> SensorCsvReader<R> {
             line,
             line_no,
             previous_t: None,
-            skipped: None,
+            skip: false,
+            skipped: SkippedRows::new(file.clone()),
             skipped_reported: false,
         })
     }
@@ -123,37 +126,43 @@ impl<R: BufRead> SensorCsvReader<R> {
     /// sent to the warning channel when the end of the input is reached, if any row was
     /// skipped.
     pub fn set_bad_row_policy(&mut self, policy: BadRowPolicy) {
-        self.skipped = match policy {
-            BadRowPolicy::Stop => None,
-            BadRowPolicy::Skip => Some(SkippedRows::new(self.file.clone())),
-        };
+        self.skip = policy == BadRowPolicy::Skip;
     }
 
-    /// The rows skipped so far (`None` unless bad rows are skipped).
-    pub fn skipped_rows(&self) -> Option<&SkippedRows> {
-        self.skipped.as_ref()
+    /// The rows skipped so far (a count of 0 unless bad rows are skipped).
+    pub fn skipped_rows(&self) -> &SkippedRows {
+        &self.skipped
     }
 
-    /// Counts the current line as skipped when bad rows are skipped; returns whether it was
-    /// (otherwise the caller stops with `problem`). For readers built on this one that check
-    /// more of a row (the IMU reader's increments).
-    pub(crate) fn skip_row(&mut self, problem: &dyn std::fmt::Display) -> bool {
-        match &mut self.skipped {
-            Some(skipped) => {
-                skipped.skip(self.line_no, problem);
-                true
-            }
+    /// Counts the current line as skipped for `reason` in `field` when bad rows are skipped;
+    /// returns whether it was (otherwise the caller stops with `problem`). For readers built
+    /// on this one that check more of a row (the IMU reader's increments and times).
+    pub(crate) fn skip_row(
+        &mut self,
+        reason: SkipReason,
+        field: Option<&str>,
+        problem: &dyn std::fmt::Display,
+    ) -> bool {
+        if self.skip {
+            self.skipped.skip(self.line_no, reason, field, problem);
+        }
+        self.skip
+    }
+
+    /// Skips the row of `err` when bad rows are skipped and `err` is a problem of the row
+    /// ([`CsvErrorKind::skip_reason`]); returns whether it was.
+    fn skip_error(&mut self, err: &CsvError) -> bool {
+        match err.kind.skip_reason() {
+            Some(reason) => self.skip_row(reason, err.column.as_deref(), err),
             None => false,
         }
     }
 
     /// At the end of the input: the summary of skipped rows goes to the warning channel, once.
     fn end_of_input(&mut self) -> Result<bool, CsvError> {
-        if let Some(skipped) = &self.skipped {
-            if skipped.count > 0 && !self.skipped_reported {
-                crate::warnings::warn(skipped.to_string());
-                self.skipped_reported = true;
-            }
+        if self.skipped.count > 0 && !self.skipped_reported {
+            crate::warnings::warn(self.skipped.to_string());
+            self.skipped_reported = true;
         }
         Ok(false)
     }
@@ -236,7 +245,7 @@ impl<R: BufRead> SensorCsvReader<R> {
                 Ok(t) => t,
                 Err((column, kind)) => {
                     let err = self.error(column, kind);
-                    if self.skip_row(&err) {
+                    if self.skip_error(&err) {
                         continue;
                     }
                     return Err(err);
@@ -251,7 +260,7 @@ impl<R: BufRead> SensorCsvReader<R> {
                             current: t,
                         },
                     );
-                    if self.skip_row(&err) {
+                    if self.skip_error(&err) {
                         continue;
                     }
                     return Err(err);
