@@ -151,7 +151,7 @@ pub(crate) struct Table {
 impl Table {
     /// Reads `names` from the CSV at `path` (the sensor CSV rules: header with units, `t_s`).
     pub(crate) fn read(path: &Path, names: &[&str]) -> Result<Self> {
-        let columns = read_columns(path, names, BadRowPolicy::Stop, &Silent)?;
+        let (columns, _) = read_columns(path, names, BadRowPolicy::Stop, &Silent)?;
         if columns.first().is_none_or(|c| c.values.is_empty()) {
             bail!("{}: no rows to plot", path.display());
         }

@@ -8,7 +8,9 @@ use std::io::{BufRead, BufReader, Read, Seek, SeekFrom};
 use std::path::Path;
 
 use anyhow::{bail, Context, Result};
-use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample, SensorUnit, Triad};
+use sextant_io::sensor_csv::{
+    BadRowPolicy, SensorCsvReader, SensorSample, SensorUnit, SkippedRows, Triad,
+};
 
 use crate::progress::Progress;
 
@@ -129,13 +131,14 @@ const PARALLEL_MIN_BYTES: u64 = 16 << 20;
 /// true file line. Each column's vector has room for one more value, so
 /// `PhaseRecord::from_rate_vec` integrates it without reallocating. Bad rows are handled by
 /// `bad_rows`; the parallel read always stops at one, so skipped rows are counted (and their
-/// lines named) by the sequential read.
+/// lines named) by the sequential read. Returns the columns and the rows skipped (a count of
+/// 0 unless `bad_rows` skips).
 pub fn read_columns(
     path: &Path,
     names: &[&str],
     bad_rows: BadRowPolicy,
     progress: &dyn Progress,
-) -> Result<Vec<Column>> {
+) -> Result<(Vec<Column>, SkippedRows)> {
     let len = std::fs::metadata(path)
         .with_context(|| format!("opening {}", path.display()))?
         .len();
@@ -153,18 +156,19 @@ pub fn read_columns(
     } else {
         None
     };
-    let columns = match parallel {
-        Some(columns) => columns,
+    let read = match parallel {
+        Some(columns) => (columns, SkippedRows::new(path.display().to_string())),
         None => {
             // Start the count again for the sequential pass.
             progress.start(&what, len);
             let file = File::open(path).with_context(|| format!("opening {}", path.display()))?;
             let input = Box::new(Counted(file, progress));
-            read_range(path, names, input, Some(bad_rows))?.0
+            let (columns, _, skipped) = read_range(path, names, input, Some(bad_rows))?;
+            (columns, skipped)
         }
     };
     progress.finish();
-    Ok(columns)
+    Ok(read)
 }
 
 /// The parallel read, or `Ok(None)` when a chunk failed or time went backwards at a cut (the
@@ -255,13 +259,13 @@ fn read_parallel(
     // Grow the first chunk's vectors (a large realloc remaps pages rather than copying) and
     // append the others, freeing each as it goes: the peak stays near one copy of the data.
     let mut parts = parts.into_iter();
-    let Some((mut columns, _)) = parts.next() else {
+    let Some((mut columns, _, _)) = parts.next() else {
         return Ok(None);
     };
     for column in &mut columns {
         column.values.reserve_exact(total + 1 - column.values.len());
     }
-    for (part, _) in parts {
+    for (part, _, _) in parts {
         for (column, chunk) in columns.iter_mut().zip(part) {
             column.values.extend_from_slice(&chunk.values);
         }
@@ -269,8 +273,9 @@ fn read_parallel(
     Ok(Some(columns))
 }
 
-/// The columns of one input and its first and last time (`None` when it has no sample).
-type Chunk = (Vec<Column>, Option<(f64, f64)>);
+/// The columns of one input, its first and last time (`None` when it has no sample) and the
+/// rows it skipped.
+type Chunk = (Vec<Column>, Option<(f64, f64)>, SkippedRows);
 
 /// Reads through `R` and reports every byte read to the progress.
 struct Counted<'a, R>(R, &'a dyn Progress);
@@ -285,8 +290,8 @@ impl<R: Read> Read for Counted<'_, R> {
 
 /// Parses one input (a whole file, or a copy of the header followed by a byte range) into the
 /// named columns. `whole` is the bad-row policy of a whole file, which also leaves room for
-/// the integral's extra value; a byte range (`None`) stops at a bad row. Returns the columns
-/// and the first and last time read.
+/// the integral's extra value; a byte range (`None`) stops at a bad row. Returns the columns,
+/// the first and last time read and the rows skipped.
 fn read_range(
     path: &Path,
     names: &[&str],
@@ -322,7 +327,7 @@ fn read_range(
         // Room for the integral's extra value (see `read_columns`).
         columns.iter_mut().for_each(|c| c.values.reserve_exact(1));
     }
-    Ok((columns, span))
+    Ok((columns, span, reader.skipped_rows().clone()))
 }
 
 #[cfg(test)]
@@ -365,7 +370,7 @@ mod tests {
                 .unwrap()
                 .unwrap();
             let file = File::open(&path).unwrap();
-            let (seq, _) =
+            let (seq, _, _) =
                 read_range(&path, &names, Box::new(file), Some(BadRowPolicy::Stop)).unwrap();
             for (p, s) in par.iter().zip(&seq) {
                 assert_eq!(p.kind, s.kind);
@@ -418,9 +423,10 @@ mod tests {
         // The bad row of the test above, skipped: every other sample, in order.
         let bad = rows(4000, |k| k as f64).replacen("3000,6000", "3000,x", 1);
         let path = write("skipped", &bad);
-        let t = read_columns(&path, &["t_s"], BadRowPolicy::Skip, &Silent).unwrap();
+        let (t, skipped) = read_columns(&path, &["t_s"], BadRowPolicy::Skip, &Silent).unwrap();
         let expected: Vec<f64> = (0..4000).filter(|&k| k != 3000).map(f64::from).collect();
         assert_eq!(t[0].values, expected);
+        assert_eq!((skipped.count, skipped.first_rows[0].line), (1, 3034));
         // The parallel read of a file over its threshold stops at the row and leaves the
         // count to the sequential one.
         assert!(read_parallel(&path, &["t_s"], bad.len() as u64, 2, &Silent)

@@ -43,6 +43,7 @@ fn calibrate_mag<'py>(
             t_s: (0..a.shape()[0]).map(|k| k as f64).collect(),
             samples: rows3(&a)?,
             unit: "input".into(),
+            skipped_rows: Default::default(),
         }
     };
     let config = MagConfig {

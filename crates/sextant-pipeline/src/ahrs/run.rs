@@ -6,7 +6,7 @@ use std::path::PathBuf;
 
 use anyhow::bail;
 use sextant::fusion::ahrs::{run_batch, smooth, Ahrs, AhrsEstimate, AhrsSample, Params};
-use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample};
+use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample, SkippedRows};
 
 use super::rows::{estimate_row, to_input, Frame, COLUMNS};
 
@@ -105,7 +105,7 @@ pub struct Timing {
 }
 
 /// What a run did.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct RunReport {
     /// Samples filtered (= rows written).
     pub samples: usize,
@@ -113,6 +113,8 @@ pub struct RunReport {
     pub timing: Option<Timing>,
     /// The magnetometer was used (asked for and the input has its columns).
     pub magnetometer: bool,
+    /// The input's rows skipped under [`BadRowPolicy::Skip`] (a count of 0 otherwise).
+    pub skipped_rows: SkippedRows,
 }
 
 impl RunReport {
@@ -179,6 +181,7 @@ pub fn run_observed(
             samples,
             timing: None,
             magnetometer: use_mag,
+            skipped_rows: reader.skipped_rows().clone(),
         });
     }
     let record = Record::read(&mut reader)?;
@@ -221,5 +224,6 @@ pub fn run_observed(
         samples: record.inputs.len(),
         timing,
         magnetometer: use_mag,
+        skipped_rows: reader.skipped_rows().clone(),
     })
 }

@@ -18,7 +18,7 @@ use anyhow::{bail, Context, Result};
 use sextant::sensors::allan::{identify_noise, PhaseRecord};
 
 use crate::progress::Progress;
-use sextant_io::sensor_csv::BadRowPolicy;
+use sextant_io::sensor_csv::{BadRowPolicy, SkippedRows};
 
 use crate::series::{read_columns, read_schema, triad_column_names, Column, ColumnKind};
 use sextant_io::sensor_csv::{SensorSchema, SensorUnit, Triad};
@@ -232,6 +232,8 @@ pub struct AllanResult {
     pub kind: DeviationKind,
     /// The analysed columns.
     pub columns: Vec<AllanColumn>,
+    /// The input's rows skipped under [`AllanConfig::bad_rows`] (a count of 0 otherwise).
+    pub skipped_rows: SkippedRows,
 }
 
 /// Reads the selected columns in one pass (bytes reported to `read`) and analyses them in
@@ -252,7 +254,7 @@ pub fn run(
     if rate_given.is_none() {
         names.insert(0, selection.time_column.as_str());
     }
-    let mut data = read_columns(&config.input, &names, config.bad_rows, read)?;
+    let (mut data, skipped_rows) = read_columns(&config.input, &names, config.bad_rows, read)?;
     let tau0_s = match rate_given {
         Some(tau0_s) => tau0_s,
         None => median_step(&data.remove(0).values).with_context(|| {
@@ -277,6 +279,7 @@ pub fn run(
     Ok(AllanResult {
         kind: config.kind,
         columns,
+        skipped_rows,
     })
 }
 

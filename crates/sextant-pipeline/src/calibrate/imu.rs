@@ -13,7 +13,7 @@ use sextant::sensors::imu_calibration::{
 
 use super::vectors;
 use crate::progress::Progress;
-use sextant_io::sensor_csv::BadRowPolicy;
+use sextant_io::sensor_csv::{BadRowPolicy, SkippedRows};
 
 use crate::series::{read_columns, read_schema, triad_column_names};
 
@@ -82,6 +82,8 @@ pub struct ImuRun {
     pub temps_c: Option<Vec<f64>>,
     /// The local gravity magnitude used, m/s².
     pub gravity_m_s2: f64,
+    /// The input's rows skipped under [`ImuCalConfig::bad_rows`] (a count of 0 otherwise).
+    pub skipped_rows: SkippedRows,
 }
 
 /// Per static interval, the residuals of the calibration.
@@ -135,7 +137,7 @@ pub fn calibrate_imu(
     let mut names: Vec<&str> = vec![schema.columns[schema.time.0].as_str()];
     names.extend(gyr.iter().chain(&acc).map(String::as_str));
     names.extend(temp_name);
-    let mut cols = read_columns(input, &names, config.bad_rows, progress)?;
+    let (mut cols, skipped_rows) = read_columns(input, &names, config.bad_rows, progress)?;
     if cols[0].values.len() < 2 {
         bail!("{}: fewer than two samples", input.display());
     }
@@ -192,6 +194,7 @@ pub fn calibrate_imu(
         t_s: t,
         temps_c,
         gravity_m_s2: gravity,
+        skipped_rows,
     })
 }
 

@@ -12,7 +12,7 @@ use sextant_io::sensor_csv::SensorUnit;
 
 use super::vectors;
 use crate::progress::Progress;
-use sextant_io::sensor_csv::BadRowPolicy;
+use sextant_io::sensor_csv::{BadRowPolicy, SkippedRows};
 
 use crate::series::{read_columns, read_schema, triad_column_names, ColumnKind};
 
@@ -27,6 +27,9 @@ pub struct MagRecord {
     pub samples: Vec<Vector3<f64>>,
     /// The unit's name (`uT`, `gauss`, or the given columns' last name part).
     pub unit: String,
+    /// The file's rows skipped by [`read_mag`] (a count of 0 unless bad rows are skipped, and
+    /// for samples that came from elsewhere).
+    pub skipped_rows: SkippedRows,
 }
 
 /// Reads the time and the three magnetometer columns of `path` in one pass: `columns` (x, y,
@@ -58,7 +61,7 @@ pub fn read_mag(
     };
     let mut refs: Vec<&str> = vec![schema.columns[schema.time.0].as_str()];
     refs.extend(names.iter().map(String::as_str));
-    let mut read = read_columns(path, &refs, bad_rows, progress)?;
+    let (mut read, skipped_rows) = read_columns(path, &refs, bad_rows, progress)?;
     let t_s = read.remove(0).values;
     let mut samples = vectors(&read);
     let unit = match (&schema.mag, read[0].kind) {
@@ -71,7 +74,12 @@ pub fn read_mag(
         }
         _ => names[0].rsplit('_').next().unwrap_or("").to_string(),
     };
-    Ok(MagRecord { t_s, samples, unit })
+    Ok(MagRecord {
+        t_s,
+        samples,
+        unit,
+        skipped_rows,
+    })
 }
 
 /// How to fit a magnetometer calibration.
@@ -98,6 +106,8 @@ pub struct MagRun {
     pub unit: String,
     /// Whether the fit is the 2D one.
     pub two_d: bool,
+    /// The input's rows skipped when it was read ([`MagRecord::skipped_rows`]).
+    pub skipped_rows: SkippedRows,
 }
 
 /// Fits the calibration to the finite samples of `record` inside the configured time range.
@@ -122,6 +132,7 @@ pub fn calibrate_mag(record: MagRecord, config: &MagConfig) -> Result<MagRun> {
         fit,
         unit: record.unit,
         two_d: config.two_d,
+        skipped_rows: record.skipped_rows,
     })
 }
 

@@ -186,6 +186,9 @@ pub struct Input {
     pub raw: Option<RawStats>,
     /// Rows without a solution (no finite time or position) that were skipped.
     pub unsolved: u64,
+    /// The bad rows of a sensor CSV skipped under [`ReadOptions::bad_rows`] (a count of 0
+    /// otherwise, and for the other formats).
+    pub skipped_rows: sextant_io::sensor_csv::SkippedRows,
 }
 
 /// `[x, y, z]` as a vector.

@@ -7,7 +7,7 @@ use std::path::Path;
 
 use anyhow::{bail, Context};
 use sextant_io::nav_input::{is_ros2_bag, PosHeight};
-use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample};
+use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample, SkippedRows};
 
 use super::read_mcap::read_mcap;
 use super::read_nav::{read_nav_csv, read_pos, read_track, NavRead, Track};
@@ -32,6 +32,7 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
     let mut input = Input {
         path: path.to_path_buf(),
         format: Some(format),
+        skipped_rows: SkippedRows::new(path.display().to_string()),
         ..Default::default()
     };
     if opts.bad_rows == BadRowPolicy::Skip && format != InputFormat::SensorCsv {
@@ -55,7 +56,7 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
             }
         }
         InputFormat::SensorCsv => {
-            input.samples = read_sensor_csv(path, opts.bad_rows)?;
+            (input.samples, input.skipped_rows) = read_sensor_csv(path, opts.bad_rows)?;
             NavRead::default()
         }
         InputFormat::NavCsv => read_nav_csv(path, opts.epoch_utc)?,
@@ -74,7 +75,11 @@ pub fn read_input(path: &Path, format: InputFormat, opts: &ReadOptions) -> anyho
     Ok(input)
 }
 
-fn read_sensor_csv(path: &Path, bad_rows: BadRowPolicy) -> anyhow::Result<Vec<SensorSample>> {
+/// The samples of a sensor CSV and the rows skipped under `bad_rows`.
+fn read_sensor_csv(
+    path: &Path,
+    bad_rows: BadRowPolicy,
+) -> anyhow::Result<(Vec<SensorSample>, SkippedRows)> {
     let mut r = SensorCsvReader::open(path)?;
     r.set_bad_row_policy(bad_rows);
     let mut out = vec![];
@@ -85,7 +90,7 @@ fn read_sensor_csv(path: &Path, bad_rows: BadRowPolicy) -> anyhow::Result<Vec<Se
             ..s.clone()
         });
     }
-    Ok(out)
+    Ok((out, r.skipped_rows().clone()))
 }
 
 /// The input format of `path`: a `.csv` with a `lat_deg` column is a navigation CSV, another

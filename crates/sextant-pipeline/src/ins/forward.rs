@@ -185,6 +185,7 @@ pub(super) fn run<const N: usize>(
             None => pass.first(&rec)?,
         }
     }
+    pass.report.imu_skipped_rows = sources::skipped_rows(imu.as_ref(), &pass.report.name);
     pass.finish()
 }
 

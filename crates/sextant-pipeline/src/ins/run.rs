@@ -305,6 +305,9 @@ pub struct Report {
     pub name: String,
     /// IMU samples read.
     pub imu_samples: u64,
+    /// The IMU CSV's rows skipped under [`Job::bad_rows`] (a count of 0 otherwise, and for
+    /// inputs that are not a sensor CSV).
+    pub imu_skipped_rows: sextant_io::sensor_csv::SkippedRows,
     /// What became of the GNSS fixes (`used`: any part used; `rejected`: no part used and
     /// one rejected).
     pub gnss: Counts,

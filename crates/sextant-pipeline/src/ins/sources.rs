@@ -8,7 +8,7 @@ use sextant_io::nav_input::{
     GnssRecord, HeadingCsvReader, HeadingRecord, ImuRecord, KfGinsConfig, NavInputError,
     RecordSource, TruthRecord,
 };
-use sextant_io::sensor_csv::BadRowPolicy;
+use sextant_io::sensor_csv::{BadRowPolicy, SkippedRows};
 
 /// Where a run's IMU samples and GNSS fixes come from.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -110,7 +110,8 @@ const IMU_BATCHES: usize = 4;
 const FIRST_IMU_BATCH: usize = 256;
 
 /// The IMU stream read and parsed on its own thread (parsing costs about as much as the filter
-/// step), handed over in batches; an error ends the stream after the records before it.
+/// step), handed over in batches; an error ends the stream after the records before it. The
+/// reader's skipped rows come back once it reaches its end.
 struct ThreadedImu {
     rx: std::sync::mpsc::Receiver<Result<Vec<ImuRecord>, NavInputError>>,
     give_back: std::sync::mpsc::Sender<Vec<ImuRecord>>,
@@ -118,6 +119,9 @@ struct ThreadedImu {
     batch: Vec<ImuRecord>,
     next: usize,
     done: bool,
+    /// The reader's skipped rows, set by its thread at the end of the input (before the last
+    /// batch is sent) when the reader counts them.
+    skipped: std::sync::Arc<std::sync::OnceLock<SkippedRows>>,
 }
 
 impl ThreadedImu {
@@ -128,6 +132,8 @@ impl ThreadedImu {
     {
         let (tx, rx) = std::sync::mpsc::sync_channel(IMU_BATCHES);
         let (mut pool, give_back) = BatchPool::new(IMU_BATCHES, IMU_BATCH);
+        let skipped = std::sync::Arc::new(std::sync::OnceLock::new());
+        let skipped_at_end = std::sync::Arc::clone(&skipped);
         std::thread::spawn(move || {
             let mut source = match open() {
                 Ok(s) => s,
@@ -155,6 +161,9 @@ impl ThreadedImu {
                 }
                 let last = batch.len() < size;
                 size = IMU_BATCH;
+                if let Some(s) = source.skipped_rows().filter(|_| last && failed.is_none()) {
+                    let _ = skipped_at_end.set(s.clone());
+                }
                 // A closed receiver means the run stopped: nothing left to do.
                 if !batch.is_empty() && tx.send(Ok(batch)).is_err() {
                     return;
@@ -174,6 +183,7 @@ impl ThreadedImu {
             batch: Vec::new(),
             next: 0,
             done: false,
+            skipped,
         }
     }
 }
@@ -206,6 +216,18 @@ impl RecordSource for ThreadedImu {
             }
         }
     }
+
+    fn skipped_rows(&self) -> Option<&SkippedRows> {
+        self.skipped.get()
+    }
+}
+
+/// The rows `imu` skipped (read once it has ended), or none counted for `name` when the
+/// source cannot skip rows.
+pub fn skipped_rows(imu: &dyn RecordSource<Item = ImuRecord>, name: &str) -> SkippedRows {
+    imu.skipped_rows()
+        .cloned()
+        .unwrap_or_else(|| SkippedRows::new(name))
 }
 
 /// Opens the reference trajectory (again for each pass that needs it).

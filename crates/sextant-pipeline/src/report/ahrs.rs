@@ -170,7 +170,7 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
             ),
         ],
     );
-    Ok(Document {
+    let document = Document {
         title: format!("Sextant AHRS report: {}", run.input.display()),
         subtitle: format!("input {}; t0 = {t0} s", run.input.display()),
         panels: vec![
@@ -180,7 +180,8 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
             flags.panel(),
             bias.panel(),
         ],
-    })
+    };
+    Ok(document.with_skipped_rows([&report.skipped_rows]))
 }
 
 #[cfg(test)]

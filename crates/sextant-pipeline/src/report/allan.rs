@@ -84,5 +84,6 @@ pub fn document(result: &AllanResult, input: &str) -> Result<Document> {
         title: format!("Sextant Allan report: {input}"),
         subtitle: format!("input {input}; {} columns", result.columns.len()),
         panels,
-    })
+    }
+    .with_skipped_rows([&result.skipped_rows]))
 }

@@ -130,7 +130,8 @@ pub fn document(run: &MagRun, input: &str) -> Result<Document> {
         title: format!("Sextant magnetometer calibration report: {input}"),
         subtitle: format!("input {input}; {} samples", run.samples.len()),
         panels,
-    })
+    }
+    .with_skipped_rows([&run.skipped_rows]))
 }
 
 /// The report of an IMU tumble calibration (primer eq. 3.1) of `input`: the fitted
@@ -303,5 +304,6 @@ pub fn imu_document(run: &ImuRun, input: &str) -> Result<Document> {
             gyro.panel(),
             table.panel(),
         ],
-    })
+    }
+    .with_skipped_rows([&run.skipped_rows]))
 }

@@ -30,7 +30,7 @@ use crate::ins::output::COLUMNS;
 use crate::ins::truth::TruthCursor;
 use crate::ins::Report;
 use crate::progress::Silent;
-use sextant_io::sensor_csv::BadRowPolicy;
+use sextant_io::sensor_csv::{BadRowPolicy, SkippedRows};
 
 use crate::series::{read_columns, read_schema, triad_column_names};
 
@@ -60,6 +60,7 @@ impl Nav {
     fn read(path: &Path) -> Result<Self> {
         let columns = read_columns(path, &COLUMNS, BadRowPolicy::Stop, &Silent)
             .with_context(|| format!("{}: a navigation CSV of `sextant ins`", path.display()))?
+            .0
             .into_iter()
             .map(|c| c.values)
             .collect::<Vec<_>>();
@@ -265,9 +266,13 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
         );
     }
     panels.push(events(&nav, &rel_t, &outages, run));
+    let mut imu_skipped = None;
     if let Some(imu) = &files.imu {
-        panels.extend(imu_charts(imu, files.bad_rows, frame.t0_s)?);
+        let (charts, skipped) = imu_charts(imu, files.bad_rows, frame.t0_s)?;
+        panels.extend(charts);
+        imu_skipped = Some(skipped);
     }
+    let skipped = run.map(|r| &r.imu_skipped_rows).into_iter().chain(&imu_skipped);
     Ok(Document {
         title: format!("Sextant GNSS/INS report: {}", file_name(&files.nav)),
         subtitle: format!(
@@ -284,7 +289,8 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
             frame.t0_s
         ),
         panels,
-    })
+    }
+    .with_skipped_rows(skipped))
 }
 
 fn file_name(p: &Path) -> String {
@@ -873,8 +879,12 @@ fn flatten(prefix: &str, value: &serde_json::Value, rows: &mut Vec<(String, Stri
 }
 
 /// The IMU's angular rates (°/s) and specific forces (m/s²) against time (bad rows handled
-/// by `bad_rows`).
-fn imu_charts(path: &Path, bad_rows: BadRowPolicy, t0_s: f64) -> Result<Vec<Panel>> {
+/// by `bad_rows`), and the rows skipped.
+fn imu_charts(
+    path: &Path,
+    bad_rows: BadRowPolicy,
+    t0_s: f64,
+) -> Result<(Vec<Panel>, SkippedRows)> {
     let schema = read_schema(path)?;
     let mut names: Vec<String> = vec![schema.columns[schema.time.0].clone()];
     let gyr = triad_column_names(&schema, &schema.gyr);
@@ -883,7 +893,7 @@ fn imu_charts(path: &Path, bad_rows: BadRowPolicy, t0_s: f64) -> Result<Vec<Pane
         names.extend(t.iter().cloned());
     }
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let cols = read_columns(path, &refs, bad_rows, &Silent)?;
+    let (cols, skipped) = read_columns(path, &refs, bad_rows, &Silent)?;
     let rel_t: Vec<f64> = cols[0].values.iter().map(|t| t - t0_s).collect();
     let ranges = bucket_ranges(rel_t.len(), TIME_BUCKETS);
     let x = reduce_x(&rel_t, &ranges);
@@ -912,7 +922,7 @@ fn imu_charts(path: &Path, bad_rows: BadRowPolicy, t0_s: f64) -> Result<Vec<Pane
         c.note = note(rel_t.len(), x.len());
         panels.push(c.panel());
     }
-    Ok(panels)
+    Ok((panels, skipped))
 }
 
 impl InsFiles {

@@ -11,7 +11,8 @@
 //! One module per run kind builds its document: [`ins`] (from the navigation CSV and, when
 //! the report is written by the run itself, the run's [`crate::ins::Report`], whose panels
 //! are [`filter`]'s), [`ahrs`],
-//! [`spp`], [`allan`] and [`calibrate`].
+//! [`spp`], [`allan`] and [`calibrate`]. Each shows the rows its inputs skipped, when any
+//! were ([`Document::with_skipped_rows`]).
 
 pub mod ahrs;
 pub mod allan;
@@ -20,6 +21,7 @@ pub mod downsample;
 pub mod filter;
 pub mod innovations;
 pub mod ins;
+mod skipped;
 pub mod spp;
 
 use std::path::Path;
