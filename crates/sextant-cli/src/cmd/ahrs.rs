@@ -134,6 +134,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 "filter_wall_s": t.filter_wall_s,
                 "samples_per_s": report.samples_per_s(),
             })),
+            "skipped_rows": crate::cmd::bad_rows::json([("input", &report.skipped_rows)]),
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
     } else if let Some(t) = report.timing {

@@ -153,6 +153,8 @@ pub fn run(args: &Args) -> Result<()> {
         for column in result.columns.iter().filter(|c| c.terms.is_some()) {
             map.insert(column.name.clone(), terms_json(column));
         }
+        let skipped = [("input", &result.skipped_rows)];
+        map.insert("skipped_rows".into(), crate::cmd::bad_rows::json(skipped));
         println!(
             "{}",
             serde_json::to_string_pretty(&serde_json::Value::Object(map))?

@@ -167,6 +167,7 @@ fn run_mag(a: &MagArgs) -> Result<()> {
         let json = serde_json::json!({
             "output": a.output.display().to_string(),
             "calibration": toml_as_json(&toml)?,
+            "skipped_rows": crate::cmd::bad_rows::json([("input", &cal.skipped_rows)]),
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
     } else if !a.quiet {
@@ -344,6 +345,7 @@ fn run_imu(a: &ImuArgs) -> Result<()> {
             "output": a.output.display().to_string(),
             "static_intervals": cal.n_static_intervals,
             "calibration": toml_as_json(&toml)?,
+            "skipped_rows": crate::cmd::bad_rows::json([("input", &run.skipped_rows)]),
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
     } else if !a.quiet {

@@ -15,6 +15,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use sextant_io::export::mcap::McapCompression;
 use sextant_io::export::time::parse_utc;
+use sextant_io::sensor_csv::SkippedRows;
 use sextant_pipeline::convert::{
     self as pipeline, GeoidSeparation, InputFormat, OutputFormat, PosHeight,
 };
@@ -167,12 +168,17 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         None => None,
     };
     if pipeline::is_rinex_output(&args.output) && args.to.is_none() {
+        if args.bad_rows.skip_bad_rows {
+            anyhow::bail!("--skip-bad-rows applies to a sensor CSV input, not to RINEX output");
+        }
         let r = pipeline::to_rinex(&args.input, &args.output)?;
         let nav = r.nav_path.as_ref().map(|p| p.display().to_string());
         if args.json {
+            let none = SkippedRows::new(args.input.display().to_string());
             let json = serde_json::json!({"input": args.input.display().to_string(),
                 "output": r.obs_path.display().to_string(), "epochs": r.epochs,
-                "nav_output": nav, "ephemerides": r.ephemerides});
+                "nav_output": nav, "ephemerides": r.ephemerides,
+                "skipped_rows": crate::cmd::bad_rows::json([("input", &none)])});
             println!("{}", serde_json::to_string_pretty(&json)?);
         } else if !args.quiet {
             let nav = nav.as_deref().unwrap_or("no navigation file");
@@ -269,6 +275,7 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
                 "odom": stats.odom.count,
                 "fix": stats.fix.count,
             })),
+            "skipped_rows": crate::cmd::bad_rows::json([("input", &input.skipped_rows)]),
         });
         println!("{}", serde_json::to_string_pretty(&json)?);
         return Ok(());

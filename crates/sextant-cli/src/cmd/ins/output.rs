@@ -27,8 +27,12 @@ fn integrity(kind: EventKind) -> bool {
 /// `time_offset_asked`.
 pub fn summary(report: &Report, time_offset_asked: bool) -> String {
     let g = &report.gnss;
+    let skipped = match report.imu_skipped_rows.count {
+        0 => String::new(),
+        n => format!(" ({n} rows skipped)"),
+    };
     let mut s = format!(
-        "{}: {} IMU samples in {:.3} s ({:.2} M samples/s)\nGNSS: {} fixes, {} used ({} down-weighted), {} rejected, {} dropped (--drop-gnss), {} skipped (quality)\n",
+        "{}: {} IMU samples{skipped} in {:.3} s ({:.2} M samples/s)\nGNSS: {} fixes, {} used ({} down-weighted), {} rejected, {} dropped (--drop-gnss), {} skipped (quality)\n",
         report.name,
         report.imu_samples,
         report.run_time_s,
@@ -244,6 +248,7 @@ pub fn json(report: &Report) -> serde_json::Value {
             "estimated": m.estimated,
         })),
         "tables": tables,
+        "skipped_rows": crate::cmd::bad_rows::json([("imu", &report.imu_skipped_rows)]),
     });
     if let Some(t) = &report.time_offset {
         v["time_offset"] = serde_json::json!({
