@@ -236,9 +236,8 @@ fn ahrs_allan_and_convert_skip_and_count_bad_rows() {
     // The AHRS report: the table for the bad file only.
     let html = |input: &str, flag: &[&str]| {
         let page = dir.join(format!("{input}.html"));
-        let mut a = vec!["ahrs", s(&dir.join(input)), "-o"];
-        let out = dir.join("html_att.csv");
-        a.extend([s(&out), "--html", s(&page)]);
+        let (input, out) = (dir.join(input), dir.join("html_att.csv"));
+        let mut a = vec!["ahrs", s(&input), "-o", s(&out), "--html", s(&page)];
         a.extend(flag);
         common::stdout_of(&a);
         skipped_table(&page)

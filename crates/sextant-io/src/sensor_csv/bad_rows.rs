@@ -181,8 +181,8 @@ mod tests {
     fn the_summary_counts_every_row_and_names_the_first_lines() {
         let mut skipped = SkippedRows::new("imu.csv");
         for line in [4, 9, 10, 11, 12, 13, 40] {
-            let problem = format_args!("imu.csv:{line}: bad");
-            skipped.skip(line, SkipReason::NotFinite, Some("gyr_x_rad_s"), &problem);
+            let field = Some("gyr_x_rad_s");
+            skipped.skip(line, SkipReason::NotFinite, field, &format_args!("imu.csv:{line}: bad"));
         }
         assert_eq!(skipped.count, 7);
         assert_eq!(skipped.first_lines().collect::<Vec<_>>(), [4, 9, 10, 11, 12]);

@@ -101,6 +101,7 @@ impl<R: BufRead> SensorCsvReader<R> {
             err
         })?;
         let targets = schema.targets();
+        let skipped = SkippedRows::new(file.clone());
         Ok(Self {
             reader,
             file,
@@ -110,7 +111,7 @@ impl<R: BufRead> SensorCsvReader<R> {
             line_no,
             previous_t: None,
             skip: false,
-            skipped: SkippedRows::new(file.clone()),
+            skipped,
             skipped_reported: false,
         })
     }

@@ -7,7 +7,7 @@ use sextant_io::sensor_csv::SkippedRows;
 use super::{Document, Panel, Table};
 
 impl Document {
-    /// The document with the table of `inputs`' skipped rows ([`panel`]) after the summary
+    /// The document with the table of `inputs`' skipped rows (see the module) after the summary
     /// table that opens it (first when it opens with a chart); unchanged when no row was
     /// skipped.
     pub fn with_skipped_rows<'a>(mut self, inputs: impl IntoIterator<Item = &'a SkippedRows>) -> Self {
