@@ -1,9 +1,12 @@
 //! Sensor CSV: the streaming reader never panics, and every sample it returns has a finite
 //! time that does not go backwards; skipping bad rows, it reads every row the strict reader
-//! reads before its first error, and counts every row it skips once.
+//! reads before its first error, and counts every row it skips once, in runs of lines that
+//! account for every one of them.
 #![no_main]
 use libfuzzer_sys::fuzz_target;
-use sextant_io::sensor_csv::{BadRowPolicy, SensorCsvReader, SensorSample, SKIPPED_LINES_KEPT};
+use sextant_io::sensor_csv::{
+    BadRowPolicy, SensorCsvReader, SensorSample, SKIPPED_LINES_KEPT, SKIPPED_RANGES_KEPT,
+};
 
 /// The times read under `policy`, whether the read ended in an error, and the rows skipped.
 fn read(data: &[u8], policy: BadRowPolicy) -> Option<(Vec<f64>, bool, u64)> {
@@ -22,9 +25,19 @@ fn read(data: &[u8], policy: BadRowPolicy) -> Option<(Vec<f64>, bool, u64)> {
             Err(_) => break true,
         }
     };
-    let skipped = reader.skipped_rows().cloned().unwrap_or_default();
-    assert!(skipped.first_lines.len() as u64 == skipped.count.min(SKIPPED_LINES_KEPT as u64));
-    assert!(skipped.first_lines.windows(2).all(|w| w[0] < w[1]));
+    let skipped = reader.skipped_rows();
+    let lines: Vec<u64> = skipped.first_lines().collect();
+    assert!(lines.len() as u64 == skipped.count.min(SKIPPED_LINES_KEPT as u64));
+    assert!(lines.windows(2).all(|w| w[0] < w[1]));
+    let runs = &skipped.ranges;
+    assert!(runs.len() as u64 == skipped.range_count.min(SKIPPED_RANGES_KEPT as u64));
+    assert!(runs.iter().all(|r| r.first <= r.last));
+    assert!(runs.windows(2).all(|w| w[0].last + 1 < w[1].first));
+    let in_runs: u64 = runs.iter().map(|r| r.last - r.first + 1).sum();
+    assert!(in_runs <= skipped.count);
+    if skipped.range_count <= SKIPPED_RANGES_KEPT as u64 {
+        assert_eq!(in_runs, skipped.count);
+    }
     Some((times, failed, skipped.count))
 }
 
