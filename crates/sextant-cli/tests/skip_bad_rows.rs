@@ -136,7 +136,11 @@ fn assert_injected(v: &serde_json::Value, file: &Path, nan_column: &str, time: &
         .iter()
         .map(|r| {
             let line = r["line"].as_u64().expect("line");
-            (line, r["reason"].as_str().expect("reason"), r["field"].as_str())
+            (
+                line,
+                r["reason"].as_str().expect("reason"),
+                r["field"].as_str(),
+            )
         })
         .collect();
     assert_eq!(
@@ -168,12 +172,7 @@ fn assert_none_skipped(v: &serde_json::Value, file: &Path) {
 
 /// Runs `args(input, output)` with `--json` on `clean.csv` and, with `--skip-bad-rows`, on
 /// `bad.csv` in `dir` (written by [`files`]), and checks the `skipped_rows` entry of `role`.
-fn check_json(
-    dir: &Path,
-    role: &str,
-    nan_column: &str,
-    args: impl Fn(&str, &str) -> Vec<String>,
-) {
+fn check_json(dir: &Path, role: &str, nan_column: &str, args: impl Fn(&str, &str) -> Vec<String>) {
     let (c, b) = (dir.join("clean.csv"), dir.join("bad.csv"));
     let run = |input: &Path, name: &str, extra: &[&str]| {
         let out = dir.join(name);
@@ -266,11 +265,7 @@ fn calibrate_skips_and_counts_bad_rows() {
             ]
         },
     );
-    let mag = |i: &str, o: &str| {
-        ["calibrate", "mag", i, "-o", o]
-            .map(String::from)
-            .to_vec()
-    };
+    let mag = |i: &str, o: &str| ["calibrate", "mag", i, "-o", o].map(String::from).to_vec();
     check_json(&dir, "input", "mag_x_gauss", mag);
     let page = dir.join("mag.html");
     let mut a = mag(s(&dir.join("bad.csv")), s(&dir.join("html_mag.toml")));

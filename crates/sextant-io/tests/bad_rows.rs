@@ -138,8 +138,14 @@ fn the_imu_reader_skips_its_own_bad_rows_into_the_same_count() {
     }
     // The row at 0.02 after the skipped one with a NaN increment is the first at 0.02: kept.
     assert_eq!(t, [(0.01, 2), (0.02, 4), (0.03, 6), (0.04, 9)]);
-    let skipped = imu.skipped_rows().expect("a sensor CSV counts its skipped rows");
-    let why: Vec<(u64, SkipReason)> = skipped.first_rows.iter().map(|r| (r.line, r.reason)).collect();
+    let skipped = imu
+        .skipped_rows()
+        .expect("a sensor CSV counts its skipped rows");
+    let why: Vec<(u64, SkipReason)> = skipped
+        .first_rows
+        .iter()
+        .map(|r| (r.line, r.reason))
+        .collect();
     assert_eq!(
         why,
         [

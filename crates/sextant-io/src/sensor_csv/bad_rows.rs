@@ -131,7 +131,10 @@ impl SkippedRows {
         } else {
             self.range_count += 1;
             if self.ranges.len() < SKIPPED_RANGES_KEPT {
-                self.ranges.push(LineRange { first: line, last: line });
+                self.ranges.push(LineRange {
+                    first: line,
+                    last: line,
+                });
             }
         }
         self.count += 1;
@@ -182,10 +185,18 @@ mod tests {
         let mut skipped = SkippedRows::new("imu.csv");
         for line in [4, 9, 10, 11, 12, 13, 40] {
             let field = Some("gyr_x_rad_s");
-            skipped.skip(line, SkipReason::NotFinite, field, &format_args!("imu.csv:{line}: bad"));
+            skipped.skip(
+                line,
+                SkipReason::NotFinite,
+                field,
+                &format_args!("imu.csv:{line}: bad"),
+            );
         }
         assert_eq!(skipped.count, 7);
-        assert_eq!(skipped.first_lines().collect::<Vec<_>>(), [4, 9, 10, 11, 12]);
+        assert_eq!(
+            skipped.first_lines().collect::<Vec<_>>(),
+            [4, 9, 10, 11, 12]
+        );
         assert_eq!(
             skipped.first_rows[0],
             SkippedRow {

@@ -272,7 +272,10 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
         panels.extend(charts);
         imu_skipped = Some(skipped);
     }
-    let skipped = run.map(|r| &r.imu_skipped_rows).into_iter().chain(&imu_skipped);
+    let skipped = run
+        .map(|r| &r.imu_skipped_rows)
+        .into_iter()
+        .chain(&imu_skipped);
     Ok(Document {
         title: format!("Sextant GNSS/INS report: {}", file_name(&files.nav)),
         subtitle: format!(
@@ -880,11 +883,7 @@ fn flatten(prefix: &str, value: &serde_json::Value, rows: &mut Vec<(String, Stri
 
 /// The IMU's angular rates (°/s) and specific forces (m/s²) against time (bad rows handled
 /// by `bad_rows`), and the rows skipped.
-fn imu_charts(
-    path: &Path,
-    bad_rows: BadRowPolicy,
-    t0_s: f64,
-) -> Result<(Vec<Panel>, SkippedRows)> {
+fn imu_charts(path: &Path, bad_rows: BadRowPolicy, t0_s: f64) -> Result<(Vec<Panel>, SkippedRows)> {
     let schema = read_schema(path)?;
     let mut names: Vec<String> = vec![schema.columns[schema.time.0].clone()];
     let gyr = triad_column_names(&schema, &schema.gyr);

@@ -10,7 +10,10 @@ impl Document {
     /// The document with the table of `inputs`' skipped rows (see the module) after the summary
     /// table that opens it (first when it opens with a chart); unchanged when no row was
     /// skipped.
-    pub fn with_skipped_rows<'a>(mut self, inputs: impl IntoIterator<Item = &'a SkippedRows>) -> Self {
+    pub fn with_skipped_rows<'a>(
+        mut self,
+        inputs: impl IntoIterator<Item = &'a SkippedRows>,
+    ) -> Self {
         if let Some(p) = panel(inputs) {
             let at = usize::from(matches!(self.panels.first(), Some(Panel::Table(_))));
             self.panels.insert(at, p);
@@ -24,14 +27,7 @@ pub fn panel<'a>(inputs: impl IntoIterator<Item = &'a SkippedRows>) -> Option<Pa
     let rows: Vec<Vec<String>> = inputs
         .into_iter()
         .filter(|s| s.count > 0)
-        .map(|s| {
-            vec![
-                s.file.clone(),
-                s.count.to_string(),
-                lines(s),
-                first_rows(s),
-            ]
-        })
+        .map(|s| vec![s.file.clone(), s.count.to_string(), lines(s), first_rows(s)])
         .collect();
     if rows.is_empty() {
         return None;
