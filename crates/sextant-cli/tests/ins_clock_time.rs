@@ -9,6 +9,11 @@
 //! * the same with the receiver time tag (`t_gps_s`) 0.5 s ahead from 140 s on: one
 //!   `gnss_time_jump` at 140 s of 0.5 s;
 //! * the clean file: neither;
+//! * gnss_raw.toml seeds 1–20 with the receiver clock drift 3 m/s larger from 120 s on
+//!   (pseudoranges growing 3 m/s more, Doppler and carrier to match; the bias stays under the
+//!   1 km jump threshold for 333 s): one `gnss_clock_drift_jump` within 10 s of 120 s, of 3 m/s
+//!   within 0.6 m/s (3 σ of the simulated TCXO's random-walk drift over two epochs), loosely coupled in 20 of 20 seeds and tightly coupled in seeds 1–3; the
+//!   clean seeds and the walk's log (loose and tight): none;
 //! * the walk's RINEX (`sextant convert gnss_1730.ubx`) with one epoch repeated: one
 //!   `gnss_time_backwards` (0 s) and the repeated epoch left out.
 
@@ -50,6 +55,26 @@ fn clock_time_events(json: &serde_json::Value) -> Vec<(String, f64, f64)> {
     })
 }
 
+/// `sextant ins --json` of the simulated car in `sim` on its raw GNSS `raw`, `coupling`.
+fn car(sim: &Path, raw: &Path, coupling: &str) -> serde_json::Value {
+    json_of(&[
+        "ins",
+        "--imu",
+        arg(&sim.join("imu.csv")),
+        "--gnss-raw",
+        arg(raw),
+        "--nav",
+        arg(&repo().join(NAV)),
+        "--coupling",
+        coupling,
+        "--profile",
+        "car",
+        "--json",
+        "-o",
+        arg(&sim.join("nav.csv")),
+    ])
+}
+
 #[test]
 fn clock_steps_and_time_tag_jumps_are_events() {
     let dir = scratch("ins_clock_time", "sim");
@@ -67,25 +92,7 @@ fn clock_steps_and_time_tag_jumps_are_events() {
         "t_gps_s" if t >= 140.0 => x + 0.5,
         _ => x,
     });
-    let nav = repo().join(NAV);
-    let run = |raw: &Path| {
-        json_of(&[
-            "ins",
-            "--imu",
-            arg(&sim.join("imu.csv")),
-            "--gnss-raw",
-            arg(raw),
-            "--nav",
-            arg(&nav),
-            "--coupling",
-            "tight",
-            "--profile",
-            "car",
-            "--json",
-            "-o",
-            arg(&sim.join("nav.csv")),
-        ])
-    };
+    let run = |raw: &Path| car(&sim, raw, "tight");
     assert_eq!(clock_time_events(&run(&clean)), []);
     let e = clock_time_events(&run(&stepped));
     assert_eq!(e.len(), 1, "{e:?}");
@@ -160,4 +167,90 @@ fn a_repeated_rinex_epoch_is_left_out_as_a_time_tag_going_backwards() {
     assert_eq!((e[0].0.as_str(), e[0].2), ("gnss_time_backwards", 0.0));
     assert_eq!(json["raw"]["epochs"].as_u64(), Some(537));
     assert_eq!(json["raw"]["fixes"], original["raw"]["fixes"]);
+}
+
+/// The drift step of the drift test, m/s, and when it starts, s.
+const DRIFT_STEP: (f64, f64) = (3.0, 120.0);
+
+/// gnss_raw.csv with the receiver clock drift [`DRIFT_STEP`] larger from its start: the
+/// pseudorange and carrier grow by the step × the time since, the Doppler falls by the step
+/// in Hz (`D = −ρ̇ f / c`).
+fn drift_step(src: &Path, dst: &Path) {
+    let (step_m_s, from_s) = DRIFT_STEP;
+    common::edit_csv_rows(src, dst, |names, f| {
+        let col = |n: &str| names.iter().position(|h| *h == n).expect(n);
+        let t: f64 = f[col("t_s")].parse().expect("t_s");
+        if t < from_s {
+            return;
+        }
+        let freq_hz: f64 = f[col("frequency_hz")].parse().expect("frequency_hz");
+        let shift = |v: &mut String, by: f64| {
+            if let Ok(x) = v.parse::<f64>() {
+                *v = format!("{:.6}", x + by);
+            }
+        };
+        let grown_m = step_m_s * (t - from_s);
+        shift(&mut f[col("pseudorange_m")], grown_m);
+        shift(&mut f[col("carrier_cycles")], grown_m * freq_hz / C_M_S);
+        shift(&mut f[col("doppler_hz")], -step_m_s * freq_hz / C_M_S);
+    });
+}
+
+/// The (t_s, value) of a summary's `gnss_clock_drift_jump` events.
+fn drift_jumps(json: &serde_json::Value) -> Vec<(f64, f64)> {
+    let e = common::integrity_events(json, |name| name == "gnss_clock_drift_jump");
+    e.into_iter().map(|(_, t, v)| (t, v)).collect()
+}
+
+#[test]
+fn a_small_clock_drift_step_is_found_within_10_s_in_20_of_20_seeds() {
+    let dir = scratch("ins_clock_time", "drift");
+    let scenario = repo().join("examples/scenarios/gnss_raw.toml");
+    let mut detected = 0;
+    for seed in 1..=20u64 {
+        let sim = dir.join(format!("sim_{seed}"));
+        common::simulate_seed(&scenario, &sim, seed);
+        let (clean, stepped) = (sim.join("gnss_raw.csv"), sim.join("drift_step.csv"));
+        drift_step(&clean, &stepped);
+        let couplings: &[&str] = if seed <= 3 {
+            &["loose", "tight"]
+        } else {
+            &["loose"]
+        };
+        for coupling in couplings {
+            let e = drift_jumps(&car(&sim, &clean, coupling));
+            assert_eq!(e, [], "seed {seed} {coupling}: false alarm");
+            let e = drift_jumps(&car(&sim, &stepped, coupling));
+            assert_eq!(e.len(), 1, "seed {seed} {coupling}: {e:?}");
+            let (t, step) = e[0];
+            assert!(
+                (DRIFT_STEP.1..=DRIFT_STEP.1 + 10.0).contains(&t),
+                "seed {seed} {coupling}: found at {t}"
+            );
+            // The simulated TCXO's drift walks 0.19 m/s per √s: 3 σ over the two epochs.
+            assert!((step - DRIFT_STEP.0).abs() < 0.6, "seed {seed}: {step}");
+            detected += usize::from(*coupling == "loose");
+        }
+    }
+    assert_eq!(detected, 20);
+    // The walk's own log: no drift step, tight or loose.
+    let walk = repo().join(WALK);
+    for coupling in ["loose", "tight"] {
+        let json = json_of(&[
+            "ins",
+            "--imu",
+            arg(&walk.join("sextant-csv/imu.csv")),
+            "--gnss-raw",
+            arg(&walk.join("gnss_1730.ubx")),
+            "--coupling",
+            coupling,
+            "--profile",
+            "pedestrian",
+            "--lever-arm-m=0,0,0",
+            "--json",
+            "-o",
+            arg(&dir.join("walk.csv")),
+        ]);
+        assert_eq!(drift_jumps(&json), [], "walk {coupling}");
+    }
 }

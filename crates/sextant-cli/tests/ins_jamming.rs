@@ -10,6 +10,12 @@
 //! * One satellite 20 dB down over the same window (blockage): no event.
 //! * Clean seeds 1–5 and the shared walk (its RXM-RAWX, tight and loose): no event, the column
 //!   all 0. The walk's fixes file (no C/N0) says that jamming is not monitored.
+//! * The receiver's own report: the walk's log with a MON-HW (written by the project's UBX
+//!   writer, whose MON-HW bytes `ubx_mon_pyubx2` checks against pyubx2) before every fourth
+//!   RXM-RAWX, 1 Hz as a receiver sends it, its jamming state warning from the report before
+//!   epoch 300 to the one before epoch 340: `gnss_jamming_reported` at epoch 300 (the first
+//!   epoch after the first warning), `gnss_jamming_cleared` at epoch 342 (three epochs without
+//!   a report), the column 1 between them only.
 
 mod common;
 
@@ -226,4 +232,73 @@ fn the_real_walk_raises_no_jamming_and_a_fix_file_is_not_monitored() {
         "{summary}"
     );
     assert!(column(&out, "gnss_jamming").iter().all(|(_, f)| *f == 0.0));
+}
+
+/// The walk's UBX log with a MON-HW before every fourth RXM-RAWX, its jamming state warning
+/// for the epochs in `warning`; the time of validity (GPST seconds since 1970) of each epoch.
+fn walk_with_mon_hw(src: &Path, dst: &Path, warning: std::ops::Range<usize>) -> Vec<f64> {
+    use sextant_io::stream::{FrameKind, Splitter};
+    use sextant_io::ubx::{MonHw, UbxMessage};
+    let bytes = std::fs::read(src).expect("walk log");
+    let mut splitter = Splitter::new();
+    splitter.push(&bytes);
+    splitter.finish();
+    let (mut out, mut copied, mut times) = (Vec::new(), 0, Vec::new());
+    while let Some(f) = splitter.next_frame() {
+        let Ok(UbxMessage::RxmRawx(rawx)) = UbxMessage::parse(f.bytes) else {
+            continue;
+        };
+        assert_eq!(f.kind, FrameKind::Ubx);
+        let k = times.len();
+        times.push(f64::from(rawx.week) * 604_800.0 + rawx.rcv_tow_s + 315_964_800.0);
+        if k % 4 == 0 {
+            let at = usize::try_from(f.offset).expect("offset");
+            out.extend_from_slice(&bytes[copied..at]);
+            copied = at;
+            let state: u8 = if warning.contains(&k) { 2 } else { 1 };
+            let hw = MonHw {
+                noise_per_ms: 90,
+                agc_cnt: 5000,
+                jam_ind: 12,
+                flags: state << 2,
+                ..MonHw::default()
+            };
+            UbxMessage::MonHw(hw).write(&mut out).expect("MON-HW");
+        }
+    }
+    out.extend_from_slice(&bytes[copied..]);
+    std::fs::write(dst, out).expect("log written");
+    times
+}
+
+#[test]
+fn the_receivers_jamming_report_raises_the_flag_within_one_message() {
+    let dir = scratch("ins_jamming", "mon_hw");
+    let walk = repo().join(WALK);
+    let log = dir.join("walk_mon_hw.ubx");
+    let t = walk_with_mon_hw(&walk.join("gnss_1730.ubx"), &log, 300..340);
+    assert_eq!(t.len(), 536);
+    let out = dir.join("nav.csv");
+    let args = ["--profile", "pedestrian", "--lever-arm-m=0,0,0"];
+    let json = ins(&walk.join("sextant-csv/imu.csv"), &log, &args, &out);
+    let events = common::integrity_events(&json, |name| name.starts_with("gnss_jamming"));
+    assert_eq!(events.len(), 2, "{events:?}");
+    let (on, off) = (events[0].1, events[1].1);
+    assert_eq!(
+        (events[0].0.as_str(), on),
+        ("gnss_jamming_reported", t[300])
+    );
+    assert_eq!(events[0].2, 12.0, "value: the CW indicator");
+    assert_eq!(
+        (events[1].0.as_str(), off),
+        ("gnss_jamming_cleared", t[342])
+    );
+    for (t, flag) in column(&out, "gnss_jamming") {
+        let inside = t > on + 0.05 && t < off;
+        let outside = t < on || t > off + 0.05;
+        assert!(
+            !(inside && flag != 1.0 || outside && flag != 0.0),
+            "gnss_jamming {flag} at {t}"
+        );
+    }
 }

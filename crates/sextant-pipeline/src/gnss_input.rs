@@ -9,6 +9,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use anyhow::{bail, Result};
+use sextant::fusion::ins::RfIndicators;
 use sextant_io::rinex::{read_nav, NavData, ObsEpoch, ObsHeader, ObsReader};
 use sextant_io::ubx::{UbxObsReader, SYNC};
 
@@ -62,6 +63,15 @@ impl ObsSource {
             Self::Rinex(r) => r.next_epoch()?,
             Self::Ubx(u) => u.next_epoch()?,
         })
+    }
+
+    /// The receiver's RF monitors as last reported before the epoch last returned (a UBX
+    /// log's MON-HW / MON-RF; `None` for RINEX).
+    pub fn rf(&self) -> Option<RfIndicators> {
+        match self {
+            Self::Rinex(_) => None,
+            Self::Ubx(u) => u.rf(),
+        }
     }
 
     /// Adds GLONASS frequency channels learnt from navigation data.

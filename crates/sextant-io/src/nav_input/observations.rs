@@ -7,6 +7,7 @@
 use std::io::BufRead;
 use std::path::Path;
 
+use sextant::fusion::ins::RfIndicators;
 use sextant::gnss::spp::{Measurement, SignalKind};
 use sextant::gnss::{GpsTime, SatId};
 
@@ -29,6 +30,9 @@ pub struct ObservationEpoch {
     /// The carrier-to-noise density of each satellite's signals (RINEX `S` observations,
     /// RXM-RAWX `cno`, gnss_raw.csv `cn0_dbhz`); empty when the source has none.
     pub cn0: Vec<SignalCn0>,
+    /// The receiver's RF monitors as last reported before the epoch (UBX MON-HW / MON-RF,
+    /// [`crate::ubx::UbxObsReader::rf`]); `None` for sources without them.
+    pub rf: Option<RfIndicators>,
 }
 
 /// The carrier-to-noise density of one satellite's signal at an epoch.
@@ -168,6 +172,7 @@ impl GnssRawCsvReader {
             line,
             measurements: vec![self.measurement(&v, sat)],
             cn0: Vec::new(),
+            rf: None,
         };
         epoch.cn0.extend(self.cn0(&v, sat));
         while let Some((w, sat, line)) = self.next_row()? {

@@ -9,6 +9,8 @@
 //! block per RF path (F9 generation). Every field is kept as on the wire, so decoding and
 //! re-encoding is bit-exact.
 
+use sextant::fusion::ins::RfIndicators;
+
 use super::messages::{size_err, Rd};
 use super::UbxError;
 
@@ -88,6 +90,17 @@ impl MonHw {
     /// The receiver's jamming state (`flags` bits 2–3).
     pub fn jamming_state(&self) -> JammingState {
         JammingState::from_bits(self.flags >> 2)
+    }
+
+    /// The indicators as the jamming monitor takes them (a jamming state `Unknown`, the
+    /// receiver's monitor disabled, counts as not jammed).
+    pub fn rf_indicators(&self) -> RfIndicators {
+        RfIndicators {
+            noise_per_ms: Some(f64::from(self.noise_per_ms)),
+            agc_cnt: Some(f64::from(self.agc_cnt)),
+            jam_ind: Some(f64::from(self.jam_ind)),
+            receiver_jammed: self.jamming_state().jammed(),
+        }
     }
 
     pub(super) fn parse(p: &[u8]) -> Result<Self, UbxError> {
@@ -186,6 +199,19 @@ pub struct MonRf {
 }
 
 impl MonRf {
+    /// The indicators as the jamming monitor takes them: jammed when any RF block's state says
+    /// so; the noise level, AGC count and CW indicator of the first block (L1, the path MON-HW
+    /// describes), so that the running levels follow one path. `None` without blocks.
+    pub fn rf_indicators(&self) -> Option<RfIndicators> {
+        let first = self.blocks.first()?;
+        Some(RfIndicators {
+            noise_per_ms: Some(f64::from(first.noise_per_ms)),
+            agc_cnt: Some(f64::from(first.agc_cnt)),
+            jam_ind: Some(f64::from(first.jam_ind)),
+            receiver_jammed: self.blocks.iter().any(|b| b.jamming_state().jammed()),
+        })
+    }
+
     pub(super) fn parse(p: &[u8]) -> Result<Self, UbxError> {
         let n = usize::from(*p.get(1).unwrap_or(&0));
         if p.len() < 4 || p.len() != 4 + 24 * n {

@@ -12,12 +12,17 @@
 //! between), is 0, or the half-cycle-subtracted status changed, and bit 1 while the half-cycle
 //! ambiguity is unresolved (RINEX 3.04 §5.7). [`ObsEpoch::line`] holds the byte offset of the
 //! RXM-RAWX frame.
+//!
+//! The receiver's RF monitors (MON-HW, MON-RF) ride with the epochs: [`UbxObsReader::rf`] gives
+//! the last report read before the epoch last returned ([`crate::ubx::MonHw::rf_indicators`],
+//! [`crate::ubx::MonRf::rf_indicators`]; the later of the two when a log has both).
 
 use std::collections::{BTreeMap, BTreeSet, HashMap, VecDeque};
 use std::fs::File;
 use std::io::{self, Read};
 use std::path::Path;
 
+use sextant::fusion::ins::RfIndicators;
 use sextant::gnss::{Constellation, GpsTime, ObsCode, ObsKind, SatId, TimeSystem};
 
 use super::messages::{RawxMeas, RxmRawx, UbxMessage};
@@ -143,7 +148,12 @@ pub struct UbxObsReader {
     input: Box<dyn Read>,
     splitter: Splitter,
     chunk: Vec<u8>,
-    queue: VecDeque<ObsEpoch>,
+    /// Epochs decoded and not yet returned, each with the RF monitors reported before it.
+    queue: VecDeque<(ObsEpoch, Option<RfIndicators>)>,
+    /// The last RF monitors read.
+    rf_read: Option<RfIndicators>,
+    /// The RF monitors of the epoch last returned.
+    rf: Option<RfIndicators>,
     locks: HashMap<(SatId, ObsCode), Lock>,
     /// Column of each code per constellation.
     columns: BTreeMap<Constellation, HashMap<ObsCode, usize>>,
@@ -221,6 +231,8 @@ impl UbxObsReader {
             splitter: ubx_splitter(),
             chunk: vec![0; 64 * 1024],
             queue: VecDeque::new(),
+            rf_read: None,
+            rf: None,
             locks: HashMap::new(),
             columns,
             eof: false,
@@ -254,10 +266,17 @@ impl UbxObsReader {
         }
     }
 
+    /// The receiver's RF monitors as last reported before the epoch last returned by
+    /// [`Self::next_epoch`] (`None` when the log has had no MON-HW or MON-RF by then).
+    pub fn rf(&self) -> Option<RfIndicators> {
+        self.rf
+    }
+
     /// The next epoch, or `None` at the end of the log.
     pub fn next_epoch(&mut self) -> Result<Option<ObsEpoch>, UbxObsError> {
         loop {
-            if let Some(e) = self.queue.pop_front() {
+            if let Some((e, rf)) = self.queue.pop_front() {
+                self.rf = rf;
                 return Ok(Some(e));
             }
             if self.eof {
@@ -277,14 +296,23 @@ impl UbxObsReader {
                 self.splitter.push(&self.chunk[..n]);
             }
             while let Some(frame) = self.splitter.next_frame() {
-                let Some(rawx) = rawx_of(frame.kind, frame.bytes) else {
-                    continue;
+                let rawx = match message_of(frame.kind, frame.bytes) {
+                    Some(UbxMessage::RxmRawx(r)) => r,
+                    Some(UbxMessage::MonHw(m)) => {
+                        self.rf_read = Some(m.rf_indicators());
+                        continue;
+                    }
+                    Some(UbxMessage::MonRf(m)) => {
+                        self.rf_read = m.rf_indicators().or(self.rf_read);
+                        continue;
+                    }
+                    _ => continue,
                 };
                 let Ok(time) = GpsTime::new(i32::from(rawx.week), rawx.rcv_tow_s) else {
                     continue;
                 };
                 let epoch = epoch_of(&rawx, time, frame.offset, &self.columns, &mut self.locks);
-                self.queue.push_back(epoch);
+                self.queue.push_back((epoch, self.rf_read));
             }
         }
     }
@@ -299,13 +327,18 @@ fn ubx_splitter() -> Splitter {
     })
 }
 
-/// The RXM-RAWX of a frame, if it is one and decodes.
-fn rawx_of(kind: FrameKind, bytes: &[u8]) -> Option<RxmRawx> {
+/// The message of a UBX frame, if it decodes.
+fn message_of(kind: FrameKind, bytes: &[u8]) -> Option<UbxMessage> {
     if kind != FrameKind::Ubx {
         return None;
     }
     let (class, id, payload) = split_frame(bytes).ok()?;
-    match UbxMessage::from_payload(class, id, payload).ok()? {
+    UbxMessage::from_payload(class, id, payload).ok()
+}
+
+/// The RXM-RAWX of a frame, if it is one and decodes.
+fn rawx_of(kind: FrameKind, bytes: &[u8]) -> Option<RxmRawx> {
+    match message_of(kind, bytes)? {
         UbxMessage::RxmRawx(r) => Some(r),
         _ => None,
     }
@@ -553,5 +586,70 @@ mod tests {
     fn a_log_without_rawx_is_an_error_naming_it() {
         let err = UbxObsReader::from_bytes(b"not ubx at all".to_vec(), "x.ubx").unwrap_err();
         assert!(err.to_string().starts_with("x.ubx: no RXM-RAWX"), "{err}");
+    }
+
+    /// RXM-RAWX epochs at 1 Hz (one GPS satellite) with a MON-HW before each of those in
+    /// `hw` (jamming state `state`) and a MON-RF of two blocks before epoch 3.
+    fn log(hw: &[(u32, u8)]) -> Vec<u8> {
+        use crate::ubx::{MonHw, MonRf, MonRfBlock};
+        let mut out = Vec::new();
+        for k in 0..6u32 {
+            if let Some((_, state)) = hw.iter().find(|(e, _)| *e == k) {
+                let m = MonHw {
+                    noise_per_ms: 90,
+                    agc_cnt: 5000,
+                    jam_ind: 7,
+                    flags: state << 2,
+                    ..MonHw::default()
+                };
+                UbxMessage::MonHw(m).write(&mut out).unwrap();
+            }
+            if k == 3 {
+                let block = |id: u8, flags: u8| MonRfBlock {
+                    block_id: id,
+                    flags,
+                    noise_per_ms: 70 + u16::from(id),
+                    agc_cnt: 4000,
+                    jam_ind: 9,
+                    ..Default::default()
+                };
+                let rf = MonRf {
+                    blocks: vec![block(0, 1), block(1, 2)],
+                    ..Default::default()
+                };
+                UbxMessage::MonRf(rf).write(&mut out).unwrap();
+            }
+            let rawx = RxmRawx {
+                rcv_tow_s: 1000.0 + f64::from(k),
+                week: 2381,
+                meas: vec![meas(5000, 7)],
+                ..RxmRawx::default()
+            };
+            UbxMessage::RxmRawx(rawx).write(&mut out).unwrap();
+        }
+        out
+    }
+
+    #[test]
+    fn each_epoch_carries_the_rf_monitors_reported_before_it() {
+        let bytes = log(&[(1, 1), (2, 2)]);
+        let mut r = UbxObsReader::from_bytes(bytes, "mon.ubx").unwrap();
+        let mut seen = vec![];
+        while r.next_epoch().unwrap().is_some() {
+            seen.push(r.rf());
+        }
+        assert_eq!(seen.len(), 6);
+        assert_eq!(seen[0], None, "no report yet");
+        let hw = seen[1].expect("MON-HW");
+        assert_eq!(
+            (hw.noise_per_ms, hw.agc_cnt, hw.jam_ind, hw.receiver_jammed),
+            (Some(90.0), Some(5000.0), Some(7.0), false)
+        );
+        assert!(seen[2].expect("MON-HW").receiver_jammed, "warning");
+        // MON-RF: the first block's levels, jammed because the second block is.
+        let rf = seen[3].expect("MON-RF");
+        assert_eq!((rf.noise_per_ms, rf.jam_ind), (Some(70.0), Some(9.0)));
+        assert!(rf.receiver_jammed);
+        assert_eq!(seen[4], seen[3], "the last report holds");
     }
 }

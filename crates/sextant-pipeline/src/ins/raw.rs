@@ -190,6 +190,7 @@ impl ObservationSource for RinexObservations {
             line: e.line,
             measurements: measurements(self.reader.header(), &e, &self.systems, false),
             cn0: signal_cn0(self.reader.header(), &e, &self.systems),
+            rf: self.reader.rf(),
         }))
     }
 }
@@ -331,6 +332,12 @@ impl RawGnss {
             n_sat: Some(sol.n_used as u32),
             line: epoch.line,
         })
+    }
+
+    /// The clock drift × c of the last single-point fix's Doppler solution, m/s (`None`
+    /// when it had none, or its clock was taken by [`Self::take_fix_clock`]).
+    pub fn fix_drift_m_s(&self) -> Option<f64> {
+        self.fix_clock.and_then(|c| c.drift_m_s)
     }
 
     /// The receiver clock of the last single-point fix, once (the start of the tightly coupled

@@ -266,6 +266,10 @@ pub enum EventKind {
     /// The jamming monitor saw the C/N0 of every tracked signal drop at once (at the raw
     /// epoch's time of validity).
     GnssJammingSuspected,
+    /// The receiver's own RF monitors (UBX MON-HW / MON-RF jamming state, or its CW jamming
+    /// indicator) reported interference, which raised the jamming suspicion (value: the CW
+    /// indicator, 0 … 255).
+    GnssJammingReported,
     /// The jamming monitor's suspicion cleared.
     GnssJammingCleared,
     /// A raw GNSS epoch's time of validity was not after the previous one's (the epoch was
@@ -276,6 +280,9 @@ pub enum EventKind {
     /// The tightly coupled filter re-initialized its receiver clock bias (a jump beyond its
     /// prediction).
     GnssClockJump,
+    /// The receiver clock drift stepped (value: the step, m/s), too little for a bias jump
+    /// ([`sextant::fusion::ins::ClockDriftMonitor`]).
+    GnssClockDriftJump,
 }
 
 impl EventKind {
@@ -290,10 +297,12 @@ impl EventKind {
             Self::SpoofingCleared => "spoofing_cleared",
             Self::GnssPositionJump => "gnss_position_jump",
             Self::GnssJammingSuspected => "gnss_jamming_suspected",
+            Self::GnssJammingReported => "gnss_jamming_reported",
             Self::GnssJammingCleared => "gnss_jamming_cleared",
             Self::GnssTimeBackwards => "gnss_time_backwards",
             Self::GnssTimeJump => "gnss_time_jump",
             Self::GnssClockJump => "gnss_clock_jump",
+            Self::GnssClockDriftJump => "gnss_clock_drift_jump",
         }
     }
 }

@@ -215,7 +215,13 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
                     "C/N0 of the tracked satellites dropped together, by {} dB on average",
                     cell(e.value, 1)
                 ),
-                EventKind::GnssJammingCleared => "C/N0 back to its levels".into(),
+                EventKind::GnssJammingReported => format!(
+                    "the receiver reported interference (CW jamming indicator {})",
+                    cell(e.value, 0)
+                ),
+                EventKind::GnssJammingCleared => {
+                    "C/N0 and the receiver's monitors back to normal".into()
+                }
                 EventKind::GnssTimeBackwards => format!(
                     "GNSS epoch {} s after the previous one, left out",
                     cell(e.value, 3)
@@ -228,6 +234,9 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
                     "receiver clock bias re-initialized, {} m from its prediction",
                     cell(e.value, 1)
                 ),
+                EventKind::GnssClockDriftJump => {
+                    format!("receiver clock drift stepped by {} m/s", cell(e.value, 2))
+                }
             };
             Some((e.t_s - t0_s, e.kind.name().replace('_', " "), detail))
         })

@@ -16,10 +16,12 @@ fn integrity(kind: EventKind) -> bool {
             | EventKind::SpoofingCleared
             | EventKind::GnssPositionJump
             | EventKind::GnssJammingSuspected
+            | EventKind::GnssJammingReported
             | EventKind::GnssJammingCleared
             | EventKind::GnssTimeBackwards
             | EventKind::GnssTimeJump
             | EventKind::GnssClockJump
+            | EventKind::GnssClockDriftJump
     )
 }
 

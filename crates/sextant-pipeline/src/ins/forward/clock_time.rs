@@ -10,9 +10,15 @@
 //! * a tightly coupled filter that re-initializes its receiver clock bias (its clock-free
 //!   innovations jumped by more than [`sextant::fusion::ins::CLOCK_JUMP_M`] from the bias its
 //!   drift predicted) after its first start is an event `gnss_clock_jump` (value: the change of
-//!   the bias, m).
+//!   the bias, m);
+//! * a step of the receiver clock drift ([`sextant::fusion::ins::ClockDriftMonitor`]) is an
+//!   event `gnss_clock_drift_jump` (value: the step, m/s): each epoch's drift is its
+//!   single-point fix's (the Doppler solution), or, tightly coupled after the alignment, the
+//!   median clock-free range-rate residual against the filter's position and velocity
+//!   ([`sextant::fusion::ins::clock_free_drift_m_s`]). A step of metres per second keeps the
+//!   bias under the 1 km jump threshold for minutes.
 
-use sextant::fusion::ins::RangeEpochOutcome;
+use sextant::fusion::ins::{ClockDriftMonitor, RangeEpochOutcome};
 use sextant_io::nav_input::ObservationEpoch;
 
 use super::super::run::{Event, EventKind};
@@ -31,6 +37,8 @@ pub(super) struct ClockTimeChecks {
     previous: Option<(f64, f64)>,
     /// The filter's receiver clock has been started.
     pub(super) clock_started: bool,
+    /// The clock-drift step detector.
+    drift: ClockDriftMonitor,
 }
 
 impl<const N: usize> Forward<'_, N> {
@@ -59,6 +67,18 @@ impl<const N: usize> Forward<'_, N> {
             self.report.events.push(Event::at(epoch.t_s, kind, value));
         }
         backwards
+    }
+
+    /// Feeds the clock drift the epoch at `t_s` shows (`None`: it shows none) to the drift-step
+    /// detector; a step is an event.
+    pub(super) fn clock_drift_check(&mut self, t_s: f64, drift_m_s: Option<f64>) {
+        let (Some(feed), Some(drift_m_s)) = (self.raw.as_mut(), drift_m_s) else {
+            return;
+        };
+        if let Some(step_m_s) = feed.checks.drift.observe(t_s, drift_m_s) {
+            let kind = EventKind::GnssClockDriftJump;
+            self.report.events.push(Event::at(t_s, kind, step_m_s));
+        }
     }
 
     /// Records a re-initialization of the receiver clock at the epoch of `o` as a clock jump

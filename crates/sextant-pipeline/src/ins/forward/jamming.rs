@@ -1,15 +1,18 @@
-//! The jamming monitor in the forward pass: the C/N0 of every raw GNSS epoch goes to
+//! The jamming monitor in the forward pass: the C/N0 of every raw GNSS epoch, and the
+//! receiver's RF monitors it carries (a UBX log's MON-HW / MON-RF), go to
 //! [`sextant::fusion::ins::JammingMonitor`] before the epoch reaches the filter; its changes
-//! become `gnss_jamming_suspected` / `gnss_jamming_cleared` events at the epoch's time of
-//! validity, and under `jamming_policy = "exclude"` an epoch that arrives while jamming is
-//! suspected is not handed to the filter (neither as a fix nor as satellite ranges).
+//! become events at the epoch's time of validity — `gnss_jamming_suspected` (raised by the
+//! common C/N0 drop), `gnss_jamming_reported` (raised by the receiver's own report) and
+//! `gnss_jamming_cleared` —, and under `jamming_policy = "exclude"` an epoch that arrives
+//! while jamming is suspected is not handed to the filter (neither as a fix nor as satellite
+//! ranges).
 //!
 //! A source without C/N0 (a RINEX file without `S` observations, a gnss_raw.csv without the
-//! `cn0_dbhz` column) never feeds the monitor, so jamming stays unmonitored rather than every
-//! signal seeming lost; once C/N0 has been seen, an epoch without any measurement is fed too
-//! (every signal lost).
+//! `cn0_dbhz` column) and without RF monitors never feeds the monitor, so jamming stays
+//! unmonitored rather than every signal seeming lost; once C/N0 has been seen, an epoch
+//! without any measurement is fed too (every signal lost).
 
-use sextant::fusion::ins::JammingEvent;
+use sextant::fusion::ins::{JammingEvent, JammingIndicator};
 use sextant_io::nav_input::ObservationEpoch;
 
 use super::super::config::IntegrityPolicy;
@@ -21,14 +24,19 @@ impl<const N: usize> Forward<'_, N> {
     /// suspected and [`IntegrityPolicy::Exclude`]).
     pub(super) fn jamming_withholds(&mut self, epoch: &ObservationEpoch) -> bool {
         let lost_all = epoch.measurements.is_empty() && self.report.jamming_epochs > 0;
-        if epoch.cn0.is_empty() && !lost_all {
+        if epoch.cn0.is_empty() && epoch.rf.is_none() && !lost_all {
             return false;
         }
         self.report.jamming_epochs += 1;
         let signals = epoch.cn0.iter().map(|c| (c.sat, c.band, c.cn0_dbhz));
-        let change = self.jamming.epoch(epoch.t_s, signals, None);
+        let change = self.jamming.epoch(epoch.t_s, signals, epoch.rf.as_ref());
         let (kind, value) = match change {
             None => (None, f64::NAN),
+            Some(JammingEvent::Suspected {
+                by: JammingIndicator::Receiver,
+                jam_ind,
+                ..
+            }) => (Some(EventKind::GnssJammingReported), jam_ind),
             Some(JammingEvent::Suspected { mean_drop_db, .. }) => {
                 (Some(EventKind::GnssJammingSuspected), mean_drop_db)
             }

@@ -3,7 +3,7 @@
 //! aligned (each epoch applied after its arrival, as the fixes are).
 
 use sextant::earth::{c_ne, Ecef};
-use sextant::fusion::ins::{RangeEpochOutcome, Verdict};
+use sextant::fusion::ins::{clock_free_drift_m_s, RangeEpochOutcome, Verdict};
 use sextant_io::nav_input::ObservationEpoch;
 
 use super::super::innovations::SatelliteUpdate;
@@ -111,6 +111,8 @@ impl<const N: usize> Forward<'_, N> {
                     if let Some(s) = self.report.raw.as_mut() {
                         s.fixes += 1;
                     }
+                    let drift = self.raw.as_ref().and_then(|f| f.gnss.fix_drift_m_s());
+                    self.clock_drift_check(epoch.t_s, drift);
                     self.apply_fix(t_s, &g, latency);
                 }
                 None => {
@@ -132,6 +134,8 @@ impl<const N: usize> Forward<'_, N> {
             return Ok(());
         };
         let ranges = feed.gnss.ranges(epoch, &rx)?;
+        let v_ecef_m_s = c_ne(&st.lla).transpose() * st.v_ned_m_s;
+        self.clock_drift_check(epoch.t_s, clock_free_drift_m_s(&ranges, &rx, &v_ecef_m_s));
         let bias_before_m = st.clock.bias_m;
         let (records, gates) = (&mut self.report.satellite_updates, &self.gates);
         let o = self

@@ -34,6 +34,7 @@ use core::f64::consts::PI;
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 mod tight;
+pub(super) use tight::median;
 pub use tight::{ClockFix, RangeCounts, RangeEpochOutcome, CLOCK_JUMP_M, MAX_SATELLITES};
 
 /// Seconds without an accepted GNSS fix after which [`SolutionFlags::gnss_outage`] is set.

@@ -22,6 +22,14 @@
 //!   decides.
 //! * Jamming is suspected after `onset_epochs` consecutive epochs that satisfy this, and cleared
 //!   after `clear_epochs` that do not.
+//! * The receiver's own interference verdict is a second, receiver-side indicator that raises
+//!   the suspicion alone, at the first epoch that carries it: its jamming state warning or
+//!   critical, or its CW indicator `jam_ind_rise` above its level. The receiver has already
+//!   integrated its monitors over its own reporting interval, so no further onset is waited
+//!   for. The noise level and the AGC count are raw measurements of the band that change with
+//!   temperature and antenna; they only confirm a common C/N0 drop. The suspicion clears after
+//!   `clear_epochs` epochs in which neither indicator holds, and [`JammingEvent::Suspected`]
+//!   says which one raised it.
 //!
 //! Up to [`MAX_SIGNALS`] signals are followed (no heap); further ones are ignored.
 
@@ -95,11 +103,26 @@ pub struct RfIndicators {
     pub receiver_jammed: bool,
 }
 
+/// Which indicator raised a jamming suspicion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JammingIndicator {
+    /// The C/N0 of the monitored signals dropped together (confirmed by the receiver's noise
+    /// or AGC when the epoch carries its RF monitors).
+    Cn0Drop,
+    /// The receiver reported interference itself (jamming state, or its CW indicator risen).
+    Receiver,
+}
+
 /// A change of the jamming state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum JammingEvent {
     /// Jamming became suspected.
     Suspected {
+        /// What raised it ([`JammingIndicator::Receiver`] when the receiver reported it at that
+        /// epoch, whatever the C/N0 did).
+        by: JammingIndicator,
+        /// The receiver's CW jamming indicator at that epoch (NaN when not reported).
+        jam_ind: f64,
         /// Mean C/N0 drop of the measured monitored signals below their levels, dB (NaN when
         /// every one was lost).
         mean_drop_db: f64,
@@ -229,15 +252,18 @@ impl JammingMonitor {
         }
         let common = tally.monitored >= p.min_signals
             && f64::from(tally.dropped) >= p.drop_fraction * f64::from(tally.monitored);
-        let agrees = rf.is_none_or(|rf| self.rf_agrees(t_s, rf, common));
-        if common && agrees {
+        let (agrees, reported) = match rf {
+            Some(rf) => self.rf_agrees(t_s, rf, common),
+            None => (true, false),
+        };
+        if common && agrees || reported {
             self.run_true += 1;
             self.run_false = 0;
         } else {
             self.run_false += 1;
             self.run_true = 0;
         }
-        if !self.suspected && self.run_true >= p.onset_epochs {
+        if !self.suspected && (self.run_true >= p.onset_epochs || reported) {
             self.suspected = true;
             let mean_drop_db = if tally.measured > 0 {
                 tally.drop_sum_db / f64::from(tally.measured)
@@ -245,6 +271,12 @@ impl JammingMonitor {
                 f64::NAN
             };
             return Some(JammingEvent::Suspected {
+                by: if reported {
+                    JammingIndicator::Receiver
+                } else {
+                    JammingIndicator::Cn0Drop
+                },
+                jam_ind: rf.and_then(|rf| rf.jam_ind).unwrap_or(f64::NAN),
                 mean_drop_db,
                 dropped: tally.dropped,
                 monitored: tally.monitored,
@@ -291,20 +323,22 @@ impl JammingMonitor {
         tr.seen = self.epoch;
     }
 
-    /// Whether the RF monitors show interference; their levels follow while they do not and
-    /// the signals show no common drop.
-    fn rf_agrees(&mut self, t_s: f64, rf: &RfIndicators, common: bool) -> bool {
+    /// Whether the RF monitors agree with a common C/N0 drop, and whether the receiver reports
+    /// interference itself (its jamming state or its CW indicator); their levels follow while
+    /// they do neither and the signals show no common drop.
+    fn rf_agrees(&mut self, t_s: f64, rf: &RfIndicators, common: bool) -> (bool, bool) {
         let p = self.params;
         let rise = |l: &Level, x: Option<f64>, test: &dyn Fn(f64, f64) -> bool| {
             x.is_some_and(|x| l.counts(&p) && test(x, l.value))
         };
         let noise_factor = powf(10.0, p.noise_rise_db / 10.0);
-        let agrees = rf.receiver_jammed
+        let reported =
+            rf.receiver_jammed || rise(&self.jam_ind, rf.jam_ind, &|x, l| x >= l + p.jam_ind_rise);
+        let agrees = reported
             || rise(&self.noise, rf.noise_per_ms, &|x, l| x >= l * noise_factor)
             || rise(&self.agc, rf.agc_cnt, &|x, l| {
                 x <= l * (1.0 - p.agc_drop_fraction)
-            })
-            || rise(&self.jam_ind, rf.jam_ind, &|x, l| x >= l + p.jam_ind_rise);
+            });
         if !agrees && !common && !self.suspected {
             let tau = p.level_time_constant_s;
             let levels = [
@@ -318,7 +352,7 @@ impl JammingMonitor {
                 }
             }
         }
-        agrees
+        (agrees, reported)
     }
 }
 
@@ -360,13 +394,16 @@ mod tests {
         let (k, e) = run(&mut m, 60..90, jam, |_| None).expect("detected");
         assert_eq!(k, 61, "after onset_epochs = 2 epochs");
         let JammingEvent::Suspected {
+            by,
             mean_drop_db,
             dropped,
             monitored,
+            ..
         } = e
         else {
             panic!("{e:?}")
         };
+        assert_eq!(by, JammingIndicator::Cn0Drop);
         assert!((mean_drop_db - 12.0).abs() < 1e-9 && dropped == 8 && monitored == 8);
         assert!(m.suspected());
         let (k, e) = run(&mut m, 90..120, jam, |_| None).expect("cleared");
@@ -400,7 +437,7 @@ mod tests {
         assert_eq!(m.epoch(60.0, core::iter::empty(), None), None);
         let e = m.epoch(61.0, core::iter::empty(), None);
         assert!(
-            matches!(e, Some(JammingEvent::Suspected { dropped: 8, monitored: 8, mean_drop_db }) if mean_drop_db.is_nan()),
+            matches!(e, Some(JammingEvent::Suspected { dropped: 8, monitored: 8, mean_drop_db, .. }) if mean_drop_db.is_nan()),
             "{e:?}"
         );
     }
@@ -446,5 +483,54 @@ mod tests {
         };
         let mut m = JammingMonitor::new(JammingParams::default());
         assert!(run(&mut m, 0..90, jam, flagged).is_some());
+    }
+
+    #[test]
+    fn the_receivers_own_jamming_report_raises_the_flag_alone_at_once() {
+        let report = |from: u32, until: u32, state: bool, jam_ind: f64| {
+            move |k: u32| {
+                let on = (from..until).contains(&k);
+                Some(RfIndicators {
+                    noise_per_ms: Some(80.0),
+                    agc_cnt: Some(5000.0),
+                    jam_ind: Some(if on { jam_ind } else { 5.0 }),
+                    receiver_jammed: on && state,
+                })
+            }
+        };
+        // Jamming state warning from epoch 60 to 70, C/N0 steady: raised at 60 by the
+        // receiver, cleared 3 epochs after it stopped.
+        let mut m = JammingMonitor::new(JammingParams::default());
+        let steady = |_, _| 0.0;
+        let (k, e) = run(&mut m, 0..70, steady, report(60, 70, true, 5.0)).expect("raised");
+        assert_eq!(k, 60);
+        assert!(
+            matches!(e, JammingEvent::Suspected { by: JammingIndicator::Receiver, jam_ind, .. } if jam_ind == 5.0),
+            "{e:?}"
+        );
+        let cleared = run(&mut m, 70..80, steady, report(60, 70, true, 5.0));
+        assert_eq!(cleared, Some((72, JammingEvent::Cleared)));
+        // The CW indicator 100 above its level of 5: raised at once too.
+        let mut m = JammingMonitor::new(JammingParams::default());
+        let (k, e) = run(&mut m, 0..70, steady, report(60, 70, false, 105.0)).expect("raised");
+        assert!(
+            k == 60
+                && matches!(
+                    e,
+                    JammingEvent::Suspected {
+                        by: JammingIndicator::Receiver,
+                        ..
+                    }
+                )
+        );
+        // The noise level alone (temperature, antenna) raises nothing.
+        let noisy = |k: u32| {
+            Some(RfIndicators {
+                noise_per_ms: Some(if k >= 60 { 160.0 } else { 80.0 }),
+                ..report(0, 0, false, 0.0)(k).expect("some")
+            })
+        };
+        let mut m = JammingMonitor::new(JammingParams::default());
+        assert_eq!(run(&mut m, 0..90, steady, noisy), None);
     }
 }

@@ -14,7 +14,8 @@
 //!   rejected, with its NIS).
 //! * [`SpoofingMonitor`]: CUSUM of the GNSS innovations and position jumps (spoofing).
 //! * [`JammingMonitor`]: a C/N0 drop on every satellite at once, with the receiver's RF
-//!   monitors when present (jamming).
+//!   monitors when present, or the receiver's own report (jamming).
+//! * [`ClockDriftMonitor`]: steps of the receiver clock drift too small for a bias jump.
 //! * [`NominalState`] and its ⊕ ([`NominalState::inject`]); smoother nodes
 //!   ([`crate::estimate::RtsNode`]).
 //! * `TimeOffsetEstimator` (with `alloc`): the IMU–GNSS time offset of a record from its
@@ -24,6 +25,7 @@
 
 pub mod aiding;
 mod alignment;
+mod clock_drift;
 mod coarse;
 mod error;
 mod filter;
@@ -42,6 +44,7 @@ mod time_offset;
 
 pub use aiding::{AidingEstimates, AidingParams, AidingStates};
 pub use alignment::HeadingSource;
+pub use clock_drift::{clock_free_drift_m_s, ClockDriftMonitor, ClockDriftParams};
 pub use coarse::Mounting;
 pub use error::InsFilterError;
 pub use filter::{
@@ -53,7 +56,9 @@ pub use gyrocompass::{
     gyrocompass_sigma_rad, gyrocompass_sigma_within_limit_rad, gyrocompass_yaw_rad,
 };
 pub use integrity::{IntegrityEvent, SpoofingMonitor, SpoofingParams};
-pub use jamming::{JammingEvent, JammingMonitor, JammingParams, RfIndicators, MAX_SIGNALS};
+pub use jamming::{
+    JammingEvent, JammingIndicator, JammingMonitor, JammingParams, RfIndicators, MAX_SIGNALS,
+};
 pub use measurement::gnss::GnssMeasurement;
 pub use measurement::heading::{heading_sigma_rad, HeadingMeasurement};
 pub use measurement::pseudorange::ReceiverClock;

@@ -115,7 +115,7 @@ impl RangeEpochOutcome {
 }
 
 /// The median of `v` (sorted in place), `None` when empty.
-fn median(v: &mut [f64]) -> Option<f64> {
+pub(in crate::fusion::ins) fn median(v: &mut [f64]) -> Option<f64> {
     if v.is_empty() {
         return None;
     }
