@@ -1,5 +1,6 @@
 //! `sextant ins` integrity modes end to end: the spoofing detector on simulated drag-off
-//! spoofs, clean seeds and the shared real data; the exclusion policy; gyrocompassing and its
+//! spoofs, clean seeds and the shared real data (its fixes file, and the single-point fixes of
+//! its UBX log with the profile's and the datasheet's noise); the exclusion policy; gyrocompassing and its
 //! refusal. bench/integrity/spoofing.py runs the longer version of the spoofing cases
 //! (docs/gnss_ins.md gives its numbers).
 
@@ -171,6 +172,29 @@ fn the_shared_real_walk_and_the_gnss_ins_sim_scenarios_raise_no_alarm() {
     ];
     let t = ins_events(&d, "walk", &walk_args);
     assert!(t.is_empty(), "walk: {t:?}");
+    // Its single-point fixes from the receiver's log, the profile's noise and the datasheet's
+    // (docs/gnss_ins.md, "Spoofing detection": a false alarm at 1756402329.0 s in both before
+    // each part of the innovations was judged apart for the arming).
+    let ubx = walk.join("../gnss_1730.ubx");
+    let datasheet = [
+        "--gyro-noise",
+        "0.0038deg/s/rtHz",
+        "--accel-noise",
+        "70ug/rtHz",
+    ];
+    for (name, noise) in [
+        ("walk_ubx", &[][..]),
+        ("walk_ubx_datasheet", &datasheet[..]),
+    ] {
+        let args = [
+            &["--profile", "pedestrian", "--lever-arm-m=0,0,0"][..],
+            &["--imu", arg(&imu), "--gnss-raw", arg(&ubx)],
+            noise,
+        ]
+        .concat();
+        let t = ins_events(&d, name, &args);
+        assert!(t.is_empty(), "{name}: {t:?}");
+    }
     for s in ["dev_city_outage", "dev_climb_turns"] {
         let dir = root.join("../shared/data/gnss-ins-sim").join(s);
         let t = ins_events(&d, s, &["--rate-hz", "1", "--gnss-ins-sim", arg(&dir)]);

@@ -24,6 +24,14 @@
 //!   `arm_nis_per_dof`. A filter whose noise model does not fit its data (NIS far above its
 //!   degrees of freedom fix after fix) cannot tell spoofing from its own misfit; the detector
 //!   then stays disarmed rather than raise false alarms.
+//! * The NIS of each part (position, velocity) enters divided by its *scale*: the part's own
+//!   running mean NIS per degree of freedom (exponential over about `arm_fixes` fixes, learnt
+//!   only from the fixes that find the statistic at zero, never below 1). For a consistent filter the scale is
+//!   1 and nothing changes. Fixes whose stated σ understate their errors (a receiver's assumed
+//!   velocity σ, a single-point fix's Doppler velocity) have NIS a factor above χ² fix after
+//!   fix; the CUSUM then tests for a change from that factor, which is what a spoofer makes,
+//!   rather than for the misfit itself, whose excess would otherwise add up at every fix. The
+//!   scale is frozen while evidence accumulates, so a spoof does not raise its own reference.
 //! * Position jumps between consecutive fixes at most `jump_max_gap_s` apart: the change of
 //!   position minus the distance the fixes' own mean velocity explains, horizontally, beyond
 //!   `position_jump_m` and beyond `jump_sigmas` times the two fixes' combined horizontal σ.
@@ -111,6 +119,10 @@ pub struct SpoofingMonitor {
     fixes: u32,
     /// Running mean of the (capped) NIS per degree of freedom.
     mean_nis_per_dof: f64,
+    /// Running mean NIS per degree of freedom of the main and the second part (their scales),
+    /// and the fixes each has had while the statistic was at zero.
+    part_mean_nis_per_dof: [f64; 2],
+    part_fixes: [u32; 2],
     /// Time of validity of the previous fix with a computed NIS, s.
     last_nis_t_s: Option<f64>,
     /// The previous fix.
@@ -128,6 +140,8 @@ impl SpoofingMonitor {
             suspected: false,
             fixes: 0,
             mean_nis_per_dof: 0.0,
+            part_mean_nis_per_dof: [0.0; 2],
+            part_fixes: [0; 2],
             last_nis_t_s: None,
             last_fix: None,
             origin: None,
@@ -150,9 +164,9 @@ impl SpoofingMonitor {
     }
 
     /// One fix's innovation test `o` (the parts whose NIS was computed count, whatever
-    /// became of them): the CUSUM step, and the event if the state changed. The main
-    /// (position) part's excess over its slack is weighted by
-    /// `min(1, Δt / position_decorrelation_s)`.
+    /// became of them): the CUSUM step, and the event if the state changed. Each part's NIS is
+    /// divided by its scale (module docs); the main (position) part's excess over its slack is
+    /// weighted by `min(1, Δt / position_decorrelation_s)`.
     pub fn innovation(&mut self, o: &MeasurementOutcome) -> Option<IntegrityEvent> {
         let p = self.params;
         let (mut nis, mut dof, mut excess) = (0.0, 0.0, 0.0);
@@ -163,30 +177,39 @@ impl SpoofingMonitor {
             _ => 1.0,
         };
         let weights = [position_weight, 1.0];
-        for (part, w) in core::iter::once(&o.main)
+        let w_mean = 1.0 / f64::from(p.arm_fixes.max(1));
+        let learn = self.statistic == 0.0 && !self.suspected;
+        let mut per_dof = [f64::NAN; 2];
+        for (k, (part, w)) in core::iter::once(&o.main)
             .chain(o.second.as_ref())
             .zip(weights)
+            .enumerate()
         {
             if part.nis.is_finite() {
                 let d = f64::from(part.dof);
                 let capped = part.nis.min(p.nis_cap_per_dof * d);
                 nis += capped;
                 dof += d;
-                let e = capped - (1.0 + p.cusum_slack_per_dof) * d;
+                let scale = self.part_mean_nis_per_dof[k].max(1.0);
+                let e = capped / scale - (1.0 + p.cusum_slack_per_dof) * d;
                 excess += if e > 0.0 { w * e } else { e };
+                per_dof[k] = capped / d;
             }
         }
         if dof == 0.0 {
             return None;
         }
         self.last_nis_t_s = Some(o.t_valid_s);
-        let w = 1.0 / f64::from(p.arm_fixes.max(1));
         self.mean_nis_per_dof +=
-            (nis / dof - self.mean_nis_per_dof) * w.max(1.0 / f64::from(self.fixes + 1));
+            (nis / dof - self.mean_nis_per_dof) * w_mean.max(1.0 / f64::from(self.fixes + 1));
         self.fixes = self.fixes.saturating_add(1);
         if !self.suspected && !self.armed() {
             self.statistic = 0.0;
+            self.learn_scales(&per_dof, w_mean);
             return None;
+        }
+        if learn {
+            self.learn_scales(&per_dof, w_mean);
         }
         self.statistic = (self.statistic + excess).max(0.0);
         if !self.suspected && self.statistic > p.cusum_threshold {
@@ -200,6 +223,16 @@ impl SpoofingMonitor {
             return Some(IntegrityEvent::SpoofingCleared);
         }
         None
+    }
+
+    /// Takes one fix's NIS per degree of freedom of each part (NaN: not computed) into the
+    /// parts' scales (exponential means with weight `w_mean`, the first ones even).
+    fn learn_scales(&mut self, per_dof: &[f64; 2], w_mean: f64) {
+        for (k, x) in per_dof.iter().enumerate().filter(|(_, x)| x.is_finite()) {
+            let (m, n) = (&mut self.part_mean_nis_per_dof[k], &mut self.part_fixes[k]);
+            *m += (x - *m) * w_mean.max(1.0 / f64::from(*n + 1));
+            *n = n.saturating_add(1);
+        }
     }
 
     /// One fix's position, velocity (NED, m/s) and horizontal 1-σ per axis (m) at `t_s`: a
@@ -277,11 +310,12 @@ mod tests {
         }
         assert!(m.armed() && !m.suspected());
         // A velocity innovation of NIS 30: 24 over the slack per fix, less the position
-        // part's 3 below its slack, over 100 at the fifth.
+        // part's 3 below its slack, over 100 at the sixth (the first one, finding the
+        // statistic at zero, raised the velocity's scale to 1.18).
         let first = (200..210)
             .find(|&k| m.innovation(&fix_at(k, 3.0, 30.0)).is_some())
             .unwrap();
-        assert_eq!(first, 204);
+        assert_eq!(first, 205);
         assert!(m.suspected());
         let cleared = (210..260).find(|&k| m.innovation(&fix_at(k, 1.0, 1.0)).is_some());
         assert!(cleared.is_some() && !m.suspected());
@@ -315,6 +349,24 @@ mod tests {
         }
         let first = (200..210).find(|&k| slow.innovation(&at_1_hz(k, 40.0)).is_some());
         assert_eq!(first, Some(203));
+    }
+
+    #[test]
+    fn a_part_whose_sigma_understates_its_errors_is_judged_against_its_own_scale() {
+        // Position NIS 0.3, velocity NIS 1.5 with bursts of four fixes at 40 every 20 fixes
+        // (velocity NIS per degree of freedom 3.1 on average, pooled 1.6: armed). Against χ²
+        // a burst adds 4 × (40 − 6 + 0.3 − 6) = 113 and would raise the alarm; against the
+        // velocity's scale (about 1.3, learnt from the fixes that find the statistic at zero)
+        // it adds about 76, which the quiet fixes take back.
+        let vel = |k: u32| if k % 20 < 4 { 40.0 } else { 1.5 };
+        let mut m = SpoofingMonitor::new(SpoofingParams::default());
+        let mut peak: f64 = 0.0;
+        for k in 0..2000 {
+            assert_eq!(m.innovation(&fix_at(k, 0.3, vel(k))), None, "fix {k}");
+            peak = peak.max(m.statistic());
+        }
+        assert!(m.armed());
+        assert!(peak > 50.0 && peak < 100.0, "{peak}");
     }
 
     #[test]
