@@ -130,7 +130,7 @@ impl ClockDriftMonitor {
         let p = self.params;
         let dt = self.last_t_s.map_or(f64::INFINITY, |t| t_s - t);
         self.last_t_s = Some(t_s);
-        if !(dt <= p.max_gap_s) {
+        if !dt.is_finite() || dt > p.max_gap_s {
             self.restart(drift_m_s);
             return None;
         }
