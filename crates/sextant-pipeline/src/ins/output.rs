@@ -163,49 +163,31 @@ pub struct PartFlags {
 }
 
 impl RowFlags {
-    /// The flag columns, in [`COLUMNS`] order (`aligned` … `gnss_jamming`).
-    pub(super) fn columns(self) -> [bool; 27] {
-        let (p, v) = (self.gnss_pos, self.gnss_vel);
-        let a = self.aiding;
-        let part = |f: PartFlags| [f.used, f.down_weighted, f.rejected];
-        let [o, s, d, b] = [a.odometer, a.airspeed, a.dvl, a.baro].map(part);
-        [
-            self.aligned,
-            self.gnss_used,
-            self.gnss_rejected,
-            self.gnss_outage,
-            self.zupt,
-            self.is_static,
-            self.heading_observable,
-            p.used,
-            p.down_weighted,
-            p.rejected,
-            v.used,
-            v.down_weighted,
-            v.rejected,
-            o[0],
-            o[1],
-            o[2],
-            s[0],
-            s[1],
-            s[2],
-            d[0],
-            d[1],
-            d[2],
-            b[0],
-            b[1],
-            b[2],
-            self.gnss_spoofing_suspected,
-            self.gnss_jamming,
-        ]
-    }
-
-    /// The flag columns as one word: bit `i` is column `i` of [`RowFlags::columns`].
+    /// The flag columns as one word: bit `i` is flag column `i` in [`COLUMNS`] order
+    /// (`aligned` … `gnss_jamming`). Built by shifts, without an intermediate array of
+    /// flags: the writer calls it once per row.
     pub(super) fn bits(self) -> u32 {
-        self.columns()
-            .iter()
-            .enumerate()
-            .fold(0, |acc, (i, &b)| acc | (u32::from(b) << i))
+        let bit = |b: bool, i: u32| u32::from(b) << i;
+        // The used / down-weighted / rejected triple of one part, from bit `i` on.
+        let part = |f: PartFlags, i: u32| {
+            bit(f.used, i) | bit(f.down_weighted, i + 1) | bit(f.rejected, i + 2)
+        };
+        let a = self.aiding;
+        bit(self.aligned, 0)
+            | bit(self.gnss_used, 1)
+            | bit(self.gnss_rejected, 2)
+            | bit(self.gnss_outage, 3)
+            | bit(self.zupt, 4)
+            | bit(self.is_static, 5)
+            | bit(self.heading_observable, 6)
+            | part(self.gnss_pos, 7)
+            | part(self.gnss_vel, 10)
+            | part(a.odometer, 13)
+            | part(a.airspeed, 16)
+            | part(a.dvl, 19)
+            | part(a.baro, 22)
+            | bit(self.gnss_spoofing_suspected, 25)
+            | bit(self.gnss_jamming, 26)
     }
 }
 
@@ -322,7 +304,7 @@ struct NavFields {
     accel_bias_m_s2: Vector3<f64>,
 }
 
-/// The numeric columns of a row, before the flags ([`RowFlags::columns`]).
+/// The numeric columns of a row, before the flags ([`RowFlags::bits`]).
 const VALUE_COLUMNS: usize = 31;
 const _: () = assert!(VALUE_COLUMNS + 27 == COLUMNS.len());
 
@@ -500,6 +482,117 @@ impl Drop for NavWriter {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn flag_bits_follow_the_column_order() {
+        let bit_of = |name: &str| {
+            let i = COLUMNS.iter().position(|c| *c == name).unwrap();
+            1u32 << (i - VALUE_COLUMNS)
+        };
+        let on = PartFlags {
+            used: true,
+            down_weighted: true,
+            rejected: true,
+        };
+        let all = RowFlags {
+            aligned: true,
+            gnss_used: true,
+            gnss_rejected: true,
+            gnss_outage: true,
+            zupt: true,
+            is_static: true,
+            heading_observable: true,
+            gnss_pos: on,
+            gnss_vel: on,
+            aiding: AidingFlags {
+                odometer: on,
+                airspeed: on,
+                dvl: on,
+                baro: on,
+            },
+            gnss_spoofing_suspected: true,
+            gnss_jamming: true,
+        };
+        assert_eq!(all.bits(), (1 << 27) - 1);
+        assert_eq!(RowFlags::default().bits(), 0);
+        let one = |f: RowFlags| f.bits();
+        let d = RowFlags::default();
+        let down = PartFlags {
+            down_weighted: true,
+            ..PartFlags::default()
+        };
+        let cases = [
+            (one(RowFlags { aligned: true, ..d }), "aligned"),
+            (
+                one(RowFlags {
+                    is_static: true,
+                    ..d
+                }),
+                "static",
+            ),
+            (
+                one(RowFlags {
+                    heading_observable: true,
+                    ..d
+                }),
+                "heading_observable",
+            ),
+            (
+                one(RowFlags {
+                    gnss_pos: down,
+                    ..d
+                }),
+                "gnss_pos_downweighted",
+            ),
+            (
+                one(RowFlags {
+                    gnss_vel: down,
+                    ..d
+                }),
+                "gnss_vel_downweighted",
+            ),
+            (
+                one(RowFlags {
+                    aiding: AidingFlags {
+                        dvl: down,
+                        ..AidingFlags::default()
+                    },
+                    ..d
+                }),
+                "dvl_downweighted",
+            ),
+            (
+                one(RowFlags {
+                    aiding: AidingFlags {
+                        baro: PartFlags {
+                            rejected: true,
+                            ..PartFlags::default()
+                        },
+                        ..AidingFlags::default()
+                    },
+                    ..d
+                }),
+                "baro_rejected",
+            ),
+            (
+                one(RowFlags {
+                    gnss_spoofing_suspected: true,
+                    ..d
+                }),
+                "gnss_spoofing_suspected",
+            ),
+            (
+                one(RowFlags {
+                    gnss_jamming: true,
+                    ..d
+                }),
+                "gnss_jamming",
+            ),
+        ];
+        for (bits, name) in cases {
+            assert_eq!(bits, bit_of(name), "{name}");
+        }
+    }
 
     #[test]
     fn decimation_keeps_the_rate_through_jitter_and_gaps() {

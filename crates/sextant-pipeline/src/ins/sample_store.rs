@@ -67,7 +67,7 @@ pub(super) fn create_private(path: &Path) -> anyhow::Result<File> {
         .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))
 }
 
-/// The flags of [`RowFlags::bits`] (bit i: column i of [`RowFlags::columns`]).
+/// The flags of [`RowFlags::bits`] (bit i: flag column i, in the columns' order).
 fn flags_of(bits: u32) -> RowFlags {
     let b = |i: u32| bits & (1 << i) != 0;
     let part = |i: u32| PartFlags {
