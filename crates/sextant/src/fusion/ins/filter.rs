@@ -396,9 +396,9 @@ impl<const N: usize> GnssIns<N> {
             v_ned_m_s: self.state.v_ned_m_s,
             q_nb: self.state.q_nb,
         };
-        let mut mech = self.mech;
         let c_nb = self.state.q_nb.to_rotation_matrix().into_inner();
-        mech.step(
+        // On error the step leaves its memory as it was, so the filter is unchanged.
+        self.mech.step(
             &mut ins,
             &ImuIncrement {
                 dt_s: dt,
@@ -406,7 +406,6 @@ impl<const N: usize> GnssIns<N> {
                 delta_v_b_m_s: dv,
             },
         )?;
-        self.mech = mech;
         self.state.lla = ins.lla;
         self.state.v_ned_m_s = ins.v_ned_m_s;
         self.state.q_nb = ins.q_nb;
