@@ -10,9 +10,13 @@
 # kf_gins_speed.py: `ins --kf-gins kf-gins.yaml --kf-gins-initial-state -o nav.csv`; with
 # --ahrs, `sextant ahrs` on the first BROAD trial (the check that the shared CSV writer does
 # not slow the AHRS output).
+# With --kf-gins, a binary named KF-GINS is run as KF-GINS itself (`KF-GINS kf-gins.yaml`, in
+# the same scratch folder), so that the peer's count sits beside ours.
 # Prints one line per binary: its path, the total instruction count (Ir) and the count of each
 # thread (main: setup and the filter; then, by start order, the IMU reader and the CSV writer
 # and any other), since on two cores the wall time follows both the total and the largest.
+# Where a thread's instructions go: `callgrind_annotate --inclusive=yes FILE` on the per-thread
+# files, which are kept with --keep DIR (given before the binaries).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 data=../shared/data/gnss-ins-sim/dev_city_outage
@@ -21,6 +25,12 @@ case "${1:-}" in
     --kf-gins) mode=kf-gins; shift ;;
     --ahrs) mode=ahrs; shift ;;
 esac
+keep=""
+if [[ ${1:-} == --keep ]]; then
+    keep=$(realpath "$2")
+    mkdir -p "$keep"
+    shift 2
+fi
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 if [[ $mode == kf-gins ]]; then
@@ -29,7 +39,10 @@ fi
 for bin in "$@"; do
     bin=$(realpath "$bin")
     rm -f "$work"/cg.out*
-    if [[ $mode == kf-gins ]]; then
+    if [[ $mode == kf-gins && $(basename "$bin") == KF-GINS ]]; then
+        (cd "$work" && valgrind --tool=callgrind --separate-threads=yes \
+            --callgrind-out-file="$work/cg.out" "$bin" kf-gins.yaml >/dev/null 2>"$work/log")
+    elif [[ $mode == kf-gins ]]; then
         (cd "$work" && valgrind --tool=callgrind --separate-threads=yes \
             --callgrind-out-file="$work/cg.out" "$bin" ins --kf-gins kf-gins.yaml \
             --kf-gins-initial-state -o nav.csv --quiet >/dev/null 2>"$work/log")
@@ -52,4 +65,10 @@ for bin in "$@"; do
         fi
     done
     printf '%s\t%s instructions\tthreads:%s\n' "$bin" "$total" "$threads"
+    if [[ -n $keep ]]; then
+        n=$(find "$keep" -maxdepth 1 -name 'run*' | wc -l)
+        mkdir -p "$keep/run$n"
+        cp "$work"/cg.out-* "$keep/run$n/"
+        echo "$bin" >"$keep/run$n/binary"
+    fi
 done
