@@ -355,6 +355,16 @@ fn smoother_beats_the_real_time_filter() {
 
 #[test]
 fn smoother_steps_match_the_forward_filter() {
+    smoother_steps_match(0.0);
+}
+
+#[test]
+fn smoother_steps_match_the_forward_filter_with_online_hard_iron() {
+    smoother_steps_match(150.0);
+}
+
+/// With hard-iron states of initial σ `mag_bias_sigma_init_ut` (0: none).
+fn smoother_steps_match(mag_bias_sigma_init_ut: f64) {
     // The smoother's forward pass is the filter with the offline densities; with those set
     // to the real-time ones (and no outlier pass), `run_batch` is that very pass, so each
     // smoothed sample can be held against its filtered one. A Kalman step every 3rd sample
@@ -365,6 +375,7 @@ fn smoother_steps_match_the_forward_filter() {
         offline_mag_noise_rad_sqrt_s: d.mag_noise_rad_sqrt_s,
         offline_mag_outlier_rad: 0.0,
         update_period_s: 3.0 * DT,
+        mag_bias_sigma_init_ut,
         ..d
     };
     let (mut samples, truth) = motion_samples(3, 6000);
@@ -382,7 +393,11 @@ fn smoother_steps_match_the_forward_filter() {
     for k in 4000..6000 {
         let dq = angle_deg(&smoothed[k].q_nb, &forward[k].q_nb);
         let db = (smoothed[k].gyr_bias_rad_s - forward[k].gyr_bias_rad_s).norm();
-        assert!(dq < 1e-9 && db < 1e-15, "sample {k}: {dq}°, {db} rad/s");
+        let dm = (smoothed[k].mag_bias_ut - forward[k].mag_bias_ut).norm();
+        assert!(
+            dq < 1e-9 && db < 1e-15 && dm < 1e-12,
+            "sample {k}: {dq}°, {db} rad/s, {dm} µT"
+        );
     }
     // Where measurements follow, the steps carry them back: a smaller attitude error, and
     // from the first sample on the bias learned later (the filter starts from zero).
@@ -549,4 +564,78 @@ fn smoother_leaves_out_a_heading_disturbance_the_detector_accepts() {
         .filter(|e| e.status.mag_disturbed)
         .count();
     assert!(outside < 50, "{outside} undisturbed samples flagged");
+}
+
+/// [`motion_samples`] with a magnet carried with the sensor from sample `from` on: the
+/// hard-iron offset `hard_iron_ut` (sensor frame) added to every magnetometer sample.
+fn with_carried_magnet(samples: &mut [AhrsSample], from: usize, hard_iron_ut: Vector3<f64>) {
+    for s in &mut samples[from..] {
+        s.mag_ut = s.mag_ut.map(|m| m + hard_iron_ut);
+    }
+}
+
+fn heading_rms_deg(
+    est: &[sextant::fusion::ahrs::AhrsEstimate],
+    truth: &[UnitQuaternion<f64>],
+) -> f64 {
+    let s: f64 = est
+        .iter()
+        .zip(truth)
+        .map(|(e, q)| heading_deg(&e.q_nb, q).powi(2))
+        .sum();
+    (s / est.len() as f64).sqrt()
+}
+
+#[test]
+fn online_hard_iron_absorbs_a_magnet_attached_mid_run() {
+    // 160 s of rotation; a 50 µT magnet (sensor frame) from 40 s on. The reference numbers
+    // are the same run without the magnet and the offset put in.
+    let p = Params {
+        mag_bias_sigma_init_ut: 150.0,
+        ..Params::default()
+    };
+    let hard_iron_ut = Vector3::new(30.0, -25.0, 30.0);
+    let (clean, truth) = motion_samples(21, 16000);
+    let mut samples = clean.clone();
+    with_carried_magnet(&mut samples, 4000, hard_iron_ut);
+    let without = run_batch(p, true, &clean).unwrap();
+    let with = run_batch(p, true, &samples).unwrap();
+    // The change is detected as a lasting inconsistency (a reset after 5 s), not before.
+    let reset: Vec<usize> = (0..with.len())
+        .filter(|&k| with[k].status.mag_bias_reset)
+        .collect();
+    assert!(
+        !reset.is_empty() && reset[0] > 4000 && reset[0] < 5000,
+        "resets at {reset:?}"
+    );
+    // Converged: the estimate within 2 µT, its σ below 2 µT, the heading as good as
+    // without the magnet (within 1.5×, or 0.3° for a very small reference error).
+    let last = with.last().unwrap();
+    let err = (last.mag_bias_ut - hard_iron_ut).norm();
+    assert!(
+        err < 2.0,
+        "hard iron {:?} vs {hard_iron_ut:?}",
+        last.mag_bias_ut
+    );
+    assert!(
+        last.mag_bias_sigma_ut.max() < 2.0,
+        "σ {:?}",
+        last.mag_bias_sigma_ut
+    );
+    let (h_with, h_without) = (
+        heading_rms_deg(&with[10000..], &truth[10000..]),
+        heading_rms_deg(&without[10000..], &truth[10000..]),
+    );
+    assert!(
+        h_with <= (1.5 * h_without).max(0.3),
+        "heading RMS {h_with}° with the magnet vs {h_without}° without"
+    );
+    // The smoother uses the same states and converges to the same offset.
+    let smoothed = smooth(p, true, &samples).unwrap();
+    let err_s = (smoothed[12000].mag_bias_ut - hard_iron_ut).norm();
+    assert!(
+        err_s < 2.0,
+        "smoothed hard iron {:?}",
+        smoothed[12000].mag_bias_ut
+    );
 }

@@ -44,6 +44,9 @@ struct Config {
     declination_deg: Option<f64>,
     hard_iron_ut: Option<[f64; 3]>,
     soft_iron: Option<[[f64; 3]; 3]>,
+    mag_bias_sigma_init_ut: Option<f64>,
+    mag_bias_rw_ut_sqrt_s: Option<f64>,
+    mag_bias_reset_time_s: Option<f64>,
     rest_gyr_threshold_deg_s: Option<f64>,
     rest_acc_threshold_m_s2: Option<f64>,
     rest_min_time_s: Option<f64>,
@@ -176,6 +179,21 @@ impl Config {
             &same,
         );
         set(&mut p.declination_rad, self.declination_deg, &rad);
+        set(
+            &mut p.mag_bias_sigma_init_ut,
+            self.mag_bias_sigma_init_ut,
+            &same,
+        );
+        set(
+            &mut p.mag_bias_rw_ut_sqrt_s,
+            self.mag_bias_rw_ut_sqrt_s,
+            &same,
+        );
+        set(
+            &mut p.mag_bias_reset_time_s,
+            self.mag_bias_reset_time_s,
+            &same,
+        );
         set(
             &mut p.rest_gyr_threshold_rad_s,
             self.rest_gyr_threshold_deg_s,

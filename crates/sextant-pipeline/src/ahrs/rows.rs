@@ -1,6 +1,6 @@
 //! Filter inputs from sensor samples and estimate rows: the quaternion (in NED or ENU), the
-//! primer's 3-2-1 Euler angles (section 2.3.2, always NED), the gyroscope bias and its σ, and
-//! the status flags of each update.
+//! primer's 3-2-1 Euler angles (section 2.3.2, always NED), the gyroscope bias and its σ, the
+//! status flags of each update, then the online hard iron and its σ and the flag of its reset.
 
 use anyhow::bail;
 use nalgebra::UnitQuaternion;
@@ -18,7 +18,7 @@ pub enum Frame {
 }
 
 /// The estimate columns (of `sextant ahrs` and of the AHRS CSV of `sextant live`).
-pub const COLUMNS: [&str; 19] = [
+pub const COLUMNS: [&str; 26] = [
     "t_s",
     "q_w",
     "q_x",
@@ -38,6 +38,13 @@ pub const COLUMNS: [&str; 19] = [
     "mag_disturbed",
     "skipped",
     "time_jump",
+    "mag_bias_x_ut",
+    "mag_bias_y_ut",
+    "mag_bias_z_ut",
+    "mag_bias_sigma_x_ut",
+    "mag_bias_sigma_y_ut",
+    "mag_bias_sigma_z_ut",
+    "mag_bias_reset",
 ];
 
 fn q_enu_ned() -> UnitQuaternion<f64> {
@@ -57,7 +64,7 @@ impl Frame {
 }
 
 /// One output row ([`COLUMNS`]) for the estimate `e` at time `t_s`, quaternion in `frame`.
-pub fn estimate_row(t_s: f64, e: &AhrsEstimate, frame: Frame) -> [f64; 19] {
+pub fn estimate_row(t_s: f64, e: &AhrsEstimate, frame: Frame) -> [f64; 26] {
     let q_out = frame.express(&e.q_nb);
     let (roll, pitch, yaw) = e.q_nb.euler_angles();
     let q = q_out.quaternion();
@@ -85,6 +92,13 @@ pub fn estimate_row(t_s: f64, e: &AhrsEstimate, frame: Frame) -> [f64; 19] {
         flag(st.mag_disturbed),
         flag(st.skipped),
         flag(st.time_jump),
+        e.mag_bias_ut.x,
+        e.mag_bias_ut.y,
+        e.mag_bias_ut.z,
+        e.mag_bias_sigma_ut.x,
+        e.mag_bias_sigma_ut.y,
+        e.mag_bias_sigma_ut.z,
+        flag(st.mag_bias_reset),
     ]
 }
 
@@ -126,6 +140,8 @@ mod tests {
             gyr_bias_rad_s: Vector3::zeros(),
             gyr_bias_sigma_rad_s: Vector3::zeros(),
             attitude_cov: nalgebra::Matrix3::zeros(),
+            mag_bias_ut: Vector3::zeros(),
+            mag_bias_sigma_ut: Vector3::zeros(),
             status: Status::default(),
         };
         let h = std::f64::consts::FRAC_1_SQRT_2;

@@ -1,4 +1,5 @@
-//! The multiplicative error-state Kalman filter (attitude + gyro bias).
+//! The multiplicative error-state Kalman filter (attitude, gyro bias, optional online hard
+//! iron).
 
 use nalgebra::{Matrix2, Matrix3, SMatrix, UnitQuaternion, Vector2, Vector3};
 
@@ -9,8 +10,15 @@ use crate::math::{abs, asin, atan2, hypot, sqrt, wrap_pi};
 use super::detectors::{MagDetector, MagVerdict, RestDetector};
 use super::params::{AhrsError, Params};
 
-/// 6×6 error-state covariance: nav-frame attitude error δθ (rad) then gyro bias error (rad/s).
-pub type AhrsCovariance = SMatrix<f64, 6, 6>;
+mod hard_iron;
+
+/// 9×9 error-state covariance: nav-frame attitude error δθ (rad), gyro bias error (rad/s),
+/// then the online hard-iron error (µT, sensor frame; a zero block when
+/// [`Params::mag_bias_sigma_init_ut`] is 0).
+pub type AhrsCovariance = SMatrix<f64, 9, 9>;
+
+/// An error state δx = (δθ_ned rad, δb_g rad/s, δb_m µT).
+pub(crate) type ErrorState = SMatrix<f64, 9, 1>;
 
 /// Velocity input that lets the filter remove centripetal acceleration (a = ω × v) from the
 /// accelerometer before the gravity update (primer section 1.6.3).
@@ -44,6 +52,10 @@ pub struct Status {
     pub mag_new_reference: bool,
     /// The magnetometer corrected the heading on this sample (only on Kalman steps).
     pub mag_used: bool,
+    /// The online hard-iron states were reset on this sample: the field stayed inconsistent
+    /// with the reference for [`Params::mag_bias_reset_time_s`] (a magnet attached or
+    /// removed).
+    pub mag_bias_reset: bool,
 }
 
 /// The last covariance propagation, as the smoother records it: the predicted attitude q⁻
@@ -61,9 +73,10 @@ pub(crate) fn attitude_bias_block(q_nb: &UnitQuaternion<f64>, dt_s: f64) -> Matr
 }
 
 /// P⁻ = Φ P Φᵀ + Q over a step `dt_s` ending at the predicted attitude `q_nb`:
-/// Φ = [[I, G], [0, I]] with G = −C_nb Δt, Q = diag(σ_g² Δt I, σ_b² Δt I), done block-wise.
-/// The filter's propagation and the smoother's backward pass both call it, so the smoother
-/// sees bit for bit the covariance the filter used.
+/// Φ = [[I, G, 0], [0, I, 0], [0, 0, I]] with G = −C_nb Δt,
+/// Q = diag(σ_g² Δt I, σ_b² Δt I, σ_m² Δt I), done block-wise (the hard-iron blocks only when
+/// they are estimated). The filter's propagation and the smoother's backward pass both call
+/// it, so the smoother sees bit for bit the covariance the filter used.
 pub(crate) fn propagated_covariance(
     p: &AhrsCovariance,
     q_nb: &UnitQuaternion<f64>,
@@ -81,7 +94,18 @@ pub(crate) fn propagated_covariance(
     let a_new = a + gbt + gbt.transpose() + gd * g.transpose() + Matrix3::identity() * qg;
     let b_new = b + gd;
     let d_new = d + Matrix3::identity() * qb;
-    let mut out = AhrsCovariance::zeros();
+    let mut out = *p;
+    if params.mag_bias_sigma_init_ut > 0.0 {
+        // Attitude–hard-iron block E' = E + G F; F and M (but for Q) are unchanged by Φ.
+        let e_new = p.fixed_view::<3, 3>(0, 6) + g * p.fixed_view::<3, 3>(3, 6);
+        out.fixed_view_mut::<3, 3>(0, 6).copy_from(&e_new);
+        out.fixed_view_mut::<3, 3>(6, 0)
+            .copy_from(&e_new.transpose());
+        let qm = params.mag_bias_rw_ut_sqrt_s * params.mag_bias_rw_ut_sqrt_s * dt_s;
+        for i in 6..9 {
+            out[(i, i)] += qm;
+        }
+    }
     out.fixed_view_mut::<3, 3>(0, 0).copy_from(&a_new);
     out.fixed_view_mut::<3, 3>(0, 3).copy_from(&b_new);
     out.fixed_view_mut::<3, 3>(3, 0)
@@ -125,8 +149,14 @@ pub struct Ahrs {
     elapsed_s: f64,
     acc_reject_s: f64,
     acc_lp_n: Biquad<3>,
+    /// Online hard-iron estimate b_m, µT, sensor frame (subtracted from the calibrated field).
+    mag_bias_ut: Vector3<f64>,
+    /// The hard-iron states are estimated ([`Params::mag_bias_sigma_init_ut`] > 0, 9-axis).
+    mag_bias_estimated: bool,
+    /// With online hard iron: how long the field has been inconsistent with the reference, s.
+    mag_inconsistent_s: f64,
     /// Error-state correction accumulated by this sample's updates, injected once at the end.
-    dx: SMatrix<f64, 6, 1>,
+    dx: ErrorState,
     /// Set by the smoother's forward pass: record each covariance propagation in
     /// `propagation`.
     pub(crate) record_propagation: bool,
@@ -207,7 +237,14 @@ impl Ahrs {
         for i in 3..6 {
             p[(i, i)] = b0;
         }
+        let m0 = params.mag_bias_sigma_init_ut * params.mag_bias_sigma_init_ut;
+        for i in 6..9 {
+            p[(i, i)] = m0;
+        }
         Ok(Self {
+            mag_bias_ut: Vector3::zeros(),
+            mag_bias_estimated: params.mag_bias_sigma_init_ut > 0.0,
+            mag_inconsistent_s: 0.0,
             params,
             q_nb: UnitQuaternion::identity(),
             bias_rad_s: Vector3::zeros(),
@@ -239,7 +276,11 @@ impl Ahrs {
     /// A 6-axis filter: magnetometer samples are ignored; heading is relative to the initial
     /// heading (which is 0) and drifts with the uncorrected vertical gyro bias.
     pub fn new_6axis(params: Params) -> Result<Self, AhrsError> {
-        let mut ahrs = Self::new(params)?;
+        // Without a magnetometer there is no hard iron to estimate.
+        let mut ahrs = Self::new(Params {
+            mag_bias_sigma_init_ut: 0.0,
+            ..params
+        })?;
         ahrs.use_mag = false;
         Ok(ahrs)
     }
@@ -281,6 +322,21 @@ impl Ahrs {
         )
     }
 
+    /// Online hard-iron estimate b_m, µT, sensor frame: the offset removed from the calibrated
+    /// field (zero when not estimated).
+    pub fn mag_bias_ut(&self) -> Vector3<f64> {
+        self.mag_bias_ut
+    }
+
+    /// 1σ of each online hard-iron component, µT (zero when not estimated).
+    pub fn mag_bias_sigma_ut(&self) -> Vector3<f64> {
+        Vector3::new(
+            sqrt(self.p[(6, 6)]),
+            sqrt(self.p[(7, 7)]),
+            sqrt(self.p[(8, 8)]),
+        )
+    }
+
     /// 1σ of the attitude error about north, east and down, rad (the last one is heading).
     pub fn attitude_sigma_rad(&self) -> Vector3<f64> {
         Vector3::new(
@@ -290,7 +346,7 @@ impl Ahrs {
         )
     }
 
-    /// The error-state covariance (δθ_ned, δb).
+    /// The error-state covariance (δθ_ned, δb_g, δb_m).
     pub fn covariance(&self) -> &AhrsCovariance {
         &self.p
     }
@@ -306,19 +362,21 @@ impl Ahrs {
     }
 
     /// Heading residual declination − atan2(m_E, m_N), rad, of the raw magnetometer sample
-    /// `mag_ut` (calibrated as in [`update`](Self::update)) against the attitude `q_nb`;
+    /// `mag_ut` (calibrated as in [`update`](Self::update), less the hard iron `mag_bias_ut`)
+    /// against the attitude `q_nb`;
     /// `None` where the horizontal field is too weak to give a heading.
     #[cfg(feature = "alloc")]
     pub(crate) fn heading_residual(
         &self,
         q_nb: &UnitQuaternion<f64>,
+        mag_bias_ut: &Vector3<f64>,
         mag_ut: &Vector3<f64>,
     ) -> Option<f64> {
         let m = if self.mag_calibrated {
             self.params.soft_iron * (mag_ut - self.params.hard_iron_ut)
         } else {
             *mag_ut
-        };
+        } - mag_bias_ut;
         let m_n = q_nb * m;
         if hypot(m_n.x, m_n.y) < 0.05 * m.norm() {
             return None;
@@ -371,6 +429,13 @@ impl Ahrs {
                     self.params.soft_iron * (m - self.params.hard_iron_ut)
                 } else {
                     *m
+                }
+            })
+            .map(|m| {
+                if self.mag_bias_estimated {
+                    m - self.mag_bias_ut
+                } else {
+                    m
                 }
             })
             .filter(|m| m.norm_squared() > 0.0);
@@ -443,7 +508,7 @@ impl Ahrs {
         }
         // The updates below share the propagated state as linearization point; each one
         // corrects the residual for the correction accumulated so far (y − H δx).
-        self.dx = SMatrix::zeros();
+        self.dx = ErrorState::zeros();
         if let Some(gyr_lp) = gyr_lp {
             self.rest_bias_update(&gyr_lp, step);
         }
@@ -491,10 +556,11 @@ impl Ahrs {
             }
         }
         self.q_nb = q;
-        // Attitude block reset; bias statistics kept (they survive a time jump).
-        let bias_block = self.p.fixed_view::<3, 3>(3, 3).into_owned();
+        // Attitude block reset; bias statistics (gyro and hard iron) kept (they survive a time
+        // jump).
+        let bias_block = self.p.fixed_view::<6, 6>(3, 3).into_owned();
         self.p = AhrsCovariance::zeros();
-        self.p.fixed_view_mut::<3, 3>(3, 3).copy_from(&bias_block);
+        self.p.fixed_view_mut::<6, 6>(3, 3).copy_from(&bias_block);
         self.p[(0, 0)] = tilt;
         self.p[(1, 1)] = tilt;
         self.p[(2, 2)] = heading;
@@ -505,8 +571,8 @@ impl Ahrs {
         self.free_fall = false;
     }
 
-    /// Applies the error-state correction δx = (δθ_ned, δb) and resets it to zero.
-    fn inject(&mut self, dx: &SMatrix<f64, 6, 1>) {
+    /// Applies the error-state correction δx = (δθ_ned, δb_g, δb_m) and resets it to zero.
+    fn inject(&mut self, dx: &ErrorState) {
         let dtheta = Vector3::new(dx[0], dx[1], dx[2]);
         // Per-sample corrections are tiny (≈ 1e-5 rad): exp(δθ) to second order, renormalized
         // (error O(|δθ|³)), without trigonometry; larger ones exactly.
@@ -523,12 +589,13 @@ impl Ahrs {
         self.acc_lp_n
             .map_state(&rotation.to_rotation_matrix().into_inner());
         self.bias_rad_s += Vector3::new(dx[3], dx[4], dx[5]);
+        self.mag_bias_ut += Vector3::new(dx[6], dx[7], dx[8]);
     }
 
     /// Injects the accumulated correction and symmetrizes P (once per sample).
     fn inject_accumulated(&mut self) {
         let dx = self.dx;
-        self.dx = SMatrix::zeros();
+        self.dx = ErrorState::zeros();
         self.inject(&dx);
         self.symmetrize();
     }
@@ -543,7 +610,7 @@ impl Ahrs {
             / dt_s.max(1e-6);
         let s = self.p.fixed_view::<3, 3>(3, 3).into_owned() + Matrix3::identity() * r;
         let Some(s_inv) = s.try_inverse() else { return };
-        let pht = self.p.fixed_view::<6, 3>(0, 3).into_owned();
+        let pht = self.p.fixed_view::<9, 3>(0, 3).into_owned();
         let k = pht * s_inv;
         let y = gyr_lp - self.bias_rad_s - Vector3::new(self.dx[3], self.dx[4], self.dx[5]);
         self.dx += k * y;
@@ -581,7 +648,7 @@ impl Ahrs {
         // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ (the bias
         // columns of H are zero, so only the attitude columns of P enter).
         let h = nalgebra::Matrix2x3::new(0.0, u.z, -u.y, -u.z, 0.0, u.x);
-        let pht = self.p.fixed_view::<6, 3>(0, 0) * h.transpose();
+        let pht = self.p.fixed_view::<9, 3>(0, 0) * h.transpose();
         let s = h * pht.fixed_view::<3, 2>(0, 0) + Matrix2::identity() * r;
         let Some(s_inv) = s.try_inverse() else {
             return false;
@@ -619,6 +686,22 @@ impl Ahrs {
         }
     }
 
+    /// The first heading from the magnetometer after an initialization without one: the
+    /// heading is turned by `innovation` and its σ set to [`Params::init_heading_sigma_rad`],
+    /// uncorrelated with the other states.
+    fn adopt_heading(&mut self, innovation: f64, status: &mut Status) {
+        self.q_nb = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), innovation) * self.q_nb;
+        let sigma2 = self.params.init_heading_sigma_rad * self.params.init_heading_sigma_rad;
+        for i in 0..9 {
+            self.p[(2, i)] = 0.0;
+            self.p[(i, 2)] = 0.0;
+        }
+        self.p[(2, 2)] = sigma2;
+        self.dx[2] = 0.0;
+        self.heading_referenced = true;
+        status.mag_used = true;
+    }
+
     /// Heading-only magnetometer update with disturbance detection.
     /// `dt_f` is `dt_s` snapped to the detectors' design step.
     fn magnetic_update(
@@ -629,6 +712,10 @@ impl Ahrs {
         dt_f: f64,
         status: &mut Status,
     ) {
+        if self.mag_bias_estimated {
+            self.hard_iron_update(mag, rate, dt_s, dt_f, status);
+            return;
+        }
         let norm = mag.norm();
         let m_n = self.q_nb * mag;
         let dip = asin((m_n.z / norm).clamp(-1.0, 1.0));
@@ -649,16 +736,7 @@ impl Ahrs {
         }
         let innovation = self.heading_innovation(m_n.x, m_n.y);
         if !self.heading_referenced {
-            self.q_nb = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), innovation) * self.q_nb;
-            let sigma2 = self.params.init_heading_sigma_rad * self.params.init_heading_sigma_rad;
-            for i in 0..6 {
-                self.p[(2, i)] = 0.0;
-                self.p[(i, 2)] = 0.0;
-            }
-            self.p[(2, 2)] = sigma2;
-            self.dx[2] = 0.0;
-            self.heading_referenced = true;
-            status.mag_used = true;
+            self.adopt_heading(innovation, status);
             return;
         }
         // Heading noise grows as the horizontal field shrinks relative to the total.

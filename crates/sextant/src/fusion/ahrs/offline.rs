@@ -3,10 +3,11 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::filter::{
-    attitude_bias_block, lead, propagated_covariance, Ahrs, AhrsCovariance, Propagation, Status,
+    attitude_bias_block, lead, propagated_covariance, Ahrs, AhrsCovariance, ErrorState,
+    Propagation, Status,
 };
 use super::params::{AhrsError, Params};
 use crate::math::abs;
@@ -37,6 +38,10 @@ pub struct AhrsEstimate {
     pub gyr_bias_sigma_rad_s: Vector3<f64>,
     /// Covariance of the NED attitude error (rad²).
     pub attitude_cov: Matrix3<f64>,
+    /// Online hard-iron estimate, µT, sensor frame (zero when not estimated).
+    pub mag_bias_ut: Vector3<f64>,
+    /// 1σ of the online hard iron, µT (zero when not estimated).
+    pub mag_bias_sigma_ut: Vector3<f64>,
     /// The forward filter's status for this sample.
     pub status: Status,
 }
@@ -50,6 +55,8 @@ impl AhrsEstimate {
             gyr_bias_rad_s: ahrs.gyr_bias_rad_s(),
             gyr_bias_sigma_rad_s: ahrs.gyr_bias_sigma_rad_s(),
             attitude_cov: ahrs.covariance().fixed_view::<3, 3>(0, 0).into_owned(),
+            mag_bias_ut: ahrs.mag_bias_ut(),
+            mag_bias_sigma_ut: ahrs.mag_bias_sigma_ut(),
             status,
         }
     }
@@ -97,7 +104,7 @@ fn mag_outliers(
         .zip(est)
         .map(|(s, e)| {
             let m = s.mag_ut.filter(|_| e.status.mag_used)?;
-            Some((s.dt_s, ahrs.heading_residual(&e.q_nb, &m)?))
+            Some((s.dt_s, ahrs.heading_residual(&e.q_nb, &e.mag_bias_ut, &m)?))
         })
         .collect();
     // First-order low-pass (gain Δt/(τ + Δt)) run forwards, then backwards over the forward
@@ -126,11 +133,19 @@ fn mag_outliers(
     Ok(out)
 }
 
-/// Number of elements in the upper triangle of the 6×6 covariance.
-const UPPER: usize = 21;
+/// Number of elements in the upper triangle of the 9×9 covariance.
+const UPPER: usize = 45;
 
-/// An error state (δθ_ned rad, δb rad/s).
-type ErrorState = SMatrix<f64, 6, 1>;
+/// The nominal state the error state corrects: attitude, gyro bias (rad/s), hard iron (µT).
+type Nominal = (UnitQuaternion<f64>, Vector3<f64>, Vector3<f64>);
+
+fn nominal(e: &AhrsEstimate) -> Nominal {
+    (e.q_nb, e.gyr_bias_rad_s, e.mag_bias_ut)
+}
+
+fn set_nominal(e: &mut AhrsEstimate, x: Nominal) {
+    (e.q_nb, e.gyr_bias_rad_s, e.mag_bias_ut) = x;
+}
 
 /// A Kalman step (or an initialization) of the forward pass, as the backward pass needs it:
 /// the sample it ran on, the filtered covariance P after it (upper triangle; the filter keeps
@@ -146,8 +161,8 @@ struct Node {
 fn pack(p: &AhrsCovariance) -> [f64; UPPER] {
     let mut out = [0.0; UPPER];
     let mut n = 0;
-    for i in 0..6 {
-        for j in i..6 {
+    for i in 0..9 {
+        for j in i..9 {
             out[n] = p[(i, j)];
             n += 1;
         }
@@ -158,8 +173,8 @@ fn pack(p: &AhrsCovariance) -> [f64; UPPER] {
 fn unpack(upper: &[f64; UPPER]) -> AhrsCovariance {
     let mut p = AhrsCovariance::zeros();
     let mut n = 0;
-    for i in 0..6 {
-        for j in i..6 {
+    for i in 0..9 {
+        for j in i..9 {
             p[(i, j)] = upper[n];
             p[(j, i)] = upper[n];
             n += 1;
@@ -168,26 +183,22 @@ fn unpack(upper: &[f64; UPPER]) -> AhrsCovariance {
     p
 }
 
-/// (log(q_a ⊗ q_b⁻¹), b_a − b_b): the error state that takes state b to state a.
-fn difference(
-    a: &(UnitQuaternion<f64>, Vector3<f64>),
-    b: &(UnitQuaternion<f64>, Vector3<f64>),
-) -> ErrorState {
+/// (log(q_a ⊗ q_b⁻¹), b_a − b_b, m_a − m_b): the error state that takes state b to state a.
+fn difference(a: &Nominal, b: &Nominal) -> ErrorState {
     let mut e = ErrorState::zeros();
     e.fixed_view_mut::<3, 1>(0, 0)
         .copy_from(&(a.0 * b.0.inverse()).scaled_axis());
     e.fixed_view_mut::<3, 1>(3, 0).copy_from(&(a.1 - b.1));
+    e.fixed_view_mut::<3, 1>(6, 0).copy_from(&(a.2 - b.2));
     e
 }
 
-/// (exp(δθ) ⊗ q, b + δb).
-fn apply(
-    d: &ErrorState,
-    x: &(UnitQuaternion<f64>, Vector3<f64>),
-) -> (UnitQuaternion<f64>, Vector3<f64>) {
+/// (exp(δθ) ⊗ q, b + δb, m + δm).
+fn apply(d: &ErrorState, x: &Nominal) -> Nominal {
     (
         UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2])) * x.0,
         x.1 + Vector3::new(d[3], d[4], d[5]),
+        x.2 + Vector3::new(d[6], d[7], d[8]),
     )
 }
 
@@ -201,8 +212,16 @@ fn rts_correction(
     propagation: &Propagation,
     e_next: &ErrorState,
 ) -> Option<ErrorState> {
-    let p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
-    // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G], [0, I]].
+    let mut p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
+    if params.mag_bias_sigma_init_ut == 0.0 {
+        // Without hard-iron states their block of P⁻ is zero, as are their rows of Φ P_k:
+        // a unit block there leaves the attitude and gyro-bias rows of Cᵀ as in the 6-state
+        // model and its own rows zero.
+        for i in 6..9 {
+            p_pred[(i, i)] = 1.0;
+        }
+    }
+    // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G, 0], [0, I, 0], [0, 0, I]].
     let mut phi = AhrsCovariance::identity();
     phi.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&attitude_bias_block(&propagation.q_nb, propagation.dt_s));
@@ -217,8 +236,9 @@ fn rts_correction(
 /// Between two steps the filter only integrates the gyro, so the smoothed error of a sample
 /// there is interpolated linearly in time between the correction of the earlier step and the
 /// smoothed-minus-predicted error of the later one (both relative to the same integrated
-/// trajectory). A re-initialization breaks the chain: the step before it keeps its filtered
-/// state, as do the samples after the last step.
+/// trajectory). A re-initialization or a reset of the hard-iron states (a jump of the
+/// modelled field, which no covariance propagation describes) breaks the chain: the step
+/// before it keeps its filtered state, as do the samples after the last step.
 fn forward_backward(
     params: Params,
     use_mag: bool,
@@ -228,6 +248,8 @@ fn forward_backward(
     let mut ahrs = new_filter(params, use_mag)?;
     ahrs.offline = true;
     ahrs.record_propagation = true;
+    // The filter's own parameters (the 6-axis filter has no hard-iron states).
+    let params = *ahrs.params();
     let mut out = Vec::with_capacity(samples.len());
     let mut nodes = Vec::new();
     for (k, s) in samples.iter().enumerate() {
@@ -242,7 +264,7 @@ fn forward_backward(
             nodes.push(Node {
                 index: k,
                 p_upper: pack(ahrs.covariance()),
-                propagation: ahrs.propagation,
+                propagation: ahrs.propagation.filter(|_| !status.mag_bias_reset),
             });
         }
     }
@@ -251,7 +273,7 @@ fn forward_backward(
     let mut later: Option<(usize, Propagation, ErrorState)> = None;
     for (j, node) in nodes.iter().enumerate().rev() {
         let k = node.index;
-        let filtered = (out[k].q_nb, out[k].gyr_bias_rad_s);
+        let filtered = nominal(&out[k]);
         let correction = later
             .and_then(|(_, prop, e)| rts_correction(&params, &unpack(&node.p_upper), &prop, &e))
             .unwrap_or_else(ErrorState::zeros);
@@ -268,14 +290,15 @@ fn forward_backward(
                     0.0
                 };
                 let d = correction * (1.0 - a) + e * a;
-                (est.q_nb, est.gyr_bias_rad_s) = apply(&d, &(est.q_nb, est.gyr_bias_rad_s));
+                set_nominal(est, apply(&d, &nominal(est)));
             }
         }
         let smoothed = apply(&correction, &filtered);
-        (out[k].q_nb, out[k].gyr_bias_rad_s) = smoothed;
-        // The prediction of this step started from the previous step's filtered bias.
+        set_nominal(&mut out[k], smoothed);
+        // The prediction of this step started from the previous step's filtered biases.
         later = j.checked_sub(1).zip(node.propagation).map(|(prev, prop)| {
-            let predicted = (prop.q_nb, out[nodes[prev].index].gyr_bias_rad_s);
+            let before = &out[nodes[prev].index];
+            let predicted = (prop.q_nb, before.gyr_bias_rad_s, before.mag_bias_ut);
             (k, prop, difference(&smoothed, &predicted))
         });
     }
@@ -286,8 +309,9 @@ fn forward_backward(
 /// over its Kalman steps (error-state form; between steps the error is interpolated, see
 /// `forward_backward`): with
 /// C_k = P_k Φ_{k+1}ᵀ (P⁻_{k+1})⁻¹ and the smoothed-minus-predicted error
-/// e_{k+1} = (log(q^s_{k+1} ⊗ (q⁻_{k+1})⁻¹), b^s_{k+1} − b⁻_{k+1}), the smoothed state is
-/// q^s_k = exp(δθ) ⊗ q_k, b^s_k = b_k + δb with (δθ, δb) = C_k e_{k+1}.
+/// e_{k+1} = (log(q^s_{k+1} ⊗ (q⁻_{k+1})⁻¹), b^s_{k+1} − b⁻_{k+1}, m^s_{k+1} − m⁻_{k+1})
+/// (gyro bias b, online hard iron m), the smoothed state is q^s_k = exp(δθ) ⊗ q_k,
+/// b^s_k = b_k + δb, m^s_k = m_k + δm with (δθ, δb, δm) = C_k e_{k+1}.
 ///
 /// With [`Params::offline_mag_outlier_rad`] > 0, the magnetometer heading residuals against
 /// this first solution are low-passed without phase shift (first-order, forward and back,
@@ -298,8 +322,8 @@ fn forward_backward(
 /// `attitude_cov` and `gyr_bias_sigma_rad_s` of the result are the forward filter's (an upper
 /// bound of the smoothed ones).
 ///
-/// Initializations and time jumps break the chain: the smoother restarts from the filtered
-/// state there. Samples the forward filter skipped keep the state they were given.
+/// Initializations, time jumps and hard-iron resets break the chain: the smoother restarts
+/// from the filtered state there. Samples the forward filter skipped keep the state they were given.
 pub fn smooth(
     params: Params,
     use_mag: bool,

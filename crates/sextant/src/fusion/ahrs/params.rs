@@ -93,6 +93,16 @@ pub struct Params {
     pub hard_iron_ut: Vector3<f64>,
     /// Soft-iron matrix S (identity when uncalibrated).
     pub soft_iron: Matrix3<f64>,
+    /// Initial 1σ of each online hard-iron state (a magnetometer offset b_m in the sensor
+    /// frame, µT, on top of the fixed calibration: m = S (m_raw − h) − b_m); 0 disables the
+    /// online estimation (the heading-only magnetometer update is used).
+    pub mag_bias_sigma_init_ut: f64,
+    /// Random walk of the online hard-iron states, µT/√s.
+    pub mag_bias_rw_ut_sqrt_s: f64,
+    /// With online hard iron: a field that stays inconsistent with the reference this long
+    /// (a magnet attached or removed) resets the hard-iron states to
+    /// `mag_bias_sigma_init_ut`, s.
+    pub mag_bias_reset_time_s: f64,
     /// Rest detection: the low-passed angular rate must stay below this, rad/s.
     pub rest_gyr_threshold_rad_s: f64,
     /// Rest detection: the accelerometer must stay within this of its low-passed value, m/s².
@@ -152,6 +162,9 @@ impl Default for Params {
             declination_rad: 0.0,
             hard_iron_ut: Vector3::zeros(),
             soft_iron: Matrix3::identity(),
+            mag_bias_sigma_init_ut: 0.0,
+            mag_bias_rw_ut_sqrt_s: 0.02,
+            mag_bias_reset_time_s: 5.0,
             rest_gyr_threshold_rad_s: 2.0 * deg,
             rest_acc_threshold_m_s2: 0.5,
             rest_min_time_s: 1.5,
@@ -170,7 +183,7 @@ impl Params {
     /// Checks every field: densities, times and thresholds finite and positive, fractions in
     /// (0, 1], matrices finite.
     pub fn validate(&self) -> Result<(), AhrsError> {
-        let positive: [(&'static str, f64); 27] = [
+        let positive: [(&'static str, f64); 29] = [
             (
                 "offline_mag_noise_rad_sqrt_s",
                 self.offline_mag_noise_rad_sqrt_s,
@@ -208,6 +221,8 @@ impl Params {
                 self.rest_bias_noise_rad_s_sqrt_s,
             ),
             ("max_dt_s", self.max_dt_s),
+            ("mag_bias_rw_ut_sqrt_s", self.mag_bias_rw_ut_sqrt_s),
+            ("mag_bias_reset_time_s", self.mag_bias_reset_time_s),
             ("init_tilt_sigma_rad", self.init_tilt_sigma_rad),
             ("init_heading_sigma_rad", self.init_heading_sigma_rad),
         ];
@@ -229,6 +244,7 @@ impl Params {
             ("sensor_latency_s", self.sensor_latency_s),
             ("offline_mag_outlier_rad", self.offline_mag_outlier_rad),
             ("offline_mag_outlier_tau_s", self.offline_mag_outlier_tau_s),
+            ("mag_bias_sigma_init_ut", self.mag_bias_sigma_init_ut),
         ];
         for (name, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
