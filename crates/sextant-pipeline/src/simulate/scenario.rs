@@ -81,6 +81,28 @@ pub(super) struct MagToml {
     pub(super) noise_ut: Option<f64>,
     pub(super) passing: Option<Vec<PassingToml>>,
     pub(super) motor: Option<Vec<MotorToml>>,
+    pub(super) attached: Option<Vec<AttachedToml>>,
+    pub(super) dipole: Option<Vec<DipoleToml>>,
+}
+
+/// `[[magnetometer.attached]]`: a magnet carried with the sensor from `start_s` on.
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct AttachedToml {
+    pub(super) start_s: f64,
+    pub(super) end_s: Option<f64>,
+    pub(super) hard_iron_ut: [f64; 3],
+    pub(super) soft_iron: Option<[[f64; 3]; 3]>,
+}
+
+/// `[[magnetometer.dipole]]`: a magnet fixed at a point (NED dipole moment).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct DipoleToml {
+    pub(super) lat_deg: f64,
+    pub(super) lon_deg: f64,
+    pub(super) alt_m: Option<f64>,
+    pub(super) moment_ned_a_m2: [f64; 3],
 }
 
 #[derive(Debug, Deserialize)]

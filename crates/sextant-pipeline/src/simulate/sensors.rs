@@ -380,6 +380,44 @@ pub(super) fn mag_config(t: &MagToml, at: &Located) -> anyhow::Result<(MagConfig
             period_s: m.period_s,
         });
     }
+    for a in t.attached.iter().flatten() {
+        let end_s = a.end_s.unwrap_or(f64::INFINITY);
+        if !a.start_s.is_finite() || end_s <= a.start_s {
+            return Err(at.bad(
+                "attached.end_s",
+                format!(
+                    "the magnet is removed at {end_s} s, not after it is attached at {} s",
+                    a.start_s
+                ),
+            ));
+        }
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !finite(&a.hard_iron_ut) || !a.soft_iron.iter().flatten().all(|r| finite(r)) {
+            return Err(at.bad(
+                "attached.hard_iron_ut",
+                "hard_iron_ut and soft_iron must be finite",
+            ));
+        }
+        c.disturbances.push(Disturbance::Attached {
+            start_s: a.start_s,
+            end_s,
+            hard_iron_ut: nalgebra::Vector3::from(a.hard_iron_ut),
+            soft_iron: a.soft_iron.map_or_else(nalgebra::Matrix3::identity, |m| {
+                nalgebra::Matrix3::from_fn(|i, j| m[i][j])
+            }),
+        });
+    }
+    for d in t.dipole.iter().flatten() {
+        let point = Lla::from_degrees(d.lat_deg, d.lon_deg, d.alt_m.unwrap_or(0.0))
+            .map_err(|e| at.bad("dipole.lat_deg", e))?;
+        if !d.moment_ned_a_m2.iter().all(|x| x.is_finite()) {
+            return Err(at.bad("dipole.moment_ned_a_m2", "must be finite"));
+        }
+        c.disturbances.push(Disturbance::Dipole {
+            at: point,
+            moment_ned_a_m2: nalgebra::Vector3::from(d.moment_ned_a_m2),
+        });
+    }
     Ok((
         c,
         at.in_range("rate_hz", t.rate_hz.unwrap_or(50.0), RATE_HZ)?,
