@@ -3,7 +3,7 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
 
 use super::filter::{
     attitude_bias_block, lead, propagated_covariance, Ahrs, AhrsCovariance, ErrorState,
@@ -212,21 +212,33 @@ fn rts_correction(
     propagation: &Propagation,
     e_next: &ErrorState,
 ) -> Option<ErrorState> {
-    let mut p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
-    if params.mag_bias_sigma_init_ut == 0.0 {
-        // Without hard-iron states their block of P⁻ is zero, as are their rows of Φ P_k:
-        // a unit block there leaves the attitude and gyro-bias rows of Cᵀ as in the 6-state
-        // model and its own rows zero.
-        for i in 6..9 {
-            p_pred[(i, i)] = 1.0;
-        }
-    }
+    let p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
     // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G, 0], [0, I, 0], [0, 0, I]].
     let mut phi = AhrsCovariance::identity();
     phi.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&attitude_bias_block(&propagation.q_nb, propagation.dt_s));
-    let c_t = p_pred.cholesky()?.solve(&(phi * p_k));
-    Some(c_t.tr_mul(e_next))
+    let phi_p = phi * p_k;
+    if params.mag_bias_sigma_init_ut > 0.0 {
+        return correction_of(&p_pred, &phi_p, e_next);
+    }
+    // Without hard-iron states their rows and columns are zero: the 6-state system.
+    let c = correction_of(
+        &p_pred.fixed_view::<6, 6>(0, 0).into_owned(),
+        &phi_p.fixed_view::<6, 6>(0, 0).into_owned(),
+        &e_next.fixed_view::<6, 1>(0, 0).into_owned(),
+    )?;
+    let mut out = ErrorState::zeros();
+    out.fixed_view_mut::<6, 1>(0, 0).copy_from(&c);
+    Some(out)
+}
+
+/// C e = ((P⁻)⁻¹ Φ P)ᵀ e by Cholesky; `None` if P⁻ is not positive definite.
+fn correction_of<const N: usize>(
+    p_pred: &SMatrix<f64, N, N>,
+    phi_p: &SMatrix<f64, N, N>,
+    e: &SMatrix<f64, N, 1>,
+) -> Option<SMatrix<f64, N, 1>> {
+    Some(p_pred.cholesky()?.solve(phi_p).tr_mul(e))
 }
 
 /// The forward filter (offline densities, a Kalman step per [`Params::update_period_s`]) and
