@@ -19,65 +19,40 @@ const ALT_M: f64 = 1600.0;
 const MAGNET_UT: [f64; 3] = [30.0, -25.0, 30.0];
 const MAGNET_ON_S: f64 = 60.0;
 
-/// Four rotation blocks (heading turns at three pitch and bank attitudes, ≈ 170 s), then a
-/// walk north at 1 m/s for 50 s.
-const SEGMENTS: &str = r#"
-[[segment]]
-type = "turn"
-by_deg = 360.0
-rate_deg_s = 30.0
-[[segment]]
-type = "pitch"
-pitch_deg = 30.0
-[[segment]]
-type = "turn"
-by_deg = -360.0
-rate_deg_s = 30.0
-[[segment]]
-type = "pitch"
-pitch_deg = 0.0
-[[segment]]
-type = "bank"
-roll_deg = 40.0
-[[segment]]
-type = "turn"
-by_deg = 360.0
-rate_deg_s = 30.0
-[[segment]]
-type = "bank"
-roll_deg = 0.0
-[[segment]]
-type = "pitch"
-pitch_deg = -30.0
-[[segment]]
-type = "turn"
-by_deg = -360.0
-rate_deg_s = 30.0
-[[segment]]
-type = "pitch"
-pitch_deg = 0.0
-[[segment]]
-type = "turn"
-by_deg = 360.0
-rate_deg_s = 30.0
-[[segment]]
-type = "bank"
-roll_deg = -40.0
-[[segment]]
-type = "turn"
-by_deg = -360.0
-rate_deg_s = 30.0
-[[segment]]
-type = "bank"
-roll_deg = 0.0
-[[segment]]
-type = "accelerate"
-speed_m_s = 1.0
-accel_m_s2 = 0.5
-[[segment]]
-type = "hold"
-duration_s = 50.0
-"#;
+/// Four rotation blocks (heading turns at 30 °/s at three pitch and bank attitudes, ≈ 100 s),
+/// then a walk north at 1 m/s for 50 s: `[[segment]]` type, key and value.
+const SEGMENTS: [(&str, &str, f64); 16] = [
+    ("turn", "by_deg", 360.0),
+    ("pitch", "pitch_deg", 30.0),
+    ("turn", "by_deg", -360.0),
+    ("pitch", "pitch_deg", 0.0),
+    ("bank", "roll_deg", 40.0),
+    ("turn", "by_deg", 360.0),
+    ("bank", "roll_deg", 0.0),
+    ("pitch", "pitch_deg", -30.0),
+    ("turn", "by_deg", -360.0),
+    ("pitch", "pitch_deg", 0.0),
+    ("turn", "by_deg", 360.0),
+    ("bank", "roll_deg", -40.0),
+    ("turn", "by_deg", -360.0),
+    ("bank", "roll_deg", 0.0),
+    ("accelerate", "speed_m_s", 1.0),
+    ("hold", "duration_s", 50.0),
+];
+
+fn segments_toml() -> String {
+    SEGMENTS
+        .iter()
+        .map(|(kind, key, value)| {
+            let extra = match *kind {
+                "turn" => "rate_deg_s = 30.0\n",
+                "accelerate" => "accel_m_s2 = 0.5\n",
+                _ => "",
+            };
+            format!("[[segment]]\ntype = \"{kind}\"\n{key} = {value:?}\n{extra}")
+        })
+        .collect()
+}
 
 /// Writes the scenario with the extra magnetometer tables `magnets`, simulates it and returns
 /// the AHRS inputs (IMU and magnetometer at 100 Hz) and the truth.
@@ -93,7 +68,8 @@ fn simulate(name: &str, magnets: &str) -> Run {
          start_alt_m = {ALT_M}\n[limits]\nmax_yaw_rate_deg_s = 30.0\nmax_yaw_accel_deg_s2 = 30.0\n\
          max_pitch_rate_deg_s = 20.0\nmax_pitch_accel_deg_s2 = 20.0\nmax_roll_rate_deg_s = 20.0\n\
          max_roll_accel_deg_s2 = 20.0\n[imu]\ngrade = \"industrial\"\nrate_hz = 100.0\n\
-         [gnss]\nenabled = false\n[magnetometer]\nrate_hz = 100.0\nnoise_ut = 0.2\n{magnets}\n{SEGMENTS}"
+         [gnss]\nenabled = false\n[magnetometer]\nrate_hz = 100.0\nnoise_ut = 0.2\n{magnets}\n{}",
+        segments_toml()
     );
     std::fs::write(&scenario, text).unwrap();
     let out = dir.join("out");
