@@ -114,6 +114,42 @@ pub(crate) fn propagated_covariance(
     out
 }
 
+// Covariance updates on the leading N×N block of P: N = 9 with online hard iron, else 6 (the
+// hard-iron rows and columns of P and of every gain are then exactly zero, so the full update
+// would only add zeros: the block gives the same numbers for half the work).
+
+/// P[..N, ..N] −= K[..N] B[..N]ᵀ.
+fn subtract_outer_block<const N: usize, const C: usize>(
+    p: &mut AhrsCovariance,
+    k: &SMatrix<f64, 9, C>,
+    b: &SMatrix<f64, 9, C>,
+) {
+    let update = k.fixed_rows::<N>(0) * b.fixed_rows::<N>(0).transpose();
+    let mut block = p.fixed_view_mut::<N, N>(0, 0);
+    block -= update;
+}
+
+/// Joseph form of a scalar update with a modified gain k (P's column p3 = P hᵀ, innovation
+/// variance s): P − k p3ᵀ − p3 kᵀ + s k kᵀ on P[..N, ..N].
+fn joseph_scalar<const N: usize>(
+    p: &mut AhrsCovariance,
+    k: &SMatrix<f64, 9, 1>,
+    p3: &SMatrix<f64, 9, 1>,
+    s: f64,
+) {
+    let k = k.fixed_rows::<N>(0);
+    let kp = k * p3.fixed_rows::<N>(0).transpose();
+    let block = p.fixed_view::<N, N>(0, 0) - kp - kp.transpose() + k * k.transpose() * s;
+    p.fixed_view_mut::<N, N>(0, 0).copy_from(&block);
+}
+
+/// P[..N, ..N] ← (P + Pᵀ)/2 there.
+fn symmetrize_block<const N: usize>(p: &mut AhrsCovariance) {
+    let block = p.fixed_view::<N, N>(0, 0);
+    let symmetric = (block + block.transpose()) * 0.5;
+    p.fixed_view_mut::<N, N>(0, 0).copy_from(&symmetric);
+}
+
 /// Attitude and heading reference system: a multiplicative (error-state) Kalman filter on the
 /// body → NED quaternion with gyro-bias states.
 ///
@@ -592,6 +628,15 @@ impl Ahrs {
         self.mag_bias_ut += Vector3::new(dx[6], dx[7], dx[8]);
     }
 
+    /// P −= K Bᵀ over the states in use (see [`subtract_outer_block`]).
+    fn subtract_outer<const C: usize>(&mut self, k: &SMatrix<f64, 9, C>, b: &SMatrix<f64, 9, C>) {
+        if self.mag_bias_estimated {
+            subtract_outer_block::<9, C>(&mut self.p, k, b);
+        } else {
+            subtract_outer_block::<6, C>(&mut self.p, k, b);
+        }
+    }
+
     /// Injects the accumulated correction and symmetrizes P (once per sample).
     fn inject_accumulated(&mut self) {
         let dx = self.dx;
@@ -601,7 +646,11 @@ impl Ahrs {
     }
 
     fn symmetrize(&mut self) {
-        self.p = (self.p + self.p.transpose()) * 0.5;
+        if self.mag_bias_estimated {
+            symmetrize_block::<9>(&mut self.p);
+        } else {
+            symmetrize_block::<6>(&mut self.p);
+        }
     }
 
     /// At rest the low-passed gyro is the bias: z = b + v, H = [0 I].
@@ -614,7 +663,7 @@ impl Ahrs {
         let k = pht * s_inv;
         let y = gyr_lp - self.bias_rad_s - Vector3::new(self.dx[3], self.dx[4], self.dx[5]);
         self.dx += k * y;
-        self.p -= k * pht.transpose();
+        self.subtract_outer(&k, &pht);
     }
 
     /// Gravity (tilt) update with the low-passed specific force `f_lp` (NED); returns whether
@@ -656,7 +705,7 @@ impl Ahrs {
         let k = pht * s_inv;
         let y = Vector2::new(residual.x, residual.y) - h * self.dx.fixed_view::<3, 1>(0, 0);
         self.dx += k * y;
-        self.p -= k * pht.transpose();
+        self.subtract_outer(&k, &pht);
         true
     }
 
@@ -753,8 +802,11 @@ impl Ahrs {
         k[0] = 0.0;
         k[1] = 0.0;
         // Joseph form for the modified gain: P − K p3ᵀ − p3 Kᵀ + (P33 + R) K Kᵀ.
-        let kp = k * p3.transpose();
-        self.p = self.p - kp - kp.transpose() + k * k.transpose() * s;
+        if self.mag_bias_estimated {
+            joseph_scalar::<9>(&mut self.p, &k, &p3, s);
+        } else {
+            joseph_scalar::<6>(&mut self.p, &k, &p3, s);
+        }
         self.dx += k * (innovation - self.dx[2]);
         status.mag_used = true;
     }
