@@ -17,7 +17,8 @@ for bin in "$@"; do
             -o "$work/att.csv" --frame enu --config "$root/bench/broad/broad.toml" $mode \
             >/dev/null 2>&1
         if [ -n "$mode" ]; then symbol="ahrs::offline::smooth"; else symbol="Ahrs::update_aided"; fi
-        count="$(callgrind_annotate --inclusive=yes "$out" | grep -m1 "$symbol" | awk '{print $1}')"
+        callgrind_annotate --inclusive=yes "$out" >"$work/annotated.txt"
+        count="$(grep -m1 "$symbol" "$work/annotated.txt" | awk '{print $1}')"
         echo "$bin ${mode:-real-time}: $symbol $count instructions"
     done
 done
