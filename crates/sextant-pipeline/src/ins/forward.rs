@@ -8,7 +8,7 @@
 //! IMU sample (or at the job's output rate).
 //!
 //! Every fix also goes to the spoofing detector (the CUSUM of its innovations against the INS
-//! prediction, and position jumps); with [`SpoofingPolicy::Exclude`] a fix that arrives while
+//! prediction, and position jumps); with [`IntegrityPolicy::Exclude`] a fix that arrives while
 //! spoofing is suspected is tested on a copy of the filter and not applied.
 //!
 //! When smoothing, the pass also records every sample's nominal state and the filter's smoother
@@ -18,14 +18,14 @@ use anyhow::{bail, Context};
 use nalgebra::Vector3;
 use sextant::earth::{Lla, Radii};
 use sextant::fusion::ins::{
-    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, MagnetometerUse,
-    MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
+    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, JammingMonitor,
+    JammingParams, MagnetometerUse, MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
 };
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
 
 use super::aiding::AidingFeed;
-use super::config::{Settings, SpoofingPolicy};
+use super::config::{IntegrityPolicy, Settings};
 use super::errors::TrajectoryErrors;
 use super::estimates::CalibrationStates;
 use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
@@ -36,6 +36,8 @@ use super::track::TrackCollector;
 use super::truth::{pose_from, TruthCursor};
 use crate::atomic::Outputs;
 
+mod clock_time;
+mod jamming;
 mod raw_delivery;
 
 /// The next record of an optional input (`None` without one or at its end).
@@ -94,6 +96,8 @@ struct Forward<'a, const N: usize> {
     raw: Option<raw_delivery::RawFeed>,
     /// The spoofing detector.
     spoofing: SpoofingMonitor,
+    /// The jamming detector (raw GNSS with C/N0 only).
+    jamming: JammingMonitor,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -172,6 +176,7 @@ pub(super) fn run<const N: usize>(
         time_offset_s,
         raw: raw.map(raw_delivery::RawFeed::new),
         spoofing: SpoofingMonitor::new(SpoofingParams::default()),
+        jamming: JammingMonitor::new(JammingParams::default()),
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -337,7 +342,7 @@ impl<const N: usize> Forward<'_, N> {
             });
         self.integrity_event(t_s, jump);
         let exclude =
-            self.settings.spoofing_policy == SpoofingPolicy::Exclude && self.spoofing.suspected();
+            self.settings.spoofing_policy == IntegrityPolicy::Exclude && self.spoofing.suspected();
         let before = self.ekf.solution();
         let o = if exclude {
             self.ekf.clone().gnss(m)
@@ -364,12 +369,7 @@ impl<const N: usize> Forward<'_, N> {
             Some(IntegrityEvent::SpoofingCleared) => (EventKind::SpoofingCleared, f64::NAN),
             Some(IntegrityEvent::PositionJump { jump_m }) => (EventKind::GnssPositionJump, jump_m),
         };
-        self.report.events.push(Event {
-            t_s,
-            kind,
-            value,
-            sigmas: f64::NAN,
-        });
+        self.report.events.push(Event::at(t_s, kind, value));
     }
 
     /// The events of one GNSS fix applied at `t_s` (`before`: the solution before it): a
@@ -433,6 +433,8 @@ impl<const N: usize> Forward<'_, N> {
                 sigma_pitch_rad: h.sigma_pitch_rad,
                 baseline_b_m: self.settings.heading_baseline_b_m,
             });
+            let update = super::innovations::heading_update(&o, &self.gates);
+            self.report.heading_updates.extend(update);
             if o.used() {
                 self.report.heading.used += 1;
             } else if o.rejected() {
@@ -449,12 +451,9 @@ impl<const N: usize> Forward<'_, N> {
         let point = self.settings.output_point;
         let sol = self.ekf.solution();
         if sol.flags.aligned && self.report.aligned.is_none() {
-            self.report.events.push(Event {
-                t_s,
-                kind: EventKind::Aligned,
-                value: f64::NAN,
-                sigmas: f64::NAN,
-            });
+            self.report
+                .events
+                .push(Event::at(t_s, EventKind::Aligned, f64::NAN));
             let how = sol
                 .heading_source
                 .map_or("unknown".to_string(), |h| format!("{h:?}"));
@@ -466,6 +465,7 @@ impl<const N: usize> Forward<'_, N> {
         flags.is_static = sol.flags.static_detected;
         flags.heading_observable = sol.flags.heading_observable;
         flags.gnss_spoofing_suspected = self.spoofing.suspected();
+        flags.gnss_jamming = self.jamming.suspected();
         if let Some(r) = self.recorder.as_mut() {
             r.take_nodes(&mut self.ekf)?;
             r.push_sample(t_s, sol.state, flags)?;

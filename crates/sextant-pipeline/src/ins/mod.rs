@@ -64,6 +64,7 @@ pub mod datasheet;
 pub mod errors;
 pub mod estimates;
 mod forward;
+pub mod innovations;
 pub mod output;
 pub mod plot;
 pub mod profile;
@@ -72,12 +73,13 @@ pub mod run;
 mod sample_store;
 mod smoother;
 pub mod sources;
+mod span_store;
 pub mod time_offset;
 pub mod track;
 pub mod truth;
 
 pub use config::{
-    Config, InitialState, OutputPoint, Overrides, Settings, SmootherStore, SpoofingPolicy,
+    Config, InitialState, IntegrityPolicy, OutputPoint, Overrides, Settings, SmootherStore,
 };
 pub use datasheet::Datasheet;
 pub use errors::{ErrorTable, Pose, TrajectoryErrors};

@@ -17,6 +17,7 @@ use sextant::fusion::ins::{
     StateLayout, Verdict,
 };
 use sextant_io::nav_input::{GnssRecord, KfGinsConfig};
+use sextant_io::sensor_csv::BadRowPolicy;
 
 use super::config::{Config, InitialState, Settings};
 use super::errors::ErrorTable;
@@ -96,6 +97,9 @@ pub struct Job {
     /// Raw GNSS observations with their ephemerides (instead of GNSS fixes), loosely or
     /// tightly coupled.
     pub raw: Option<super::raw::RawGnssInput>,
+    /// What to do with a bad row of the IMU CSV: stop (the default) or skip and count it
+    /// (the count and first lines go to the readers' warning channel).
+    pub bad_rows: BadRowPolicy,
 }
 
 impl Job {
@@ -116,6 +120,7 @@ impl Job {
             allow_partial: false,
             events: None,
             raw: None,
+            bad_rows: BadRowPolicy::Stop,
         }
     }
 
@@ -218,10 +223,24 @@ pub struct Event {
     pub kind: EventKind,
     /// Its size: the position correction, m, for a correction; the rejected fixes before a
     /// forced update; the outage length, s, for an outage end; the CUSUM statistic when
-    /// spoofing becomes suspected; the jump, m, for a GNSS position jump.
+    /// spoofing becomes suspected; the jump, m, for a GNSS position jump; the mean C/N0 drop,
+    /// dB, when jamming becomes suspected (NaN when every signal was lost); the step, s, of a
+    /// time tag going backwards or jumping; the change of the clock bias, m, for a clock jump.
     pub value: f64,
     /// The correction in units of the σ before it (NaN when not a correction).
     pub sigmas: f64,
+}
+
+impl Event {
+    /// An event that is not a correction (`sigmas` NaN).
+    pub fn at(t_s: f64, kind: EventKind, value: f64) -> Self {
+        Self {
+            t_s,
+            kind,
+            value,
+            sigmas: f64::NAN,
+        }
+    }
 }
 
 /// The kinds of [`Event`].
@@ -244,6 +263,19 @@ pub enum EventKind {
     SpoofingCleared,
     /// A GNSS fix jumped from the previous one beyond what their velocities explain.
     GnssPositionJump,
+    /// The jamming monitor saw the C/N0 of every tracked signal drop at once (at the raw
+    /// epoch's time of validity).
+    GnssJammingSuspected,
+    /// The jamming monitor's suspicion cleared.
+    GnssJammingCleared,
+    /// A raw GNSS epoch's time of validity was not after the previous one's (the epoch was
+    /// left out).
+    GnssTimeBackwards,
+    /// A receiver time tag advanced differently from the run's time base.
+    GnssTimeJump,
+    /// The tightly coupled filter re-initialized its receiver clock bias (a jump beyond its
+    /// prediction).
+    GnssClockJump,
 }
 
 impl EventKind {
@@ -257,6 +289,11 @@ impl EventKind {
             Self::SpoofingSuspected => "spoofing_suspected",
             Self::SpoofingCleared => "spoofing_cleared",
             Self::GnssPositionJump => "gnss_position_jump",
+            Self::GnssJammingSuspected => "gnss_jamming_suspected",
+            Self::GnssJammingCleared => "gnss_jamming_cleared",
+            Self::GnssTimeBackwards => "gnss_time_backwards",
+            Self::GnssTimeJump => "gnss_time_jump",
+            Self::GnssClockJump => "gnss_clock_jump",
         }
     }
 }
@@ -276,14 +313,21 @@ pub struct Report {
     /// What became of the GNSS velocities.
     pub gnss_velocity: PartCounts,
     /// Resets, forced updates, corrections beyond 3 σ, outage ends and the integrity events
-    /// (spoofing suspected and cleared, GNSS position jumps), in time order.
+    /// (spoofing suspected and cleared, GNSS position jumps, jamming suspected and cleared,
+    /// time-tag and clock jumps), in time order.
     pub events: Vec<Event>,
     /// GNSS fixes not handed to the filter because spoofing was suspected
-    /// ([`crate::ins::SpoofingPolicy::Exclude`]).
+    /// ([`crate::ins::IntegrityPolicy::Exclude`]).
     pub spoofing_excluded: u64,
     /// GNSS fixes tested while the spoofing detector was armed (its innovations consistent
     /// enough for the CUSUM, [`sextant::fusion::ins::SpoofingMonitor::armed`]).
     pub spoofing_armed_fixes: u64,
+    /// Raw GNSS epochs whose C/N0 went to the jamming monitor (0: jamming not monitored, the
+    /// GNSS input has no C/N0).
+    pub jamming_epochs: u64,
+    /// Raw GNSS epochs not handed to the filter because jamming was suspected
+    /// ([`crate::ins::IntegrityPolicy::Exclude`] as `jamming_policy`).
+    pub jamming_excluded: u64,
     /// What became of the dual-antenna headings (`dropped`, `skipped` unused).
     pub heading: Counts,
     /// Time alignment completed, s, and how heading was found.
@@ -313,6 +357,10 @@ pub struct Report {
     /// The scale-factor and lever-arm states with their 1-σ after every GNSS fix handed to
     /// the aligned filter (empty when neither block is estimated).
     pub calibration_states: Vec<super::estimates::CalibrationStates>,
+    /// Every satellite's pseudorange and range-rate update of a tightly coupled run.
+    pub satellite_updates: Vec<super::innovations::SatelliteUpdate>,
+    /// Every dual-antenna heading update the aligned filter processed.
+    pub heading_updates: Vec<super::innovations::ScalarUpdate>,
     /// Raw GNSS epochs (with [`Job::raw`]).
     pub raw: Option<super::raw::RawSummary>,
     /// What became of the aiding measurements, and the aiding states at the end.
@@ -481,7 +529,12 @@ impl Report {
 pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
     let start = Instant::now();
     crate::atomic::refuse_overwriting(&job.inputs(None), &job.outputs())?;
-    let inputs = sources::open(&job.source, job.heading.as_deref(), job.aiding.as_deref())?;
+    let inputs = sources::open(
+        &job.source,
+        job.heading.as_deref(),
+        job.aiding.as_deref(),
+        job.bad_rows,
+    )?;
     crate::atomic::refuse_overwriting(&job.inputs(inputs.kf_gins.as_ref()), &job.outputs())?;
     let mut params = cfg.params;
     if let Some(k) = &inputs.kf_gins {
@@ -508,7 +561,7 @@ pub fn run(job: &Job, cfg: &Config) -> anyhow::Result<Report> {
         }
     }
     let time_offset = if cfg.settings.estimate_time_offset {
-        super::time_offset::estimate(&job.source)?
+        super::time_offset::estimate(&job.source, job.bad_rows)?
     } else {
         None
     };

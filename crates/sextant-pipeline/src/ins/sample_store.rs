@@ -42,6 +42,31 @@ pub(super) enum SampleStore {
     },
 }
 
+/// The little-endian `f64` values of a stored record, in order (the stores write each value
+/// with `to_le_bytes`).
+pub(super) fn le_f64s(bytes: &[u8]) -> impl Iterator<Item = f64> + '_ {
+    bytes.chunks_exact(8).map(|b| {
+        let mut a = [0u8; 8];
+        a.copy_from_slice(b);
+        f64::from_le_bytes(a)
+    })
+}
+
+/// Creates the new file `path`, readable and writable by its owner only (mode 0600), for
+/// reading and writing.
+pub(super) fn create_private(path: &Path) -> anyhow::Result<File> {
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true).write(true).create_new(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt;
+        options.mode(0o600);
+    }
+    options
+        .open(path)
+        .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))
+}
+
 /// The flags of [`RowFlags::bits`] (bit i: column i of [`RowFlags::columns`]).
 fn flags_of(bits: u32) -> RowFlags {
     let b = |i: u32| bits & (1 << i) != 0;
@@ -75,6 +100,7 @@ fn flags_of(bits: u32) -> RowFlags {
             baro: part(22),
         },
         gnss_spoofing_suspected: b(25),
+        gnss_jamming: b(26),
     }
 }
 
@@ -144,16 +170,7 @@ impl SampleStore {
     /// A store in the file `samples.bin` of the private folder `dir`.
     pub(super) fn in_dir(dir: &Path) -> anyhow::Result<Self> {
         let path = dir.join("samples.bin");
-        let mut options = std::fs::OpenOptions::new();
-        options.write(true).create_new(true);
-        #[cfg(unix)]
-        {
-            use std::os::unix::fs::OpenOptionsExt;
-            options.mode(0o600);
-        }
-        let file = options
-            .open(&path)
-            .map_err(|e| anyhow::anyhow!("creating {}: {e}", path.display()))?;
+        let file = create_private(&path)?;
         Ok(Self::File {
             writer: BufWriter::with_capacity(BUFFER_BYTES, file),
             path,
@@ -208,10 +225,8 @@ impl SampleStore {
                 let mut values = [0.0; VALUES];
                 for _ in 0..*len {
                     reader.read_exact(&mut bytes).map_err(io)?;
-                    for (v, b) in values.iter_mut().zip(bytes.chunks_exact(8)) {
-                        let mut a = [0u8; 8];
-                        a.copy_from_slice(b);
-                        *v = f64::from_le_bytes(a);
+                    for (v, x) in values.iter_mut().zip(le_f64s(&bytes)) {
+                        *v = x;
                     }
                     f(&unpack(&values, layout)?)?;
                 }

@@ -167,6 +167,12 @@ pub fn calibration_panels(run: &Report, t0_s: f64) -> Vec<Panel> {
                 ),
                 ("1-σ (ms)".into(), cell(t.sigma_s * 1e3, 2)),
                 ("GNSS epochs in the match".into(), t.epochs.to_string()),
+                (
+                    "estimated".into(),
+                    "before the filter run, from the record's turns (GNSS course against \
+                     the integrated gyro rate about the vertical)"
+                        .into(),
+                ),
             ],
         )
         .panel(),
@@ -204,6 +210,23 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
                 EventKind::GnssPositionJump => format!(
                     "fix jumped {} m beyond what the velocities explain",
                     cell(e.value, 2)
+                ),
+                EventKind::GnssJammingSuspected => format!(
+                    "C/N0 of the tracked satellites dropped together, by {} dB on average",
+                    cell(e.value, 1)
+                ),
+                EventKind::GnssJammingCleared => "C/N0 back to its levels".into(),
+                EventKind::GnssTimeBackwards => format!(
+                    "GNSS epoch {} s after the previous one, left out",
+                    cell(e.value, 3)
+                ),
+                EventKind::GnssTimeJump => format!(
+                    "receiver time tag jumped {} s against the run's time base",
+                    cell(e.value, 6)
+                ),
+                EventKind::GnssClockJump => format!(
+                    "receiver clock bias re-initialized, {} m from its prediction",
+                    cell(e.value, 1)
                 ),
             };
             Some((e.t_s - t0_s, e.kind.name().replace('_', " "), detail))
@@ -322,10 +345,20 @@ mod tests {
             }),
             ..Report::default()
         };
-        let kinds: Vec<&str> = panel_titles(&calibration_panels(&run, 0.0))
-            .iter()
-            .map(|k| k.1)
-            .collect();
+        let panels = calibration_panels(&run, 0.0);
+        let kinds: Vec<&str> = panel_titles(&panels).iter().map(|k| k.1).collect();
         assert_eq!(kinds, ["note", "note", "chart", "table"]);
+        // The offset and its σ, in ms, as the run estimated them before the filter ran.
+        let Panel::Table(t) = &panels[3] else {
+            unreachable!()
+        };
+        let row = |k: usize| (t.rows[k][0].as_str(), t.rows[k][1].as_str());
+        assert_eq!(row(0), ("offset added to the GNSS time tags (ms)", "12.00"));
+        assert_eq!(row(1), ("1-σ (ms)", "2.00"));
+        assert!(
+            row(3).1.starts_with("before the filter run"),
+            "{:?}",
+            t.rows
+        );
     }
 }

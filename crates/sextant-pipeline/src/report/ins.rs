@@ -7,7 +7,9 @@
 //! during GNSS outages and the alignment point; position (ENU), velocity (NED) and attitude
 //! against time with their ±3σ bands; errors against the reference with ±3σ and RMS / max per
 //! GNSS outage; the GNSS position and velocity NIS against their χ² gates and each
-//! innovation component against its ±√S (from the run); gyro and accelerometer biases with
+//! innovation component against its ±√S (from the run); with tight coupling, each satellite's
+//! pseudorange and range-rate innovation against ±√S and the gate, and with dual-antenna
+//! headings their innovation ([`super::innovations`]); gyro and accelerometer biases with
 //! ±3σ; the scale factors, lever arm and time offset with their σ (from the run, a one-line
 //! note when not estimated); the mounting with 1-σ; an events table (alignment, outages,
 //! rejections, ZUPT spans and the run's resets, forced updates, corrections and integrity
@@ -21,12 +23,15 @@ use sextant_io::nav_input::{self, GnssQuality, GnssRecord};
 
 use super::downsample::{bucket_ranges, path_indices, reduce_x, reduce_y};
 use super::{
-    cell, filter, since, Chart, Document, Note, Panel, Series, Table, PALETTE, TIME_BUCKETS,
+    cell, filter, innovations, since, Chart, Document, Note, Panel, Series, Table, PALETTE,
+    TIME_BUCKETS,
 };
 use crate::ins::output::COLUMNS;
 use crate::ins::truth::TruthCursor;
 use crate::ins::Report;
 use crate::progress::Silent;
+use sextant_io::sensor_csv::BadRowPolicy;
+
 use crate::series::{read_columns, read_schema, triad_column_names};
 
 /// The files a GNSS/INS report is made from.
@@ -42,6 +47,8 @@ pub struct InsFiles {
     pub imu: Option<PathBuf>,
     /// The run's summary as JSON (`sextant ins --json`), shown as a table.
     pub summary: Option<PathBuf>,
+    /// What to do with a bad row of the IMU input: stop (the default) or skip and count it.
+    pub bad_rows: BadRowPolicy,
 }
 
 /// The navigation CSV's columns in memory, by [`COLUMNS`] index.
@@ -51,7 +58,7 @@ struct Nav {
 
 impl Nav {
     fn read(path: &Path) -> Result<Self> {
-        let columns = read_columns(path, &COLUMNS, &Silent)
+        let columns = read_columns(path, &COLUMNS, BadRowPolicy::Stop, &Silent)
             .with_context(|| format!("{}: a navigation CSV of `sextant ins`", path.display()))?
             .into_iter()
             .map(|c| c.values)
@@ -193,6 +200,8 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
         Some(r) => {
             panels.extend(nis_chart(r, frame.t0_s));
             panels.extend(filter::innovation_charts(r, frame.t0_s));
+            panels.extend(innovations::satellite_charts(r, frame.t0_s));
+            panels.extend(innovations::heading_chart(r, frame.t0_s));
         }
         None => panels.push(Note::panel(
             "GNSS innovations and calibration states",
@@ -257,7 +266,7 @@ pub fn document(files: &InsFiles, run: Option<&Report>) -> Result<Document> {
     }
     panels.push(events(&nav, &rel_t, &outages, run));
     if let Some(imu) = &files.imu {
-        panels.extend(imu_charts(imu, frame.t0_s)?);
+        panels.extend(imu_charts(imu, files.bad_rows, frame.t0_s)?);
     }
     Ok(Document {
         title: format!("Sextant GNSS/INS report: {}", file_name(&files.nav)),
@@ -863,8 +872,9 @@ fn flatten(prefix: &str, value: &serde_json::Value, rows: &mut Vec<(String, Stri
     }
 }
 
-/// The IMU's angular rates (°/s) and specific forces (m/s²) against time.
-fn imu_charts(path: &Path, t0_s: f64) -> Result<Vec<Panel>> {
+/// The IMU's angular rates (°/s) and specific forces (m/s²) against time (bad rows handled
+/// by `bad_rows`).
+fn imu_charts(path: &Path, bad_rows: BadRowPolicy, t0_s: f64) -> Result<Vec<Panel>> {
     let schema = read_schema(path)?;
     let mut names: Vec<String> = vec![schema.columns[schema.time.0].clone()];
     let gyr = triad_column_names(&schema, &schema.gyr);
@@ -873,7 +883,7 @@ fn imu_charts(path: &Path, t0_s: f64) -> Result<Vec<Panel>> {
         names.extend(t.iter().cloned());
     }
     let refs: Vec<&str> = names.iter().map(String::as_str).collect();
-    let cols = read_columns(path, &refs, &Silent)?;
+    let cols = read_columns(path, &refs, bad_rows, &Silent)?;
     let rel_t: Vec<f64> = cols[0].values.iter().map(|t| t - t0_s).collect();
     let ranges = bucket_ranges(rel_t.len(), TIME_BUCKETS);
     let x = reduce_x(&rel_t, &ranges);
@@ -924,6 +934,7 @@ impl InsFiles {
             },
             imu: None,
             summary: None,
+            bad_rows: job.bad_rows,
         }
     }
 }

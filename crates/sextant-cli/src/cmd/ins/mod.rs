@@ -12,7 +12,7 @@ use anyhow::{bail, Context};
 
 use super::plot::draw_figure;
 use sextant_pipeline::ins::raw::{Coupling, Observations, RawGnssInput};
-use sextant_pipeline::ins::{Datasheet, Job, Overrides, Source, SpoofingPolicy, Truth, Window};
+use sextant_pipeline::ins::{Datasheet, IntegrityPolicy, Job, Overrides, Source, Truth, Window};
 
 /// Arguments of `sextant ins`.
 #[derive(clap::Args, Debug, Clone)]
@@ -91,6 +91,8 @@ pub struct Args {
     /// instead of failing.
     #[arg(long)]
     pub allow_partial: bool,
+    #[command(flatten)]
+    pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
     /// Print the run's summary (counts, alignment, mounting with 1-σ, error tables) as JSON
     /// on standard output.
     #[arg(long)]
@@ -139,7 +141,12 @@ pub struct Args {
     /// While spoofing is suspected (CUSUM of the GNSS innovations): `flag` the rows only, or
     /// `exclude` GNSS from the filter until the suspicion clears [default: flag].
     #[arg(long, value_name = "flag|exclude")]
-    pub spoofing_policy: Option<SpoofingPolicy>,
+    pub spoofing_policy: Option<IntegrityPolicy>,
+    /// While jamming is suspected (C/N0 of every satellite dropping at once; raw GNSS only):
+    /// `flag` the rows only, or `exclude` GNSS from the filter until the suspicion clears
+    /// [default: flag].
+    #[arg(long, value_name = "flag|exclude")]
+    pub jamming_policy: Option<IntegrityPolicy>,
     /// Also write the run's self-contained HTML report (track, states with ±3σ, errors,
     /// NIS against the gate, biases, mounting, events) here.
     #[arg(long, value_name = "REPORT.html")]
@@ -157,13 +164,9 @@ pub struct Args {
     /// 1970, the IMU's time base must be the same).
     #[arg(long, value_name = "OBS", requires = "nav", conflicts_with_all = ["gnss", "gnss_raw"])]
     pub obs: Option<PathBuf>,
-    /// Raw GNSS: `sextant simulate`'s gnss_raw.csv (with --nav, the scenario's navigation file).
-    #[arg(
-        long,
-        value_name = "gnss_raw.csv",
-        requires = "nav",
-        conflicts_with = "gnss"
-    )]
+    /// Raw GNSS: `sextant simulate`'s gnss_raw.csv (with --nav, the scenario's navigation
+    /// file) or a u-blox UBX log (RXM-RAWX; without --nav, the ephemerides of its RXM-SFRBX).
+    #[arg(long, value_name = "gnss_raw.csv|log.ubx", conflicts_with = "gnss")]
     pub gnss_raw: Option<PathBuf>,
     /// RINEX navigation file(s) of --obs or --gnss-raw (repeatable).
     #[arg(long, value_name = "NAV")]
@@ -200,6 +203,7 @@ impl Args {
             lever_arm_b_m: self.lever_arm_m,
             gyrocompass: self.gyrocompass,
             spoofing_policy: self.spoofing_policy,
+            jamming_policy: self.jamming_policy,
         }
     }
 
@@ -233,9 +237,9 @@ impl Args {
         let coupling = self.coupling.unwrap_or_default();
         let raw = match (&self.obs, &self.gnss_raw) {
             (Some(obs), _) => Some(Observations::Rinex(obs.clone())),
-            (None, Some(csv)) => Some(Observations::SimulatedCsv(csv.clone())),
+            (None, Some(raw)) => Some(Observations::raw(raw.clone())),
             (None, None) if coupling == Coupling::Tight => bail!(
-                "--coupling tight needs raw observations: --obs OBS --nav NAV or --gnss-raw gnss_raw.csv --nav NAV"
+                "--coupling tight needs raw observations: --obs OBS --nav NAV, --gnss-raw log.ubx or --gnss-raw gnss_raw.csv --nav NAV"
             ),
             (None, None) => None,
         }
@@ -255,6 +259,7 @@ impl Args {
             no_mag: self.no_mag,
             allow_partial: self.allow_partial,
             events: self.events.clone(),
+            bad_rows: self.bad_rows.policy(),
         })
     }
 }

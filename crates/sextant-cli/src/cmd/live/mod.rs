@@ -17,7 +17,7 @@ mod io;
 mod output;
 mod summary;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::time::{Duration, Instant};
 
@@ -152,6 +152,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
         bail!("--json prints on stdout: send the --out stream to a file or socket, not `-`");
     }
     let filter = make_filter(filter_kind(args)?)?;
+    // An output file or recording that is an input file is refused before anything is opened.
+    let files = args.inputs.iter().filter_map(|i| i.strip_prefix("file:"));
+    let replays = args.replay.iter().map(PathBuf::as_path);
+    let inputs: Vec<&Path> = replays.chain(files.map(Path::new)).collect();
+    let outputs = args.outputs.iter().filter_map(|o| output::file_target(o));
+    let outputs: Vec<&Path> = outputs.chain(args.record.as_deref()).collect();
+    sextant_pipeline::atomic::refuse_overwriting(&inputs, &outputs)?;
     let outputs = args
         .outputs
         .iter()
@@ -234,8 +241,13 @@ pub fn run(args: &Args) -> anyhow::Result<()> {
             serde_json::to_string_pretty(&summary::to_json(&live, warning.as_deref()))?
         );
     }
-    if status.web.is_some() {
+    if let Some(d) = status.web.take() {
         std::thread::sleep(Duration::from_secs_f64(args.web_hold_s.max(0.0)));
+        let s = d.finish();
+        let cpu = s
+            .cpu_s
+            .map_or(String::new(), |c| format!(" server_cpu_s={c:.4}"));
+        eprintln!("sextant live: web: views_sent={}{cpu}", s.views_sent);
     }
     Ok(())
 }

@@ -6,7 +6,9 @@ use sextant::earth::{c_ne, Ecef};
 use sextant::fusion::ins::{RangeEpochOutcome, Verdict};
 use sextant_io::nav_input::ObservationEpoch;
 
+use super::super::innovations::SatelliteUpdate;
 use super::super::raw::{RawGnss, RawSummary};
+use super::clock_time::ClockTimeChecks;
 use super::Forward;
 
 /// The raw observations of a run and the next epoch.
@@ -14,6 +16,8 @@ pub(in crate::ins) struct RawFeed {
     gnss: RawGnss,
     next: Option<ObservationEpoch>,
     done: bool,
+    /// The clock and time-tag checks.
+    pub(super) checks: ClockTimeChecks,
 }
 
 impl RawFeed {
@@ -22,6 +26,7 @@ impl RawFeed {
             gnss,
             next: None,
             done: false,
+            checks: ClockTimeChecks::default(),
         }
     }
 
@@ -66,16 +71,29 @@ impl<const N: usize> Forward<'_, N> {
                 return Ok(());
             };
             let tight = feed.gnss.tight && self.ekf.is_aligned();
-            let summary = self.report.raw.get_or_insert_with(RawSummary::default);
-            summary.epochs += 1;
+            self.report
+                .raw
+                .get_or_insert_with(RawSummary::default)
+                .epochs += 1;
             self.report.gnss.read += 1;
+            if self.time_tag_rejects(&epoch) {
+                continue;
+            }
             if self.job.drop_gnss.iter().any(|w| w.contains(epoch.t_s)) {
                 self.report.gnss.dropped += 1;
                 continue;
             }
+            if self.jamming_withholds(&epoch) {
+                continue;
+            }
             if tight {
-                if let Some(clock) = feed.gnss.take_fix_clock() {
-                    summary.clock_resets += u64::from(self.ekf.start_receiver_clock(&clock));
+                let clock = self.raw.as_mut().and_then(|f| f.gnss.take_fix_clock());
+                if let (Some(clock), Some(feed)) = (clock, self.raw.as_mut()) {
+                    let started = self.ekf.start_receiver_clock(&clock);
+                    feed.checks.clock_started |= started;
+                    if let Some(summary) = self.report.raw.as_mut() {
+                        summary.clock_resets += u64::from(started);
+                    }
                 }
                 self.apply_ranges(&epoch, latency)?;
                 continue;
@@ -114,7 +132,14 @@ impl<const N: usize> Forward<'_, N> {
             return Ok(());
         };
         let ranges = feed.gnss.ranges(epoch, &rx)?;
-        let o = self.ekf.satellite_ranges(epoch.t_s + latency, &ranges);
+        let bias_before_m = st.clock.bias_m;
+        let (records, gates) = (&mut self.report.satellite_updates, &self.gates);
+        let o = self
+            .ekf
+            .satellite_ranges(epoch.t_s + latency, &ranges, |u| {
+                records.push(SatelliteUpdate::new(ranges[u.satellite].sat, u, gates));
+            });
+        self.clock_jump_check(&o, bias_before_m);
         let verdict = epoch_verdict(&o);
         self.report
             .gnss_position
