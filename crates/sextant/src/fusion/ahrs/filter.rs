@@ -1,5 +1,5 @@
 //! The multiplicative error-state Kalman filter (attitude, gyro bias, optional online hard
-//! iron).
+//! iron), generic over the number of error states.
 
 use nalgebra::{Matrix2, Matrix3, SMatrix, UnitQuaternion, Vector2, Vector3};
 
@@ -11,14 +11,26 @@ use super::detectors::{MagDetector, MagVerdict, RestDetector};
 use super::params::{AhrsError, Params};
 
 mod hard_iron;
+mod public;
 
-/// 9×9 error-state covariance: nav-frame attitude error δθ (rad), gyro bias error (rad/s),
-/// then the online hard-iron error (µT, sensor frame; a zero block when
-/// [`Params::mag_bias_sigma_init_ut`] is 0).
-pub type AhrsCovariance = SMatrix<f64, 9, 9>;
+pub use public::{Ahrs, AhrsCovariance};
 
-/// An error state δx = (δθ_ned rad, δb_g rad/s, δb_m µT).
-pub(crate) type ErrorState = SMatrix<f64, 9, 1>;
+/// Error states without online hard iron: δθ_ned (rad) and δb_g (rad/s).
+pub(crate) const ATTITUDE_STATES: usize = 6;
+/// Error states with online hard iron: δθ_ned, δb_g and δb_m (µT, sensor frame).
+pub(crate) const HARD_IRON_STATES: usize = 9;
+
+/// An error state δx = (δθ_ned rad, δb_g rad/s[, δb_m µT]) of an `N`-state filter.
+pub(crate) type ErrorState<const N: usize> = SMatrix<f64, N, 1>;
+
+/// The `N`×`N` error-state covariance.
+pub(crate) type Covariance<const N: usize> = SMatrix<f64, N, N>;
+
+/// Whether `params` ask for online hard iron (with a magnetometer: the
+/// [`HARD_IRON_STATES`] instance), i.e. [`Params::mag_bias_sigma_init_ut`] > 0.
+pub(crate) fn estimates_hard_iron(params: &Params) -> bool {
+    params.mag_bias_sigma_init_ut > 0.0
+}
 
 /// Velocity input that lets the filter remove centripetal acceleration (a = ω × v) from the
 /// accelerometer before the gravity update (primer section 1.6.3).
@@ -73,16 +85,16 @@ pub(crate) fn attitude_bias_block(q_nb: &UnitQuaternion<f64>, dt_s: f64) -> Matr
 }
 
 /// P⁻ = Φ P Φᵀ + Q over a step `dt_s` ending at the predicted attitude `q_nb`:
-/// Φ = [[I, G, 0], [0, I, 0], [0, 0, I]] with G = −C_nb Δt,
-/// Q = diag(σ_g² Δt I, σ_b² Δt I, σ_m² Δt I), done block-wise (the hard-iron blocks only when
-/// they are estimated). The filter's propagation and the smoother's backward pass both call
-/// it, so the smoother sees bit for bit the covariance the filter used.
-pub(crate) fn propagated_covariance(
-    p: &AhrsCovariance,
+/// Φ = [[I, G], [0, I]] with G = −C_nb Δt and Q = diag(σ_g² Δt I, σ_b² Δt I) for 6 states;
+/// with hard iron Φ = [[I, G, 0], [0, I, 0], [0, 0, I]] and Q gains σ_m² Δt I. Done
+/// block-wise. The filter's propagation and the smoother's backward pass both call it, so the
+/// smoother sees bit for bit the covariance the filter used.
+pub(crate) fn propagated_covariance<const N: usize>(
+    p: &Covariance<N>,
     q_nb: &UnitQuaternion<f64>,
     dt_s: f64,
     params: &Params,
-) -> AhrsCovariance {
+) -> Covariance<N> {
     let g = attitude_bias_block(q_nb, dt_s);
     let a = p.fixed_view::<3, 3>(0, 0).into_owned();
     let b = p.fixed_view::<3, 3>(0, 3).into_owned();
@@ -95,7 +107,7 @@ pub(crate) fn propagated_covariance(
     let b_new = b + gd;
     let d_new = d + Matrix3::identity() * qb;
     let mut out = *p;
-    if params.mag_bias_sigma_init_ut > 0.0 {
+    if N == HARD_IRON_STATES {
         // Attitude–hard-iron block E' = E + G F; F and M (but for Q) are unchanged by Φ.
         let e_new = p.fixed_view::<3, 3>(0, 6) + g * p.fixed_view::<3, 3>(3, 6);
         out.fixed_view_mut::<3, 3>(0, 6).copy_from(&e_new);
@@ -114,85 +126,30 @@ pub(crate) fn propagated_covariance(
     out
 }
 
-// Covariance updates on the leading N×N block of P: N = 9 with online hard iron, else 6 (the
-// hard-iron rows and columns of P and of every gain are then exactly zero, so the full update
-// would only add zeros: the block gives the same numbers for half the work).
-
-/// P[..N, ..N] −= K[..N] B[..N]ᵀ.
-fn subtract_outer_block<const N: usize, const C: usize>(
-    p: &mut AhrsCovariance,
-    k: &SMatrix<f64, 9, C>,
-    b: &SMatrix<f64, 9, C>,
-) {
-    let update = k.fixed_rows::<N>(0) * b.fixed_rows::<N>(0).transpose();
-    let mut block = p.fixed_view_mut::<N, N>(0, 0);
-    block -= update;
-}
-
-/// Joseph form of a scalar update with a modified gain k (P's column p3 = P hᵀ, innovation
-/// variance s): P − k p3ᵀ − p3 kᵀ + s k kᵀ on P[..N, ..N].
-fn joseph_scalar<const N: usize>(
-    p: &mut AhrsCovariance,
-    k: &SMatrix<f64, 9, 1>,
-    p3: &SMatrix<f64, 9, 1>,
-    s: f64,
-) {
-    let k = k.fixed_rows::<N>(0);
-    let kp = k * p3.fixed_rows::<N>(0).transpose();
-    let block = p.fixed_view::<N, N>(0, 0) - kp - kp.transpose() + k * k.transpose() * s;
-    p.fixed_view_mut::<N, N>(0, 0).copy_from(&block);
-}
-
-/// P[..N, ..N] ← (P + Pᵀ)/2 there.
-fn symmetrize_block<const N: usize>(p: &mut AhrsCovariance) {
-    let block = p.fixed_view::<N, N>(0, 0);
-    let symmetric = (block + block.transpose()) * 0.5;
-    p.fixed_view_mut::<N, N>(0, 0).copy_from(&symmetric);
-}
-
-/// Attitude and heading reference system: a multiplicative (error-state) Kalman filter on the
-/// body → NED quaternion with gyro-bias states.
-///
-/// - Propagation: q ← q ⊗ δq((ω − b) Δt) (eq. 2.23); error dynamics δθ̇ = −C_nb δb + w in the
-///   navigation frame (q_true = exp(δθ) ⊗ q), bias a random walk.
-/// - Gravity update: the normalized specific force, rotated into NED, must point up
-///   (f = −g); its horizontal components observe the two tilt errors only. The specific force
-///   is low-passed in the navigation frame first ([`Params::acc_lp_tau_s`]) so zero-mean
-///   accelerations cancel; the variance grows with the remaining deviation of its norm from
-///   g, and beyond [`Params::acc_reject_fraction`] it is rejected until
-///   [`Params::acc_reject_timeout_s`].
-/// - Heading update: the tilt-compensated magnetic heading (eq. 3.20–3.22 done with the full
-///   attitude) against the declination, applied to the heading error only (tilt rows of the
-///   gain zeroed, Joseph form), so a magnetic disturbance cannot tilt the solution. A learned
-///   reference norm and dip gate it.
-/// - At rest, the low-passed gyro measures the bias directly.
-/// - The attitude is integrated and the low-pass filters run with every sample; the covariance
-///   and the measurement updates run once per [`Params::update_period_s`], weighted for the
-///   time since the previous step.
-/// - The output [`Ahrs::q_nb_output`] compensates the sensor latency
-///   ([`Params::sensor_latency_s`]).
-///
-/// Per-sample work uses only fixed-size matrices; nothing allocates.
+/// The error-state filter behind [`Ahrs`] with `N` error states: [`ATTITUDE_STATES`] (the
+/// attitude and the gyro bias) or [`HARD_IRON_STATES`] (also the online hard iron). Every
+/// matrix is `N`-sized and static, so the 6-state filter does exactly the 6-state work; the
+/// hard-iron code is behind `N == HARD_IRON_STATES`, a constant for each instance. The
+/// algorithm is described on [`Ahrs`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct Ahrs {
+pub(crate) struct Filter<const N: usize> {
     params: Params,
     q_nb: UnitQuaternion<f64>,
     bias_rad_s: Vector3<f64>,
-    p: AhrsCovariance,
+    p: Covariance<N>,
     initialized: bool,
     heading_referenced: bool,
     use_mag: bool,
     elapsed_s: f64,
     acc_reject_s: f64,
     acc_lp_n: Biquad<3>,
-    /// Online hard-iron estimate b_m, µT, sensor frame (subtracted from the calibrated field).
+    /// Online hard-iron estimate b_m, µT, sensor frame (subtracted from the calibrated field;
+    /// zero with 6 states).
     mag_bias_ut: Vector3<f64>,
-    /// The hard-iron states are estimated ([`Params::mag_bias_sigma_init_ut`] > 0, 9-axis).
-    mag_bias_estimated: bool,
     /// With online hard iron: how long the field has been inconsistent with the reference, s.
     mag_inconsistent_s: f64,
     /// Error-state correction accumulated by this sample's updates, injected once at the end.
-    dx: ErrorState,
+    dx: ErrorState<N>,
     /// Set by the smoother's forward pass: record each covariance propagation in
     /// `propagation`.
     pub(crate) record_propagation: bool,
@@ -207,7 +164,7 @@ pub struct Ahrs {
     filter_dt_s: f64,
     /// Hard/soft-iron parameters differ from (0, I): apply them.
     mag_calibrated: bool,
-    /// Bias-corrected rate of the last sample, rad/s (for [`Ahrs::q_nb_output`]).
+    /// Bias-corrected rate of the last sample, rad/s (for [`Filter::q_nb_output`]).
     omega_rad_s: Vector3<f64>,
     /// Time accumulated since the last Kalman step, s, and its snapped value (as
     /// `filter_dt_s`) for the magnetic detector.
@@ -217,7 +174,7 @@ pub struct Ahrs {
     free_fall: bool,
     /// Status of the last Kalman step (its rejection flags persist until the next one).
     last_step: Status,
-    /// (declination, sin, cos) for [`Ahrs::heading_innovation`].
+    /// (declination, sin, cos) for [`Filter::heading_innovation`].
     declination_sin_cos: (f64, f64, f64),
     /// Forward pass of the offline smoother: the measurement noise densities are
     /// [`Params::offline_acc_noise_rad_sqrt_s`] and [`Params::offline_mag_noise_rad_sqrt_s`].
@@ -264,22 +221,25 @@ pub(crate) fn lead(
     integrate_small(q, &(omega * tau_s))
 }
 
-impl Ahrs {
-    /// A 9-axis filter (magnetometer used when given) with parameters `params`.
-    pub fn new(params: Params) -> Result<Self, AhrsError> {
+impl<const N: usize> Filter<N> {
+    /// This instance estimates the online hard iron.
+    const HARD_IRON: bool = N == HARD_IRON_STATES;
+
+    /// A filter with parameters `params`; the magnetometer is used when given if `use_mag`.
+    pub(crate) fn new(params: Params, use_mag: bool) -> Result<Self, AhrsError> {
+        const { assert!(N == ATTITUDE_STATES || N == HARD_IRON_STATES) };
         params.validate()?;
-        let mut p = AhrsCovariance::zeros();
+        let mut p = Covariance::<N>::zeros();
         let b0 = params.gyr_bias_sigma_init_rad_s * params.gyr_bias_sigma_init_rad_s;
         for i in 3..6 {
             p[(i, i)] = b0;
         }
         let m0 = params.mag_bias_sigma_init_ut * params.mag_bias_sigma_init_ut;
-        for i in 6..9 {
+        for i in 6..N {
             p[(i, i)] = m0;
         }
         Ok(Self {
             mag_bias_ut: Vector3::zeros(),
-            mag_bias_estimated: params.mag_bias_sigma_init_ut > 0.0,
             mag_inconsistent_s: 0.0,
             params,
             q_nb: UnitQuaternion::identity(),
@@ -287,7 +247,7 @@ impl Ahrs {
             p,
             initialized: false,
             heading_referenced: false,
-            use_mag: true,
+            use_mag,
             elapsed_s: 0.0,
             acc_reject_s: 0.0,
             acc_lp_n: acc_low_pass(params.acc_lp_tau_s)?,
@@ -309,92 +269,62 @@ impl Ahrs {
         })
     }
 
-    /// A 6-axis filter: magnetometer samples are ignored; heading is relative to the initial
-    /// heading (which is 0) and drifts with the uncorrected vertical gyro bias.
-    pub fn new_6axis(params: Params) -> Result<Self, AhrsError> {
-        // Without a magnetometer there is no hard iron to estimate.
-        let mut ahrs = Self::new(Params {
-            mag_bias_sigma_init_ut: 0.0,
-            ..params
-        })?;
-        ahrs.use_mag = false;
-        Ok(ahrs)
-    }
-
     /// The parameters.
-    pub fn params(&self) -> &Params {
+    pub(crate) fn params(&self) -> &Params {
         &self.params
     }
 
-    /// Whether the attitude has been initialized.
-    pub fn is_initialized(&self) -> bool {
-        self.initialized
-    }
-
-    /// Orientation of the sensor (body) frame with respect to NED: v_ned = q ⊗ v_b ⊗ q*, the
-    /// filter state at the last sample (as integrated, without latency compensation).
-    pub fn q_nb(&self) -> UnitQuaternion<f64> {
+    /// The attitude state q_nb (without latency compensation).
+    pub(crate) fn q_nb(&self) -> UnitQuaternion<f64> {
         self.q_nb
     }
 
-    /// [`q_nb`](Self::q_nb) carried forward by [`Params::sensor_latency_s`] with the last
-    /// bias-corrected rate ω: q ⊗ exp(ω τ) (eq. 2.23), the orientation at the sample's
-    /// timestamp when the sensor delivers its samples τ late. Equal to `q_nb` for τ = 0.
-    pub fn q_nb_output(&self) -> UnitQuaternion<f64> {
+    /// q_nb carried forward by the sensor latency: q ⊗ exp(ω τ) (eq. 2.23).
+    pub(crate) fn q_nb_output(&self) -> UnitQuaternion<f64> {
         lead(&self.q_nb, &self.omega_rad_s, self.params.sensor_latency_s)
     }
 
-    /// Gyro bias estimate, rad/s, body frame (subtracted from the measured rate).
-    pub fn gyr_bias_rad_s(&self) -> Vector3<f64> {
+    /// Gyro bias estimate, rad/s, body frame.
+    pub(crate) fn gyr_bias_rad_s(&self) -> Vector3<f64> {
         self.bias_rad_s
     }
 
-    /// 1σ of each gyro bias component, rad/s.
-    pub fn gyr_bias_sigma_rad_s(&self) -> Vector3<f64> {
+    /// The 1σ of three consecutive states from `first`.
+    fn sigma3(&self, first: usize) -> Vector3<f64> {
         Vector3::new(
-            sqrt(self.p[(3, 3)]),
-            sqrt(self.p[(4, 4)]),
-            sqrt(self.p[(5, 5)]),
+            sqrt(self.p[(first, first)]),
+            sqrt(self.p[(first + 1, first + 1)]),
+            sqrt(self.p[(first + 2, first + 2)]),
         )
     }
 
-    /// Online hard-iron estimate b_m, µT, sensor frame: the offset removed from the calibrated
-    /// field (zero when not estimated).
-    pub fn mag_bias_ut(&self) -> Vector3<f64> {
+    /// 1σ of the gyro bias, rad/s.
+    pub(crate) fn gyr_bias_sigma_rad_s(&self) -> Vector3<f64> {
+        self.sigma3(3)
+    }
+
+    /// Online hard-iron estimate, µT, sensor frame (zero with 6 states).
+    pub(crate) fn mag_bias_ut(&self) -> Vector3<f64> {
         self.mag_bias_ut
     }
 
-    /// 1σ of each online hard-iron component, µT (zero when not estimated).
-    pub fn mag_bias_sigma_ut(&self) -> Vector3<f64> {
-        Vector3::new(
-            sqrt(self.p[(6, 6)]),
-            sqrt(self.p[(7, 7)]),
-            sqrt(self.p[(8, 8)]),
-        )
+    /// 1σ of the online hard iron, µT (zero with 6 states).
+    pub(crate) fn mag_bias_sigma_ut(&self) -> Vector3<f64> {
+        if Self::HARD_IRON {
+            self.sigma3(6)
+        } else {
+            Vector3::zeros()
+        }
     }
 
-    /// 1σ of the attitude error about north, east and down, rad (the last one is heading).
-    pub fn attitude_sigma_rad(&self) -> Vector3<f64> {
-        Vector3::new(
-            sqrt(self.p[(0, 0)]),
-            sqrt(self.p[(1, 1)]),
-            sqrt(self.p[(2, 2)]),
-        )
+    /// 1σ of the attitude error about north, east and down, rad.
+    pub(crate) fn attitude_sigma_rad(&self) -> Vector3<f64> {
+        self.sigma3(0)
     }
 
-    /// The error-state covariance (δθ_ned, δb_g, δb_m).
-    pub fn covariance(&self) -> &AhrsCovariance {
+    /// The error-state covariance.
+    pub(crate) fn covariance(&self) -> &Covariance<N> {
         &self.p
-    }
-
-    /// Whether the heading has been referenced to the magnetometer (false in 6-axis mode).
-    pub fn is_heading_referenced(&self) -> bool {
-        self.heading_referenced
-    }
-
-    /// The learned magnetic reference `(norm µT, dip rad)`, if any.
-    pub fn mag_reference(&self) -> Option<(f64, f64)> {
-        self.mag.reference()
     }
 
     /// Heading residual declination − atan2(m_E, m_N), rad, of the raw magnetometer sample
@@ -420,15 +350,9 @@ impl Ahrs {
         Some(wrap_pi(self.params.declination_rad - atan2(m_n.y, m_n.x)))
     }
 
-    /// One step: gyro `gyr_rad_s` (rad/s), optional accelerometer `acc_m_s2` (specific force,
-    /// m/s²) and magnetometer `mag_ut` (µT, raw: the hard/soft-iron calibration of [`Params`]
-    /// is applied here), all in the sensor frame, taken `dt_s` after the previous sample.
-    ///
-    /// Never fails: unusable inputs are skipped and reported in the returned [`Status`]
-    /// (non-finite gyro or `dt_s` skips the whole sample; a non-finite accelerometer or
-    /// magnetometer skips that update). The first sample with a usable accelerometer
-    /// initializes roll and pitch, and heading from the magnetometer when there is one.
-    pub fn update(
+    /// [`Ahrs::update`] without velocity aid.
+    #[cfg(feature = "alloc")]
+    pub(crate) fn update(
         &mut self,
         gyr_rad_s: &Vector3<f64>,
         acc_m_s2: Option<&Vector3<f64>>,
@@ -438,9 +362,8 @@ impl Ahrs {
         self.update_aided(gyr_rad_s, acc_m_s2, mag_ut, None, dt_s)
     }
 
-    /// As [`update`](Self::update), with an optional velocity input that removes the
-    /// centripetal acceleration ω × v from the accelerometer (coordinated turns).
-    pub fn update_aided(
+    /// One sample, as [`Ahrs::update_aided`] describes.
+    pub(crate) fn update_aided(
         &mut self,
         gyr_rad_s: &Vector3<f64>,
         acc_m_s2: Option<&Vector3<f64>>,
@@ -468,7 +391,7 @@ impl Ahrs {
                 }
             })
             .map(|m| {
-                if self.mag_bias_estimated {
+                if Self::HARD_IRON {
                     m - self.mag_bias_ut
                 } else {
                     m
@@ -544,7 +467,7 @@ impl Ahrs {
         }
         // The updates below share the propagated state as linearization point; each one
         // corrects the residual for the correction accumulated so far (y − H δx).
-        self.dx = ErrorState::zeros();
+        self.dx = ErrorState::<N>::zeros();
         if let Some(gyr_lp) = gyr_lp {
             self.rest_bias_update(&gyr_lp, step);
         }
@@ -592,11 +515,14 @@ impl Ahrs {
             }
         }
         self.q_nb = q;
-        // Attitude block reset; bias statistics (gyro and hard iron) kept (they survive a time
-        // jump).
-        let bias_block = self.p.fixed_view::<6, 6>(3, 3).into_owned();
-        self.p = AhrsCovariance::zeros();
-        self.p.fixed_view_mut::<6, 6>(3, 3).copy_from(&bias_block);
+        // Attitude rows and columns reset; bias statistics (gyro and hard iron) kept (they
+        // survive a time jump).
+        for i in 0..3 {
+            for j in 0..N {
+                self.p[(i, j)] = 0.0;
+                self.p[(j, i)] = 0.0;
+            }
+        }
         self.p[(0, 0)] = tilt;
         self.p[(1, 1)] = tilt;
         self.p[(2, 2)] = heading;
@@ -607,8 +533,8 @@ impl Ahrs {
         self.free_fall = false;
     }
 
-    /// Applies the error-state correction δx = (δθ_ned, δb_g, δb_m) and resets it to zero.
-    fn inject(&mut self, dx: &ErrorState) {
+    /// Applies the error-state correction δx = (δθ_ned, δb_g[, δb_m]) and resets it to zero.
+    fn inject(&mut self, dx: &ErrorState<N>) {
         let dtheta = Vector3::new(dx[0], dx[1], dx[2]);
         // Per-sample corrections are tiny (≈ 1e-5 rad): exp(δθ) to second order, renormalized
         // (error O(|δθ|³)), without trigonometry; larger ones exactly.
@@ -625,32 +551,21 @@ impl Ahrs {
         self.acc_lp_n
             .map_state(&rotation.to_rotation_matrix().into_inner());
         self.bias_rad_s += Vector3::new(dx[3], dx[4], dx[5]);
-        self.mag_bias_ut += Vector3::new(dx[6], dx[7], dx[8]);
-    }
-
-    /// P −= K Bᵀ over the states in use (see [`subtract_outer_block`]).
-    fn subtract_outer<const C: usize>(&mut self, k: &SMatrix<f64, 9, C>, b: &SMatrix<f64, 9, C>) {
-        if self.mag_bias_estimated {
-            subtract_outer_block::<9, C>(&mut self.p, k, b);
-        } else {
-            subtract_outer_block::<6, C>(&mut self.p, k, b);
+        if Self::HARD_IRON {
+            self.mag_bias_ut += Vector3::new(dx[6], dx[7], dx[8]);
         }
     }
 
     /// Injects the accumulated correction and symmetrizes P (once per sample).
     fn inject_accumulated(&mut self) {
         let dx = self.dx;
-        self.dx = ErrorState::zeros();
+        self.dx = ErrorState::<N>::zeros();
         self.inject(&dx);
         self.symmetrize();
     }
 
     fn symmetrize(&mut self) {
-        if self.mag_bias_estimated {
-            symmetrize_block::<9>(&mut self.p);
-        } else {
-            symmetrize_block::<6>(&mut self.p);
-        }
+        self.p = (self.p + self.p.transpose()) * 0.5;
     }
 
     /// At rest the low-passed gyro is the bias: z = b + v, H = [0 I].
@@ -659,11 +574,11 @@ impl Ahrs {
             / dt_s.max(1e-6);
         let s = self.p.fixed_view::<3, 3>(3, 3).into_owned() + Matrix3::identity() * r;
         let Some(s_inv) = s.try_inverse() else { return };
-        let pht = self.p.fixed_view::<9, 3>(0, 3).into_owned();
+        let pht = self.p.fixed_view::<N, 3>(0, 3).into_owned();
         let k = pht * s_inv;
         let y = gyr_lp - self.bias_rad_s - Vector3::new(self.dx[3], self.dx[4], self.dx[5]);
         self.dx += k * y;
-        self.subtract_outer(&k, &pht);
+        self.p -= k * pht.transpose();
     }
 
     /// Gravity (tilt) update with the low-passed specific force `f_lp` (NED); returns whether
@@ -697,7 +612,7 @@ impl Ahrs {
         // Rows x, y of −[u×]: the residual's horizontal part as a function of δθ (the bias
         // columns of H are zero, so only the attitude columns of P enter).
         let h = nalgebra::Matrix2x3::new(0.0, u.z, -u.y, -u.z, 0.0, u.x);
-        let pht = self.p.fixed_view::<9, 3>(0, 0) * h.transpose();
+        let pht = self.p.fixed_view::<N, 3>(0, 0) * h.transpose();
         let s = h * pht.fixed_view::<3, 2>(0, 0) + Matrix2::identity() * r;
         let Some(s_inv) = s.try_inverse() else {
             return false;
@@ -705,7 +620,7 @@ impl Ahrs {
         let k = pht * s_inv;
         let y = Vector2::new(residual.x, residual.y) - h * self.dx.fixed_view::<3, 1>(0, 0);
         self.dx += k * y;
-        self.subtract_outer(&k, &pht);
+        self.p -= k * pht.transpose();
         true
     }
 
@@ -741,7 +656,7 @@ impl Ahrs {
     fn adopt_heading(&mut self, innovation: f64, status: &mut Status) {
         self.q_nb = UnitQuaternion::from_axis_angle(&Vector3::z_axis(), innovation) * self.q_nb;
         let sigma2 = self.params.init_heading_sigma_rad * self.params.init_heading_sigma_rad;
-        for i in 0..9 {
+        for i in 0..N {
             self.p[(2, i)] = 0.0;
             self.p[(i, 2)] = 0.0;
         }
@@ -761,7 +676,7 @@ impl Ahrs {
         dt_f: f64,
         status: &mut Status,
     ) {
-        if self.mag_bias_estimated {
+        if Self::HARD_IRON {
             self.hard_iron_update(mag, rate, dt_s, dt_f, status);
             return;
         }
@@ -802,11 +717,8 @@ impl Ahrs {
         k[0] = 0.0;
         k[1] = 0.0;
         // Joseph form for the modified gain: P − K p3ᵀ − p3 Kᵀ + (P33 + R) K Kᵀ.
-        if self.mag_bias_estimated {
-            joseph_scalar::<9>(&mut self.p, &k, &p3, s);
-        } else {
-            joseph_scalar::<6>(&mut self.p, &k, &p3, s);
-        }
+        let kp = k * p3.transpose();
+        self.p = self.p - kp - kp.transpose() + k * k.transpose() * s;
         self.dx += k * (innovation - self.dx[2]);
         status.mag_used = true;
     }

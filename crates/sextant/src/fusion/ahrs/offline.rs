@@ -3,11 +3,11 @@
 use alloc::vec;
 use alloc::vec::Vec;
 
-use nalgebra::{Matrix3, SMatrix, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
 
 use super::filter::{
-    attitude_bias_block, lead, propagated_covariance, Ahrs, AhrsCovariance, ErrorState,
-    Propagation, Status,
+    attitude_bias_block, estimates_hard_iron, lead, propagated_covariance, Ahrs, Covariance,
+    ErrorState, Filter, Propagation, Status, ATTITUDE_STATES, HARD_IRON_STATES,
 };
 use super::params::{AhrsError, Params};
 use crate::math::abs;
@@ -47,9 +47,8 @@ pub struct AhrsEstimate {
 }
 
 impl AhrsEstimate {
-    /// The current estimate of `ahrs` (its latency-compensated
-    /// [`q_nb_output`](Ahrs::q_nb_output)), with the `status` its last update returned.
-    pub fn of(ahrs: &Ahrs, status: Status) -> Self {
+    /// [`AhrsEstimate::of`] for a filter instance of either size.
+    pub(crate) fn of_filter<const N: usize>(ahrs: &Filter<N>, status: Status) -> Self {
         Self {
             q_nb: ahrs.q_nb_output(),
             gyr_bias_rad_s: ahrs.gyr_bias_rad_s(),
@@ -62,32 +61,24 @@ impl AhrsEstimate {
     }
 }
 
-fn new_filter(params: Params, use_mag: bool) -> Result<Ahrs, AhrsError> {
-    if use_mag {
-        Ahrs::new(params)
-    } else {
-        Ahrs::new_6axis(params)
-    }
-}
-
 /// Runs the real-time filter over `samples` (what [`Ahrs::update`] gives sample by sample).
 pub fn run_batch(
     params: Params,
     use_mag: bool,
     samples: &[AhrsSample],
 ) -> Result<Vec<AhrsEstimate>, AhrsError> {
-    let mut ahrs = new_filter(params, use_mag)?;
-    Ok(forward(&mut ahrs, samples))
-}
-
-fn forward(ahrs: &mut Ahrs, samples: &[AhrsSample]) -> Vec<AhrsEstimate> {
-    samples
+    let mut ahrs = if use_mag {
+        Ahrs::new(params)?
+    } else {
+        Ahrs::new_6axis(params)?
+    };
+    Ok(samples
         .iter()
         .map(|s| {
             let status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), s.mag_ut.as_ref(), s.dt_s);
-            AhrsEstimate::of(ahrs, status)
+            AhrsEstimate::of(&ahrs, status)
         })
-        .collect()
+        .collect())
 }
 
 /// Heading residuals of the magnetometer samples the forward filter used, against the
@@ -98,7 +89,8 @@ fn mag_outliers(
     samples: &[AhrsSample],
     est: &[AhrsEstimate],
 ) -> Result<Vec<bool>, AhrsError> {
-    let ahrs = Ahrs::new(params)?;
+    // Only the filter's magnetometer calibration is used (the hard iron comes with `est`).
+    let ahrs = Filter::<ATTITUDE_STATES>::new(params, true)?;
     let residual: Vec<Option<(f64, f64)>> = samples
         .iter()
         .zip(est)
@@ -133,9 +125,6 @@ fn mag_outliers(
     Ok(out)
 }
 
-/// Number of elements in the upper triangle of the 9×9 covariance.
-const UPPER: usize = 45;
-
 /// The nominal state the error state corrects: attitude, gyro bias (rad/s), hard iron (µT).
 type Nominal = (UnitQuaternion<f64>, Vector3<f64>, Vector3<f64>);
 
@@ -148,21 +137,22 @@ fn set_nominal(e: &mut AhrsEstimate, x: Nominal) {
 }
 
 /// A Kalman step (or an initialization) of the forward pass, as the backward pass needs it:
-/// the sample it ran on, the filtered covariance P after it (upper triangle; the filter keeps
-/// P exactly symmetric) and the propagation that led to it, from which P⁻ and Φ are formed
-/// again (None at an initialization, where the chain breaks).
+/// the sample it ran on, the filtered covariance P after it (its `U` = N(N + 1)/2 upper
+/// triangle; the filter keeps P exactly symmetric) and the propagation that led to it, from
+/// which P⁻ and Φ are formed again (None at an initialization, where the chain breaks).
 #[derive(Debug, Clone, Copy)]
-struct Node {
+struct Node<const U: usize> {
     index: usize,
-    p_upper: [f64; UPPER],
+    p_upper: [f64; U],
     propagation: Option<Propagation>,
 }
 
-fn pack(p: &AhrsCovariance) -> [f64; UPPER] {
-    let mut out = [0.0; UPPER];
+fn pack<const N: usize, const U: usize>(p: &Covariance<N>) -> [f64; U] {
+    const { assert!(U == N * (N + 1) / 2) };
+    let mut out = [0.0; U];
     let mut n = 0;
-    for i in 0..9 {
-        for j in i..9 {
+    for i in 0..N {
+        for j in i..N {
             out[n] = p[(i, j)];
             n += 1;
         }
@@ -170,11 +160,12 @@ fn pack(p: &AhrsCovariance) -> [f64; UPPER] {
     out
 }
 
-fn unpack(upper: &[f64; UPPER]) -> AhrsCovariance {
-    let mut p = AhrsCovariance::zeros();
+fn unpack<const N: usize, const U: usize>(upper: &[f64; U]) -> Covariance<N> {
+    const { assert!(U == N * (N + 1) / 2) };
+    let mut p = Covariance::<N>::zeros();
     let mut n = 0;
-    for i in 0..9 {
-        for j in i..9 {
+    for i in 0..N {
+        for j in i..N {
             p[(i, j)] = upper[n];
             p[(j, i)] = upper[n];
             n += 1;
@@ -183,22 +174,29 @@ fn unpack(upper: &[f64; UPPER]) -> AhrsCovariance {
     p
 }
 
-/// (log(q_a ⊗ q_b⁻¹), b_a − b_b, m_a − m_b): the error state that takes state b to state a.
-fn difference(a: &Nominal, b: &Nominal) -> ErrorState {
-    let mut e = ErrorState::zeros();
+/// (log(q_a ⊗ q_b⁻¹), b_a − b_b[, m_a − m_b]): the error state that takes state b to state a.
+fn difference<const N: usize>(a: &Nominal, b: &Nominal) -> ErrorState<N> {
+    let mut e = ErrorState::<N>::zeros();
     e.fixed_view_mut::<3, 1>(0, 0)
         .copy_from(&(a.0 * b.0.inverse()).scaled_axis());
     e.fixed_view_mut::<3, 1>(3, 0).copy_from(&(a.1 - b.1));
-    e.fixed_view_mut::<3, 1>(6, 0).copy_from(&(a.2 - b.2));
+    if N == HARD_IRON_STATES {
+        e.fixed_view_mut::<3, 1>(6, 0).copy_from(&(a.2 - b.2));
+    }
     e
 }
 
-/// (exp(δθ) ⊗ q, b + δb, m + δm).
-fn apply(d: &ErrorState, x: &Nominal) -> Nominal {
+/// (exp(δθ) ⊗ q, b + δb[, m + δm]).
+fn apply<const N: usize>(d: &ErrorState<N>, x: &Nominal) -> Nominal {
+    let m = if N == HARD_IRON_STATES {
+        x.2 + Vector3::new(d[6], d[7], d[8])
+    } else {
+        x.2
+    };
     (
         UnitQuaternion::from_scaled_axis(Vector3::new(d[0], d[1], d[2])) * x.0,
         x.1 + Vector3::new(d[3], d[4], d[5]),
-        x.2 + Vector3::new(d[6], d[7], d[8]),
+        m,
     )
 }
 
@@ -206,39 +204,19 @@ fn apply(d: &ErrorState, x: &Nominal) -> Nominal {
 /// its filtered covariance `p_k`, the propagation to step k + 1 and that step's
 /// smoothed-minus-predicted error `e_next`. P⁻ and Φ are formed exactly as the filter formed
 /// them ([`propagated_covariance`]). `None` if P⁻ is not positive definite.
-fn rts_correction(
+fn rts_correction<const N: usize>(
     params: &Params,
-    p_k: &AhrsCovariance,
+    p_k: &Covariance<N>,
     propagation: &Propagation,
-    e_next: &ErrorState,
-) -> Option<ErrorState> {
+    e_next: &ErrorState<N>,
+) -> Option<ErrorState<N>> {
     let p_pred = propagated_covariance(p_k, &propagation.q_nb, propagation.dt_s, params);
-    // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G, 0], [0, I, 0], [0, 0, I]].
-    let mut phi = AhrsCovariance::identity();
+    // Cᵀ = (P⁻)⁻¹ Φ P_k, with Φ = [[I, G], [0, I]] (and I for the hard iron).
+    let mut phi = Covariance::<N>::identity();
     phi.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&attitude_bias_block(&propagation.q_nb, propagation.dt_s));
-    let phi_p = phi * p_k;
-    if params.mag_bias_sigma_init_ut > 0.0 {
-        return correction_of(&p_pred, &phi_p, e_next);
-    }
-    // Without hard-iron states their rows and columns are zero: the 6-state system.
-    let c = correction_of(
-        &p_pred.fixed_view::<6, 6>(0, 0).into_owned(),
-        &phi_p.fixed_view::<6, 6>(0, 0).into_owned(),
-        &e_next.fixed_view::<6, 1>(0, 0).into_owned(),
-    )?;
-    let mut out = ErrorState::zeros();
-    out.fixed_view_mut::<6, 1>(0, 0).copy_from(&c);
-    Some(out)
-}
-
-/// C e = ((P⁻)⁻¹ Φ P)ᵀ e by Cholesky; `None` if P⁻ is not positive definite.
-fn correction_of<const N: usize>(
-    p_pred: &SMatrix<f64, N, N>,
-    phi_p: &SMatrix<f64, N, N>,
-    e: &SMatrix<f64, N, 1>,
-) -> Option<SMatrix<f64, N, 1>> {
-    Some(p_pred.cholesky()?.solve(phi_p).tr_mul(e))
+    let c_t = p_pred.cholesky()?.solve(&(phi * p_k));
+    Some(c_t.tr_mul(e_next))
 }
 
 /// The forward filter (offline densities, a Kalman step per [`Params::update_period_s`]) and
@@ -251,25 +229,23 @@ fn correction_of<const N: usize>(
 /// trajectory). A re-initialization or a reset of the hard-iron states (a jump of the
 /// modelled field, which no covariance propagation describes) breaks the chain: the step
 /// before it keeps its filtered state, as do the samples after the last step.
-fn forward_backward(
+fn forward_backward<const N: usize, const U: usize>(
     params: Params,
     use_mag: bool,
     samples: &[AhrsSample],
     mag_mask: Option<&[bool]>,
 ) -> Result<Vec<AhrsEstimate>, AhrsError> {
-    let mut ahrs = new_filter(params, use_mag)?;
+    let mut ahrs = Filter::<N>::new(params, use_mag)?;
     ahrs.offline = true;
     ahrs.record_propagation = true;
-    // The filter's own parameters (the 6-axis filter has no hard-iron states).
-    let params = *ahrs.params();
     let mut out = Vec::with_capacity(samples.len());
-    let mut nodes = Vec::new();
+    let mut nodes: Vec<Node<U>> = Vec::new();
     for (k, s) in samples.iter().enumerate() {
         let masked = mag_mask.is_some_and(|m| m[k]);
         let mag = if masked { None } else { s.mag_ut.as_ref() };
         let mut status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), mag, s.dt_s);
         status.mag_disturbed |= masked;
-        let mut estimate = AhrsEstimate::of(&ahrs, status);
+        let mut estimate = AhrsEstimate::of_filter(&ahrs, status);
         estimate.q_nb = ahrs.q_nb();
         out.push(estimate);
         if ahrs.propagation.is_some() || status.initialized {
@@ -282,13 +258,15 @@ fn forward_backward(
     }
     // The later step while walking back: its index, propagation and smoothed-minus-predicted
     // error; None at the end and across a chain break.
-    let mut later: Option<(usize, Propagation, ErrorState)> = None;
+    let mut later: Option<(usize, Propagation, ErrorState<N>)> = None;
     for (j, node) in nodes.iter().enumerate().rev() {
         let k = node.index;
         let filtered = nominal(&out[k]);
         let correction = later
-            .and_then(|(_, prop, e)| rts_correction(&params, &unpack(&node.p_upper), &prop, &e))
-            .unwrap_or_else(ErrorState::zeros);
+            .and_then(|(_, prop, e)| {
+                rts_correction(&params, &unpack::<N, U>(&node.p_upper), &prop, &e)
+            })
+            .unwrap_or_else(ErrorState::<N>::zeros);
         if let Some((k_next, prop, e)) = later {
             let mut elapsed_s = 0.0;
             let between = k + 1..k_next;
@@ -317,6 +295,21 @@ fn forward_backward(
     Ok(out)
 }
 
+/// [`forward_backward`] with the filter instance [`Ahrs::new`] would pick: 9 error states
+/// with online hard iron, else 6.
+fn forward_backward_picked(
+    params: Params,
+    use_mag: bool,
+    samples: &[AhrsSample],
+    mag_mask: Option<&[bool]>,
+) -> Result<Vec<AhrsEstimate>, AhrsError> {
+    if use_mag && estimates_hard_iron(&params) {
+        forward_backward::<HARD_IRON_STATES, 45>(params, use_mag, samples, mag_mask)
+    } else {
+        forward_backward::<ATTITUDE_STATES, 21>(params, use_mag, samples, mag_mask)
+    }
+}
+
 /// Offline smoothing: the real-time filter forward, then a Rauch–Tung–Striebel pass backwards
 /// over its Kalman steps (error-state form; between steps the error is interpolated, see
 /// `forward_backward`): with
@@ -341,7 +334,7 @@ pub fn smooth(
     use_mag: bool,
     samples: &[AhrsSample],
 ) -> Result<Vec<AhrsEstimate>, AhrsError> {
-    let mut out = forward_backward(params, use_mag, samples, None)?;
+    let mut out = forward_backward_picked(params, use_mag, samples, None)?;
     let n = samples.len();
     if n == 0 {
         return Ok(out);
@@ -349,7 +342,7 @@ pub fn smooth(
     if use_mag && params.offline_mag_outlier_rad > 0.0 {
         let outliers = mag_outliers(params, samples, &out)?;
         if outliers.iter().any(|&o| o) {
-            out = forward_backward(params, use_mag, samples, Some(&outliers))?;
+            out = forward_backward_picked(params, use_mag, samples, Some(&outliers))?;
         }
     }
     // Latency compensation with the rate that follows each sample (the next sample's gyro,

@@ -4,7 +4,7 @@
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 use super::super::detectors::MagVerdict;
-use super::{Ahrs, Status};
+use super::{Filter, Status};
 use crate::math::{asin, hypot, sin_cos};
 
 /// χ² bound of a 3-vector innovation at 0.1 % (3 degrees of freedom): while the hard iron is
@@ -16,10 +16,11 @@ fn skew(v: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -v.z, v.y, v.z, 0.0, -v.x, -v.y, v.x, 0.0)
 }
 
-impl Ahrs {
-    /// Full-vector magnetometer update with hard-iron states, in place of the heading-only
-    /// update when [`Params::mag_bias_sigma_init_ut`](super::Params::mag_bias_sigma_init_ut)
-    /// > 0. `mag` is the calibrated field less the current estimate, m_c = S (m_raw − h) − b̂_m.
+impl<const N: usize> Filter<N> {
+    /// Full-vector magnetometer update of the filter with hard-iron states
+    /// ([`HARD_IRON_STATES`](super::HARD_IRON_STATES); called only there), in place of the
+    /// heading-only update. `mag` is the calibrated field less the current estimate,
+    /// m_c = S (m_raw − h) − b̂_m.
     ///
     /// Model (sensor frame, primer eq. 3.18 with the offset as a state): m = C_bn m_ref + b_m +
     /// w, with m_ref = |B| (cos I cos D, cos I sin D, sin I) from the learned norm |B|, dip I
@@ -92,8 +93,8 @@ impl Ahrs {
         let h_theta = -skew(&v);
         let h_mag = -c_nb;
         // PHᵀ = P[:, θ] H_θᵀ + P[:, b_m] H_mᵀ (the gyro-bias columns of H are zero).
-        let pht: SMatrix<f64, 9, 3> = self.p.fixed_view::<9, 3>(0, 0) * h_theta.transpose()
-            + self.p.fixed_view::<9, 3>(0, 6) * h_mag.transpose();
+        let pht: SMatrix<f64, N, 3> = self.p.fixed_view::<N, 3>(0, 0) * h_theta.transpose()
+            + self.p.fixed_view::<N, 3>(0, 6) * h_mag.transpose();
         let noise = if self.offline {
             self.params.offline_mag_noise_rad_sqrt_s
         } else {
@@ -128,7 +129,7 @@ impl Ahrs {
     fn reset_hard_iron(&mut self) {
         let sigma2 = self.params.mag_bias_sigma_init_ut * self.params.mag_bias_sigma_init_ut;
         for i in 6..9 {
-            for j in 0..9 {
+            for j in 0..N {
                 self.p[(i, j)] = 0.0;
                 self.p[(j, i)] = 0.0;
             }
