@@ -42,6 +42,10 @@ check "$OUT/walk_report.html" report_walk --min-panels 9
 "$S" ahrs ../shared/data/broad/01_undisturbed_slow_rotation_A.csv -o "$OUT/att.csv" \
   --html "$OUT/ahrs.html"
 check "$OUT/ahrs.html" ahrs --min-panels 5
+# With online hard iron, on the trial with a magnet carried 1 cm from the sensor.
+"$S" ahrs ../shared/data/broad/32_disturbed_attached_magnet_1cm.csv -o "$OUT/att_hard_iron.csv" \
+  --config bench/broad/hard_iron.toml --html "$OUT/ahrs_hard_iron.html"
+check "$OUT/ahrs_hard_iron.html" ahrs_hard_iron --min-panels 6 --panel "Online hard iron"
 
 # SPP on the GSI station.
 GSI=../shared/data/gnss/gsi-0759-3040-2005

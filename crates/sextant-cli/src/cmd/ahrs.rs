@@ -61,7 +61,7 @@ pub struct Args {
     #[command(flatten)]
     pub bad_rows: crate::cmd::bad_rows::BadRowsArg,
     /// Also write the run's self-contained HTML report (Euler angles, heading σ,
-    /// magnetometer flags, gyro bias) here.
+    /// magnetometer flags, gyro bias, the online hard iron when estimated) here.
     #[arg(long, value_name = "REPORT.html")]
     pub html: Option<PathBuf>,
     /// Print the run's summary (samples, mode, frame, and the timing with --timing) as JSON on

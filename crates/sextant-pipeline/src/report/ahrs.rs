@@ -1,6 +1,7 @@
 //! The report of an AHRS run: Euler angles, heading σ (from the attitude covariance's down
 //! component), the magnetometer's use and disturbance flags and the other update flags, the
-//! gyroscope bias with ±3σ, and the configured hard iron.
+//! gyroscope bias with ±3σ, the configured hard iron and, when the run estimated it, the online
+//! hard iron with ±σ and its resets.
 //!
 //! The run hands every estimate it writes to an [`AhrsCollector`]
 //! ([`crate::ahrs::run_observed`]), so the report is the estimate CSV's rows, from the one
@@ -23,6 +24,9 @@ pub struct AhrsCollector {
     sigma_deg: Vec<[f32; 2]>,
     /// Gyro bias and its 1-σ per axis, °/s.
     bias_deg_s: Vec<[[f32; 3]; 2]>,
+    /// Online hard iron and its 1-σ per axis, µT: empty when the run did not estimate it
+    /// (its σ zero or not finite); NaN for samples before the first estimate.
+    hard_iron_ut: Vec<[[f32; 3]; 2]>,
     status: Vec<Status>,
 }
 
@@ -45,6 +49,18 @@ impl AhrsCollector {
             [0, 1, 2].map(|k| e.gyr_bias_rad_s[k].to_degrees() as f32),
             [0, 1, 2].map(|k| e.gyr_bias_sigma_rad_s[k].to_degrees() as f32),
         ]);
+        let estimated = e
+            .mag_bias_sigma_ut
+            .iter()
+            .any(|s| s.is_finite() && *s > 0.0);
+        if estimated || !self.hard_iron_ut.is_empty() {
+            self.hard_iron_ut
+                .resize(self.times_s.len() - 1, [[f32::NAN; 3]; 2]);
+            self.hard_iron_ut.push([
+                [0, 1, 2].map(|k| e.mag_bias_ut[k] as f32),
+                [0, 1, 2].map(|k| e.mag_bias_sigma_ut[k] as f32),
+            ]);
+        }
         self.status.push(e.status);
     }
 }
@@ -56,6 +72,7 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
         euler_deg,
         sigma_deg,
         bias_deg_s,
+        hard_iron_ut,
         status,
     } = collected;
     let use_mag = report.magnetometer;
@@ -124,7 +141,7 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
     flags.note = "each flag is drawn 0/1 above its own offset; a bucket with both values draws a \
                   bar"
     .into();
-    let mut bias = Chart::new("Gyroscope bias with ±3σ", "t − t0 (s)", "°/s", x);
+    let mut bias = Chart::new("Gyroscope bias with ±3σ", "t − t0 (s)", "°/s", x.clone());
     for (k, name) in ["x", "y", "z"].into_iter().enumerate() {
         bias.with_band(
             &format!("gyro bias {name} (°/s)"),
@@ -133,53 +150,109 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
             Some(series(&|i| f64::from(bias_deg_s[i][1][k]))),
         );
     }
+    let hard_iron = (!hard_iron_ut.is_empty()).then(|| {
+        let at = |i: usize| hard_iron_ut.get(i).copied().unwrap_or([[f32::NAN; 3]; 2]);
+        let mut c = Chart::new(
+            "Online hard iron with ±σ (sensor frame), resets marked",
+            "t − t0 (s)",
+            "µT",
+            x.clone(),
+        );
+        for (k, name) in ["x", "y", "z"].into_iter().enumerate() {
+            c.with_band_about(
+                Series::line(
+                    format!("hard iron {name} (µT)"),
+                    PALETTE[k],
+                    series(&|i| f64::from(at(i)[0][k])),
+                ),
+                None,
+                &series(&|i| f64::from(at(i)[1][k])),
+                1.0,
+                "σ",
+            );
+        }
+        c.series.push(
+            Series::line(
+                "reset (mag_bias_reset)",
+                "#000000",
+                series(&|i| {
+                    if status[i].mag_bias_reset {
+                        0.0
+                    } else {
+                        f64::NAN
+                    }
+                }),
+            )
+            .dots(),
+        );
+        c.note = format!("{note}; a reset is a dot at 0 µT");
+        c
+    });
     bias.note = note;
     let count = |f: &dyn Fn(usize) -> bool| (0..n).filter(|&i| f(i)).count().to_string();
     let h = run.params.hard_iron_ut;
-    let summary = Table::key_values(
-        "Run summary",
-        vec![
-            ("input".into(), run.input.display().to_string()),
-            ("samples".into(), n.to_string()),
-            (
-                "magnetometer".into(),
-                if use_mag { "used" } else { "not used" }.into(),
+    let online = hard_iron_ut.last().map(|[b, s]| {
+        let axis = |k: usize| {
+            format!(
+                "{} ± {}",
+                cell(f64::from(b[k]), 2),
+                cell(f64::from(s[k]), 2)
+            )
+        };
+        format!("{}, {}, {}", axis(0), axis(1), axis(2))
+    });
+    let mut rows = vec![
+        ("input".into(), run.input.display().to_string()),
+        ("samples".into(), n.to_string()),
+        (
+            "magnetometer".into(),
+            if use_mag { "used" } else { "not used" }.into(),
+        ),
+        (
+            "samples with the magnetometer used / disturbed".into(),
+            format!(
+                "{} / {}",
+                count(&|i| status[i].mag_used),
+                count(&|i| status[i].mag_disturbed)
             ),
-            (
-                "samples with the magnetometer used / disturbed".into(),
-                format!(
-                    "{} / {}",
-                    count(&|i| status[i].mag_used),
-                    count(&|i| status[i].mag_disturbed)
-                ),
-            ),
-            (
-                "samples with the accelerometer rejected".into(),
-                count(&|i| status[i].acc_rejected),
-            ),
-            ("samples at rest".into(), count(&|i| status[i].rest)),
-            (
-                "hard iron (configured, µT)".into(),
-                format!("{}, {}, {}", cell(h.x, 3), cell(h.y, 3), cell(h.z, 3)),
-            ),
-            (
-                "final heading σ (°)".into(),
-                sigma_deg
-                    .last()
-                    .map_or("—".into(), |s| cell(f64::from(s[0]), 3)),
-            ),
-        ],
-    );
+        ),
+        (
+            "samples with the accelerometer rejected".into(),
+            count(&|i| status[i].acc_rejected),
+        ),
+        ("samples at rest".into(), count(&|i| status[i].rest)),
+        (
+            "hard iron (configured, µT)".into(),
+            format!("{}, {}, {}", cell(h.x, 3), cell(h.y, 3), cell(h.z, 3)),
+        ),
+        (
+            "final heading σ (°)".into(),
+            sigma_deg
+                .last()
+                .map_or("—".into(), |s| cell(f64::from(s[0]), 3)),
+        ),
+    ];
+    if let Some(online) = online {
+        rows.push(("online hard iron, final ± σ (µT)".into(), online));
+        rows.push((
+            "hard-iron resets".into(),
+            count(&|i| status[i].mag_bias_reset),
+        ));
+    }
+    let summary = Table::key_values("Run summary", rows);
     Ok(Document {
         title: format!("Sextant AHRS report: {}", run.input.display()),
         subtitle: format!("input {}; t0 = {t0} s", run.input.display()),
-        panels: vec![
+        panels: [
             summary.panel(),
             att.panel(),
             sigma.panel(),
             flags.panel(),
             bias.panel(),
-        ],
+        ]
+        .into_iter()
+        .chain(hard_iron.map(Chart::panel))
+        .collect(),
     })
 }
 
@@ -187,6 +260,7 @@ pub fn document(run: &Run, report: &RunReport, collected: &AhrsCollector) -> Res
 mod tests {
     use super::*;
     use crate::ahrs::{load_params, run_observed, Mode};
+    use crate::report::Panel;
 
     #[test]
     fn the_report_holds_every_row_the_run_wrote_from_its_one_pass() {
@@ -232,6 +306,61 @@ mod tests {
             assert!((turned - 45.6).abs() < 1.0, "{mode:?}: turned {turned}°");
             let doc = document(&run, &report, &collected).unwrap();
             assert_eq!(doc.panels.len(), 5);
+        }
+    }
+
+    #[test]
+    fn the_online_hard_iron_has_a_panel_only_when_it_was_estimated() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("imu.csv");
+        let mut text = String::from(
+            "t_s,gyr_x_rad_s,gyr_y_rad_s,gyr_z_rad_s,acc_x_m_s2,acc_y_m_s2,acc_z_m_s2,\
+             mag_x_uT,mag_y_uT,mag_z_uT\n",
+        );
+        // 40 s at 50 Hz, level, turning at 0.3 rad/s about down, in a field of (20, 0, 45) µT
+        // (NED) seen through a carried hard iron of (10, −5, 3) µT.
+        for k in 0..2000 {
+            let t = f64::from(k) * 0.02;
+            let yaw = 0.3 * t;
+            let (mx, my) = (20.0 * yaw.cos() + 10.0, -20.0 * yaw.sin() - 5.0);
+            text.push_str(&format!("{t},0,0,0.3,0,0,-9.80665,{mx},{my},48\n"));
+        }
+        std::fs::write(&input, text).unwrap();
+        let defaults = load_params(None, None, None).unwrap();
+        for (sigma_init_ut, panels) in [(0.0, 5), (150.0, 6)] {
+            let run = Run::new(
+                &input,
+                dir.path().join("att.csv"),
+                sextant::fusion::ahrs::Params {
+                    mag_bias_sigma_init_ut: sigma_init_ut,
+                    ..defaults
+                },
+            );
+            let mut collected = AhrsCollector::default();
+            let report = run_observed(&run, |t, e| collected.push(t, e)).unwrap();
+            let doc = document(&run, &report, &collected).unwrap();
+            assert_eq!(doc.panels.len(), panels, "σ_init {sigma_init_ut} µT");
+            if sigma_init_ut == 0.0 {
+                assert!(collected.hard_iron_ut.is_empty());
+                continue;
+            }
+            let Some(Panel::Chart(c)) = doc.panels.last() else {
+                panic!("the last panel is not a chart");
+            };
+            assert!(c.title.starts_with("Online hard iron"), "{}", c.title);
+            // Per axis the estimate and its ±σ edges, then the reset dots.
+            assert_eq!(c.series.len(), 10);
+            assert_eq!(c.bands.len(), 3);
+            let x_sigma: Vec<f32> = collected.hard_iron_ut.iter().map(|b| b[1][0]).collect();
+            assert_eq!(x_sigma.len(), 2000);
+            assert!(x_sigma.iter().all(|s| s.is_finite()));
+            // Rotation makes the hard iron observable: its σ shrinks from the initial 150 µT.
+            assert!(
+                x_sigma[1999] < 0.1 * x_sigma[0],
+                "σ {} → {} µT",
+                x_sigma[0],
+                x_sigma[1999]
+            );
         }
     }
 }
