@@ -350,18 +350,6 @@ impl<const N: usize> Filter<N> {
         Some(wrap_pi(self.params.declination_rad - atan2(m_n.y, m_n.x)))
     }
 
-    /// [`Ahrs::update`] without velocity aid.
-    #[cfg(feature = "alloc")]
-    pub(crate) fn update(
-        &mut self,
-        gyr_rad_s: &Vector3<f64>,
-        acc_m_s2: Option<&Vector3<f64>>,
-        mag_ut: Option<&Vector3<f64>>,
-        dt_s: f64,
-    ) -> Status {
-        self.update_aided(gyr_rad_s, acc_m_s2, mag_ut, None, dt_s)
-    }
-
     /// One sample, as [`Ahrs::update_aided`] describes.
     pub(crate) fn update_aided(
         &mut self,

@@ -243,7 +243,7 @@ fn forward_backward<const N: usize, const U: usize>(
     for (k, s) in samples.iter().enumerate() {
         let masked = mag_mask.is_some_and(|m| m[k]);
         let mag = if masked { None } else { s.mag_ut.as_ref() };
-        let mut status = ahrs.update(&s.gyr_rad_s, s.acc_m_s2.as_ref(), mag, s.dt_s);
+        let mut status = ahrs.update_aided(&s.gyr_rad_s, s.acc_m_s2.as_ref(), mag, None, s.dt_s);
         status.mag_disturbed |= masked;
         let mut estimate = AhrsEstimate::of_filter(&ahrs, status);
         estimate.q_nb = ahrs.q_nb();
