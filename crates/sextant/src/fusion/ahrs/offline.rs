@@ -47,10 +47,15 @@ pub struct AhrsEstimate {
 }
 
 impl AhrsEstimate {
-    /// [`AhrsEstimate::of`] for a filter instance of either size.
-    pub(crate) fn of_filter<const N: usize>(ahrs: &Filter<N>, status: Status) -> Self {
+    /// [`AhrsEstimate::of`] for a filter instance of either size, with the attitude `q_nb`
+    /// (the smoother's forward pass takes the state itself, not the latency-compensated one).
+    pub(crate) fn of_filter<const N: usize>(
+        ahrs: &Filter<N>,
+        q_nb: UnitQuaternion<f64>,
+        status: Status,
+    ) -> Self {
         Self {
-            q_nb: ahrs.q_nb_output(),
+            q_nb,
             gyr_bias_rad_s: ahrs.gyr_bias_rad_s(),
             gyr_bias_sigma_rad_s: ahrs.gyr_bias_sigma_rad_s(),
             attitude_cov: ahrs.covariance().fixed_view::<3, 3>(0, 0).into_owned(),
@@ -215,7 +220,9 @@ fn rts_correction<const N: usize>(
     let mut phi = Covariance::<N>::identity();
     phi.fixed_view_mut::<3, 3>(0, 3)
         .copy_from(&attitude_bias_block(&propagation.q_nb, propagation.dt_s));
-    let c_t = p_pred.cholesky()?.solve(&(phi * p_k));
+    // Solved in place (the same arithmetic as `solve`, without its copy of the right side).
+    let mut c_t = phi * p_k;
+    p_pred.cholesky()?.solve_mut(&mut c_t);
     Some(c_t.tr_mul(e_next))
 }
 
@@ -245,9 +252,7 @@ fn forward_backward<const N: usize, const U: usize>(
         let mag = if masked { None } else { s.mag_ut.as_ref() };
         let mut status = ahrs.update_aided(&s.gyr_rad_s, s.acc_m_s2.as_ref(), mag, None, s.dt_s);
         status.mag_disturbed |= masked;
-        let mut estimate = AhrsEstimate::of_filter(&ahrs, status);
-        estimate.q_nb = ahrs.q_nb();
-        out.push(estimate);
+        out.push(AhrsEstimate::of_filter(&ahrs, ahrs.q_nb(), status));
         if ahrs.propagation.is_some() || status.initialized {
             nodes.push(Node {
                 index: k,

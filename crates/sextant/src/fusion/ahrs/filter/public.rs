@@ -190,6 +190,6 @@ impl crate::fusion::ahrs::AhrsEstimate {
     /// The current estimate of `ahrs` (its latency-compensated
     /// [`q_nb_output`](Ahrs::q_nb_output)), with the `status` its last update returned.
     pub fn of(ahrs: &Ahrs, status: Status) -> Self {
-        with_filter!(&ahrs.0, f => Self::of_filter(f, status))
+        with_filter!(&ahrs.0, f => Self::of_filter(f, f.q_nb_output(), status))
     }
 }
