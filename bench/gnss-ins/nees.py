@@ -15,7 +15,8 @@ from 10 s after alignment on, the solution is compared with the simulator's trut
 is the NEES of the diagonal). Over N runs, a consistent filter's average NEES lies with 95 %
 probability inside [χ²(0.025; 3N), χ²(0.975; 3N)] / N (Bar-Shalom, Li & Kirubarajan 2001,
 section 5.4.2). Prints, per scenario and model, the mean over the epochs of the average NEES
-and the share of epochs inside the bounds, and the horizontal RMS error.
+and the share of epochs inside the bounds, the mean NEES of each attitude axis alone (1
+expected) and the horizontal RMS error.
 
 Usage: python3 bench/gnss-ins/nees.py [--runs 20] [--sextant PATH] [--scenario S.toml ...]
                                       [--json OUT.json]
@@ -57,16 +58,19 @@ def scenario_configs(path):
     return "\n".join(ins) + "\n", "\n".join(ins + gm) + "\n"
 
 
-def run_nees(sextant, run_dir, config, tmp, name):
-    """Per-epoch NEES of each block and the horizontal error of one run and one model."""
+def run_errors(sextant, run_dir, config, tmp, name):
+    """One run of one model at 1 Hz from 10 s after alignment: the epochs, the errors against
+    the truth (position m, velocity m/s, attitude °), the solution interpolated to them (its σ
+    columns) and the run's `--json` summary (the mounting found)."""
     cfg = os.path.join(tmp, f"{name}.toml")
     with open(cfg, "w") as f:
         f.write(config)
     out = os.path.join(tmp, f"{name}.csv")
-    cmd = [sextant, "ins", "--imu", os.path.join(run_dir, "imu.csv"), "--gnss", os.path.join(run_dir, "gnss.csv"), "--config", cfg, "-o", out]
+    cmd = [sextant, "ins", "--imu", os.path.join(run_dir, "imu.csv"), "--gnss", os.path.join(run_dir, "gnss.csv"), "--config", cfg, "-o", out, "--json"]
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"failed: {' '.join(cmd)}\n{r.stderr}")
+    summary = json.loads(r.stdout)
     nav = score.read_table(out)
     truth = score.read_table(os.path.join(run_dir, "truth.csv"))
     aligned = nav["t_s"][np.isfinite(nav["lat_deg"])]
@@ -80,7 +84,16 @@ def run_nees(sextant, run_dir, config, tmp, name):
     sol = score.interpolate(nav, t)
     for k in ("vn_m_s", "ve_m_s", "vd_m_s"):
         e[k] = sol[k] - ref[k]
+    return t, e, sol, summary
+
+
+def run_nees(sextant, run_dir, config, tmp, name):
+    """Per-epoch NEES of each block (and of each attitude axis) and the horizontal error of one
+    run and one model."""
+    t, e, sol, _ = run_errors(sextant, run_dir, config, tmp, name)
     nees = {b: sum((e[k] / sol[s]) ** 2 for k, s in comps) for b, comps in BLOCKS.items()}
+    for k, s in BLOCKS["attitude"]:
+        nees[k] = (e[k] / sol[s]) ** 2
     return t, nees, np.hypot(e["n_m"], e["e_m"])
 
 
@@ -98,8 +111,8 @@ def main():
     lo, hi = chi2.ppf(0.025, 3 * n) / n, chi2.ppf(0.975, 3 * n) / n
     results = {"runs": n, "bounds": [lo, hi], "scenarios": {}}
     print(f"{n} runs per scenario; 95 % bounds of the average NEES [{lo:.2f}, {hi:.2f}] (3 expected)\n")
-    print("| scenario | GNSS error model | position NEES (inside) | velocity NEES (inside) | attitude NEES (inside) | horizontal RMS m |")
-    print("|---|---|---|---|---|---|")
+    print("| scenario | GNSS error model | position NEES (inside) | velocity NEES (inside) | attitude NEES (inside) | roll / pitch / yaw NEES | horizontal RMS m |")
+    print("|---|---|---|---|---|---|---|")
     for scenario in args.scenario:
         white_cfg, gm_cfg = scenario_configs(scenario)
         with tempfile.TemporaryDirectory(prefix="sextant-nees-") as tmp:
@@ -114,11 +127,13 @@ def main():
                 for b in BLOCKS:
                     avg = np.mean([r[1][b][:m] for r in per_run], axis=0)
                     row[b] = {"mean": float(np.nanmean(avg)), "inside": float(np.mean((avg >= lo) & (avg <= hi)))}
+                row["attitude_axes"] = {k: float(np.nanmean([r[1][k][:m] for r in per_run])) for k, _ in BLOCKS["attitude"]}
                 hor = np.concatenate([r[2][:m] for r in per_run])
                 row["horizontal_rms_m"] = float(np.sqrt(np.nanmean(hor**2)))
                 results["scenarios"][name][model] = row
                 cells = " | ".join(f"{row[b]['mean']:.2f} ({100 * row[b]['inside']:.0f} %)" for b in BLOCKS)
-                print(f"| {name} | {model} | {cells} | {row['horizontal_rms_m']:.2f} |")
+                axes = " / ".join(f"{v:.2f}" for v in row["attitude_axes"].values())
+                print(f"| {name} | {model} | {cells} | {axes} | {row['horizontal_rms_m']:.2f} |")
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1)

@@ -53,7 +53,7 @@ fn sigmas_of(sol: &Solution) -> RowSigmas {
     RowSigmas {
         pos_ned_m: sol.sigma_pos_ned_m,
         vel_ned_m_s: sol.sigma_v_ned_m_s,
-        att_ned_rad: sol.sigma_att_ned_rad,
+        att_rpy_rad: sol.sigma_att_heading_rad,
         gyro_bias_rad_s: sol.sigma_gyro_bias_rad_s,
         accel_bias_m_s2: sol.sigma_accel_bias_m_s2,
     }

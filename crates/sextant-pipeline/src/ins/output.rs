@@ -18,9 +18,11 @@
 //! Position is that of `output_point` (the IMU, or the GNSS antenna); velocity is the IMU's
 //! (the lever arm's rotation, C_nb (ω × l), adds centimetres per second at most in a car).
 //!
-//! Attitude σ: the filter's attitude error is a small rotation ψ in NED; yaw's σ is that of ψ_D,
-//! roll's and pitch's are ψ_N and ψ_E rotated into the heading frame (their correlation
-//! neglected).
+//! Attitude σ: that of the vehicle attitude (the found or estimated mounting's uncertainty
+//! included, [`sextant::fusion::ins::Solution::sigma_att_heading_rad`]); the attitude error, a
+//! small rotation in NED, is resolved in the heading frame: yaw's σ is that of its down
+//! component, roll's and pitch's those of its horizontal components along and across the
+//! heading, their correlation included (the smoother's rows have the diagonal only).
 
 use std::path::Path;
 
@@ -216,8 +218,9 @@ pub struct RowSigmas {
     pub pos_ned_m: Vector3<f64>,
     /// Velocity N, E, D.
     pub vel_ned_m_s: Vector3<f64>,
-    /// Attitude error ψ N, E, D.
-    pub att_ned_rad: Vector3<f64>,
+    /// Roll, pitch, yaw: the attitude error resolved in the heading frame
+    /// ([`sextant::fusion::ins::heading_frame_sigma`]).
+    pub att_rpy_rad: Vector3<f64>,
     /// Gyroscope bias.
     pub gyro_bias_rad_s: Vector3<f64>,
     /// Accelerometer bias.
@@ -231,7 +234,7 @@ impl RowSigmas {
         Self {
             pos_ned_m: n,
             vel_ned_m_s: n,
-            att_ned_rad: n,
+            att_rpy_rad: n,
             gyro_bias_rad_s: n,
             accel_bias_m_s2: n,
         }
@@ -342,16 +345,10 @@ impl NavSample {
             r[7] = e.roll_rad().to_degrees();
             r[8] = e.pitch_rad().to_degrees();
             r[9] = e.yaw_rad().to_degrees();
-            let (sy, cy) = e.yaw_rad().sin_cos();
-            let a = &sigmas.att_ned_rad;
-            let roll = ((cy * a.x).powi(2) + (sy * a.y).powi(2)).sqrt();
-            let pitch = ((sy * a.x).powi(2) + (cy * a.y).powi(2)).sqrt();
             r[10..13].copy_from_slice(sigmas.pos_ned_m.as_slice());
             r[13..16].copy_from_slice(sigmas.vel_ned_m_s.as_slice());
-            r[16] = roll.to_degrees();
-            r[17] = pitch.to_degrees();
-            r[18] = a.z.to_degrees();
             for i in 0..3 {
+                r[16 + i] = sigmas.att_rpy_rad[i].to_degrees();
                 r[19 + i] = n.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;
                 r[22 + i] = n.accel_bias_m_s2[i] * M_S2_TO_MG;
                 r[25 + i] = sigmas.gyro_bias_rad_s[i] * RAD_S_TO_DEG_H;

@@ -9,11 +9,11 @@
 //! the output. With the file store the memory used does not grow with the log
 //! (`crates/sextant-cli/tests/memory_growth.rs` and `bench/memory.sh` measure it).
 
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 use sextant::attitude::Euler321;
 use sextant::estimate::rts::{smooth, MemoryStore, RtsStore, SmoothedNode, TempFileStore};
 use sextant::estimate::RtsNode;
-use sextant::fusion::ins::{GnssIns, NominalState, ATT, BA, BG, POS, VEL};
+use sextant::fusion::ins::{heading_frame_sigma, GnssIns, NominalState, ATT, BA, BG, POS, VEL};
 
 use super::config::{Settings, SmootherStore};
 use super::errors::{ErrorTable, TrajectoryErrors};
@@ -170,7 +170,10 @@ fn smoothed_output<const N: usize>(
                     let sigmas = RowSigmas {
                         pos_ned_m: block(POS),
                         vel_ned_m_s: block(VEL),
-                        att_ned_rad: block(ATT),
+                        att_rpy_rad: heading_frame_sigma(
+                            &Matrix3::from_diagonal(&block(ATT).map(|x| x * x)),
+                            &st.q_nb,
+                        ),
                         gyro_bias_rad_s: block(BG),
                         accel_bias_m_s2: block(BA),
                     };

@@ -4,6 +4,8 @@
 
 mod aiding;
 mod rest;
+mod vehicle_sigma;
+pub use vehicle_sigma::heading_frame_sigma;
 
 use super::alignment::{
     attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,
@@ -82,8 +84,12 @@ pub struct Solution {
     /// 1-σ of the velocity, m/s.
     pub sigma_v_ned_m_s: Vector3<f64>,
     /// 1-σ of the attitude error about north, east, down, rad (≈ roll, pitch, yaw σ when level
-    /// and heading north; the down component is the yaw σ for any heading).
+    /// and heading north; the down component is the yaw σ for any heading): of the vehicle
+    /// attitude, the found or estimated mounting's uncertainty included.
     pub sigma_att_ned_rad: Vector3<f64>,
+    /// The same error resolved in the heading frame ([`heading_frame_sigma`]): roll, pitch,
+    /// yaw 1-σ for small roll and pitch, rad.
+    pub sigma_att_heading_rad: Vector3<f64>,
     /// 1-σ of the gyro bias, rad/s.
     pub sigma_gyro_bias_rad_s: Vector3<f64>,
     /// 1-σ of the accelerometer bias, m/s².
@@ -775,7 +781,16 @@ impl<const N: usize> GnssIns<N> {
         let span = self.sensor_align.span_s(t_s);
         let gyro_term = 9.8 * self.si.gyro_bias_init_rad_s * span * span * 0.5;
         let yaw = (hypot(2.0 * sigma_v.max(0.01), gyro_term) / dv).max(0.5 * PI / 180.0);
-        self.mounting_sigma_rad = Vector3::new(tilt, tilt, hypot(course_sigma, yaw));
+        // The vehicle attitude's own error: road bank for roll, the flight-path angle's noise
+        // (vertical velocity σ over the speed; from successive fixes, the horizontal σ scaled
+        // by the fixes' vertical-to-horizontal ratio) for pitch, the course for yaw.
+        let sigma_vd = if fix.v_ned_m_s.is_some() && fix.velocity_valid() {
+            fix.sigma_v_ned_m_s.z
+        } else {
+            let h = hypot(fix.sigma_ned_m.x, fix.sigma_ned_m.y) / core::f64::consts::SQRT_2;
+            sigma_v * fix.sigma_ned_m.z / h.max(1e-9)
+        };
+        let vehicle_sigma = Vector3::new(tilt, hypot(tilt, sigma_vd / speed_h), course_sigma);
         let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
         let (dlat, dlon, dh) = super::state::ned_to_dlla(lla, &(v * dt));
         let lla =
@@ -791,31 +806,30 @@ impl<const N: usize> GnssIns<N> {
             ]),
             HeadingSource::VelocityMatching,
         );
-        self.correlate_mounting(&c_nb, &Vector3::new(tilt, tilt, yaw), course_sigma);
+        self.correlate_mounting(&c_nb, &Vector3::new(tilt, tilt, yaw), &vehicle_sigma);
         true
     }
 
     /// After velocity matching, the attitude error ψ of the sensor (Wahba) is also the error
     /// of the found mounting: the vehicle attitude (course, flight-path angle, no roll) is
-    /// known to `vehicle_sigma_rad` (side slip, road bank), so `m = −C_bn ψ + ε` and
-    /// `P_mm = C_bn P_ψψ C_nb + diag(ε²)`, `P_mψ = −C_bn P_ψψ`.
+    /// known to `vehicle_sigma_rad` per vehicle axis (road bank, the flight-path angle's
+    /// noise, side slip and the course's noise), so `m = −C_bn ψ + ε` and
+    /// `P_mm = C_bn P_ψψ C_nb + diag(ε²)`, `P_mψ = −C_bn P_ψψ`. The 1-σ of the found mounting
+    /// is that of `P_mm`; the mounting states, when estimated, start from it.
     fn correlate_mounting(
         &mut self,
         c_nb: &Matrix3<f64>,
         sigma_psi: &Vector3<f64>,
-        vehicle_sigma_rad: f64,
+        vehicle_sigma_rad: &Vector3<f64>,
     ) {
+        let p_psi = Matrix3::from_diagonal(&sigma_psi.component_mul(sigma_psi));
+        let c_bn = c_nb.transpose();
+        let e = vehicle_sigma_rad;
+        let p_mm = c_bn * p_psi * *c_nb + Matrix3::from_diagonal(&e.component_mul(e));
+        self.mounting_sigma_rad = p_mm.diagonal().map(sqrt);
         let Some(k) = self.layout.mounting else {
             return;
         };
-        let p_psi = Matrix3::from_diagonal(&sigma_psi.component_mul(sigma_psi));
-        let c_bn = c_nb.transpose();
-        let e = Vector3::new(
-            self.si.initial_tilt_sigma_rad,
-            self.si.initial_tilt_sigma_rad,
-            vehicle_sigma_rad,
-        );
-        let p_mm = c_bn * p_psi * *c_nb + Matrix3::from_diagonal(&e.component_mul(&e));
         let p_mpsi = -c_bn * p_psi;
         self.p.fixed_view_mut::<3, 3>(k, k).copy_from(&p_mm);
         self.p.fixed_view_mut::<3, 3>(k, ATT).copy_from(&p_mpsi);
@@ -1250,12 +1264,14 @@ impl<const N: usize> GnssIns<N> {
     pub fn solution(&self) -> Solution {
         let t = self.t_s.unwrap_or(f64::NAN);
         let aligned = self.is_aligned();
+        let (att_ned, att_heading) = self.vehicle_attitude_sigmas();
         Solution {
             t_s: t,
             state: self.state,
             sigma_pos_ned_m: diag3(&self.p, POS),
             sigma_v_ned_m_s: diag3(&self.p, VEL),
-            sigma_att_ned_rad: diag3(&self.p, ATT),
+            sigma_att_ned_rad: att_ned,
+            sigma_att_heading_rad: att_heading,
             sigma_gyro_bias_rad_s: diag3(&self.p, BG),
             sigma_accel_bias_m_s2: diag3(&self.p, BA),
             flags: SolutionFlags {

@@ -45,8 +45,8 @@ pub use alignment::HeadingSource;
 pub use coarse::Mounting;
 pub use error::InsFilterError;
 pub use filter::{
-    ClockFix, GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution, SolutionFlags,
-    CLOCK_JUMP_M, GNSS_OUTAGE_S, MAX_SATELLITES,
+    heading_frame_sigma, ClockFix, GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution,
+    SolutionFlags, CLOCK_JUMP_M, GNSS_OUTAGE_S, MAX_SATELLITES,
 };
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
 pub use gyrocompass::{

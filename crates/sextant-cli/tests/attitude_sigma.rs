@@ -1,0 +1,125 @@
+//! The attitude σ that `sextant ins` writes is honest for a self-aligned, self-mounted run:
+//! over a few Monte Carlo runs of the car and walk scenarios of `bench/gnss-ins/nees.py`
+//! (`bench/gnss-ins/nees_car.toml`, `nees_walk.toml`, with the filter configuration their
+//! `# ins:` lines give), the attitude NEES of the σ columns against the simulator's truth
+//! stays near its expected value 3.
+
+mod common;
+
+use common::arg as s;
+
+/// Runs per scenario.
+const RUNS: usize = 4;
+
+/// A CSV as its header and rows of numbers (empty or unparsable fields NaN).
+fn table(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|x| x.parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
+/// The filter configuration written in the scenario's `# ins:` comment lines.
+fn ins_config(scenario: &str) -> String {
+    scenario
+        .lines()
+        .filter_map(|l| l.strip_prefix("# ins:"))
+        .map(|l| format!("{}\n", l.trim()))
+        .collect()
+}
+
+/// Per epoch (1 Hz from 10 s after the alignment), the attitude NEES of one run:
+/// Σ over roll, pitch, yaw of (error / σ)².
+fn attitude_nees(run: &std::path::Path, config: &std::path::Path) -> Vec<f64> {
+    let nav = run.join("nav.csv");
+    common::stdout_of(&[
+        "ins",
+        "--imu",
+        s(&run.join("imu.csv")),
+        "--gnss",
+        s(&run.join("gnss.csv")),
+        "--config",
+        s(config),
+        "-o",
+        s(&nav),
+        "--quiet",
+    ]);
+    let (nh, nav) = table(&nav);
+    let (th, truth) = table(&run.join("truth.csv"));
+    let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
+    let t0 = nav
+        .iter()
+        .find(|r| r[col(&nh, "lat_deg")].is_finite())
+        .expect("aligned")[0];
+    let at = |rows: &[Vec<f64>], t: f64| -> Vec<f64> {
+        let k = rows.partition_point(|r| r[0] < t);
+        rows[k.min(rows.len() - 1)].clone()
+    };
+    let end = nav.last().unwrap()[0].min(truth.last().unwrap()[0]) - 1.0;
+    let mut out = Vec::new();
+    let mut t = t0.ceil() + 10.0;
+    while t < end {
+        let (n, r) = (at(&nav, t), at(&truth, t));
+        let mut nees = 0.0;
+        for axis in ["roll", "pitch", "yaw"] {
+            let e = n[col(&nh, &format!("{axis}_deg"))] - r[col(&th, &format!("{axis}_deg"))];
+            let e = (e + 180.0).rem_euclid(360.0) - 180.0;
+            nees += (e / n[col(&nh, &format!("sigma_{axis}_deg"))]).powi(2);
+        }
+        out.push(nees);
+        t += 1.0;
+    }
+    out
+}
+
+/// Mean over the epochs of the average attitude NEES of `RUNS` runs of the scenario.
+fn mean_attitude_nees(name: &str) -> f64 {
+    let path = std::path::Path::new("../../bench/gnss-ins").join(format!("{name}.toml"));
+    let dir = common::scratch("attitude-sigma", name);
+    let config = dir.join("ins.toml");
+    std::fs::write(
+        &config,
+        ins_config(&std::fs::read_to_string(&path).unwrap()),
+    )
+    .unwrap();
+    let sim = dir.join("sim");
+    common::stdout_of(&[
+        "simulate",
+        s(&path),
+        "-o",
+        s(&sim),
+        "--seed",
+        "1",
+        "--runs",
+        &RUNS.to_string(),
+        "--quiet",
+    ]);
+    let runs: Vec<Vec<f64>> = (0..RUNS)
+        .map(|k| attitude_nees(&sim.join(format!("run_{k:03}")), &config))
+        .collect();
+    let m = runs.iter().map(Vec::len).min().unwrap();
+    assert!(m > 30, "{m} epochs");
+    let avg: Vec<f64> = (0..m)
+        .map(|i| runs.iter().map(|r| r[i]).sum::<f64>() / RUNS as f64)
+        .collect();
+    avg.iter().sum::<f64>() / m as f64
+}
+
+#[test]
+fn car_attitude_sigma_is_honest() {
+    let nees = mean_attitude_nees("nees_car");
+    assert!((LOW..HIGH).contains(&nees), "car attitude NEES {nees}");
+}
+
+#[test]
+fn walk_attitude_sigma_is_honest() {
+    let nees = mean_attitude_nees("nees_walk");
+    assert!((LOW..HIGH).contains(&nees), "walk attitude NEES {nees}");
+}

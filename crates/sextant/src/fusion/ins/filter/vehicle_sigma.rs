@@ -1,0 +1,67 @@
+//! The 1-σ of the attitude a solution reports.
+//!
+//! With a mounting found at the alignment ([`super::super::InsParams::auto_mounting`]) or
+//! estimated ([`super::super::InsParams::estimate_mounting`]), the filter navigates the frame
+//! `b` that the found mounting makes of the sensor frame, and reports its attitude as the
+//! vehicle's. The true vehicle frame differs from `b` by the mounting error `m`
+//! (`C_vb = I − [m×]`, so `C_nv = C_nb (I + [m×]) = (I + [(C_nb m)×]) C_nb`), and with the
+//! attitude error ψ of `C_nb = (I + [ψ×]) Ĉ_nb` the error of the vehicle attitude is
+//! `ψ_v = ψ + C_nb m` to first order in both small angles. Its covariance is
+//! `P_ψψ + P_ψm C_bn + C_nb P_mψ + C_nb P_mm C_bn` with the mounting states, and
+//! `P_ψψ + C_nb P_mm C_bn` with the mounting fixed at the alignment (its 1-σ per axis as
+//! `P_mm`, its correlation with ψ, strong only right after the alignment, neglected).
+
+use super::super::params::ATT;
+use super::GnssIns;
+use crate::math::{hypot, sqrt};
+use nalgebra::{Matrix3, UnitQuaternion, Vector3};
+
+/// 1-σ of the attitude error with covariance `p_att_ned` (about north, east, down) resolved
+/// in the heading frame of `q_nb` (x horizontal along the heading, y horizontal to the right,
+/// z down): for small roll and pitch the roll, pitch and yaw 1-σ, the north–east correlation
+/// included (`σ_x² = c² P_NN + 2 c s P_NE + s² P_EE`, `σ_y² = s² P_NN − 2 c s P_NE + c² P_EE`
+/// with `c, s` the cosine and sine of the yaw, from the first column of `C_nb`).
+pub fn heading_frame_sigma(p_att_ned: &Matrix3<f64>, q_nb: &UnitQuaternion<f64>) -> Vector3<f64> {
+    let (w, x, y, z) = (q_nb.w, q_nb.i, q_nb.j, q_nb.k);
+    let (c11, c21) = (w * w + x * x - y * y - z * z, 2.0 * (x * y + w * z));
+    let r = hypot(c11, c21);
+    let (c, s) = if r > 0.0 {
+        (c11 / r, c21 / r)
+    } else {
+        (1.0, 0.0)
+    };
+    let (nn, ne, ee) = (p_att_ned[(0, 0)], p_att_ned[(0, 1)], p_att_ned[(1, 1)]);
+    let cross = 2.0 * c * s * ne;
+    Vector3::new(
+        sqrt((c * c * nn + cross + s * s * ee).max(0.0)),
+        sqrt((s * s * nn - cross + c * c * ee).max(0.0)),
+        sqrt(p_att_ned[(2, 2)].max(0.0)),
+    )
+}
+
+impl<const N: usize> GnssIns<N> {
+    /// The 1-σ of the vehicle attitude error ψ_v (that of ψ without a mounting to find or
+    /// estimate): about north, east and down, and in the heading frame
+    /// ([`heading_frame_sigma`]).
+    pub(super) fn vehicle_attitude_sigmas(&self) -> (Vector3<f64>, Vector3<f64>) {
+        let p_aa: Matrix3<f64> = self.p.fixed_view::<3, 3>(ATT, ATT).into_owned();
+        let c_nb = self.state.q_nb.to_rotation_matrix().into_inner();
+        let p_v = match self.layout.mounting {
+            Some(k) => {
+                let p_am: Matrix3<f64> = self.p.fixed_view::<3, 3>(ATT, k).into_owned();
+                let p_mm: Matrix3<f64> = self.p.fixed_view::<3, 3>(k, k).into_owned();
+                let cross = p_am * c_nb.transpose();
+                p_aa + cross + cross.transpose() + c_nb * p_mm * c_nb.transpose()
+            }
+            None if self.mounting_sigma_rad != Vector3::zeros() => {
+                let s2 = self
+                    .mounting_sigma_rad
+                    .component_mul(&self.mounting_sigma_rad);
+                p_aa + c_nb * Matrix3::from_diagonal(&s2) * c_nb.transpose()
+            }
+            None => p_aa,
+        };
+        let ned = p_v.diagonal().map(|v| sqrt(v.max(0.0)));
+        (ned, heading_frame_sigma(&p_v, &self.state.q_nb))
+    }
+}
