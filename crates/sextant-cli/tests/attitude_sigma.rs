@@ -2,7 +2,9 @@
 //! over a few Monte Carlo runs of the car and walk scenarios of `bench/gnss-ins/nees.py`
 //! (`bench/gnss-ins/nees_car.toml`, `nees_walk.toml`, with the filter configuration their
 //! `# ins:` lines give), the attitude NEES of the σ columns against the simulator's truth
-//! stays near its expected value 3.
+//! stays below the 95 % point of a consistent filter's average. It was about 500 when the
+//! σ columns were those of the navigated frame alone, without the found mounting's
+//! uncertainty (docs/gnss_ins.md, "Consistency and robustness").
 
 mod common;
 
@@ -10,6 +12,17 @@ use common::arg as s;
 
 /// Runs per scenario.
 const RUNS: usize = 4;
+
+/// The 97.5 % point of the average NEES of `RUNS` runs of a consistent filter,
+/// χ²(0.975; 3·4) / 4 (`scipy.stats.chi2.ppf(0.975, 12) / 4`; Bar-Shalom, Li & Kirubarajan
+/// 2001, section 5.4.2).
+const HIGH: f64 = 5.83;
+
+/// Well below a consistent filter's 2.5 % point χ²(0.025; 12) / 4 = 1.10: the σ is
+/// conservative on these simulations (their flat roads and walker without side slip are
+/// tighter than the road-bank and course priors of the mounting; nees.py measures about 1.3
+/// on the car and 0.9 on the walk), and a σ inflated tenfold would fall under it.
+const LOW: f64 = 0.3;
 
 /// A CSV as its header and rows of numbers (empty or unparsable fields NaN).
 fn table(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
