@@ -8,7 +8,7 @@
 
 mod common;
 
-use common::arg as s;
+use common::{arg as s, numeric_table as table};
 
 /// Runs per scenario.
 const RUNS: usize = 4;
@@ -23,21 +23,6 @@ const HIGH: f64 = 5.83;
 /// tighter than the road-bank and course priors of the mounting; nees.py measures about 1.3
 /// on the car and 0.9 on the walk), and a σ inflated tenfold would fall under it.
 const LOW: f64 = 0.3;
-
-/// A CSV as its header and rows of numbers (empty or unparsable fields NaN).
-fn table(path: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(path).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|x| x.parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    (header, rows)
-}
 
 /// The filter configuration written in the scenario's `# ins:` comment lines.
 fn ins_config(scenario: &str) -> String {
@@ -122,7 +107,9 @@ fn mean_attitude_nees(name: &str) -> f64 {
     let avg: Vec<f64> = (0..m)
         .map(|i| runs.iter().map(|r| r[i]).sum::<f64>() / RUNS as f64)
         .collect();
-    avg.iter().sum::<f64>() / m as f64
+    let mean = avg.iter().sum::<f64>() / m as f64;
+    println!("{name}: mean attitude NEES {mean:.2} ({RUNS} runs, {m} epochs)");
+    mean
 }
 
 #[test]

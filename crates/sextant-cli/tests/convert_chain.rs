@@ -8,7 +8,9 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{sextant, stderr_of_failure, stdout_of, SHORT_DRIVE as SCENARIO};
+use common::{
+    numeric_table as table, sextant, stderr_of_failure, stdout_of, SHORT_DRIVE as SCENARIO,
+};
 use sextant_pipeline::convert::undulation;
 
 const EPOCH: &str = "2024-08-27T17:30:00Z";
@@ -22,21 +24,6 @@ fn scratch(name: &str) -> PathBuf {
 
 fn s(p: &Path) -> &str {
     p.to_str().unwrap()
-}
-
-/// A CSV as its header and rows of numbers (empty cells NaN).
-fn table(p: &Path) -> (Vec<String>, Vec<Vec<f64>>) {
-    let text = std::fs::read_to_string(p).unwrap();
-    let mut lines = text.lines();
-    let header = lines.next().unwrap().split(',').map(String::from).collect();
-    let rows = lines
-        .map(|l| {
-            l.split(',')
-                .map(|c| c.trim().parse().unwrap_or(f64::NAN))
-                .collect()
-        })
-        .collect();
-    (header, rows)
 }
 
 fn col(h: &[String], name: &str) -> usize {

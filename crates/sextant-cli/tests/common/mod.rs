@@ -42,6 +42,21 @@ pub fn scratch(test: &str, name: &str) -> std::path::PathBuf {
     d
 }
 
+/// A CSV as its header and rows of numbers (empty or unparsable cells NaN).
+pub fn numeric_table(p: &std::path::Path) -> (Vec<String>, Vec<Vec<f64>>) {
+    let text = std::fs::read_to_string(p).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap().split(',').map(String::from).collect();
+    let rows = lines
+        .map(|l| {
+            l.split(',')
+                .map(|c| c.trim().parse().unwrap_or(f64::NAN))
+                .collect()
+        })
+        .collect();
+    (header, rows)
+}
+
 /// `p` as a command-line argument.
 pub fn arg(p: &std::path::Path) -> &str {
     p.to_str().expect("UTF-8 path")
