@@ -20,8 +20,8 @@ const HIGH: f64 = 5.83;
 
 /// Well below a consistent filter's 2.5 % point χ²(0.025; 12) / 4 = 1.10: the σ is
 /// conservative on these simulations (their flat roads and walker without side slip are
-/// tighter than the road-bank and course priors of the mounting; nees.py measures about 1.3
-/// on the car and 0.9 on the walk), and a σ inflated tenfold would fall under it.
+/// tighter than the road-bank and course priors of the mounting; nees.py measures 1.20 on
+/// the car and 1.00 on the walk over 20 runs), and a σ inflated tenfold would fall under it.
 const LOW: f64 = 0.3;
 
 /// The filter configuration written in the scenario's `# ins:` comment lines.
