@@ -781,16 +781,16 @@ impl<const N: usize> GnssIns<N> {
         let span = self.sensor_align.span_s(t_s);
         let gyro_term = 9.8 * self.si.gyro_bias_init_rad_s * span * span * 0.5;
         let yaw = (hypot(2.0 * sigma_v.max(0.01), gyro_term) / dv).max(0.5 * PI / 180.0);
-        // The vehicle attitude's own error: road bank for roll, the flight-path angle's noise
-        // (vertical velocity σ over the speed; from successive fixes, the horizontal σ scaled
-        // by the fixes' vertical-to-horizontal ratio) for pitch, the course for yaw.
-        let sigma_vd = if fix.v_ned_m_s.is_some() && fix.velocity_valid() {
-            fix.sigma_v_ned_m_s.z
+        // The vehicle attitude's own error: road bank for roll, the course for yaw, and for
+        // pitch also the flight-path angle's noise (the receiver's vertical velocity σ over
+        // the speed). Not with velocities from successive fixes: their flight-path noise is
+        // tens of degrees at walking speed, beyond the linear range of the mounting states.
+        let flight_path = if fix.v_ned_m_s.is_some() && fix.velocity_valid() {
+            fix.sigma_v_ned_m_s.z / speed_h
         } else {
-            let h = hypot(fix.sigma_ned_m.x, fix.sigma_ned_m.y) / core::f64::consts::SQRT_2;
-            sigma_v * fix.sigma_ned_m.z / h.max(1e-9)
+            0.0
         };
-        let vehicle_sigma = Vector3::new(tilt, hypot(tilt, sigma_vd / speed_h), course_sigma);
+        let vehicle_sigma = Vector3::new(tilt, hypot(tilt, flight_path), course_sigma);
         let dt = t_s - (fix.t_s - self.params.gnss_latency_s);
         let (dlat, dlon, dh) = super::state::ned_to_dlla(lla, &(v * dt));
         let lla =
