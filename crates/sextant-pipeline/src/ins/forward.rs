@@ -209,7 +209,7 @@ impl<const N: usize> Forward<'_, N> {
         }
         self.next_heading = next_of(&mut self.heading)?;
         if let Some(r) = self.recorder.as_mut() {
-            r.push_sample(rec.t_s, self.ekf.solution().state, RowFlags::default())?;
+            r.push_sample(rec.t_s, *self.ekf.state(), RowFlags::default())?;
         }
         if self.decimate.due(rec.t_s) {
             if let Some(w) = self.nav.as_mut() {

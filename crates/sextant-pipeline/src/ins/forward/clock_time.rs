@@ -88,7 +88,7 @@ impl<const N: usize> Forward<'_, N> {
             return;
         };
         if o.clock_reset && feed.checks.clock_started {
-            let bias_m = self.ekf.solution().state.clock.bias_m;
+            let bias_m = self.ekf.state().clock.bias_m;
             self.report.events.push(Event::at(
                 o.t_valid_s,
                 EventKind::GnssClockJump,

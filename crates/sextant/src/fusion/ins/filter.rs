@@ -303,6 +303,12 @@ impl<const N: usize> GnssIns<N> {
         &self.p
     }
 
+    /// The nominal state at the latest IMU sample: [`solution`](Self::solution)'s state,
+    /// without the 1-σ and flags it also computes.
+    pub fn state(&self) -> &NominalState {
+        &self.state
+    }
+
     /// Whether the filter is aligned.
     pub fn is_aligned(&self) -> bool {
         self.heading_source.is_some()
