@@ -180,6 +180,36 @@ fn other_bad_input() {
     assert!(err.to_string().contains("satellite 'X05'"), "{err}");
 }
 
+/// A negative satellite count is an error naming the line (found by the `rinex_obs` fuzz
+/// target: `-1` cast to a count asked for an impossible allocation and panicked; input kept as
+/// `fuzz/corpus/rinex_obs/found_negative_satellite_count`). RINEX 3 and 2 epochs, and the
+/// header's observation-type counts.
+#[test]
+fn negative_counts_are_errors_not_panics() {
+    let text = format!("{V3_HEADER}> 2016 03 06 00 00 30.0000000  0 -1\n");
+    let err = read_all(&mut reader(&text).unwrap()).unwrap_err();
+    assert_eq!(err.line, 7);
+    assert!(
+        err.to_string()
+            .contains("satellite count: '-1' is not a count"),
+        "{err}"
+    );
+    let v2 = std::fs::read_to_string(data("07590920.05o")).unwrap();
+    let at = v2.find("END OF HEADER").unwrap() + "END OF HEADER\n".len();
+    let first = &v2[at..at + v2[at..].find('\n').unwrap()];
+    let bad = format!("{}{}{}", &first[..29], " -1", &first[32..]);
+    let text = format!("{}{bad}\n", &v2[..at]);
+    let err = read_all(&mut reader(&text).unwrap()).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("satellite count: '-1' is not a count"),
+        "{err}"
+    );
+    let v3 = V3_HEADER.replace("G    2 C1C D1C", "G   -2 C1C D1C");
+    let err = reader(&v3).unwrap_err();
+    assert!(err.to_string().contains("'-2' is not a count"), "{err}");
+}
+
 /// Hatanaka-compressed copies made with `hatanaka.rnx2crx` (the Python wrapper of RNX2CRX
 /// 4.1.0, `pip install hatanaka`): `07590920.05d` (Compact RINEX 1.0 of the RINEX 2.10 file)
 /// and `rinex_multi.24d` (Compact RINEX 3.0 of the mixed RINEX 3.04 file) must decode to the

@@ -288,6 +288,17 @@ pub(crate) fn integer(text: &str) -> Result<Option<i64>, String> {
         .map_err(|_| format!("'{t}' is not an integer"))
 }
 
+/// A count field (satellites of an epoch, observation types): an integer of 0 or more, or
+/// `None` when blank. A negative count is an error, not a huge `usize`.
+pub(crate) fn count(text: &str) -> Result<Option<usize>, String> {
+    match integer(text)? {
+        Some(n) => usize::try_from(n)
+            .map(Some)
+            .map_err(|_| format!("'{}' is not a count (0 or more)", text.trim())),
+        None => Ok(None),
+    }
+}
+
 /// Whether a first line marks a Hatanaka-compressed (CRINEX) file.
 pub(crate) fn is_crinex_line(line: &str) -> bool {
     label(line).starts_with("CRINEX VERS")

@@ -13,7 +13,7 @@ use std::path::Path;
 use sextant::earth::Ecef;
 use sextant::gnss::{CalendarTime, Constellation, GpsTime, ObsCode, SatId, TimeSystem};
 
-use super::{col, integer, label, number, Lines, RinexError, RinexErrorKind};
+use super::{col, count, integer, label, number, Lines, RinexError, RinexErrorKind};
 
 /// What the observation header says.
 #[derive(Debug, Clone)]
@@ -206,9 +206,9 @@ impl ObsReader {
                 }
                 "# / TYPES OF OBSERV" => {
                     if v2_codes.is_empty() && v2_count == 0 {
-                        v2_count = integer(col(&line, 0, 6))
+                        v2_count = count(col(&line, 0, 6))
                             .map_err(|e| lines.err(bad(e)))?
-                            .unwrap_or(0) as usize;
+                            .unwrap_or(0);
                     }
                     for k in 0..9 {
                         let c = col(&line, 10 + 6 * k, 2).trim();
@@ -228,9 +228,9 @@ impl ObsReader {
                         let system = Constellation::from_letter(c).ok_or_else(|| {
                             lines.err(bad(format!("unknown satellite system '{c}'")))
                         })?;
-                        let n = integer(col(&line, 3, 3))
+                        let n = count(col(&line, 3, 3))
                             .map_err(|e| lines.err(bad(e)))?
-                            .unwrap_or(0) as usize;
+                            .unwrap_or(0);
                         (system, n)
                     };
                     let list = header.codes.entry(system).or_default();
@@ -404,9 +404,9 @@ impl ObsReader {
         let flag = integer(col(&line, 28, 1))
             .map_err(|e| self.record(format!("epoch flag: {e}")))?
             .unwrap_or(0) as u8;
-        let nsat = integer(col(&line, 29, 3))
+        let nsat = count(col(&line, 29, 3))
             .map_err(|e| self.record(format!("satellite count: {e}")))?
-            .unwrap_or(0) as usize;
+            .unwrap_or(0);
         if (2..=5).contains(&flag) {
             self.skip_event_lines(nsat, flag)?;
             return Ok(Some(self.empty_epoch(flag, epoch_line)));
@@ -585,10 +585,9 @@ impl ObsReader {
         let flag = integer(col(&line, 31, 1))
             .map_err(|e| self.record(format!("epoch flag: {e}")))?
             .unwrap_or(0) as u8;
-        let nsat = integer(col(&line, 32, 3))
+        let nsat = count(col(&line, 32, 3))
             .map_err(|e| self.record(format!("satellite count: {e}")))?
-            .ok_or_else(|| self.trunc("epoch record has no satellite count".into()))?
-            as usize;
+            .ok_or_else(|| self.trunc("epoch record has no satellite count".into()))?;
         if (2..=5).contains(&flag) {
             self.skip_event_lines(nsat, flag)?;
             return Ok(Some(self.empty_epoch(flag, epoch_line)));
