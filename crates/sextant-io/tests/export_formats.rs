@@ -147,3 +147,16 @@ fn mcap_imu_cdr_layout() {
     assert_eq!(f(27), 9.8, "FLU specific force at rest points up");
     assert_eq!(ned_to_enu([1.0, 2.0, 3.0]), [2.0, 1.0, -3.0]);
 }
+
+/// A GeoJSON coordinate is read as the nearest f64 of its digits, as Rust's own parser reads
+/// them. Without serde_json's `float_roundtrip` feature its fast parser reads this value one
+/// unit in the last place high (1.0004995775946537; found as a calibration matrix entry that
+/// `calibrate imu --json` passed through changed).
+#[test]
+fn geojson_coordinates_are_read_to_the_nearest_double() {
+    use sextant_io::export::track_read::read_geojson;
+    let digits = "1.0004995775946535";
+    let doc = format!(r#"{{"type":"Point","coordinates":[{digits},47.0,400.0]}}"#);
+    let points = read_geojson(&doc).unwrap();
+    assert_eq!(points[0].lon_deg, digits.parse::<f64>().unwrap());
+}
