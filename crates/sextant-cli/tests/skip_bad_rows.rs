@@ -355,6 +355,13 @@ fn ins_and_report_skip_and_count_bad_imu_rows() {
     let out = sextant(&a.iter().map(String::as_str).collect::<Vec<_>>());
     assert!(!String::from_utf8_lossy(&out.stderr).contains("rows skipped"));
     assert_eq!(skipped_table(&page), None);
+    // The time-offset estimate reads the file in a pre-pass: its summary still comes once.
+    let mut a = ins(s(&bad), s(&dir.join("offset_nav.csv")));
+    a.extend(["--skip-bad-rows", "--estimate-time-offset"].map(String::from));
+    let out = sextant(&a.iter().map(String::as_str).collect::<Vec<_>>());
+    let e = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{e}");
+    assert_eq!(e.matches("bad rows skipped").count(), 1, "{e}");
     // Skipping is for sensor CSVs: a gnss-ins-sim folder with the flag is refused.
     let e = stderr_of_failure(&[
         "ins",
