@@ -3,17 +3,19 @@
 //! The forward pass stores every sample's nominal state and the filter's smoother nodes: in
 //! memory, or (`smoother_store = "file"`) in files of a private scratch folder
 //! (`crate::atomic::ScratchDir`, removed at the end and on SIGINT/SIGTERM). The backward
-//! Rauch–Tung–Striebel pass turns the nodes into smoothed corrections, 8(2 + 3N) bytes per
+//! Rauch–Tung–Striebel pass turns the nodes into smoothed corrections, 8(23 + 3N) bytes per
 //! node, kept in the same store ([`super::span_store`]); a last pass applies them to the
-//! stored samples — between two nodes the correction is blended linearly in time — and writes
-//! the output. With the file store the memory used does not grow with the log
+//! stored samples — between two nodes the correction and its covariance are blended linearly
+//! in time — and writes the output, with the attitude σ of the vehicle folded in as the filter
+//! folds it ([`sextant::fusion::ins::AttitudeCovariance`]: the smoothed covariance of ψ and of
+//! the mounting error, with their cross term). With the file store the memory used does not grow with the log
 //! (`crates/sextant-cli/tests/memory_growth.rs` and `bench/memory.sh` measure it).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use sextant::attitude::Euler321;
 use sextant::estimate::rts::{smooth, MemoryStore, RtsStore, SmoothedNode, TempFileStore};
 use sextant::estimate::RtsNode;
-use sextant::fusion::ins::{heading_frame_sigma, GnssIns, NominalState, ATT, BA, BG, POS, VEL};
+use sextant::fusion::ins::{GnssIns, NominalState, BA, BG, POS, VEL};
 
 use super::config::{Settings, SmootherStore};
 use super::errors::{ErrorTable, TrajectoryErrors};
@@ -21,7 +23,7 @@ use super::output::{output_position, Decimator, NavWriter, RowFlags, RowSigmas};
 use super::run::Job;
 use super::sample_store::{SampleStore, StoredSample};
 use super::sources;
-use super::span_store::{SmoothedSpan, SpanStore};
+use super::span_store::{AttitudeBlock, SmoothedSpan, SpanStore};
 use super::track::TrackCollector;
 use super::truth::{pose_from, TruthCursor};
 use crate::atomic::{Outputs, ScratchDir};
@@ -105,7 +107,7 @@ impl<const N: usize> Recorder<N> {
         if let Some((node, _)) = ekf.finish_node() {
             self.nodes.push(&node)?;
         }
-        backward(&mut self.nodes, &mut self.spans)?;
+        backward(ekf, &mut self.nodes, &mut self.spans)?;
         let truth = sources::open_truth(job.truth.as_ref())?.map(TruthCursor::new);
         let spans = self.spans.reader()?;
         smoothed_output(job, settings, &mut self.samples, spans, truth, track, outs)
@@ -147,11 +149,18 @@ fn smoothed_output<const N: usize>(
                 let next_sigma = next.as_ref().map_or(sp.sigma, |n| n.sigma);
                 let var = sp.sigma.component_mul(&sp.sigma) * (1.0 - w)
                     + next_sigma.component_mul(&next_sigma) * w;
-                Some((GnssIns::<N>::inject(&s.state, &dx), var.map(f64::sqrt)))
+                let attitude = next
+                    .as_ref()
+                    .map_or(sp.attitude, |n| sp.attitude.blend(&n.attitude, w));
+                Some((
+                    GnssIns::<N>::inject(&s.state, &dx),
+                    var.map(f64::sqrt),
+                    attitude,
+                ))
             }
             _ => None,
         };
-        if let Some((st, _)) = &smoothed {
+        if let Some((st, _, _)) = &smoothed {
             if let Some(tc) = truth.as_mut() {
                 if let Some(r) = tc.at(t)? {
                     let e = Euler321::from_quat(&st.q_nb);
@@ -165,15 +174,12 @@ fn smoothed_output<const N: usize>(
         }
         if decimate.due(t) {
             match &smoothed {
-                Some((st, sig)) => {
+                Some((st, sig, attitude)) => {
                     let block = |i: usize| Vector3::new(sig[i], sig[i + 1], sig[i + 2]);
                     let sigmas = RowSigmas {
                         pos_ned_m: block(POS),
                         vel_ned_m_s: block(VEL),
-                        att_rpy_rad: heading_frame_sigma(
-                            &Matrix3::from_diagonal(&block(ATT).map(|x| x * x)),
-                            &st.q_nb,
-                        ),
+                        att_rpy_rad: attitude.covariance().vehicle_sigmas(&st.q_nb).1,
                         gyro_bias_rad_s: block(BG),
                         accel_bias_m_s2: block(BA),
                     };
@@ -188,8 +194,10 @@ fn smoothed_output<const N: usize>(
     Ok(truth.map(|_| errors.table()))
 }
 
-/// The backward RTS pass over the stored nodes, into `spans` as compact spans (last first).
+/// The backward RTS pass over the stored nodes, into `spans` as compact spans (last first);
+/// `ekf` gives the blocks of the attitude and mounting errors.
 fn backward<const N: usize>(
+    ekf: &GnssIns<N>,
     store: &mut NodeStore<N>,
     spans: &mut SpanStore<N>,
 ) -> anyhow::Result<()> {
@@ -201,6 +209,7 @@ fn backward<const N: usize>(
             dx: s.dx_smoothed,
             e_next: s.e_next,
             sigma: s.p_smoothed.diagonal().map(|v| v.max(0.0).sqrt()),
+            attitude: AttitudeBlock::new(&ekf.attitude_covariance(&s.p_smoothed)),
         };
         if stored.is_ok() {
             stored = spans.push(k, span);

@@ -1,6 +1,7 @@
 //! Where the smoother keeps its smoothed corrections between the backward pass, which makes
 //! them last to first, and the output pass, which reads them first to last: a `Vec` in memory,
-//! or a file of fixed-size records (8(2 + 3N) bytes each) in the run's private scratch folder.
+//! or a file of fixed-size records (8(23 + 3N) bytes each) in the run's private scratch
+//! folder.
 //! The file is written from its end towards its start, one block of [`BLOCK_SPANS`] records
 //! at a time at the records' own offsets, so the output pass reads it forward with one
 //! buffer: the memory used is a block and a buffer, whatever the length of the log.
@@ -9,11 +10,69 @@ use std::fs::File;
 use std::io::{BufReader, Read, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 
-use nalgebra::SVector;
+use nalgebra::{Matrix3, Matrix6, SVector};
+use sextant::fusion::ins::{AttitudeCovariance, MountingCovariance};
+
+/// Values of an [`AttitudeBlock`].
+const ATTITUDE_VALUES: usize = 21;
+
+/// The smoothed covariance of the attitude error ψ and the mounting error m at a node, the
+/// part of it the vehicle attitude's 1-σ needs: the upper triangle, row by row, of the
+/// symmetric 6 × 6 covariance of (ψ, m) (the found mounting, fixed, as uncorrelated with ψ;
+/// zeros without a mounting).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(super) struct AttitudeBlock([f64; ATTITUDE_VALUES]);
+
+impl AttitudeBlock {
+    /// The (row, column) of each value of the upper triangle, row by row.
+    fn entries() -> impl Iterator<Item = (usize, usize)> {
+        (0..6).flat_map(|i| (i..6).map(move |j| (i, j)))
+    }
+
+    /// The blocks of `cov`.
+    pub(super) fn new(cov: &AttitudeCovariance) -> Self {
+        let (p_am, p_mm) = cov.mounting.blocks();
+        let mut p = Matrix6::zeros();
+        p.fixed_view_mut::<3, 3>(0, 0).copy_from(&cov.p_att_ned);
+        p.fixed_view_mut::<3, 3>(0, 3).copy_from(&p_am);
+        p.fixed_view_mut::<3, 3>(3, 3).copy_from(&p_mm);
+        let mut values = [0.0; ATTITUDE_VALUES];
+        for (v, (i, j)) in values.iter_mut().zip(Self::entries()) {
+            *v = p[(i, j)];
+        }
+        Self(values)
+    }
+
+    /// `self` blended linearly towards `next`, by `w` in [0, 1].
+    pub(super) fn blend(&self, next: &Self, w: f64) -> Self {
+        Self(std::array::from_fn(|k| {
+            self.0[k] * (1.0 - w) + next.0[k] * w
+        }))
+    }
+
+    /// The covariance, its mounting part as states (zeros when there is none).
+    pub(super) fn covariance(&self) -> AttitudeCovariance {
+        let mut p = Matrix6::zeros();
+        for (v, (i, j)) in self.0.iter().zip(Self::entries()) {
+            p[(i, j)] = *v;
+            p[(j, i)] = *v;
+        }
+        let block =
+            |i: usize, j: usize| -> Matrix3<f64> { p.fixed_view::<3, 3>(i, j).into_owned() };
+        AttitudeCovariance {
+            p_att_ned: block(0, 0),
+            mounting: MountingCovariance::States {
+                p_att_mount: block(0, 3),
+                p_mount: block(3, 3),
+            },
+        }
+    }
+}
 
 /// The smoothed correction between two nodes, compact: the node's time and the next node's,
 /// the smoothed error state at the node (`dx`) and the one it blends to at the next node
-/// (`e_next`), and the smoothed 1-σ of each state.
+/// (`e_next`), the smoothed 1-σ of each state, and the smoothed covariance of the attitude
+/// and mounting errors.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct SmoothedSpan<const N: usize> {
     pub(super) t_s: f64,
@@ -21,11 +80,12 @@ pub(super) struct SmoothedSpan<const N: usize> {
     pub(super) dx: SVector<f64, N>,
     pub(super) e_next: SVector<f64, N>,
     pub(super) sigma: SVector<f64, N>,
+    pub(super) attitude: AttitudeBlock,
 }
 
 impl<const N: usize> SmoothedSpan<N> {
     /// Bytes of one record.
-    const BYTES: usize = 8 * (2 + 3 * N);
+    const BYTES: usize = 8 * (2 + 3 * N + ATTITUDE_VALUES);
 
     fn write_to(&self, out: &mut Vec<u8>) {
         let values = [self.t_s, self.t_next_s].into_iter().chain(
@@ -33,6 +93,7 @@ impl<const N: usize> SmoothedSpan<N> {
                 .iter()
                 .chain(self.e_next.iter())
                 .chain(self.sigma.iter())
+                .chain(self.attitude.0.iter())
                 .copied(),
         );
         for v in values {
@@ -47,12 +108,14 @@ impl<const N: usize> SmoothedSpan<N> {
         let dx = SVector::from_fn(|_, _| next());
         let e_next = SVector::from_fn(|_, _| next());
         let sigma = SVector::from_fn(|_, _| next());
+        let attitude = AttitudeBlock(std::array::from_fn(|_| next()));
         Self {
             t_s,
             t_next_s,
             dx,
             e_next,
             sigma,
+            attitude,
         }
     }
 }
@@ -210,6 +273,7 @@ impl<const N: usize> SpanReader<'_, N> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     fn span(k: usize) -> SmoothedSpan<4> {
         let x = k as f64;
@@ -219,6 +283,7 @@ mod tests {
             dx: SVector::from_fn(|i, _| x * 1e-3 + i as f64),
             e_next: SVector::from_fn(|i, _| -x / 3.0 - i as f64),
             sigma: SVector::from_fn(|i, _| (x + i as f64).sqrt() / 7.0),
+            attitude: AttitudeBlock(std::array::from_fn(|i| x * 1e-6 - i as f64)),
         }
     }
 
@@ -240,7 +305,36 @@ mod tests {
         let bytes = std::fs::metadata(dir.path().join("spans.bin"))
             .unwrap()
             .len();
-        assert_eq!(bytes, (n * 8 * (2 + 3 * 4)) as u64);
+        assert_eq!(bytes, (n * 8 * (2 + 3 * 4 + 21)) as u64);
+    }
+
+    #[test]
+    fn the_attitude_block_folds_the_mounting_as_the_filter_does() {
+        let c_nb = nalgebra::Rotation3::from_euler_angles(0.1, -0.2, 2.9).into_inner();
+        let p_att_ned = Matrix3::new(4.0, 1.0, -0.5, 1.0, 3.0, 0.2, -0.5, 0.2, 9.0) * 1e-6;
+        let p_mount = Matrix3::new(2.0, 0.3, 0.0, 0.3, 5.0, -0.4, 0.0, -0.4, 1.0) * 1e-5;
+        let p_att_mount = Matrix3::new(-1.0, 0.2, 0.0, 0.1, -2.0, 0.3, 0.0, 0.4, -0.5) * 1e-6;
+        let mountings = [
+            MountingCovariance::None,
+            MountingCovariance::Fixed {
+                sigma_rad: Vector3::new(0.03, 0.05, 0.2),
+            },
+            MountingCovariance::States {
+                p_att_mount,
+                p_mount,
+            },
+        ];
+        for mounting in mountings {
+            let cov = AttitudeCovariance {
+                p_att_ned,
+                mounting,
+            };
+            let back = AttitudeBlock::new(&cov).covariance().vehicle_ned(&c_nb);
+            let want = cov.vehicle_ned(&c_nb);
+            assert!((back - want).norm() <= 1e-15 * want.norm(), "{mounting:?}");
+            // The mounting adds to the navigated frame's own covariance.
+            assert!(want.trace() > p_att_ned.trace() || mounting == MountingCovariance::None);
+        }
     }
 
     #[test]

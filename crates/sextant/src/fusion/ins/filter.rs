@@ -5,7 +5,7 @@
 mod aiding;
 mod rest;
 mod vehicle_sigma;
-pub use vehicle_sigma::heading_frame_sigma;
+pub use vehicle_sigma::{heading_frame_sigma, AttitudeCovariance, MountingCovariance};
 
 use super::alignment::{
     attitude, level, tilt_in_motion, yaw_for_azimuth, AlignSums, HeadingSource,

@@ -48,8 +48,9 @@ pub use clock_drift::{clock_free_drift_m_s, ClockDriftMonitor, ClockDriftParams}
 pub use coarse::Mounting;
 pub use error::InsFilterError;
 pub use filter::{
-    heading_frame_sigma, ClockFix, GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution,
-    SolutionFlags, CLOCK_JUMP_M, GNSS_OUTAGE_S, MAX_SATELLITES,
+    heading_frame_sigma, AttitudeCovariance, ClockFix, GnssIns, ImuStatus, MountingCovariance,
+    RangeCounts, RangeEpochOutcome, Solution, SolutionFlags, CLOCK_JUMP_M, GNSS_OUTAGE_S,
+    MAX_SATELLITES,
 };
 pub use gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
 pub use gyrocompass::{
