@@ -4,10 +4,11 @@ GNSS errors.
 
 For each scenario (default: the 90 s car of nees_car.toml and the 120 s walk of
 nees_walk.toml), `sextant simulate SCENARIO --runs N` writes N seeded runs (seeds 1..N), and
-each run is navigated by the forward filter twice: with the scenario's filter configuration
-as it is (GNSS errors treated as white) and with the Gauss–Markov GNSS error states
-(`gnss_error_corr_time_s`, `gnss_error_share` from the scenario's `# nees:` line). At 1 Hz
-from 10 s after alignment on, the solution is compared with the simulator's truth:
+each run is navigated twice: with the scenario's filter configuration as it is (GNSS errors
+treated as white) and with the Gauss–Markov GNSS error states (`gnss_error_corr_time_s`,
+`gnss_error_share` from the scenario's `# nees:` line), each by the forward filter and by the
+RTS smoother (`--smooth`, the rows of the pass "smoother"; `--filter-only` leaves it out). At
+1 Hz from 10 s after alignment on, the solution is compared with the simulator's truth:
 
     NEES = Σ_i (e_i / σ_i)²    over north/east/down, vn/ve/vd and roll/pitch/yaw
 
@@ -19,7 +20,7 @@ and the share of epochs inside the bounds, the mean NEES of each attitude axis a
 expected) and the horizontal RMS error.
 
 Usage: python3 bench/gnss-ins/nees.py [--runs 20] [--sextant PATH] [--scenario S.toml ...]
-                                      [--json OUT.json]
+                                      [--filter-only] [--json OUT.json]
 
 Python packages: bench/requirements.txt (numpy, scipy).
 """
@@ -58,15 +59,18 @@ def scenario_configs(path):
     return "\n".join(ins) + "\n", "\n".join(ins + gm) + "\n"
 
 
-def run_errors(sextant, run_dir, config, tmp, name):
-    """One run of one model at 1 Hz from 10 s after alignment: the epochs, the errors against
-    the truth (position m, velocity m/s, attitude °), the solution interpolated to them (its σ
-    columns) and the run's `--json` summary (the mounting found)."""
+def run_errors(sextant, run_dir, config, tmp, name, smooth=False):
+    """One run of one model, of the filter or (`smooth`) of the smoother, at 1 Hz from 10 s
+    after alignment: the epochs, the errors against the truth (position m, velocity m/s,
+    attitude °), the solution interpolated to them (its σ columns) and the run's `--json`
+    summary (the mounting found)."""
     cfg = os.path.join(tmp, f"{name}.toml")
     with open(cfg, "w") as f:
         f.write(config)
     out = os.path.join(tmp, f"{name}.csv")
     cmd = [sextant, "ins", "--imu", os.path.join(run_dir, "imu.csv"), "--gnss", os.path.join(run_dir, "gnss.csv"), "--config", cfg, "-o", out, "--json"]
+    if smooth:
+        cmd.append("--smooth")
     r = subprocess.run(cmd, capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"failed: {' '.join(cmd)}\n{r.stderr}")
@@ -87,10 +91,10 @@ def run_errors(sextant, run_dir, config, tmp, name):
     return t, e, sol, summary
 
 
-def run_nees(sextant, run_dir, config, tmp, name):
+def run_nees(sextant, run_dir, config, tmp, name, smooth):
     """Per-epoch NEES of each block (and of each attitude axis) and the horizontal error of one
-    run and one model."""
-    t, e, sol, _ = run_errors(sextant, run_dir, config, tmp, name)
+    run, one model and one pass."""
+    t, e, sol, _ = run_errors(sextant, run_dir, config, tmp, name, smooth)
     nees = {b: sum((e[k] / sol[s]) ** 2 for k, s in comps) for b, comps in BLOCKS.items()}
     for k, s in BLOCKS["attitude"]:
         nees[k] = (e[k] / sol[s]) ** 2
@@ -103,6 +107,7 @@ def main():
     ap.add_argument("--runs", type=int, default=20)
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
     ap.add_argument("--scenario", nargs="*", default=[os.path.join(HERE, "nees_car.toml"), os.path.join(HERE, "nees_walk.toml")])
+    ap.add_argument("--filter-only", action="store_true", help="score the forward filter only, not the smoother")
     ap.add_argument("--json")
     args = ap.parse_args()
     if not os.path.exists(args.sextant):
@@ -111,8 +116,9 @@ def main():
     lo, hi = chi2.ppf(0.025, 3 * n) / n, chi2.ppf(0.975, 3 * n) / n
     results = {"runs": n, "bounds": [lo, hi], "scenarios": {}}
     print(f"{n} runs per scenario; 95 % bounds of the average NEES [{lo:.2f}, {hi:.2f}] (3 expected)\n")
-    print("| scenario | GNSS error model | position NEES (inside) | velocity NEES (inside) | attitude NEES (inside) | roll / pitch / yaw NEES | horizontal RMS m |")
-    print("|---|---|---|---|---|---|---|")
+    passes = (("filter", False),) if args.filter_only else (("filter", False), ("smoother", True))
+    print("| scenario | GNSS error model | pass | position NEES (inside) | velocity NEES (inside) | attitude NEES (inside) | roll / pitch / yaw NEES | horizontal RMS m |")
+    print("|---|---|---|---|---|---|---|---|")
     for scenario in args.scenario:
         white_cfg, gm_cfg = scenario_configs(scenario)
         with tempfile.TemporaryDirectory(prefix="sextant-nees-") as tmp:
@@ -120,8 +126,8 @@ def main():
             subprocess.check_call([args.sextant, "simulate", scenario, "-o", sim, "--seed", "1", "--runs", str(n)], stdout=subprocess.DEVNULL)
             name = os.path.splitext(os.path.basename(scenario))[0]
             results["scenarios"][name] = {}
-            for model, cfg in (("white", white_cfg), ("Gauss–Markov", gm_cfg)):
-                per_run = [run_nees(args.sextant, os.path.join(sim, f"run_{k:03d}"), cfg, tmp, model) for k in range(n)]
+            for (model, cfg), (pass_name, smooth) in ((m, p) for m in (("white", white_cfg), ("Gauss–Markov", gm_cfg)) for p in passes):
+                per_run = [run_nees(args.sextant, os.path.join(sim, f"run_{k:03d}"), cfg, tmp, model, smooth) for k in range(n)]
                 m = min(len(r[0]) for r in per_run)
                 row = {}
                 for b in BLOCKS:
@@ -130,10 +136,10 @@ def main():
                 row["attitude_axes"] = {k: float(np.nanmean([r[1][k][:m] for r in per_run])) for k, _ in BLOCKS["attitude"]}
                 hor = np.concatenate([r[2][:m] for r in per_run])
                 row["horizontal_rms_m"] = float(np.sqrt(np.nanmean(hor**2)))
-                results["scenarios"][name][model] = row
+                results["scenarios"][name].setdefault(model, {})[pass_name] = row
                 cells = " | ".join(f"{row[b]['mean']:.2f} ({100 * row[b]['inside']:.0f} %)" for b in BLOCKS)
                 axes = " / ".join(f"{v:.2f}" for v in row["attitude_axes"].values())
-                print(f"| {name} | {model} | {cells} | {axes} | {row['horizontal_rms_m']:.2f} |")
+                print(f"| {name} | {model} | {pass_name} | {cells} | {axes} | {row['horizontal_rms_m']:.2f} |", flush=True)
     if args.json:
         with open(args.json, "w") as f:
             json.dump(results, f, indent=1)

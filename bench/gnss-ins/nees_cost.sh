@@ -2,7 +2,9 @@
 # Instruction count of `sextant ins` on the car scenario of nees.py (one 108 s run, 10.8 k IMU
 # samples), with the car profile (mounting found and estimated: the vehicle attitude σ folds the
 # mounting covariance in at every solution) and without a profile (no mounting: the σ in the
-# heading frame only), for two binaries side by side (callgrind; independent of the load).
+# heading frame only), for two binaries side by side (callgrind; independent of the load); each
+# also with `--smooth` (the smoother folds the smoothed mounting covariance in at every output
+# row).
 #
 #   bash bench/gnss-ins/nees_cost.sh OLD_BINARY NEW_BINARY
 set -euo pipefail
@@ -15,10 +17,14 @@ trap 'rm -rf "$tmp"' EXIT
 printf 'profile = "car"\nimu_grade = "industrial"\n' >"$tmp/car.toml"
 printf 'imu_grade = "industrial"\n' >"$tmp/plain.toml"
 for cfg in car plain; do
-    for bin in "$old" "$new"; do
-        n=$(valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" "$bin" ins --imu "$tmp/sim/imu.csv" \
-            --gnss "$tmp/sim/gnss.csv" --config "$tmp/$cfg.toml" -o "$tmp/nav.csv" --quiet 2>&1 |
-            sed -n 's/.*Collected : //p')
-        echo "$cfg $bin $n instructions"
+    for pass in filter smoother; do
+        flag=()
+        [[ $pass == smoother ]] && flag=(--smooth)
+        for bin in "$old" "$new"; do
+            n=$(valgrind --tool=callgrind --callgrind-out-file="$tmp/cg.out" "$bin" ins --imu "$tmp/sim/imu.csv" \
+                --gnss "$tmp/sim/gnss.csv" --config "$tmp/$cfg.toml" -o "$tmp/nav.csv" --quiet "${flag[@]}" 2>&1 |
+                sed -n 's/.*Collected : //p')
+            echo "$cfg $pass $bin $n instructions"
+        done
     done
 done
