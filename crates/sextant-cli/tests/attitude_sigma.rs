@@ -4,7 +4,9 @@
 //! `# ins:` lines give), the attitude NEES of the σ columns against the simulator's truth
 //! stays below the 95 % point of a consistent filter's average. It was about 500 when the
 //! σ columns were those of the navigated frame alone, without the found mounting's
-//! uncertainty (docs/gnss_ins.md, "Consistency and robustness").
+//! uncertainty (docs/gnss_ins.md, "Consistency and robustness"). The same holds for the
+//! smoother's rows (`--smooth`), which fold in the smoothed covariance of the mounting and
+//! its cross term with the attitude error (`bench/gnss-ins/nees.py --smooth`).
 
 mod common;
 
@@ -33,22 +35,30 @@ fn ins_config(scenario: &str) -> String {
         .collect()
 }
 
-/// Per epoch (1 Hz from 10 s after the alignment), the attitude NEES of one run:
-/// Σ over roll, pitch, yaw of (error / σ)².
-fn attitude_nees(run: &std::path::Path, config: &std::path::Path) -> Vec<f64> {
-    let nav = run.join("nav.csv");
-    common::stdout_of(&[
+/// Per epoch (1 Hz from 10 s after the alignment), the attitude NEES of one run of the
+/// filter, or of the smoother with `smooth`: Σ over roll, pitch, yaw of (error / σ)².
+fn attitude_nees(run: &std::path::Path, config: &std::path::Path, smooth: bool) -> Vec<f64> {
+    let (imu, gnss, nav) = (
+        run.join("imu.csv"),
+        run.join("gnss.csv"),
+        run.join("nav.csv"),
+    );
+    let mut args = vec![
         "ins",
         "--imu",
-        s(&run.join("imu.csv")),
+        s(&imu),
         "--gnss",
-        s(&run.join("gnss.csv")),
+        s(&gnss),
         "--config",
         s(config),
         "-o",
         s(&nav),
         "--quiet",
-    ]);
+    ];
+    if smooth {
+        args.push("--smooth");
+    }
+    common::stdout_of(&args);
     let (nh, nav) = table(&nav);
     let (th, truth) = table(&run.join("truth.csv"));
     let col = |h: &[String], name: &str| h.iter().position(|c| c == name).unwrap();
@@ -77,10 +87,12 @@ fn attitude_nees(run: &std::path::Path, config: &std::path::Path) -> Vec<f64> {
     out
 }
 
-/// Mean over the epochs of the average attitude NEES of `RUNS` runs of the scenario.
-fn mean_attitude_nees(name: &str) -> f64 {
+/// Mean over the epochs of the average attitude NEES of `RUNS` runs of the scenario, of the
+/// filter or (`smooth`) of the smoother.
+fn mean_attitude_nees(name: &str, smooth: bool) -> f64 {
     let path = std::path::Path::new("../../bench/gnss-ins").join(format!("{name}.toml"));
-    let dir = common::scratch("attitude-sigma", name);
+    let pass = if smooth { "smoother" } else { "filter" };
+    let dir = common::scratch("attitude-sigma", &format!("{name}-{pass}"));
     let config = dir.join("ins.toml");
     std::fs::write(
         &config,
@@ -100,7 +112,7 @@ fn mean_attitude_nees(name: &str) -> f64 {
         "--quiet",
     ]);
     let runs: Vec<Vec<f64>> = (0..RUNS)
-        .map(|k| attitude_nees(&sim.join(format!("run_{k:03}")), &config))
+        .map(|k| attitude_nees(&sim.join(format!("run_{k:03}")), &config, smooth))
         .collect();
     let m = runs.iter().map(Vec::len).min().unwrap();
     assert!(m > 30, "{m} epochs");
@@ -108,18 +120,36 @@ fn mean_attitude_nees(name: &str) -> f64 {
         .map(|i| runs.iter().map(|r| r[i]).sum::<f64>() / RUNS as f64)
         .collect();
     let mean = avg.iter().sum::<f64>() / m as f64;
-    println!("{name}: mean attitude NEES {mean:.2} ({RUNS} runs, {m} epochs)");
+    println!("{name} {pass}: mean attitude NEES {mean:.2} ({RUNS} runs, {m} epochs)");
     mean
 }
 
 #[test]
 fn car_attitude_sigma_is_honest() {
-    let nees = mean_attitude_nees("nees_car");
+    let nees = mean_attitude_nees("nees_car", false);
     assert!((LOW..HIGH).contains(&nees), "car attitude NEES {nees}");
 }
 
 #[test]
 fn walk_attitude_sigma_is_honest() {
-    let nees = mean_attitude_nees("nees_walk");
+    let nees = mean_attitude_nees("nees_walk", false);
     assert!((LOW..HIGH).contains(&nees), "walk attitude NEES {nees}");
+}
+
+#[test]
+fn car_smoother_attitude_sigma_is_honest() {
+    let nees = mean_attitude_nees("nees_car", true);
+    assert!(
+        (LOW..HIGH).contains(&nees),
+        "car smoother attitude NEES {nees}"
+    );
+}
+
+#[test]
+fn walk_smoother_attitude_sigma_is_honest() {
+    let nees = mean_attitude_nees("nees_walk", true);
+    assert!(
+        (LOW..HIGH).contains(&nees),
+        "walk smoother attitude NEES {nees}"
+    );
 }

@@ -6,7 +6,9 @@
 //! Rauch–Tung–Striebel pass turns the nodes into smoothed corrections, 8(23 + 3N) bytes per
 //! node, kept in the same store ([`super::span_store`]); a last pass applies them to the
 //! stored samples — between two nodes the correction and its covariance are blended linearly
-//! in time — and writes the output, with the attitude σ of the vehicle folded in as the filter
+//! in time — and writes the output: the smoothed mounting correction is moved into the body
+//! frame, as the filter moves its own ([`NominalState::mounting_rebased`]), so that the
+//! attitude written is the vehicle's, and its σ is the vehicle attitude's, folded as the filter
 //! folds it ([`sextant::fusion::ins::AttitudeCovariance`]: the smoothed covariance of ψ and of
 //! the mounting error, with their cross term). With the file store the memory used does not grow with the log
 //! (`crates/sextant-cli/tests/memory_growth.rs` and `bench/memory.sh` measure it).
@@ -152,8 +154,11 @@ fn smoothed_output<const N: usize>(
                 let attitude = next
                     .as_ref()
                     .map_or(sp.attitude, |n| sp.attitude.blend(&n.attitude, w));
+                // The smoothed mounting correction moved into the body frame, as the filter
+                // does at each covariance step: the attitude written is the vehicle's.
+                let st = GnssIns::<N>::inject(&s.state, &dx);
                 Some((
-                    GnssIns::<N>::inject(&s.state, &dx),
+                    st.mounting_rebased().map_or(st, |(v, _)| v),
                     var.map(f64::sqrt),
                     attitude,
                 ))

@@ -873,21 +873,9 @@ impl<const N: usize> GnssIns<N> {
     /// error are unchanged; the covariance of the body-frame blocks turns with them
     /// (`P ← T P Tᵀ`). Returns `C_b'b` when it turned anything.
     fn rebase_mounting(&mut self) -> Option<Matrix3<f64>> {
-        self.layout.mounting?;
-        let m = self.state.mounting_rad;
-        if m == Vector3::zeros() {
-            return None;
-        }
-        let q_b_bp = nalgebra::UnitQuaternion::from_scaled_axis(m);
-        let r: Matrix3<f64> = q_b_bp.inverse().to_rotation_matrix().into_inner();
+        let (state, r) = self.state.mounting_rebased()?;
         self.c_bs = r * self.c_bs;
-        self.state.q_nb *= q_b_bp;
-        self.state.gyro_bias_rad_s = r * self.state.gyro_bias_rad_s;
-        self.state.accel_bias_m_s2 = r * self.state.accel_bias_m_s2;
-        if self.layout.lever_arm.is_some() {
-            self.state.lever_arm_b_m = r * self.state.lever_arm_b_m;
-        }
-        self.state.mounting_rad = Vector3::zeros();
+        self.state = state;
         rotate_body_blocks(&mut self.p, &r, &self.layout, true);
         rotate_body_blocks(&mut self.p, &r, &self.layout, false);
         Some(r)

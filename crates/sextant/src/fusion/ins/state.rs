@@ -5,7 +5,7 @@ use super::measurement::pseudorange::ReceiverClock;
 use super::params::{StateLayout, ATT, BA, BG, POS, VEL};
 use crate::earth::{Lla, Radii};
 use crate::math::cos;
-use nalgebra::{SVector, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, SVector, UnitQuaternion, Vector3};
 
 /// The nominal navigation state and sensor-error estimates.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -79,6 +79,29 @@ impl NominalState {
             aiding: AidingStates::default(),
             layout,
         }
+    }
+
+    /// The state in the frame b' that its mounting estimate m makes of the body frame b, the
+    /// estimated vehicle frame (`C_b'b = I − [m×]`): `C_nb' = C_nb C_b'bᵀ`, the body-frame
+    /// biases and lever arm resolved in b', and m = 0; with `C_b'b`. `None` without mounting
+    /// states or with m = 0.
+    pub fn mounting_rebased(&self) -> Option<(NominalState, Matrix3<f64>)> {
+        self.layout.mounting?;
+        let m = self.mounting_rad;
+        if m == Vector3::zeros() {
+            return None;
+        }
+        let q_b_bp = UnitQuaternion::from_scaled_axis(m);
+        let r: Matrix3<f64> = q_b_bp.inverse().to_rotation_matrix().into_inner();
+        let mut s = *self;
+        s.q_nb *= q_b_bp;
+        s.gyro_bias_rad_s = r * self.gyro_bias_rad_s;
+        s.accel_bias_m_s2 = r * self.accel_bias_m_s2;
+        if self.layout.lever_arm.is_some() {
+            s.lever_arm_b_m = r * self.lever_arm_b_m;
+        }
+        s.mounting_rad = Vector3::zeros();
+        Some((s, r))
     }
 
     /// `x ⊕ δx`: the state corrected by an error state (true − estimate convention):
