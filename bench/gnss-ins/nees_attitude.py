@@ -8,9 +8,13 @@ does. The simulator mounts the IMU along the vehicle axes, so the mounting the r
 
 1. per run: the mounting found and its reported 1-σ, and the roll, pitch and yaw errors (mean
    over the last 20 s) with the σ columns at the end;
-2. over the runs, every 10 s from 10 s after alignment: RMS error and RMS σ of each axis.
+2. over the runs, every 10 s from 10 s after alignment: RMS error and RMS σ of each axis, and
+   the same over all those epochs.
+
+With --smooth the rows are the RTS smoother's (`sextant ins --smooth`).
 
 Usage: python3 bench/gnss-ins/nees_attitude.py [--runs 5] [--sextant PATH] [--scenario S.toml ...]
+                                               [--smooth]
 
 Python packages: bench/requirements.txt (numpy, scipy).
 """
@@ -35,6 +39,7 @@ def main():
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--sextant", default=os.path.join(root, "target", "release", "sextant"))
     ap.add_argument("--scenario", nargs="*", default=[os.path.join(nees.HERE, "nees_car.toml"), os.path.join(nees.HERE, "nees_walk.toml")])
+    ap.add_argument("--smooth", action="store_true", help="score the smoother's rows")
     args = ap.parse_args()
     for scenario in args.scenario:
         cfg, _ = nees.scenario_configs(scenario)
@@ -42,7 +47,7 @@ def main():
         with tempfile.TemporaryDirectory(prefix="sextant-nees-") as tmp:
             sim = os.path.join(tmp, "sim")
             subprocess.check_call([args.sextant, "simulate", scenario, "-o", sim, "--seed", "1", "--runs", str(args.runs)], stdout=subprocess.DEVNULL)
-            runs = [nees.run_errors(args.sextant, os.path.join(sim, f"run_{k:03d}"), cfg, tmp, "white") for k in range(args.runs)]
+            runs = [nees.run_errors(args.sextant, os.path.join(sim, f"run_{k:03d}"), cfg, tmp, "white", args.smooth) for k in range(args.runs)]
         print(f"\n## {name}\n")
         print("| run | mounting found r / p / y ° | its 1-σ ° | error r / p / y ° (last 20 s) | σ r / p / y ° (end) |")
         print("|---|---|---|---|---|")
@@ -61,6 +66,9 @@ def main():
             err = " / ".join(f"{np.sqrt(np.nanmean([r[1][a][i] ** 2 for r in runs])):.3f}" for a, _ in AXES)
             sg = " / ".join(f"{np.sqrt(np.nanmean([r[2][s][i] ** 2 for r in runs])):.3f}" for _, s in AXES)
             print(f"| {i} | {err} | {sg} |")
+        err = " / ".join(f"{np.sqrt(np.nanmean([r[1][a][:m] ** 2 for r in runs])):.3f}" for a, _ in AXES)
+        sg = " / ".join(f"{np.sqrt(np.nanmean([r[2][s][:m] ** 2 for r in runs])):.3f}" for _, s in AXES)
+        print(f"| all | {err} | {sg} |")
 
 
 if __name__ == "__main__":
