@@ -22,7 +22,8 @@
 //! included, [`sextant::fusion::ins::Solution::sigma_att_heading_rad`]); the attitude error, a
 //! small rotation in NED, is resolved in the heading frame: yaw's σ is that of its down
 //! component, roll's and pitch's those of its horizontal components along and across the
-//! heading, their correlation included (the smoother's rows have the diagonal only).
+//! heading, their correlation included (the smoother's rows the same, from the smoothed
+//! covariance, [`sextant::fusion::ins::AttitudeCovariance`]).
 
 use std::path::Path;
 
