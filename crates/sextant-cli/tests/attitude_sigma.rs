@@ -124,32 +124,31 @@ fn mean_attitude_nees(name: &str, smooth: bool) -> f64 {
     mean
 }
 
+/// Fails unless the mean attitude NEES of the scenario lies in [`LOW`, `HIGH`).
+fn assert_honest(name: &str, smooth: bool) {
+    let nees = mean_attitude_nees(name, smooth);
+    assert!(
+        (LOW..HIGH).contains(&nees),
+        "{name} (smooth: {smooth}): attitude NEES {nees}"
+    );
+}
+
 #[test]
 fn car_attitude_sigma_is_honest() {
-    let nees = mean_attitude_nees("nees_car", false);
-    assert!((LOW..HIGH).contains(&nees), "car attitude NEES {nees}");
+    assert_honest("nees_car", false);
 }
 
 #[test]
 fn walk_attitude_sigma_is_honest() {
-    let nees = mean_attitude_nees("nees_walk", false);
-    assert!((LOW..HIGH).contains(&nees), "walk attitude NEES {nees}");
+    assert_honest("nees_walk", false);
 }
 
 #[test]
 fn car_smoother_attitude_sigma_is_honest() {
-    let nees = mean_attitude_nees("nees_car", true);
-    assert!(
-        (LOW..HIGH).contains(&nees),
-        "car smoother attitude NEES {nees}"
-    );
+    assert_honest("nees_car", true);
 }
 
 #[test]
 fn walk_smoother_attitude_sigma_is_honest() {
-    let nees = mean_attitude_nees("nees_walk", true);
-    assert!(
-        (LOW..HIGH).contains(&nees),
-        "walk smoother attitude NEES {nees}"
-    );
+    assert_honest("nees_walk", true);
 }
