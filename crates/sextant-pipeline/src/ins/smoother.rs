@@ -10,8 +10,9 @@
 //! frame, as the filter moves its own ([`NominalState::mounting_rebased`]), so that the
 //! attitude written is the vehicle's, and its σ is the vehicle attitude's, folded as the filter
 //! folds it ([`sextant::fusion::ins::AttitudeCovariance`]: the smoothed covariance of ψ and of
-//! the mounting error, with their cross term). With the file store the memory used does not grow with the log
-//! (`crates/sextant-cli/tests/memory_growth.rs` and `bench/memory.sh` measure it).
+//! the mounting error, with their cross term). With the file store the memory used does not
+//! grow with the log (`crates/sextant-cli/tests/memory_growth.rs` and `bench/memory.sh`
+//! measure it).
 
 use nalgebra::Vector3;
 use sextant::attitude::Euler321;
