@@ -13,6 +13,8 @@
 //! * [`MeasurementOutcome`]: what became of each measurement (accepted, down-weighted,
 //!   rejected, with its NIS).
 //! * [`SpoofingMonitor`]: CUSUM of the GNSS innovations and position jumps (spoofing).
+//! * [`ConstellationMonitor`]: disagreement between the constellations' velocity solutions
+//!   in tightly coupled epochs (one spoofed constellation).
 //! * [`JammingMonitor`]: a C/N0 drop on every satellite at once, with the receiver's RF
 //!   monitors when present, or the receiver's own report (jamming).
 //! * [`ClockDriftMonitor`]: steps of the receiver clock drift too small for a bias jump.
@@ -27,6 +29,7 @@ pub mod aiding;
 mod alignment;
 mod clock_drift;
 mod coarse;
+mod constellation_consistency;
 mod error;
 mod filter;
 mod gating;
@@ -46,6 +49,10 @@ pub use aiding::{AidingEstimates, AidingParams, AidingStates};
 pub use alignment::HeadingSource;
 pub use clock_drift::{clock_free_drift_m_s, ClockDriftMonitor, ClockDriftParams};
 pub use coarse::Mounting;
+pub use constellation_consistency::{
+    epoch_test, ConsistencyEvent, ConsistencyParams, ConstellationMonitor, ConstellationVelocity,
+    EpochTest, MAX_CONSTELLATIONS,
+};
 pub use error::InsFilterError;
 pub use filter::{
     heading_frame_sigma, ClockFix, GnssIns, ImuStatus, RangeCounts, RangeEpochOutcome, Solution,
