@@ -18,8 +18,9 @@ use anyhow::{bail, Context};
 use nalgebra::Vector3;
 use sextant::earth::{Lla, Radii};
 use sextant::fusion::ins::{
-    GnssIns, GnssMeasurement, HeadingMeasurement, InsParams, IntegrityEvent, JammingMonitor,
-    JammingParams, MagnetometerUse, MeasurementOutcome, Solution, SpoofingMonitor, SpoofingParams,
+    ConsistencyParams, ConstellationMonitor, GnssIns, GnssMeasurement, HeadingMeasurement,
+    InsParams, IntegrityEvent, JammingMonitor, JammingParams, MagnetometerUse, MeasurementOutcome,
+    Solution, SpoofingMonitor, SpoofingParams,
 };
 use sextant::ins::ImuIncrement;
 use sextant_io::nav_input::{GnssQuality, GnssRecord, HeadingRecord, ImuData, ImuRecord};
@@ -37,6 +38,7 @@ use super::truth::{pose_from, TruthCursor};
 use crate::atomic::Outputs;
 
 mod clock_time;
+mod constellations;
 mod jamming;
 mod raw_delivery;
 
@@ -98,6 +100,8 @@ struct Forward<'a, const N: usize> {
     spoofing: SpoofingMonitor,
     /// The jamming detector (raw GNSS with C/N0 only).
     jamming: JammingMonitor,
+    /// The constellation-consistency detector (tightly coupled epochs).
+    constellations: ConstellationMonitor,
 }
 
 /// A GNSS correction this many σ (of the position before it) or more is an event.
@@ -177,6 +181,7 @@ pub(super) fn run<const N: usize>(
         raw: raw.map(raw_delivery::RawFeed::new),
         spoofing: SpoofingMonitor::new(SpoofingParams::default()),
         jamming: JammingMonitor::new(JammingParams::default()),
+        constellations: ConstellationMonitor::new(ConsistencyParams::default()),
     };
     while let Some(rec) = imu.next_record()? {
         pass.report.imu_samples += 1;
@@ -465,7 +470,8 @@ impl<const N: usize> Forward<'_, N> {
         flags.gnss_outage = sol.flags.gnss_outage;
         flags.is_static = sol.flags.static_detected;
         flags.heading_observable = sol.flags.heading_observable;
-        flags.gnss_spoofing_suspected = self.spoofing.suspected();
+        flags.gnss_spoofing_suspected =
+            self.spoofing.suspected() || self.constellations.suspected().is_some();
         flags.gnss_jamming = self.jamming.suspected();
         if let Some(r) = self.recorder.as_mut() {
             r.take_nodes(&mut self.ekf)?;

@@ -283,6 +283,22 @@ pub enum EventKind {
     /// The receiver clock drift stepped (value: the step, m/s), too little for a bias jump
     /// ([`sextant::fusion::ins::ClockDriftMonitor`]).
     GnssClockDriftJump,
+    /// One constellation's range rates disagree with the others' in tightly coupled epochs
+    /// ([`sextant::fusion::ins::ConstellationMonitor`]; value: the CUSUM statistic): that
+    /// constellation is suspected of being spoofed.
+    GnssConstellationInconsistent(
+        #[serde(serialize_with = "constellation_name")] sextant::gnss::Constellation,
+    ),
+    /// The constellations agree again (the monitor's CUSUM came back to zero).
+    GnssConstellationConsistent,
+}
+
+/// A constellation as its name.
+fn constellation_name<S: serde::Serializer>(
+    c: &sextant::gnss::Constellation,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.serialize_str(c.name())
 }
 
 impl EventKind {
@@ -303,6 +319,19 @@ impl EventKind {
             Self::GnssTimeJump => "gnss_time_jump",
             Self::GnssClockJump => "gnss_clock_jump",
             Self::GnssClockDriftJump => "gnss_clock_drift_jump",
+            Self::GnssConstellationInconsistent(c) => {
+                use sextant::gnss::Constellation as C;
+                match c {
+                    C::Gps => "gnss_constellation_inconsistent_gps",
+                    C::Glonass => "gnss_constellation_inconsistent_glonass",
+                    C::Galileo => "gnss_constellation_inconsistent_galileo",
+                    C::Beidou => "gnss_constellation_inconsistent_beidou",
+                    C::Qzss => "gnss_constellation_inconsistent_qzss",
+                    C::Irnss => "gnss_constellation_inconsistent_irnss",
+                    C::Sbas => "gnss_constellation_inconsistent_sbas",
+                }
+            }
+            Self::GnssConstellationConsistent => "gnss_constellation_consistent",
         }
     }
 }

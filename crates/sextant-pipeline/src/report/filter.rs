@@ -237,6 +237,13 @@ pub fn event_rows(run: &Report, t0_s: f64) -> Vec<(f64, String, String)> {
                 EventKind::GnssClockDriftJump => {
                     format!("receiver clock drift stepped by {} m/s", cell(e.value, 2))
                 }
+                EventKind::GnssConstellationInconsistent(c) => format!(
+                    "{c} range rates disagree with the other constellations' (CUSUM {})",
+                    cell(e.value, 1)
+                ),
+                EventKind::GnssConstellationConsistent => {
+                    "the constellations' range rates agree again".into()
+                }
             };
             Some((e.t_s - t0_s, e.kind.name().replace('_', " "), detail))
         })

@@ -4,6 +4,7 @@
 
 use super::gnss_rinex::RinexOutput;
 use super::output::period;
+use super::raw_spoof::{self, parse_constellation, RawSpoof};
 use super::scenario::{GnssRawToml, Located};
 use super::Plan;
 use crate::atomic::Outputs;
@@ -12,7 +13,7 @@ use nalgebra::Vector3;
 use sextant::earth::Ecef;
 use sextant::gnss::ephemeris::EphemerisStore;
 use sextant::gnss::ephemeris::KeplerEphemeris;
-use sextant::gnss::{Constellation, GpsTime};
+use sextant::gnss::GpsTime;
 use sextant::sim::gnss_raw::{
     CarrierConfig, ClockConfig, IonoGradient, JammingWindow, RawConfig, RawGnssSimulator,
 };
@@ -43,6 +44,8 @@ pub struct RawPlan {
     pub nav_records: Vec<KeplerEphemeris>,
     /// The navigation file's leap seconds.
     pub leap_seconds: Option<i32>,
+    /// Spoofers of some constellations' signals (`[[gnss_raw.spoofing]]`).
+    pub spoofing: Vec<RawSpoof>,
 }
 
 impl RawPlan {
@@ -127,13 +130,13 @@ pub(super) fn gnss_raw_plan(
         None => dflt.constellations.clone(),
         Some(list) => list
             .iter()
-            .map(|name| match name.to_ascii_lowercase().as_str() {
-                "gps" | "g" => Ok(Constellation::Gps),
-                "galileo" | "e" => Ok(Constellation::Galileo),
-                _ => Err(at.bad(
-                    "constellations",
-                    format!("`{name}`: expected \"GPS\" or \"Galileo\""),
-                )),
+            .map(|name| {
+                parse_constellation(name).ok_or_else(|| {
+                    at.bad(
+                        "constellations",
+                        format!("`{name}`: expected \"GPS\" or \"Galileo\""),
+                    )
+                })
             })
             .collect::<anyhow::Result<Vec<_>>>()?,
     };
@@ -245,6 +248,7 @@ pub(super) fn gnss_raw_plan(
         }
     };
     Ok(RawPlan {
+        spoofing: raw_spoof::raw_spoofing(t, &config.constellations, at)?,
         eph,
         config,
         rate_hz: at.positive("rate_hz", t.rate_hz, 1.0)?,
@@ -266,8 +270,9 @@ pub(super) fn gnss_raw_plan(
     })
 }
 
-/// `gnss_raw.csv` columns (docs/simulate.md); `sat` (index 3) is text.
-const RAW_COLUMNS: [&str; 25] = [
+/// `gnss_raw.csv` columns (docs/simulate.md); `sat` (index 3) is text. The last one,
+/// `truth_spoofed`, only when the scenario has a spoofer.
+const RAW_COLUMNS: [&str; 26] = [
     "t_gps_week",
     "t_gps_s",
     "t_s",
@@ -293,6 +298,7 @@ const RAW_COLUMNS: [&str; 25] = [
     "truth_tropo_m",
     "truth_multipath_m",
     "truth_ambiguity_cycles",
+    "truth_spoofed",
 ];
 
 /// The raw-measurement generator of a run and its CSV writer.
@@ -306,6 +312,8 @@ pub(super) struct RawOutput<'a> {
     pub(super) csv: NumericCsvWriter<std::io::BufWriter<std::fs::File>>,
     /// The RINEX files, with a base or a second antenna.
     pub(super) rinex: Option<RinexOutput<'a>>,
+    /// Whether each observation of the epoch is spoofed.
+    spoofed: Vec<bool>,
 }
 
 impl<'a> RawOutput<'a> {
@@ -324,7 +332,11 @@ impl<'a> RawOutput<'a> {
             sim: None,
             period: period(plan.imu_rate_hz, r.rate_hz),
             start: r.start,
-            csv: outs.csv(dir.join("gnss_raw.csv"), &RAW_COLUMNS)?,
+            csv: outs.csv(
+                dir.join("gnss_raw.csv"),
+                &RAW_COLUMNS[..RAW_COLUMNS.len() - usize::from(r.spoofing.is_empty())],
+            )?,
+            spoofed: Vec::new(),
             rinex: RinexOutput::new(r, seed, dir, outs)?,
         }))
     }
@@ -346,14 +358,17 @@ impl<'a> RawOutput<'a> {
                 0,
             )?),
         };
-        let e = sim
+        let mut e = sim
             .epoch(&t, &s.lla.to_ecef(), &v_ecef)
             .with_context(|| format!("[gnss_raw] at scenario time {} s", s.t_s))?;
+        raw_spoof::apply(&self.plan.spoofing, s.t_s, &mut e, &mut self.spoofed);
+        // The numeric values of a row: every column but `sat`.
+        let values = RAW_COLUMNS.len() - 1 - usize::from(self.plan.spoofing.is_empty());
         if let Some(r) = self.rinex.as_mut() {
             r.write(&t, s, &e)
                 .with_context(|| format!("[gnss_raw] at scenario time {} s", s.t_s))?;
         }
-        for o in &e.observations {
+        for (o, spoofed) in e.observations.iter().zip(&self.spoofed) {
             let name = o.sat.to_string();
             self.csv.write_row_with_text(
                 &[
@@ -381,7 +396,8 @@ impl<'a> RawOutput<'a> {
                     o.truth_tropo_m,
                     o.truth_multipath_m,
                     o.truth_ambiguity_cycles,
-                ],
+                    f64::from(u8::from(*spoofed)),
+                ][..values],
                 &[(3, &name)],
             )?;
         }

@@ -12,6 +12,7 @@
 mod gnss_raw;
 mod gnss_rinex;
 mod output;
+mod raw_spoof;
 mod run;
 mod scenario;
 mod sensors;

@@ -56,6 +56,19 @@ pub(super) struct GnssRawToml {
     pub(super) iono_gradient_ppm: Option<f64>,
     pub(super) base: Option<RawBaseToml>,
     pub(super) second_antenna: Option<RawSecondAntennaToml>,
+    pub(super) spoofing: Option<Vec<RawSpoofToml>>,
+}
+
+/// `[[gnss_raw.spoofing]]`: a spoofer that takes over some constellations' signals
+/// (docs/simulate.md).
+#[derive(Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(super) struct RawSpoofToml {
+    pub(super) constellations: Vec<String>,
+    pub(super) start_s: f64,
+    pub(super) end_s: f64,
+    pub(super) drift_m_s: f64,
+    pub(super) azimuth_deg: f64,
 }
 
 /// `[gnss_raw.base]`: a base station receiver (docs/simulate.md).
@@ -322,11 +335,17 @@ pub(super) fn line_of(text: &str, key: &str) -> Option<usize> {
 /// The line of `field` inside the `index`-th (0-based) `[[segment]]` table, else the table's
 /// header line.
 pub(super) fn segment_line(text: &str, index: usize, field: &str) -> Option<usize> {
+    table_line(text, "[[segment]]", index, field)
+}
+
+/// The line of `field` (or `field_deg`) inside the `index`-th (0-based) table of array
+/// `header` (`[[name]]`), else the table's header line.
+pub(super) fn table_line(text: &str, header: &str, index: usize, field: &str) -> Option<usize> {
     let lines: Vec<&str> = text.lines().collect();
     let header = lines
         .iter()
         .enumerate()
-        .filter(|(_, l)| l.trim() == "[[segment]]")
+        .filter(|(_, l)| l.trim() == header)
         .nth(index)?
         .0;
     let body_end = lines[header + 1..]

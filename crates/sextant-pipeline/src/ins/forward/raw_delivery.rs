@@ -133,9 +133,11 @@ impl<const N: usize> Forward<'_, N> {
         let Some(feed) = self.raw.as_ref() else {
             return Ok(());
         };
-        let ranges = feed.gnss.ranges(epoch, &rx)?;
-        let v_ecef_m_s = c_ne(&st.lla).transpose() * st.v_ned_m_s;
+        let mut ranges = feed.gnss.ranges(epoch, &rx)?;
+        let c_en = c_ne(&st.lla).transpose();
+        let v_ecef_m_s = c_en * st.v_ned_m_s;
         self.clock_drift_check(epoch.t_s, clock_free_drift_m_s(&ranges, &rx, &v_ecef_m_s));
+        self.constellation_check(epoch.t_s, &mut ranges, &rx, &v_ecef_m_s, &c_en);
         let bias_before_m = st.clock.bias_m;
         let (records, gates) = (&mut self.report.satellite_updates, &self.gates);
         let o = self

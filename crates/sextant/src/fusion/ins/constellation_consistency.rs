@@ -25,8 +25,9 @@
 //!   Pseudoranges are left out: their multipath is correlated over tens of seconds and differs
 //!   by constellation, while the drag is in the range rates from its first second.
 //! * Accumulation: each epoch's `T` goes as one measurement of `3 (m − 1)` degrees of freedom
-//!   into a [`SpoofingMonitor`] (its CUSUM with slack, cap, arming on consistent statistics and
-//!   per-part scale; Doppler errors are white, so every epoch counts whole). The alarm is
+//!   into a [`SpoofingMonitor`] (its CUSUM with slack, cap, arming on consistent statistics,
+//!   per-part scale and the weight of epochs closer than a second; [`ConsistencyParams`]).
+//!   The alarm is
 //!   [`ConsistencyEvent::Inconsistent`], the clearing [`ConsistencyEvent::Consistent`].
 //! * Which constellation. With two systems the test is symmetric, so the culprit is the one
 //!   that departs from the INS: from the epoch the CUSUM leaves zero, each constellation sums
@@ -51,10 +52,13 @@ pub const MAX_CONSTELLATIONS: usize = 4;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConsistencyParams {
     /// The CUSUM of the epochs' statistics (default: [`SpoofingParams::default`] with the
-    /// threshold 30 and every epoch counted whole). Its running mean disarms the CUSUM within
-    /// a few epochs of a sustained misfit, so the threshold is low enough for two or three
-    /// epochs of a drag to cross it; against χ²(3) epochs (mean 3, slack 6) it is twelve times
-    /// the σ of one epoch's statistic (√6).
+    /// threshold 30 and the cap 8 per degree of freedom). Its running mean disarms the CUSUM
+    /// within a few epochs of a sustained misfit, so the threshold is low enough for two epochs
+    /// of a drag to cross it (2 × (24 − 6)); the cap keeps one epoch with a multipath Doppler
+    /// from crossing it alone. Against χ²(3) epochs (mean 3, slack 6) an epoch above the cap
+    /// has a probability of 2.5·10⁻⁵. Above 1 Hz an epoch's excess counts with the weight
+    /// `Δt / 1 s` (`position_decorrelation_s`): a multipath Doppler error holds for about a
+    /// second.
     pub cusum: SpoofingParams,
     /// Fewest range rates of a constellation for its own velocity solution (default 4: three
     /// velocity components and a clock drift).
@@ -66,7 +70,7 @@ impl Default for ConsistencyParams {
         Self {
             cusum: SpoofingParams {
                 cusum_threshold: 30.0,
-                position_decorrelation_s: 0.0,
+                nis_cap_per_dof: 8.0,
                 ..SpoofingParams::default()
             },
             min_satellites: 4,
