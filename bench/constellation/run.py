@@ -19,6 +19,7 @@ import argparse
 import csv
 import math
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -77,15 +78,14 @@ def main():
     ap.add_argument("--work")
     a = ap.parse_args()
     work = a.work or tempfile.mkdtemp(prefix="constellation-")
-    clean_toml = os.path.join(HERE, ".clean.toml")
+    os.makedirs(work, exist_ok=True)
+    clean_toml = os.path.join(work, "clean.toml")
     with open(SCENARIO) as f, open(clean_toml, "w") as g:
         g.write(without_spoofer(f.read()))
-    try:
-        for name, toml in (("drag", SCENARIO), ("clean", clean_toml)):
-            subprocess.run([a.sextant, "simulate", toml, "-o", os.path.join(work, name),
-                            "--runs", str(a.runs), "--seed", "1", "--quiet"], check=True)
-    finally:
-        os.remove(clean_toml)
+    shutil.copy(NAV, work)
+    for name, toml in (("drag", SCENARIO), ("clean", clean_toml)):
+        subprocess.run([a.sextant, "simulate", toml, "-o", os.path.join(work, name),
+                        "--runs", str(a.runs), "--seed", "1", "--quiet"], check=True)
     failures = []
     print(f"{'run':8} {'latency_s':>10} {'named':>8} {'false':>6} {'clean':>6} "
           f"{'err_flag_m':>11} {'err_exclude_m':>14}")
