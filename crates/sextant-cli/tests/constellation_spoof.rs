@@ -18,7 +18,9 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{arg, integrity_events, json_of, numeric_table, scratch, stdout_of};
+use common::{
+    arg, integrity_events, json_of, numeric_table, scratch, stderr_of_failure, stdout_of,
+};
 
 const SEEDS: usize = 5;
 const SPOOF_S: (f64, f64) = (100.0, 160.0);
@@ -190,4 +192,114 @@ fn a_dragged_galileo_is_named_within_10_s_a_clean_sky_and_the_real_walk_raise_no
     ]);
     assert!(json["raw"]["tight_epochs"].as_u64() > Some(300), "{json}");
     assert_eq!(constellation_events(&json), vec![], "real walk");
+}
+
+/// The spoofed measurements are the clean ones (same seed: same noise) seen from the false
+/// position: a Galileo row's pseudorange changes by `−eᵀ δr` and its Doppler by `eᵀ δv / λ`
+/// (`e` from the row's elevation and azimuth, `δr = 0.5 m/s · (t − 100 s)` east), a GPS row
+/// not at all, and `truth_spoofed` says which; bad tables name their line and key.
+#[test]
+fn the_spoofer_moves_only_its_constellation_and_bad_tables_name_their_line() {
+    let dir = scratch("constellation_spoof", "physics");
+    let text = std::fs::read_to_string(repo().join("bench/constellation/galileo_drag.toml"))
+        .expect("scenario");
+    std::fs::copy(
+        repo().join("bench/constellation/walk_0827.nav"),
+        dir.join("walk_0827.nav"),
+    )
+    .expect("navigation file copied");
+    let start = text.find("[[gnss_raw.spoofing]]").expect("spoofing table");
+    let end = start + text[start..].find("[[segment]]").expect("segments");
+    let write = |name: &str, spoof: &str| {
+        let p = dir.join(name);
+        std::fs::write(&p, format!("{}{spoof}{}", &text[..start], &text[end..])).expect("toml");
+        p
+    };
+    let table = &text[start..end];
+    let outs: Vec<PathBuf> = [("drag.toml", table), ("clean.toml", "")]
+        .iter()
+        .map(|(name, spoof)| {
+            let out = dir.join(name.trim_end_matches(".toml"));
+            stdout_of(&[
+                "simulate",
+                arg(&write(name, spoof)),
+                "-o",
+                arg(&out),
+                "--quiet",
+            ]);
+            out.join("gnss_raw.csv")
+        })
+        .collect();
+    let (h, drag) = numeric_table(&outs[0]);
+    let (hc, clean) = numeric_table(&outs[1]);
+    assert_eq!(h.last().map(String::as_str), Some("truth_spoofed"));
+    assert!(!hc.contains(&"truth_spoofed".to_string()), "{hc:?}");
+    assert_eq!(drag.len(), clean.len());
+    let col = |n: &str| h.iter().position(|x| x == n).expect(n);
+    let (t, el, az, pr, dop, f, spoofed) = (
+        col("t_s"),
+        col("elevation_deg"),
+        col("azimuth_deg"),
+        col("pseudorange_m"),
+        col("doppler_hz"),
+        col("frequency_hz"),
+        col("truth_spoofed"),
+    );
+    let sats = std::fs::read_to_string(&outs[0]).expect("csv");
+    let galileo: Vec<bool> = sats.lines().skip(1).map(|l| l.contains(",E")).collect();
+    let mut checked = 0;
+    for ((d, c), is_galileo) in drag.iter().zip(&clean).zip(galileo) {
+        let on = is_galileo && d[t] >= SPOOF_S.0 && d[t] <= SPOOF_S.1;
+        assert_eq!(d[spoofed], f64::from(u8::from(on)), "row at {} s", d[t]);
+        let (e, a) = (d[el].to_radians(), d[az].to_radians());
+        let east = e.cos() * a.sin();
+        let (dr, dv) = if on {
+            (0.5 * (d[t] - SPOOF_S.0), 0.5)
+        } else {
+            (0.0, 0.0)
+        };
+        let lambda = 299_792_458.0 / d[f];
+        assert!(
+            (d[pr] - c[pr] + east * dr).abs() < 1e-6,
+            "pseudorange at {} s",
+            d[t]
+        );
+        assert!(
+            (d[dop] - c[dop] - east * dv / lambda).abs() < 1e-6,
+            "Doppler at {} s",
+            d[t]
+        );
+        checked += usize::from(on);
+    }
+    assert!(checked > 300, "{checked} spoofed rows");
+
+    let bad = [
+        (
+            "constellations = [\"Galileo\"]",
+            "constellations = [\"GLONASS\"]",
+            "GLONASS",
+        ),
+        ("end_s = 160.0", "end_s = 90.0", "before start_s"),
+        ("drift_m_s = 0.5", "drift_m_s = -0.5", "drift_m_s"),
+    ];
+    for (from, to, says) in bad {
+        let p = write("bad.toml", &table.replace(from, to));
+        let line =
+            text[..start].lines().count() + 1 + table.lines().position(|l| l == from).expect(from);
+        let e = stderr_of_failure(&["simulate", arg(&p), "-o", arg(&dir.join("bad")), "--quiet"]);
+        assert!(
+            e.contains(&format!("bad.toml:{line}:"))
+                && e.contains("gnss_raw.spoofing")
+                && e.contains(says),
+            "{e}"
+        );
+    }
+    let gps_only = text.replace(
+        "constellations = [\"GPS\", \"Galileo\"]",
+        "constellations = [\"GPS\"]",
+    );
+    let p = dir.join("gps_only.toml");
+    std::fs::write(&p, gps_only).expect("toml");
+    let e = stderr_of_failure(&["simulate", arg(&p), "-o", arg(&dir.join("bad")), "--quiet"]);
+    assert!(e.contains("not simulated"), "{e}");
 }
