@@ -20,6 +20,7 @@ use std::path::{Path, PathBuf};
 
 use common::{
     arg, integrity_events, json_of, numeric_table, scratch, stderr_of_failure, stdout_of,
+    WALK_SETUP,
 };
 
 const SEEDS: usize = 5;
@@ -36,16 +37,16 @@ fn ins(dir: &Path, name: &str, extra: &[&str]) -> (PathBuf, serde_json::Value) {
     let nav_file = repo().join("bench/constellation/walk_0827.nav");
     let head = [
         "ins",
-        "--profile",
-        "car",
-        "--imu",
-        arg(&imu),
-        "--gnss-raw",
-        arg(&raw),
-        "--nav",
-        arg(&nav_file),
         "--coupling",
         "tight",
+        "--nav",
+        arg(&nav_file),
+        "--gnss-raw",
+        arg(&raw),
+        "--imu",
+        arg(&imu),
+        "--profile",
+        "car",
         "--rate-hz",
         "10",
         "--json",
@@ -171,25 +172,19 @@ fn a_dragged_galileo_is_named_within_10_s_a_clean_sky_and_the_real_walk_raise_no
         walk.join("gnss_1730.ubx"),
         dir.join("walk_nav.csv"),
     );
-    let json = json_of(&[
+    let head = [
         "ins",
+        "--coupling",
+        "tight",
         "--imu",
         arg(&imu),
         "--gnss-raw",
         arg(&ubx),
-        "--coupling",
-        "tight",
         "--json",
         "-o",
         arg(&out),
-        "--profile",
-        "pedestrian",
-        "--gyro-noise",
-        "0.0038deg/s/rtHz",
-        "--accel-noise",
-        "70ug/rtHz",
-        "--lever-arm-m=0,0,0",
-    ]);
+    ];
+    let json = json_of(&[&head[..], &WALK_SETUP[..]].concat());
     assert!(json["raw"]["tight_epochs"].as_u64() > Some(300), "{json}");
     assert_eq!(constellation_events(&json), vec![], "real walk");
 }

@@ -18,24 +18,13 @@ mod common;
 
 use std::path::{Path, PathBuf};
 
-use common::{arg, json_of, scratch, stdout_of};
+use common::{arg, json_of, scratch, stdout_of, WALK_SETUP};
 
 const DATA: &str = "../shared/data/real/rtklibexplorer-walk_0827";
 /// The first RINEX epoch, GPST seconds since 1970.
 const FIRST_EPOCH_S: f64 = 1_756_402_239.748;
 const WINDOW_S: (f64, f64) = (FIRST_EPOCH_S + 59.0, FIRST_EPOCH_S + 74.0);
 const KEEP: [&str; 3] = ["E26", "E07", "G10"];
-/// The flags of bench/tight/walk.py's runs: the pedestrian profile, the data README's datasheet
-/// noise and lever arm.
-const WALK_SETUP: [&str; 7] = [
-    "--profile",
-    "pedestrian",
-    "--gyro-noise",
-    "0.0038deg/s/rtHz",
-    "--accel-noise",
-    "70ug/rtHz",
-    "--lever-arm-m=0,0,0",
-];
 
 fn data(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

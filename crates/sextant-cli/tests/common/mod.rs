@@ -3,6 +3,18 @@
 
 use std::process::{Command, Output};
 
+/// The flags of bench/tight/walk.py's runs on the shared walk: the pedestrian profile, the data
+/// README's datasheet noise and lever arm.
+pub const WALK_SETUP: [&str; 7] = [
+    "--profile",
+    "pedestrian",
+    "--gyro-noise",
+    "0.0038deg/s/rtHz",
+    "--accel-noise",
+    "70ug/rtHz",
+    "--lever-arm-m=0,0,0",
+];
+
 /// Runs the real `sextant` executable with `args`.
 pub fn sextant(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_sextant"))
