@@ -48,8 +48,9 @@ pub enum IntegrityPolicy {
     #[default]
     Flag,
     /// Flag the rows and hand the filter no GNSS until the suspicion clears (spoofing: the
-    /// fixes are still tested against the INS prediction, without updating it; jamming: the
-    /// raw epochs still feed the jamming monitor).
+    /// fixes are still tested against the INS prediction, without updating it, and in tight
+    /// coupling a constellation inconsistent with the others has its satellites left out;
+    /// jamming: the raw epochs still feed the jamming monitor).
     Exclude,
 }
 

@@ -139,7 +139,8 @@ pub struct Args {
     #[arg(long)]
     pub gyrocompass: bool,
     /// While spoofing is suspected (CUSUM of the GNSS innovations): `flag` the rows only, or
-    /// `exclude` GNSS from the filter until the suspicion clears [default: flag].
+    /// `exclude` GNSS from the filter until the suspicion clears (in tight coupling, a
+    /// constellation inconsistent with the others: its satellites) [default: flag].
     #[arg(long, value_name = "flag|exclude")]
     pub spoofing_policy: Option<IntegrityPolicy>,
     /// While jamming is suspected (C/N0 of every satellite dropping at once; raw GNSS only):
