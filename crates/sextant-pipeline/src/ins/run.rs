@@ -355,9 +355,11 @@ pub struct Report {
     pub gnss_velocity: PartCounts,
     /// Resets, forced updates, corrections beyond 3 σ, outage ends and the integrity events
     /// (spoofing suspected and cleared, GNSS position jumps, jamming suspected and cleared,
-    /// time-tag and clock jumps), in time order.
+    /// time-tag and clock jumps, constellations inconsistent and consistent again), in time
+    /// order.
     pub events: Vec<Event>,
-    /// GNSS fixes not handed to the filter because spoofing was suspected
+    /// GNSS fixes not handed to the filter because spoofing was suspected, and tightly coupled
+    /// epochs whose suspected constellation was left out
     /// ([`crate::ins::IntegrityPolicy::Exclude`]).
     pub spoofing_excluded: u64,
     /// GNSS fixes tested while the spoofing detector was armed (its innovations consistent

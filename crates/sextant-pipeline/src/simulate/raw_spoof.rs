@@ -25,7 +25,7 @@ use super::scenario::{line_of, table_line, GnssRawToml, Located};
 pub struct RawSpoof {
     /// The constellations it transmits.
     pub constellations: Vec<Constellation>,
-    /// Start and end, scenario seconds.
+    /// Start, scenario seconds.
     pub start_s: f64,
     /// End, scenario seconds.
     pub end_s: f64,

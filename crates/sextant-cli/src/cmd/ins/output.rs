@@ -5,7 +5,8 @@ use sextant_pipeline::ins::raw::RawSummary;
 use sextant_pipeline::ins::{ErrorTable, EventKind, PartCounts, Report};
 
 /// Integrity events (spoofing suspected and cleared, GNSS position jumps, jamming suspected
-/// and cleared, time-tag and clock jumps, constellations inconsistent and consistent again) the summary lists.
+/// and cleared, time-tag and clock jumps, constellations inconsistent and consistent again)
+/// the summary lists.
 const INTEGRITY_EVENTS_SHOWN: usize = 10;
 
 /// Whether `kind` is an integrity event.
