@@ -36,6 +36,8 @@
 //!   filter still follows the truth; the others depart only as far as the spoof pulls the
 //!   filter, which its gates resist.
 //!
+//! An epoch without two constellations of at least `min_satellites` range rates tests nothing
+//! and leaves the state as it is (a suspicion holds until the systems can be compared again).
 //! Up to [`MAX_CONSTELLATIONS`] systems are compared (no heap); further ones are ignored.
 
 use super::gating::{MeasurementKind, MeasurementOutcome, PartOutcome, Verdict};
