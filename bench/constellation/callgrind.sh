@@ -20,7 +20,7 @@ for bin in "$@"; do
         --coupling tight --profile car --imu "$work/sim/imu.csv" \
         --gnss-raw "$work/sim/gnss_raw.csv" --nav bench/constellation/walk_0827.nav \
         --rate-hz 10 -o "$work/nav.csv" 2>/dev/null
-    total=$(sed -n 's/^summary: *//p' "$work/cg.out" | awk '{s += $1} END {printf "%d", s}')
+    total=$(sed -n 's/^summary: *//p' "$work/cg.out" | awk '{s += $1} END {printf "%.0f", s}')
     monitor=$(callgrind_annotate --inclusive=yes --threshold=100 "$work/cg.out" |
         awk '/constellation_check/ && !n++ {gsub(",", "", $1); print $1}')
     echo "$bin total $total monitor ${monitor:-0}"
