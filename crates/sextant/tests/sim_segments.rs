@@ -164,3 +164,35 @@ fn impossible_input_names_segment_and_field() {
     .to_string();
     assert!(e.contains("altitude_change_m"), "{e}");
 }
+
+/// Lengths past the longest scenario are errors naming the field, not an overflowing step count
+/// or a loop without end: a waypoint turn of radius 2e84 m (found by the `toml_config` fuzz
+/// target, which panicked with `attempt to add with overflow`; input kept as
+/// `fuzz/corpus/toml_config/found_huge_turn_radius`), a hold of 1e300 s, and a turn at 1e-300 °/s.
+#[test]
+fn absurd_lengths_are_errors_naming_the_field() {
+    let l = Limits::default();
+    let message = |segments: &[Segment]| {
+        SegmentProfile::new(start(8.0), segments, l)
+            .unwrap_err()
+            .to_string()
+    };
+    let s = start(8.0);
+    let e = message(&[Segment::Waypoints {
+        points: vec![(s.position.lat_rad() + 1e-4, s.position.lon_rad() + 1e-4)],
+        turn_radius_m: 2e84,
+    }]);
+    assert!(e.contains("segment 1") && e.contains("radius_m"), "{e}");
+    assert!(e.contains("the longest is 1e7 s"), "{e}");
+    let e = message(&[Segment::Hold { duration_s: 1e300 }]);
+    assert!(e.contains("segment 1") && e.contains("duration_s"), "{e}");
+    let e = message(&[
+        Segment::Hold { duration_s: 1.0 },
+        Segment::Turn {
+            by_rad: 1.0,
+            rate: TurnRate::Rate(1e-300),
+            coordinated: false,
+        },
+    ]);
+    assert!(e.contains("segment 2") && e.contains("rate_deg_s"), "{e}");
+}

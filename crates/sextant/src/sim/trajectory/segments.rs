@@ -263,6 +263,24 @@ fn finite(i: usize, field: &'static str, v: f64) -> Result<f64, SimError> {
     }
 }
 
+/// The longest scenario a segment list may describe, s (about 116 days). The trajectory is
+/// integrated at 50 steps per second of a turn, so an absurd length (a turn radius of 1e84 m,
+/// a hold of 1e300 s) must stop here rather than overflow a step count or run for ever.
+pub const MAX_SCENARIO_S: f64 = 1.0e7;
+
+/// `end_s`, or an error naming `field` of segment `i` when it is past [`MAX_SCENARIO_S`].
+fn within_scenario(i: usize, field: &'static str, end_s: f64) -> Result<f64, SimError> {
+    if end_s <= MAX_SCENARIO_S {
+        Ok(end_s)
+    } else {
+        Err(invalid(
+            i,
+            field,
+            format!("the scenario would end at {end_s:.3e} s: the longest is {MAX_SCENARIO_S:e} s"),
+        ))
+    }
+}
+
 /// Start state of a segment scenario.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SegmentStart {
@@ -349,6 +367,11 @@ impl Builder {
                 r
             }
         };
+        let field = match rate {
+            TurnRate::Rate(_) => "rate_deg_s",
+            TurnRate::Radius(_) => "radius_m",
+        };
+        within_scenario(i, field, self.t + abs(by) / r)?;
         let target = self.p.heading.value_at_end() + by;
         let t0 = self.t;
         let end = self.add(|p| &mut p.heading, target, r, l.max_yaw_accel_rad_s2);
@@ -391,7 +414,7 @@ impl Builder {
                         format!("{d} s is negative: expected ≥ 0"),
                     ));
                 }
-                self.t + d
+                within_scenario(i, "duration_s", self.t + d)?
             }
             Segment::Accelerate {
                 speed_m_s,
@@ -579,7 +602,7 @@ impl Builder {
                 self.t
             }
         };
-        self.t = end.max(self.t);
+        self.t = within_scenario(i, "end", end.max(self.t))?;
         Ok(())
     }
 }
