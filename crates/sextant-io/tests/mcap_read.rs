@@ -204,3 +204,25 @@ fn corrupt_and_foreign_input_are_errors() {
         }
     }
 }
+
+/// A chunk header whose compression name claims about 4 GiB makes the reader ask for that many
+/// bytes at once: refused as too large before any buffer grows (found by the `mcap_read` fuzz
+/// target, which ran out of memory at 1.3 GB; input kept as
+/// `fuzz/corpus/mcap_read/found_huge_read_request`).
+#[test]
+fn a_huge_read_request_is_refused_before_it_allocates() {
+    use sextant_io::export::mcap_read::{McapReadError, MAX_RECORD_BYTES};
+    let bytes = include_bytes!("../../../fuzz/corpus/mcap_read/found_huge_read_request");
+    let mut r = McapRosReader::new(Cursor::new(bytes.to_vec()));
+    let err = loop {
+        match r.next_message() {
+            Ok(Some(_)) => {}
+            Ok(None) => panic!("the file has no valid end"),
+            Err(e) => break e,
+        }
+    };
+    match err {
+        McapReadError::TooLarge(n) => assert!(n > MAX_RECORD_BYTES, "{n}"),
+        other => panic!("expected TooLarge, got {other}"),
+    }
+}
