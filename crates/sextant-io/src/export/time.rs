@@ -176,6 +176,11 @@ fn split_utc_offset(clock: &str) -> Option<(&str, f64)> {
         1.0
     };
     let zone = &clock[p + 1..];
+    // Digits only below: anything else (a multi-byte character, where a byte split would
+    // panic) is malformed.
+    if !zone.is_ascii() {
+        return None;
+    }
     let (hh, mm) = match zone.split_once(':') {
         Some((h, m)) => (h, m),
         None if zone.len() == 4 => zone.split_at(2),
@@ -196,6 +201,16 @@ fn split_utc_offset(clock: &str) -> Option<(&str, f64)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A four-byte offset that is not four characters (found by the `track` fuzz target: a
+    /// split inside a multi-byte character panicked; input kept as
+    /// `fuzz/corpus/track/found_multibyte_utc_offset`) is malformed, not a panic.
+    #[test]
+    fn a_multibyte_offset_is_malformed() {
+        assert_eq!(parse_utc("2024-01-01T00:00:00+0\u{fffd}"), None);
+        assert_eq!(parse_utc("2024-01-01T00:00:00-\u{e9}12"), None);
+        assert_eq!(parse_utc("2024-01-01T00:00:00+0100"), Some(1_704_063_600.0));
+    }
 
     #[test]
     fn calendar_and_leaps() {
