@@ -205,24 +205,25 @@ fn corrupt_and_foreign_input_are_errors() {
     }
 }
 
-/// A chunk header whose compression name claims about 4 GiB makes the reader ask for that many
-/// bytes at once: refused as too large before any buffer grows (found by the `mcap_read` fuzz
-/// target, which ran out of memory at 1.3 GB; input kept as
-/// `fuzz/corpus/mcap_read/found_huge_read_request`).
+/// Two files the `mcap_read` fuzz target found against mcap 0.24 are errors, not a crash: a
+/// chunk header whose compression name claims about 4 GiB (the reader asked for that much at
+/// once: out of memory at 1.3 GB) and a chunk that decompresses past its declared size (an
+/// integer underflow inside the crate: a panic with overflow checks, a wrapped count without).
+/// mcap 0.26 checks both; inputs kept as `fuzz/corpus/mcap_read/found_huge_read_request` and
+/// `found_decompressed_past_its_size`.
 #[test]
-fn a_huge_read_request_is_refused_before_it_allocates() {
-    use sextant_io::export::mcap_read::{McapReadError, MAX_RECORD_BYTES};
-    let bytes = include_bytes!("../../../fuzz/corpus/mcap_read/found_huge_read_request");
-    let mut r = McapRosReader::new(Cursor::new(bytes.to_vec()));
-    let err = loop {
-        match r.next_message() {
-            Ok(Some(_)) => {}
-            Ok(None) => panic!("the file has no valid end"),
-            Err(e) => break e,
-        }
-    };
-    match err {
-        McapReadError::TooLarge(n) => assert!(n > MAX_RECORD_BYTES, "{n}"),
-        other => panic!("expected TooLarge, got {other}"),
+fn corrupt_chunk_lengths_are_errors_not_crashes() {
+    let files: [&[u8]; 2] = [
+        include_bytes!("../../../fuzz/corpus/mcap_read/found_huge_read_request"),
+        include_bytes!("../../../fuzz/corpus/mcap_read/found_decompressed_past_its_size"),
+    ];
+    for (k, bytes) in files.into_iter().enumerate() {
+        let mut r = McapRosReader::new(Cursor::new(bytes.to_vec()));
+        let failed = (0..1000).any(|_| match r.next_message() {
+            Ok(Some(_)) => false,
+            Ok(None) => panic!("file {k}: read to a valid end"),
+            Err(_) => true,
+        });
+        assert!(failed, "file {k}: no error after 1000 messages");
     }
 }

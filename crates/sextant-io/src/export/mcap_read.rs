@@ -4,7 +4,7 @@
 //!
 //! The file is streamed with the `mcap` crate's sans-I/O linear reader: memory holds one
 //! (decompressed) chunk, not the file; zstd and lz4 chunks are decompressed; a record larger
-//! than [`MAX_RECORD_BYTES`], or any read request larger than that, is refused. Messages come in file order (the order
+//! than [`MAX_RECORD_BYTES`] is refused. Messages come in file order (the order
 //! `ros2 bag record` and our writer store them, which is time order per channel).
 //!
 //! Messages are returned in ROS conventions (REP 103): body vectors FLU, stamps in seconds
@@ -82,10 +82,6 @@ pub enum McapReadError {
         /// What is wrong.
         problem: String,
     },
-    /// The reader asked for more bytes at once than a record may have (a length field of the
-    /// file says so: a corrupt or hostile file).
-    #[error("not a valid MCAP file: a record needs {0} bytes at once, more than the limit of {MAX_RECORD_BYTES}")]
-    TooLarge(usize),
 }
 
 /// Which decoder a channel's messages need.
@@ -149,11 +145,6 @@ impl<R: Read> McapRosReader<R> {
         while let Some(event) = self.reader.next_event() {
             let (opcode, data) = match event? {
                 LinearReadEvent::ReadRequest(need) => {
-                    // The crate bounds records, not every length it reads (a chunk header's
-                    // compression name has a 32-bit length): no request may exceed a record.
-                    if need > MAX_RECORD_BYTES {
-                        return Err(McapReadError::TooLarge(need));
-                    }
                     let n = self.src.read(self.reader.insert(need))?;
                     self.reader.notify_read(n);
                     continue;
