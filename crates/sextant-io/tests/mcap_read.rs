@@ -205,17 +205,20 @@ fn corrupt_and_foreign_input_are_errors() {
     }
 }
 
-/// Two files the `mcap_read` fuzz target found against mcap 0.24 are errors, not a crash: a
-/// chunk header whose compression name claims about 4 GiB (the reader asked for that much at
-/// once: out of memory at 1.3 GB) and a chunk that decompresses past its declared size (an
-/// integer underflow inside the crate: a panic with overflow checks, a wrapped count without).
-/// mcap 0.26 checks both; inputs kept as `fuzz/corpus/mcap_read/found_huge_read_request` and
-/// `found_decompressed_past_its_size`.
+/// Three files the `mcap_read` fuzz target found are errors, not a crash: a chunk header whose
+/// compression name claims about 4 GiB (mcap 0.24 asked for that much at once: out of memory at
+/// 1.3 GB), a chunk that decompresses past its declared size (an integer underflow inside mcap
+/// 0.24: a panic with overflow checks, a wrapped count without) — both checked by mcap 0.26 —
+/// and an uncompressed chunk whose record runs past the chunk's end (the same underflow in
+/// mcap 0.26, caught by our framing check). Inputs kept as `fuzz/corpus/mcap_read/found_*`.
 #[test]
 fn corrupt_chunk_lengths_are_errors_not_crashes() {
-    let files: [&[u8]; 2] = [
+    let files: [&[u8]; 3] = [
         include_bytes!("../../../fuzz/corpus/mcap_read/found_huge_read_request"),
         include_bytes!("../../../fuzz/corpus/mcap_read/found_decompressed_past_its_size"),
+        include_bytes!(
+            "../../../fuzz/corpus/mcap_read/found_uncompressed_chunk_record_past_its_end"
+        ),
     ];
     for (k, bytes) in files.into_iter().enumerate() {
         let mut r = McapRosReader::new(Cursor::new(bytes.to_vec()));

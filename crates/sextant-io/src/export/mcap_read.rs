@@ -4,7 +4,8 @@
 //!
 //! The file is streamed with the `mcap` crate's sans-I/O linear reader: memory holds one
 //! (decompressed) chunk, not the file; zstd and lz4 chunks are decompressed; a record larger
-//! than [`MAX_RECORD_BYTES`] is refused. Messages come in file order (the order
+//! than [`MAX_RECORD_BYTES`] is refused, and so is an uncompressed chunk whose records run past
+//! its end (checked before the crate reads it). Messages come in file order (the order
 //! `ros2 bag record` and our writer store them, which is time order per channel).
 //!
 //! Messages are returned in ROS conventions (REP 103): body vectors FLU, stamps in seconds
@@ -17,6 +18,7 @@ use mcap::records::Record;
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use super::mcap::{IMU_TYPE, NAV_SAT_FIX_TYPE};
+use super::mcap_framing::CheckedFraming;
 
 /// The largest record (a chunk, compressed or not) accepted, bytes.
 pub const MAX_RECORD_BYTES: usize = 256 << 20;
@@ -113,7 +115,7 @@ impl Kind {
 
 /// Streams the Imu and NavSatFix messages of an MCAP file.
 pub struct McapRosReader<R: Read> {
-    src: R,
+    src: CheckedFraming<R>,
     reader: LinearReader,
     schemas: HashMap<u16, Kind>,
     channels: HashMap<u16, (Kind, String)>,
@@ -126,7 +128,7 @@ impl<R: Read> McapRosReader<R> {
     pub fn new(src: R) -> Self {
         let options = LinearReaderOptions::default().with_record_length_limit(MAX_RECORD_BYTES);
         McapRosReader {
-            src,
+            src: CheckedFraming::new(src),
             reader: LinearReader::new_with_options(options),
             schemas: HashMap::new(),
             channels: HashMap::new(),

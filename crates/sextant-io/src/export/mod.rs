@@ -15,6 +15,7 @@ pub mod geojson;
 pub mod gpx;
 pub mod kml;
 pub mod mcap;
+mod mcap_framing;
 pub mod mcap_read;
 pub mod ros2bag;
 pub mod rtklib_pos;
