@@ -210,9 +210,18 @@ fn corrupt_and_foreign_input_are_errors() {
 /// 1.3 GB), a chunk that decompresses past its declared size (an integer underflow inside mcap
 /// 0.24: a panic with overflow checks, a wrapped count without) — both checked by mcap 0.26 —
 /// and an uncompressed chunk whose record runs past the chunk's end (the same underflow in
-/// mcap 0.26, caught by our framing check). Inputs kept as `fuzz/corpus/mcap_read/found_*`.
+/// mcap 0.26, caught by our framing check). A short attachment record, whose parse in mcap
+/// 0.26 panics on a slice, is passed over: the reader parses schemas, channels and messages
+/// only. Inputs kept as `fuzz/corpus/mcap_read/found_*`.
 #[test]
 fn corrupt_chunk_lengths_are_errors_not_crashes() {
+    let bytes = include_bytes!("../../../fuzz/corpus/mcap_read/found_short_attachment");
+    let mut r = McapRosReader::new(Cursor::new(bytes.to_vec()));
+    for _ in 0..1000 {
+        if !matches!(r.next_message(), Ok(Some(_))) {
+            break;
+        }
+    }
     let files: [&[u8]; 3] = [
         include_bytes!("../../../fuzz/corpus/mcap_read/found_huge_read_request"),
         include_bytes!("../../../fuzz/corpus/mcap_read/found_decompressed_past_its_size"),

@@ -14,7 +14,7 @@
 use std::collections::HashMap;
 use std::io::Read;
 
-use mcap::records::Record;
+use mcap::records::{op, Record};
 use mcap::sans_io::linear_reader::{LinearReadEvent, LinearReader, LinearReaderOptions};
 
 use super::mcap::{IMU_TYPE, NAV_SAT_FIX_TYPE};
@@ -153,6 +153,11 @@ impl<R: Read> McapRosReader<R> {
                 }
                 LinearReadEvent::Record { opcode, data } => (opcode, data),
             };
+            // Only the records this reader uses are parsed: the crate's parsers of the others
+            // are not needed, and its attachment parser panics on a short record (mcap 0.26).
+            if !matches!(opcode, op::SCHEMA | op::CHANNEL | op::MESSAGE) {
+                continue;
+            }
             match mcap::parse_record(opcode, data)? {
                 Record::Schema { header, .. } => {
                     if let Some(k) = Kind::of_schema(&header.name, &header.encoding) {
